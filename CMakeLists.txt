@@ -1,0 +1,70 @@
+# pdfe: peridynamic fracture on the barycentres of a deal.II quad mesh.
+cmake_minimum_required(VERSION 3.18)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type (Release or Debug)" FORCE)
+endif()
+
+project(pdfe CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PDFE_NATIVE "Compile for the host CPU (-march=native)" ON)
+option(PDFE_WERROR "Treat warnings as errors" ON)
+
+find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} /usr/share/cmake/deal.II)
+include(${DEAL_II_TARGET_CONFIG})  # the imported targets deal.ii and deal.ii.g
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
+find_program(GNUPLOT_EXECUTABLE gnuplot)
+
+foreach(feature TRILINOS P4EST MPI HDF5 TBB)
+  if(NOT DEAL_II_WITH_${feature})
+    message(FATAL_ERROR "pdfe needs deal.II configured with ${feature}")
+  endif()
+endforeach()
+
+# deal.II and its dependencies, as system headers so that their warnings stay theirs.
+add_library(pdfe_dependencies INTERFACE)
+target_include_directories(pdfe_dependencies SYSTEM INTERFACE
+  ${DEAL_II_INCLUDE_DIRS} ${NANOFLANN_INCLUDE_DIR})
+target_compile_definitions(pdfe_dependencies INTERFACE
+  ${DEAL_II_USER_DEFINITIONS} OMPI_SKIP_MPICXX
+  $<IF:$<CONFIG:Debug>,${DEAL_II_USER_DEFINITIONS_DEBUG},${DEAL_II_USER_DEFINITIONS_RELEASE}>)
+target_link_libraries(pdfe_dependencies INTERFACE
+  $<IF:$<CONFIG:Debug>,${DEAL_II_TARGET_DEBUG},${DEAL_II_TARGET_RELEASE}>
+  MPI::MPI_CXX Eigen3::Eigen)
+target_link_options(pdfe_dependencies INTERFACE -fuse-ld=gold)
+
+set(PDFE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor -Wold-style-cast
+                  -Woverloaded-virtual -Wnull-dereference)
+if(PDFE_WERROR)
+  list(APPEND PDFE_WARNINGS -Werror)
+endif()
+
+# The core library: mesh -> particles, PD, FE, solvers, io, scene, and coupling/.
+file(GLOB_RECURSE PDFE_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/source/*.cc ${CMAKE_SOURCE_DIR}/coupling/source/*.cc)
+list(REMOVE_ITEM PDFE_SOURCES ${CMAKE_SOURCE_DIR}/source/main.cc)
+add_library(pdfe_core STATIC ${PDFE_SOURCES})
+target_include_directories(pdfe_core PUBLIC
+  ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/coupling/include)
+target_link_libraries(pdfe_core PUBLIC pdfe_dependencies)
+target_compile_options(pdfe_core PUBLIC ${PDFE_WARNINGS}
+  $<$<CONFIG:Release>:-O3> $<$<BOOL:${PDFE_NATIVE}>:-march=native>)
+target_compile_definitions(pdfe_core PUBLIC
+  PDFE_GNUPLOT="${GNUPLOT_EXECUTABLE}"
+  PDFE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_precompile_headers(pdfe_core PUBLIC ${CMAKE_SOURCE_DIR}/include/pdfe/base/precompiled.h)
+
+add_executable(pdfe ${CMAKE_SOURCE_DIR}/source/main.cc)
+target_link_libraries(pdfe PRIVATE pdfe_core)
+target_precompile_headers(pdfe REUSE_FROM pdfe_core)
+
+enable_testing()
+add_subdirectory(tests)
+add_subdirectory(benchmarks)

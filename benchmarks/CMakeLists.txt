@@ -1,0 +1,1 @@
+# Benchmark programs (speed) live here; scenes and results in benchmarks/<name>/.

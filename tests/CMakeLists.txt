@@ -1,0 +1,30 @@
+# Unit and physics tests: one GoogleTest executable per folder tests/<area>/,
+# each test case one ctest ("area.Suite.Case"); command-line tests in tests/cli/.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(pdfe_test_main STATIC common/test_main.cc)
+target_link_libraries(pdfe_test_main PUBLIC pdfe_core GTest::gtest)
+target_include_directories(pdfe_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_compile_definitions(pdfe_test_main PUBLIC
+  PDFE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_precompile_headers(pdfe_test_main REUSE_FROM pdfe_core)
+
+file(GLOB test_areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(area_dir ${test_areas})
+  get_filename_component(area ${area_dir} NAME)
+  if(IS_DIRECTORY ${area_dir} AND NOT area STREQUAL "common" AND NOT area STREQUAL "data")
+    file(GLOB sources CONFIGURE_DEPENDS ${area_dir}/*.cc)
+    if(sources)
+      add_executable(test_${area} ${sources})
+      target_link_libraries(test_${area} PRIVATE pdfe_test_main)
+      target_precompile_headers(test_${area} REUSE_FROM pdfe_core)
+      gtest_discover_tests(test_${area} TEST_PREFIX "${area}." DISCOVERY_TIMEOUT 120
+        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    endif()
+  endif()
+endforeach()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
+  add_subdirectory(cli)
+endif()
