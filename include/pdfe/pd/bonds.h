@@ -1,0 +1,93 @@
+#pragma once
+
+#include <pdfe/pd/family.h>
+#include <pdfe/pd/micromodulus.h>
+#include <pdfe/pd/particles.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pdfe::pd
+{
+  /// How the partial volume of a neighbour enters a bond (SPEC §2, §6).
+  enum class PartialVolume
+  {
+    paper,     ///< beta_ij V_j as in (14): not momentum-conserving where R_i != R_j
+    symmetric  ///< (beta_ij + beta_ji) / 2 V_j: a symmetric stiffness
+  };
+
+  /// "paper|symmetric", for Patterns::Selection.
+  std::string
+  partial_volume_names();
+  PartialVolume
+  partial_volume_kind(const std::string &name);
+
+  /**
+   * The partial-volume factor beta of (14), on the reference length |xi|:
+   * 1 for |xi| <= delta - R_j, (delta + R_j - |xi|) / (2 R_j) up to
+   * delta + R_j, 0 beyond.
+   */
+  inline double
+  partial_volume_factor(const double xi, const double horizon, const double radius_j)
+  {
+    if (xi <= horizon - radius_j)
+      return 1;
+    if (xi <= horizon + radius_j)
+      return (horizon + radius_j - xi) / (2 * radius_j);
+    return 0;
+  }
+
+  /**
+   * Per-bond constants, aligned with Family::neighbours. The force density on
+   * i from an intact bond (i, j) is (7), (13)
+   *   f_ij = stiffness_ij (|y| - |xi|) / |y| y,   y = x_j + u_j - x_i - u_i,
+   * with stiffness_ij = c(|xi|) g_ij Vc_ij / |xi| (g_ij: energy correction).
+   */
+  struct Bonds
+  {
+    std::vector<double>       length;         ///< |xi_ij| [m]
+    std::vector<double>       stiffness;      ///< c g Vc / |xi| [N/m^4]
+    std::vector<double>       damage_weight;  ///< beta_ij V_j, the weight in (16) [m^3]
+    std::vector<std::uint8_t> intact;         ///< mu_ij: 1 intact, 0 broken for ever
+  };
+
+  /// Bond constants without energy correction.
+  Bonds
+  make_bonds(const Particles    &particles,
+             const Family       &family,
+             const Micromodulus &micromodulus,
+             PartialVolume       partial_volume);
+
+  /**
+   * PD strain energy density of every particle (SPEC §2)
+   *   W_i = sum_j 1/4 c s^2 |xi| Vc_j = 1/4 sum_j stiffness_ij (|y| - |xi|)^2
+   * for the displacement @p displacement (2 per particle).
+   */
+  std::vector<double>
+  energy_density(const Particles           &particles,
+                 const Family              &family,
+                 const Bonds               &bonds,
+                 const std::vector<double> &displacement);
+
+  /**
+   * The energy (surface) correction of Madenci & Oterkus (SPEC §2): with the
+   * uniform strains eps_xx = 1e-3 and eps_yy = 1e-3 applied separately,
+   * g_i^a = W_cont / W_i^a, W_cont = E eps^2 / (2 (1 - nu^2)), nu = 1/3; each
+   * bond's stiffness is scaled by [cos^2/G_x^2 + sin^2/G_y^2]^(-1/2),
+   * G_a = (g_i^a + g_j^a)/2. Returns the per-bond factors it applied.
+   */
+  std::vector<double>
+  apply_energy_correction(const Particles &particles,
+                          const Family    &family,
+                          double           youngs_modulus,
+                          Bonds           &bonds);
+
+  /// Damage (16): D_i = 1 - sum_j mu_ij Vc_j / sum_j Vc_j.
+  std::vector<double>
+  damage(const Family &family, const Bonds &bonds);
+
+  /// Particles with no force-carrying bond (stiffness > 0).
+  std::vector<unsigned int>
+  particles_without_bonds(const Family &family, const Bonds &bonds);
+} // namespace pdfe::pd

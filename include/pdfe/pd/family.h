@@ -1,0 +1,40 @@
+#pragma once
+
+#include <pdfe/pd/particles.h>
+
+#include <cstddef>
+#include <vector>
+
+namespace pdfe::pd
+{
+  /**
+   * The families of all particles in compressed rows: the family of particle
+   * i is `neighbours[offsets[i]] ... neighbours[offsets[i+1] - 1]`, sorted by
+   * index. Particle j is in the family of i when either particle's partial
+   * volume in the other's horizon is non-zero (SPEC §1, (14)):
+   * |xi_ij| < delta + max(R_i, R_j). The relation is symmetric, so every bond
+   * appears in both rows; a family entry is a directed bond (i, j).
+   */
+  struct Family
+  {
+    std::vector<std::size_t>  offsets;     ///< n + 1 row starts
+    std::vector<unsigned int> neighbours;  ///< j of each directed bond (i, j)
+    double                    horizon = 0; ///< delta [m]
+
+    unsigned int
+    n_particles() const
+    {
+      return offsets.empty() ? 0 : static_cast<unsigned int>(offsets.size() - 1);
+    }
+    /// Number of directed bonds (family entries), twice the number of bonds.
+    std::size_t
+    n_entries() const
+    {
+      return neighbours.size();
+    }
+  };
+
+  /// Builds all families for horizon @p horizon with a nanoflann k-d tree.
+  Family
+  build_family(const Particles &particles, double horizon);
+} // namespace pdfe::pd

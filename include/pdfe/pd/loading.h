@@ -1,0 +1,59 @@
+#pragma once
+
+#include <pdfe/pd/particles.h>
+#include <pdfe/scene/loads.h>
+
+#include <deal.II/grid/tria.h>
+
+#include <vector>
+
+namespace pdfe::pd
+{
+  /**
+   * The body force density b (2 per particle, load factor 1) of the tractions
+   * (24): a particle whose cell has faces on a loaded boundary gets
+   * b_i = sum_faces traction L_f t / V_i, so that sum_i b_i V_i = traction L t.
+   */
+  std::vector<double>
+  traction_body_force(const dealii::Triangulation<2>        &tria,
+                      const Particles                       &particles,
+                      const std::vector<scene::TractionLoad> &tractions);
+
+  /**
+   * The particles that follow the prescribed displacements: those whose cell
+   * has a face on the boundary, and, for a layer depth > 0, every particle
+   * closer than the depth to one of the boundary's faces. Where loads overlap
+   * (a corner) the later load wins for the components it prescribes.
+   */
+  class DisplacementConstraints
+  {
+  public:
+    DisplacementConstraints(const dealii::Triangulation<2>            &tria,
+                            const Particles                           &particles,
+                            const std::vector<scene::DisplacementLoad> &loads,
+                            double                                     layer_depth);
+
+    /// Constrained degrees of freedom 2 i + component, sorted.
+    const std::vector<unsigned int> &
+    dofs() const
+    {
+      return constrained;
+    }
+
+    /// The prescribed value of each of dofs() at load factor @p t.
+    std::vector<double>
+    values(double t) const;
+
+    bool
+    empty() const
+    {
+      return constrained.empty();
+    }
+
+  private:
+    const Particles                           &particles;
+    const std::vector<scene::DisplacementLoad> &loads;
+    std::vector<unsigned int>                 constrained;
+    std::vector<unsigned int>                 load_of;  ///< which load sets each dof
+  };
+} // namespace pdfe::pd

@@ -1,0 +1,32 @@
+#pragma once
+
+#include <pdfe/pd/bonds.h>
+#include <pdfe/pd/micromodulus.h>
+#include <pdfe/scene/entries.h>
+
+namespace pdfe::pd
+{
+  /// The PD model of a scene (subsection "Peridynamics").
+  struct Parameters
+  {
+    bool             enabled        = true;
+    double           horizon_factor = 3;  ///< m in delta = m dx_r
+    double           horizon        = 0;  ///< absolute delta [m]; 0 = from the factor
+    MicromodulusKind micromodulus   = MicromodulusKind::huang;
+    PartialVolume    partial_volume = PartialVolume::paper;
+    bool             energy_correction = false;
+    std::string      horizon_origin;      ///< where the horizon came from, for messages
+
+    /// delta for reference spacing @p dx_r.
+    double
+    horizon_for(const double dx_r) const
+    {
+      return horizon > 0 ? horizon : horizon_factor * dx_r;
+    }
+
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+    void
+    parse_parameters(scene::Entries &entries);
+  };
+} // namespace pdfe::pd

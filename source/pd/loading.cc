@@ -1,0 +1,109 @@
+#include <pdfe/pd/loading.h>
+
+#include <cmath>
+#include <map>
+
+namespace pdfe::pd
+{
+  namespace
+  {
+    /// The outward unit normal and length of a straight boundary face.
+    std::pair<dealii::Tensor<1, 2>, double>
+    face_normal(const mesh::BoundaryFace &face)
+    {
+      const auto &[cell, f] = face;
+      const dealii::Tensor<1, 2> edge = cell->face(f)->vertex(1) - cell->face(f)->vertex(0);
+      const double               length = edge.norm();
+      dealii::Tensor<1, 2>       n;
+      n[0] = edge[1] / length;
+      n[1] = -edge[0] / length;
+      // orient away from the cell
+      if (n * (cell->face(f)->center() - cell->center()) < 0)
+        n = -n;
+      return {n, length};
+    }
+
+    /// Distance from @p p to the segment [a, b].
+    double
+    distance_to_segment(const dealii::Point<2> &p,
+                        const dealii::Point<2> &a,
+                        const dealii::Point<2> &b)
+    {
+      const dealii::Tensor<1, 2> ab = b - a;
+      const double t = std::clamp(((p - a) * ab) / ab.norm_square(), 0., 1.);
+      return (p - (a + t * ab)).norm();
+    }
+  } // namespace
+
+  std::vector<double>
+  traction_body_force(const dealii::Triangulation<2>         &tria,
+                      const Particles                        &particles,
+                      const std::vector<scene::TractionLoad> &tractions)
+  {
+    std::vector<double> b(2 * particles.size(), 0.);
+    for (const auto &load : tractions)
+      for (const auto &face : load.boundary.select(tria))
+        {
+          const auto [normal, length] = face_normal(face);
+          const unsigned int   i      = face.first->active_cell_index();
+          const dealii::Tensor<1, 2> t = load.traction(normal);
+          for (unsigned int c = 0; c < 2; ++c)
+            b[2 * i + c] += t[c] * length * particles.thickness / particles.volume[i];
+        }
+    return b;
+  }
+
+  DisplacementConstraints::DisplacementConstraints(
+    const dealii::Triangulation<2>             &tria,
+    const Particles                            &particles_,
+    const std::vector<scene::DisplacementLoad> &loads_,
+    const double                                layer_depth)
+    : particles(particles_)
+    , loads(loads_)
+  {
+    std::map<unsigned int, unsigned int> owner;  // dof -> load
+    for (unsigned int l = 0; l < loads.size(); ++l)
+      {
+        const auto          faces = loads[l].boundary.select(tria);
+        std::vector<bool>   in_layer(particles.size(), false);
+        for (const auto &[cell, f] : faces)
+          in_layer[cell->active_cell_index()] = true;
+        if (layer_depth > 0)
+          for (unsigned int i = 0; i < particles.size(); ++i)
+            {
+              const dealii::Point<2> p(particles.position[2 * i],
+                                       particles.position[2 * i + 1]);
+              for (const auto &[cell, f] : faces)
+                if (distance_to_segment(p, cell->face(f)->vertex(0),
+                                        cell->face(f)->vertex(1)) < layer_depth)
+                  {
+                    in_layer[i] = true;
+                    break;
+                  }
+            }
+        for (unsigned int i = 0; i < particles.size(); ++i)
+          if (in_layer[i])
+            for (unsigned int c = 0; c < 2; ++c)
+              if (loads[l].constrains(c))
+                owner[2 * i + c] = l;
+      }
+    for (const auto &[dof, l] : owner)
+      {
+        constrained.push_back(dof);
+        load_of.push_back(l);
+      }
+  }
+
+  std::vector<double>
+  DisplacementConstraints::values(const double t) const
+  {
+    std::vector<double> v(constrained.size());
+    for (std::size_t k = 0; k < constrained.size(); ++k)
+      {
+        const unsigned int     i = constrained[k] / 2;
+        const dealii::Point<2> x(particles.position[2 * i], particles.position[2 * i + 1]);
+        v[k] = loads[load_of[k]].value(x, constrained[k] % 2, t);
+      }
+    return v;
+  }
+} // namespace pdfe::pd

@@ -1,0 +1,42 @@
+#include <pdfe/pd/parameters.h>
+
+namespace pdfe::pd
+{
+  void
+  Parameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii;
+    prm.enter_subsection("Peridynamics");
+    prm.declare_entry("Enabled", "true", Patterns::Bool(),
+                      "Build and solve the PD model.");
+    prm.declare_entry("Horizon factor", "3", Patterns::Anything(),
+                      "m in delta = m dx_r, dx_r = sqrt(S_max / pi) with S_max the "
+                      "largest cell area (paper: 2..5).");
+    prm.declare_entry("Horizon", "0", Patterns::Anything(),
+                      "Absolute horizon delta [m]; 0 = use the horizon factor.");
+    prm.declare_entry("Micromodulus", "huang", Patterns::Selection(micromodulus_names()),
+                      "huang: c0 (1 - (xi/delta)^2)^2 (paper (8)); constant: "
+                      "9 E / (pi t delta^3).");
+    prm.declare_entry("Partial volume", "paper", Patterns::Selection(partial_volume_names()),
+                      "paper: beta_ij V_j as in (14); symmetric: (beta_ij + beta_ji)/2 V_j "
+                      "(momentum-conserving on irregular meshes).");
+    prm.declare_entry("Energy correction", "false", Patterns::Bool(),
+                      "Scale bonds so that every particle has the continuum energy "
+                      "under uniform strain (Madenci & Oterkus surface correction).");
+    prm.leave_subsection();
+  }
+
+  void
+  Parameters::parse_parameters(scene::Entries &entries)
+  {
+    entries.enter_subsection("Peridynamics");
+    enabled        = entries.get_bool("Enabled");
+    horizon_factor = entries.get_double_above("Horizon factor", 0);
+    horizon        = entries.get_double_above("Horizon", 0, true);
+    horizon_origin = entries.where(horizon > 0 ? "Horizon" : "Horizon factor");
+    micromodulus   = micromodulus_kind(entries.get("Micromodulus"));
+    partial_volume = partial_volume_kind(entries.get("Partial volume"));
+    energy_correction = entries.get_bool("Energy correction");
+    entries.leave_subsection();
+  }
+} // namespace pdfe::pd

@@ -1,0 +1,246 @@
+#include <pdfe/base/exceptions.h>
+#include <pdfe/base/parallel.h>
+#include <pdfe/pd/force.h>
+#include <pdfe/solvers/adr.h>
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+
+namespace pdfe::solvers
+{
+  void
+  Parameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii;
+    prm.enter_subsection("Solver");
+    prm.declare_entry("Method", "adr", Patterns::Selection("adr"),
+                      "Quasi-static solver: adr = adaptive dynamic relaxation.");
+    prm.declare_entry("Tolerance", "1e-6", Patterns::Anything(),
+                      "Converged when ||F||_2 <= tolerance ||F_ext||_2 (F: total "
+                      "force density; F_ext: body force or reaction).");
+    prm.declare_entry("Maximum iterations", "200000", Patterns::Integer(1),
+                      "ADR iterations before giving up (exit status 1).");
+    prm.declare_entry("Fictitious density", "gershgorin",
+                      Patterns::Selection("gershgorin|paper"),
+                      "gershgorin: per particle, safe on irregular meshes; paper: "
+                      "the global estimate (19).");
+    prm.declare_entry("Progress interval", "2000", Patterns::Integer(0),
+                      "Iterations between progress lines; 0 = quiet.");
+    prm.leave_subsection();
+  }
+
+  void
+  Parameters::parse_parameters(scene::Entries &entries)
+  {
+    entries.enter_subsection("Solver");
+    tolerance = entries.get_double_above("Tolerance", 0);
+    if (tolerance >= 1)
+      entries.fail("Tolerance", "must be < 1");
+    max_iterations    = entries.get_integer("Maximum iterations", 1);
+    density           = entries.get("Fictitious density") == "paper" ?
+                          FictitiousDensity::paper :
+                          FictitiousDensity::gershgorin;
+    progress_interval = entries.get_integer("Progress interval", 0);
+    entries.leave_subsection();
+  }
+
+  void
+  remove_rigid_motion(const pd::Particles &particles, std::vector<double> &field)
+  {
+    const auto        &x = particles.position;
+    const auto        &v = particles.volume;
+    const std::size_t  n = particles.size();
+    // centroid and mean translation
+    const auto m = parallel::sum<5>(n, [&](const std::size_t i, std::array<double, 5> &s) {
+      s[0] += v[i];
+      s[1] += v[i] * x[2 * i];
+      s[2] += v[i] * x[2 * i + 1];
+      s[3] += v[i] * field[2 * i];
+      s[4] += v[i] * field[2 * i + 1];
+    });
+    const double cx = m[1] / m[0], cy = m[2] / m[0];
+    const double tx = m[3] / m[0], ty = m[4] / m[0];
+    // rotation about the centroid
+    const auto r = parallel::sum<2>(n, [&](const std::size_t i, std::array<double, 2> &s) {
+      const double rx = x[2 * i] - cx, ry = x[2 * i + 1] - cy;
+      s[0] += v[i] * (rx * (field[2 * i + 1] - ty) - ry * (field[2 * i] - tx));
+      s[1] += v[i] * (rx * rx + ry * ry);
+    });
+    const double omega = r[0] / r[1];
+    parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i)
+        {
+          const double rx = x[2 * i] - cx, ry = x[2 * i + 1] - cy;
+          field[2 * i] -= tx - omega * ry;
+          field[2 * i + 1] -= ty + omega * rx;
+        }
+    });
+  }
+
+  AdrSolver::AdrSolver(const pd::Particles &particles_,
+                       const pd::Family    &family_,
+                       const pd::Bonds     &bonds_,
+                       const Parameters    &parameters_,
+                       const double         peak_micromodulus)
+    : particles(particles_)
+    , family(family_)
+    , bonds(bonds_)
+    , parameters(parameters_)
+    , lambda(particles_.size())
+  {
+    const unsigned int n = particles.size();
+    if (parameters.density == FictitiousDensity::paper)
+      {
+        // (19): lambda = 1/4 dt^2 pi delta^2 t C / dx_r
+        const double delta = family.horizon;
+        std::fill(lambda.begin(), lambda.end(),
+                  0.25 * M_PI * delta * delta * particles.thickness *
+                    peak_micromodulus / particles.reference_spacing());
+        return;
+      }
+    // Gershgorin: row a of the bond stiffness has |diagonal block| +
+    // |off-diagonal blocks| <= 2 sum_j k_ij |e_a| (|e_x| + |e_y|)
+    const auto &x = particles.position;
+    parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i)
+        {
+          double row[2] = {0, 0};
+          for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+            {
+              const unsigned int j  = family.neighbours[b];
+              const double       ex = std::abs(x[2 * j] - x[2 * i]) / bonds.length[b];
+              const double       ey = std::abs(x[2 * j + 1] - x[2 * i + 1]) / bonds.length[b];
+              const double       k  = bonds.intact[b] * bonds.stiffness[b];
+              row[0] += 2 * k * ex * (ex + ey);
+              row[1] += 2 * k * ey * (ex + ey);
+            }
+          lambda[i] = 0.25 * std::max(row[0], row[1]);
+        }
+    });
+    // a particle without bonds (rejected at set-up, possible after fracture)
+    // keeps a finite density
+    const double largest = *std::max_element(lambda.begin(), lambda.end());
+    for (auto &l : lambda)
+      if (!(l > 0))
+        l = largest > 0 ? largest : 1.;
+  }
+
+  Result
+  AdrSolver::solve(const std::vector<double> &body_force,
+                   const FixedDofs           &fixed,
+                   const bool                 remove_rigid_modes,
+                   std::vector<double>       &u,
+                   std::ostream              *log) const
+  {
+    const auto         start = std::chrono::steady_clock::now();
+    const std::size_t  n     = particles.size();
+    const std::size_t  n_dofs = 2 * n;
+    const auto        &x     = particles.position;
+
+    std::vector<std::uint8_t> is_free(n_dofs, 1);
+    for (std::size_t k = 0; k < fixed.dofs.size(); ++k)
+      {
+        is_free[fixed.dofs[k]] = 0;
+        u[fixed.dofs[k]]       = fixed.values[k];
+      }
+    std::vector<double> p(n_dofs), v(n_dofs, 0.), f(n_dofs), f_old(n_dofs);
+    for (std::size_t d = 0; d < n_dofs; ++d)
+      p[d] = x[d] + u[d];
+
+    Result       result;
+    const double target = parameters.tolerance;
+    for (unsigned int it = 0;; ++it)
+      {
+        parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
+          pd::internal_force(family, bonds, p.data(), f.data(), begin, end);
+        });
+        result.bond_evaluations += static_cast<double>(family.n_entries());
+
+        // ||F||^2 (free), ||b||^2 (free), ||reaction||^2 (fixed), U^T K U, U^T U
+        const auto s = parallel::sum<5>(n_dofs, [&](const std::size_t d, std::array<double, 5> &acc) {
+          const double total = f[d] + body_force[d];
+          if (!is_free[d])
+            {
+              acc[2] += total * total;
+              return;
+            }
+          acc[0] += total * total;
+          acc[1] += body_force[d] * body_force[d];
+          const double lv = lambda[d / 2] * v[d];
+          if (it > 0 && lv != 0)
+            {
+              const double k = -(total - f_old[d]) / lv;
+              acc[3] += u[d] * k * u[d];
+            }
+          acc[4] += u[d] * u[d];
+        });
+        const double residual_norm = std::sqrt(s[0]);
+        result.reference           = std::max(std::sqrt(s[1]), std::sqrt(s[2]));
+        result.residual = result.reference > 0 ? residual_norm / result.reference :
+                                                 residual_norm;
+        result.iterations = it;
+
+        if (!std::isfinite(residual_norm))
+          {
+            std::size_t bad = 0;
+            while (bad < n_dofs && std::isfinite(u[bad]) && std::isfinite(f[bad]))
+              ++bad;
+            std::ostringstream message;
+            message << "ADR: non-finite " << (bad < n_dofs && !std::isfinite(u[bad]) ? "displacement" : "force")
+                    << " at particle " << bad / 2 << " (x = " << x[2 * (bad / 2)]
+                    << ", y = " << x[2 * (bad / 2) + 1] << ") in iteration " << it;
+            throw NumericalFailure(message.str());
+          }
+        if (residual_norm <= target * result.reference || residual_norm == 0)
+          {
+            result.converged = true;
+            break;
+          }
+        if (it >= parameters.max_iterations)
+          break;
+        if (log && parameters.progress_interval > 0 && it > 0 &&
+            it % parameters.progress_interval == 0)
+          {
+            const double seconds =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            *log << "  ADR iteration " << std::setw(7) << it << "  residual "
+                 << std::scientific << std::setprecision(3) << result.residual
+                 << " (target " << target << ")  " << std::defaultfloat
+                 << std::setprecision(4) << it / seconds << " it/s" << std::endl;
+          }
+
+        // damping (18): c = 2 sqrt(U^T K U / U^T U), 0 when not positive, below critical
+        double c = 0;
+        if (it > 0 && s[3] > 0 && s[4] > 0)
+          c = std::min(2 * std::sqrt(s[3] / s[4]), 1.999);
+
+        parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
+          for (std::size_t d = 2 * begin; d < 2 * end; ++d)
+            {
+              const double total = is_free[d] ? f[d] + body_force[d] : 0.;
+              const double l     = lambda[d / 2];
+              // (23) at the start, (21) after
+              v[d] = it == 0 ? total / (2 * l) :
+                               ((2 - c) * v[d] + 2 * total / l) / (2 + c);
+              u[d] += v[d];  // (22)
+              f_old[d] = total;
+            }
+        });
+        if (remove_rigid_modes)
+          {
+            remove_rigid_motion(particles, u);
+            remove_rigid_motion(particles, v);
+          }
+        parallel::for_each_range(n_dofs, [&](const std::size_t begin, const std::size_t end) {
+          for (std::size_t d = begin; d < end; ++d)
+            p[d] = x[d] + u[d];
+        });
+      }
+    result.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return result;
+  }
+} // namespace pdfe::solvers
