@@ -12,6 +12,12 @@ namespace pdfe::pd
     return "paper|symmetric";
   }
 
+  std::string
+  name(const PartialVolume kind)
+  {
+    return kind == PartialVolume::paper ? "paper" : "symmetric";
+  }
+
   PartialVolume
   partial_volume_kind(const std::string &name)
   {

@@ -39,6 +39,12 @@ namespace pdfe::pd
                      micromodulus_names() + ")");
   }
 
+  std::string
+  name(const MicromodulusKind kind)
+  {
+    return kernels[static_cast<int>(kind)].name;
+  }
+
   Micromodulus::Micromodulus(const MicromodulusKind kind_,
                              const double           youngs_modulus_,
                              const double           thickness,

@@ -47,39 +47,6 @@ namespace pdfe::solvers
     entries.leave_subsection();
   }
 
-  void
-  remove_rigid_motion(const pd::Particles &particles, std::vector<double> &field)
-  {
-    const auto        &x = particles.position;
-    const auto        &v = particles.volume;
-    const std::size_t  n = particles.size();
-    // centroid and mean translation
-    const auto m = parallel::sum<5>(n, [&](const std::size_t i, std::array<double, 5> &s) {
-      s[0] += v[i];
-      s[1] += v[i] * x[2 * i];
-      s[2] += v[i] * x[2 * i + 1];
-      s[3] += v[i] * field[2 * i];
-      s[4] += v[i] * field[2 * i + 1];
-    });
-    const double cx = m[1] / m[0], cy = m[2] / m[0];
-    const double tx = m[3] / m[0], ty = m[4] / m[0];
-    // rotation about the centroid
-    const auto r = parallel::sum<2>(n, [&](const std::size_t i, std::array<double, 2> &s) {
-      const double rx = x[2 * i] - cx, ry = x[2 * i + 1] - cy;
-      s[0] += v[i] * (rx * (field[2 * i + 1] - ty) - ry * (field[2 * i] - tx));
-      s[1] += v[i] * (rx * rx + ry * ry);
-    });
-    const double omega = r[0] / r[1];
-    parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
-      for (std::size_t i = begin; i < end; ++i)
-        {
-          const double rx = x[2 * i] - cx, ry = x[2 * i + 1] - cy;
-          field[2 * i] -= tx - omega * ry;
-          field[2 * i + 1] -= ty + omega * rx;
-        }
-    });
-  }
-
   AdrSolver::AdrSolver(const pd::Particles &particles_,
                        const pd::Family    &family_,
                        const pd::Bonds     &bonds_,
@@ -231,8 +198,8 @@ namespace pdfe::solvers
         });
         if (remove_rigid_modes)
           {
-            remove_rigid_motion(particles, u);
-            remove_rigid_motion(particles, v);
+            pd::remove_rigid_motion(particles, u);
+            pd::remove_rigid_motion(particles, v);
           }
         parallel::for_each_range(n_dofs, [&](const std::size_t begin, const std::size_t end) {
           for (std::size_t d = begin; d < end; ++d)

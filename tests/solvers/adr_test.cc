@@ -53,28 +53,6 @@ namespace
       u.assign(2 * particles.size(), 0.);
       return adr.solve(body_force, {}, true, u, nullptr);
     }
-
-    /// Relative L2 error of @p u against sigma/E (x - xc), -nu sigma/E (y - yc), rigid motion removed.
-    double
-    error(std::vector<double> u) const
-    {
-      std::vector<double> exact(u.size());
-      for (unsigned int i = 0; i < particles.size(); ++i)
-        {
-          exact[2 * i]     = sigma / E * (particles.position[2 * i] - L / 2);
-          exact[2 * i + 1] = -sigma / (3 * E) * (particles.position[2 * i + 1] - H / 2);
-        }
-      solvers::remove_rigid_motion(particles, u);
-      solvers::remove_rigid_motion(particles, exact);
-      double num = 0, den = 0;
-      for (unsigned int i = 0; i < particles.size(); ++i)
-        for (unsigned int c = 0; c < 2; ++c)
-          {
-            num += particles.area[i] * std::pow(u[2 * i + c] - exact[2 * i + c], 2);
-            den += particles.area[i] * std::pow(exact[2 * i + c], 2);
-          }
-      return std::sqrt(num / den);
-    }
   };
 } // namespace
 

@@ -22,6 +22,8 @@ namespace pdfe::pd
   partial_volume_names();
   PartialVolume
   partial_volume_kind(const std::string &name);
+  std::string
+  name(PartialVolume kind);
 
   /**
    * The partial-volume factor beta of (14), on the reference length |xi|:

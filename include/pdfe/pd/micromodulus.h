@@ -19,6 +19,10 @@ namespace pdfe::pd
   MicromodulusKind
   micromodulus_kind(const std::string &name);
 
+  /// The name of @p kind.
+  std::string
+  name(MicromodulusKind kind);
+
   /**
    * c(|xi|) of one kind for given E, t and horizon, and its critical stretch.
    * Both kernels give the continuum plane-stress energy E/(1-nu) eps^2 with

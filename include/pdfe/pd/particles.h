@@ -37,4 +37,31 @@ namespace pdfe::pd
   /// One particle per active cell of @p tria, at `cell->barycenter()`.
   Particles
   make_particles(const dealii::Triangulation<2> &tria, double thickness);
+
+  /// A small rigid motion u(x) = translation + rotation e_z x (x - centre).
+  struct RigidMotion
+  {
+    double centre[2]      = {0, 0};
+    double translation[2] = {0, 0};
+    double rotation       = 0;
+
+    /// Component @p c of the motion at (x, y).
+    double
+    operator()(const double x, const double y, const unsigned int c) const
+    {
+      return c == 0 ? translation[0] - rotation * (y - centre[1]) :
+                      translation[1] + rotation * (x - centre[0]);
+    }
+  };
+
+  /**
+   * The volume-weighted least-squares rigid motion of @p field (2 values per
+   * particle). Deterministic for any number of threads.
+   */
+  RigidMotion
+  rigid_motion(const Particles &particles, const std::vector<double> &field);
+
+  /// Subtracts rigid_motion(particles, field) from @p field.
+  void
+  remove_rigid_motion(const Particles &particles, std::vector<double> &field);
 } // namespace pdfe::pd

@@ -100,10 +100,4 @@ namespace pdfe::solvers
     std::vector<double>  lambda;
   };
 
-  /**
-   * Removes from @p field (2 per particle) its volume-weighted least-squares
-   * rigid motion (translation and infinitesimal rotation about the centroid).
-   */
-  void
-  remove_rigid_motion(const pd::Particles &particles, std::vector<double> &field);
 } // namespace pdfe::solvers

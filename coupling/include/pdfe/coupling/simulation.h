@@ -1,0 +1,85 @@
+#pragma once
+
+#include <pdfe/coupling/field_transfer.h>
+#include <pdfe/fe/elasticity.h>
+#include <pdfe/io/json.h>
+#include <pdfe/pd/bonds.h>
+#include <pdfe/pd/loading.h>
+#include <pdfe/scene/scene.h>
+#include <pdfe/solvers/adr.h>
+
+#include <deal.II/base/timer.h>
+#include <deal.II/grid/tria.h>
+
+#include <chrono>
+#include <iosfwd>
+#include <memory>
+
+namespace pdfe::coupling
+{
+  /**
+   * Runs one scene: the mesh; the PD model on its barycentres, relaxed by
+   * ADR; the FE reference; the fields between them; outputs and summary.json.
+   * Only what the scene asks for is built. Every input check happens before
+   * the first file is written.
+   */
+  class Simulation
+  {
+  public:
+    Simulation(const scene::Scene &scene, std::ostream &log);
+
+    /**
+     * @return 0 when done, 1 on a numerical failure (non-finite values, no
+     * convergence): the summary is written in both cases.
+     * Throws InputError on bad input, before anything is written.
+     */
+    int
+    run();
+
+  private:
+    void
+    make_mesh();
+    void
+    setup_peridynamics();
+    void
+    solve_fe_reference();
+    void
+    solve_peridynamics();
+    void
+    compare_fields();
+    void
+    output_results() const;
+    void
+    output_edge_profiles() const;
+    void
+    write_summary(bool converged);
+
+    const scene::Scene                          &scene;
+    std::ostream                                &log;
+    const std::chrono::steady_clock::time_point start;
+    dealii::TimerOutput                          timer;
+    dealii::Triangulation<2>                     tria;
+
+    // peridynamics
+    pd::Particles                                particles;
+    pd::Family                                   family;
+    pd::Bonds                                    bonds;
+    double                                       peak_micromodulus = 0;
+    std::vector<double>                          body_force;
+    std::unique_ptr<pd::DisplacementConstraints> constraints;
+    std::vector<double>                          displacement;
+    solvers::Result                              adr;
+
+    // FE reference and comparison
+    std::unique_ptr<fe::ElasticitySolver> fe_solver;
+    std::vector<double>                   fe_at_particles;  ///< rigid motion of the PD gauge
+    pd::RigidMotion                       fe_rigid_motion;  ///< removed from the FE field
+    std::unique_ptr<NodeAveraging>        vector_averaging;
+    std::unique_ptr<NodeAveraging>        scalar_averaging;
+    dealii::Vector<double>                pd_nodal_displacement;
+    dealii::Vector<double>                pd_nodal_damage;
+
+    io::JsonObject summary;
+    std::string    failure;
+  };
+} // namespace pdfe::coupling

@@ -1,0 +1,57 @@
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace pdfe::io
+{
+  /**
+   * A flat JSON object whose keys keep their insertion order; numbers with
+   * full double precision, non-finite numbers as null.
+   */
+  class JsonObject
+  {
+  public:
+    void
+    set(const std::string &key, double value);
+    void
+    set(const std::string &key, long value);
+    void
+    set(const std::string &key, unsigned long value);
+    void
+    set(const std::string &key, unsigned int value)
+    {
+      set(key, static_cast<unsigned long>(value));
+    }
+    void
+    set(const std::string &key, int value)
+    {
+      set(key, static_cast<long>(value));
+    }
+    void
+    set(const std::string &key, bool value);
+    void
+    set(const std::string &key, const std::string &value);
+    void
+    set(const std::string &key, const char *value)
+    {
+      set(key, std::string(value));
+    }
+    void
+    set(const std::string &key, const std::vector<double> &values);
+
+    /// The object, one key per line.
+    std::string
+    str() const;
+
+  private:
+    void
+    set_raw(const std::string &key, const std::string &json);
+    std::vector<std::pair<std::string, std::string>> entries;
+  };
+
+  /// @p text as a JSON string literal.
+  std::string
+  json_string(const std::string &text);
+} // namespace pdfe::io

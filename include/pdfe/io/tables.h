@@ -1,0 +1,40 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace pdfe::io
+{
+  /// A table of numbers with named columns, written as CSV.
+  struct Table
+  {
+    std::vector<std::string>         columns;
+    std::vector<std::vector<double>> rows;
+
+    /// Writes the table to @p path (atomically), %.10g per number.
+    void
+    write_csv(const std::string &path) const;
+  };
+
+  /// One curve of a plot: columns of a CSV file (1-based, as gnuplot counts).
+  struct Curve
+  {
+    unsigned int x_column;
+    unsigned int y_column;
+    std::string  title;
+    std::string  style = "lines";  ///< gnuplot style: lines, points, linespoints
+  };
+
+  /**
+   * Plots curves of @p csv into the PNG @p png with gnuplot; the gnuplot
+   * script is kept next to the PNG (`.gp`) so that the figure can be redone.
+   * Returns an empty string on success, else why there is no plot.
+   */
+  std::string
+  plot_csv(const std::string        &csv,
+           const std::string        &png,
+           const std::string        &title,
+           const std::string        &x_label,
+           const std::string        &y_label,
+           const std::vector<Curve> &curves);
+} // namespace pdfe::io

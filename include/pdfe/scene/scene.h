@@ -1,0 +1,76 @@
+#pragma once
+
+#include <pdfe/fe/elasticity.h>
+#include <pdfe/mesh/mesh.h>
+#include <pdfe/pd/parameters.h>
+#include <pdfe/scene/entries.h>
+#include <pdfe/scene/loads.h>
+#include <pdfe/scene/material.h>
+#include <pdfe/solvers/adr.h>
+
+#include <deal.II/base/point.h>
+
+#include <string>
+#include <vector>
+
+namespace pdfe::scene
+{
+  /// What is written, and where (subsection "Output").
+  struct Output
+  {
+    std::string directory;  ///< absolute; default: ./<scene name>
+    bool        hdf5  = false;  ///< HDF5 + XDMF instead of VTU + PVD
+    bool        plots = true;
+    std::vector<mesh::BoundarySelector> edge_profiles;  ///< edges for the Fig. 6 profiles
+
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+    void
+    parse_parameters(Entries &entries);
+  };
+
+  /// Derived figures (subsection "Postprocessing").
+  struct Postprocessing
+  {
+    std::vector<dealii::Point<2>> stress_points;  ///< where sigma_yy / sigma is reported
+    double                        nominal_stress = 0;  ///< sigma [Pa]; 0 = no concentration
+
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+    void
+    parse_parameters(Entries &entries);
+  };
+
+  /// Everything a scene file says: what to build and what to compute.
+  struct Scene
+  {
+    std::string          name;  ///< names the output folder
+    std::string          file;  ///< the scene file; empty for the built-in scene
+    mesh::Parameters     mesh;
+    Material             material;
+    pd::Parameters       peridynamics;
+    Loads                loads;
+    solvers::Parameters  solver;
+    fe::Parameters       fe_reference;
+    Output               output;
+    Postprocessing       postprocessing;
+  };
+
+  /// Declares every entry of a scene, with defaults and help.
+  void
+  declare_parameters(dealii::ParameterHandler &prm);
+
+  /**
+   * Reads a scene: the file @p file (or the built-in default scene when empty),
+   * then the command-line overrides "Section/Entry=value", then checks every
+   * value. @p output_directory, when not empty, replaces Output/Directory.
+   * Throws InputError with a one-line message on any bad input.
+   */
+  Scene
+  read_scene(const std::string              &file,
+             const std::vector<std::string> &overrides,
+             const std::string              &output_directory);
+
+  /// The built-in default scene: B1 (plate with a hole, elastic), locally refined mesh, m = 3.
+  extern const char *const default_scene;
+} // namespace pdfe::scene

@@ -1,0 +1,70 @@
+#include <pdfe/base/exceptions.h>
+#include <pdfe/io/files.h>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace pdfe::io
+{
+  namespace fs = std::filesystem;
+
+  void
+  write_atomically(const std::string &path, const std::function<void(std::ostream &)> &write)
+  {
+    const std::string temporary = path + ".tmp";
+    {
+      std::ofstream out(temporary, std::ios::binary);
+      if (!out)
+        throw std::runtime_error("cannot write '" + temporary + "'");
+      write(out);
+      out.flush();
+      if (!out)
+        {
+          std::remove(temporary.c_str());
+          throw std::runtime_error("writing '" + temporary + "' failed");
+        }
+    }
+    if (std::rename(temporary.c_str(), path.c_str()) != 0)
+      {
+        std::remove(temporary.c_str());
+        throw std::runtime_error("cannot rename '" + temporary + "' to '" + path + "'");
+      }
+  }
+
+  std::string
+  absolute_path(const std::string &path)
+  {
+    return fs::absolute(fs::path(path)).lexically_normal().string();
+  }
+
+  void
+  check_output_directory(const std::string &directory, const std::string &origin)
+  {
+    fs::path        p = fs::absolute(fs::path(directory)).lexically_normal();
+    std::error_code ec;
+    if (fs::exists(p, ec) && !fs::is_directory(p, ec))
+      throw InputError(origin + ": output directory '" + p.string() +
+                       "' exists and is not a folder");
+    fs::path existing = p;
+    while (!fs::exists(existing, ec) && existing.has_parent_path() &&
+           existing != existing.parent_path())
+      existing = existing.parent_path();
+    if (!fs::is_directory(existing, ec) || access(existing.c_str(), W_OK | X_OK) != 0)
+      throw InputError(origin + ": output directory '" + p.string() +
+                       "' cannot be written ('" + existing.string() +
+                       "' is not a writable folder)");
+  }
+
+  void
+  create_directory(const std::string &directory)
+  {
+    std::error_code ec;
+    fs::create_directories(directory, ec);
+    if (ec)
+      throw std::runtime_error("cannot create '" + directory + "': " + ec.message());
+  }
+} // namespace pdfe::io

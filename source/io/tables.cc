@@ -1,0 +1,75 @@
+#include <pdfe/io/files.h>
+#include <pdfe/io/tables.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <ostream>
+
+namespace pdfe::io
+{
+  namespace fs = std::filesystem;
+
+  void
+  Table::write_csv(const std::string &path) const
+  {
+    write_atomically(path, [&](std::ostream &out) {
+      for (std::size_t c = 0; c < columns.size(); ++c)
+        out << (c ? "," : "") << columns[c];
+      out << '\n';
+      char buffer[32];
+      for (const auto &row : rows)
+        {
+          for (std::size_t c = 0; c < row.size(); ++c)
+            {
+              std::snprintf(buffer, sizeof(buffer), "%.10g", row[c]);
+              out << (c ? "," : "") << buffer;
+            }
+          out << '\n';
+        }
+    });
+  }
+
+  std::string
+  plot_csv(const std::string        &csv,
+           const std::string        &png,
+           const std::string        &title,
+           const std::string        &x_label,
+           const std::string        &y_label,
+           const std::vector<Curve> &curves)
+  {
+    const std::string gnuplot = PDFE_GNUPLOT;
+    if (gnuplot.empty())
+      return "gnuplot was not found when pdfe was configured";
+    // the script names files relative to its own folder, so it can be rerun there
+    const fs::path    folder  = fs::path(png).parent_path();
+    const std::string script  = png.substr(0, png.size() - 4) + ".gp";
+    const std::string partial = png + ".tmp";
+    const auto        name    = [](const std::string &p) { return fs::path(p).filename().string(); };
+    write_atomically(script, [&](std::ostream &out) {
+      out << "set terminal pngcairo size 900,600 enhanced font 'Sans,11'\n"
+          << "set output '" << name(partial) << "'\n"
+          << "set datafile separator ','\n"
+          << "set key autotitle columnhead\n"
+          << "set title '" << title << "'\n"
+          << "set xlabel '" << x_label << "'\nset ylabel '" << y_label << "'\n"
+          << "set grid\nset key outside right\n"
+          << "plot ";
+      for (std::size_t k = 0; k < curves.size(); ++k)
+        out << (k ? ", \\\n     " : "") << "'" << name(csv) << "' using " << curves[k].x_column
+            << ":" << curves[k].y_column << " with " << curves[k].style << " title '"
+            << curves[k].title << "'";
+      out << "\n";
+    });
+    const std::string command = "cd '" + folder.string() + "' && '" + gnuplot + "' '" +
+                                name(script) + "' > /dev/null 2>&1";
+    if (std::system(command.c_str()) != 0)
+      {
+        std::remove(partial.c_str());
+        return "gnuplot failed on '" + script + "'";
+      }
+    if (std::rename(partial.c_str(), png.c_str()) != 0)
+      return "cannot rename '" + partial + "'";
+    return "";
+  }
+} // namespace pdfe::io

@@ -1,0 +1,233 @@
+#include <pdfe/base/exceptions.h>
+#include <pdfe/io/files.h>
+#include <pdfe/scene/scene.h>
+
+#include <deal.II/base/exceptions.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace pdfe::scene
+{
+  namespace
+  {
+    /// The text of a deal.II exception as one line.
+    std::string
+    one_line(const dealii::ExceptionBase &e)
+    {
+      std::ostringstream info;
+      e.print_info(info);
+      std::string line, word;
+      std::istringstream words(info.str());
+      while (words >> word)
+        line += (line.empty() ? "" : " ") + word;
+      return line;
+    }
+
+    std::string
+    read_text(const std::string &file)
+    {
+      std::ifstream in(file);
+      if (!in || std::filesystem::is_directory(file))
+        throw InputError("cannot read scene file '" + file + "'" +
+                         (std::filesystem::exists(file) ? "" : ": no such file"));
+      std::ostringstream text;
+      text << in.rdbuf();
+      return text.str();
+    }
+
+    /// Applies "Section/Sub/Entry=value" to @p prm.
+    void
+    apply_override(dealii::ParameterHandler &prm, const std::string &assignment)
+    {
+      const auto equal = assignment.find('=');
+      if (equal == std::string::npos)
+        throw InputError("command line: --set '" + assignment +
+                         "' is not of the form Section/Entry=value");
+      const std::string path  = trim(assignment.substr(0, equal));
+      const std::string value = trim(assignment.substr(equal + 1));
+      auto              parts = split(path, '/');
+      const std::string entry = parts.back();
+      parts.pop_back();
+      unsigned int depth = 0;
+      try
+        {
+          for (const auto &section : parts)
+            {
+              prm.enter_subsection(section);
+              ++depth;
+            }
+          prm.set(entry, value);
+        }
+      catch (const dealii::ExceptionBase &e)
+        {
+          for (; depth > 0; --depth)
+            prm.leave_subsection();
+          throw InputError("command line (--set " + path + "): " + one_line(e));
+        }
+      for (; depth > 0; --depth)
+        prm.leave_subsection();
+    }
+  } // namespace
+
+  void
+  Output::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii;
+    prm.enter_subsection("Output");
+    prm.declare_entry("Directory", "", Patterns::Anything(),
+                      "Folder for all results; empty = a folder named after the "
+                      "scene in the working folder. The --output option overrides it.");
+    prm.declare_entry("Format", "vtu", Patterns::Selection("vtu|hdf5"),
+                      "Field files: vtu = VTU + PVD; hdf5 = HDF5 + XDMF.");
+    prm.declare_entry("Plots", "true", Patterns::Bool(), "Write PNG plots (gnuplot).");
+    prm.declare_entry("Edge profiles", "y=max; x=min", Patterns::Anything(),
+                      "Boundaries along which PD and FE displacements are tabulated "
+                      "and plotted (paper Fig. 6), separated by ';'.");
+    prm.leave_subsection();
+  }
+
+  void
+  Output::parse_parameters(Entries &entries)
+  {
+    entries.enter_subsection("Output");
+    directory = entries.get("Directory");
+    hdf5      = entries.get("Format") == "hdf5";
+    plots     = entries.get_bool("Plots");
+    edge_profiles.clear();
+    for (const auto &item : split(entries.get("Edge profiles"), ';'))
+      if (!item.empty())
+        edge_profiles.push_back(mesh::BoundarySelector::parse(item, entries.where("Edge profiles")));
+    entries.leave_subsection();
+  }
+
+  void
+  Postprocessing::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii;
+    prm.enter_subsection("Postprocessing");
+    prm.declare_entry("Stress concentration points", "", Patterns::Anything(),
+                      "Points 'x, y; x, y' [m] where sigma_yy / nominal stress is "
+                      "reported from FE and from PD (paper Fig. 25).");
+    prm.declare_entry("Nominal stress", "0", Patterns::Anything(),
+                      "The nominal stress sigma [Pa] of the stress concentration; "
+                      "0 = report none.");
+    prm.leave_subsection();
+  }
+
+  void
+  Postprocessing::parse_parameters(Entries &entries)
+  {
+    entries.enter_subsection("Postprocessing");
+    stress_points.clear();
+    for (const auto &item : split(entries.get("Stress concentration points"), ';'))
+      {
+        if (item.empty())
+          continue;
+        const auto xy = split(item, ',');
+        double     x = 0, y = 0;
+        if (xy.size() != 2 || !parse_double(xy[0], x) || !parse_double(xy[1], y))
+          entries.fail("Stress concentration points", "'" + item + "' is not a point 'x, y'");
+        stress_points.emplace_back(x, y);
+      }
+    nominal_stress = entries.get_double("Nominal stress");
+    if (nominal_stress == 0 && !stress_points.empty())
+      entries.fail("Nominal stress", "must be non-zero when stress concentration points are given");
+    entries.leave_subsection();
+  }
+
+  void
+  declare_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.declare_entry("Name", "", dealii::Patterns::Anything(),
+                      "Scene name, used for the output folder; empty = the scene "
+                      "file's name without extension.");
+    mesh::Parameters::declare_parameters(prm);
+    Material::declare_parameters(prm);
+    pd::Parameters::declare_parameters(prm);
+    Loads::declare_parameters(prm);
+    solvers::Parameters::declare_parameters(prm);
+    fe::Parameters::declare_parameters(prm);
+    Output::declare_parameters(prm);
+    Postprocessing::declare_parameters(prm);
+  }
+
+  Scene
+  read_scene(const std::string              &file,
+             const std::vector<std::string> &overrides,
+             const std::string              &output_directory)
+  {
+    Scene scene;
+    scene.file              = file;
+    const std::string text  = file.empty() ? std::string(default_scene) : read_text(file);
+    const std::string label = file.empty() ? "built-in scene" : file;
+
+    dealii::ParameterHandler prm;
+    declare_parameters(prm);
+    EntryOrigins origins;
+    origins.index_scene_text(text, label);
+    try
+      {
+        std::istringstream in(text);
+        prm.parse_input(in, label, "", false);
+      }
+    catch (const dealii::ExceptionBase &e)
+      {
+        throw InputError(one_line(e));
+      }
+    for (const auto &assignment : overrides)
+      {
+        apply_override(prm, assignment);
+        origins.mark_command_line(trim(assignment.substr(0, assignment.find('='))));
+      }
+
+    Entries entries(prm, origins);
+    scene.name = entries.get("Name");
+    if (scene.name.empty())
+      scene.name = file.empty() ? "pdfe_default" : std::filesystem::path(file).stem().string();
+    const std::string folder =
+      file.empty() ? std::string(".") :
+                     std::filesystem::absolute(file).parent_path().string();
+    scene.mesh.parse_parameters(entries, folder);
+    scene.material.parse_parameters(entries);
+    scene.peridynamics.parse_parameters(entries);
+    scene.loads.parse_parameters(entries);
+    scene.solver.parse_parameters(entries);
+    scene.fe_reference.parse_parameters(entries);
+    scene.output.parse_parameters(entries);
+    scene.postprocessing.parse_parameters(entries);
+
+    if (scene.peridynamics.enabled &&
+        std::abs(scene.material.poissons_ratio - 1. / 3.) > 1e-6)
+      {
+        entries.enter_subsection("Material");
+        entries.fail("Poisson's ratio",
+                     "the bond-based PD model in plane stress has nu = 1/3 "
+                     "(set 0.3333333333333333, or disable Peridynamics for an FE-only scene)");
+      }
+    if (!scene.peridynamics.enabled && !scene.fe_reference.enabled)
+      {
+        entries.enter_subsection("Peridynamics");
+        entries.fail("Enabled", "nothing to compute: Peridynamics and FE reference are both disabled");
+      }
+    if (scene.loads.tractions.empty() && scene.loads.displacements.empty())
+      {
+        entries.enter_subsection("Loads");
+        entries.fail("Traction", "the scene has neither a traction nor a prescribed displacement");
+      }
+
+    std::string origin = entries.where("Output/Directory");
+    if (!output_directory.empty())
+      {
+        scene.output.directory = output_directory;
+        origin                 = "command line (--output)";
+      }
+    if (scene.output.directory.empty())
+      scene.output.directory = scene.name;
+    scene.output.directory = io::absolute_path(scene.output.directory);
+    io::check_output_directory(scene.output.directory, origin);
+    return scene;
+  }
+} // namespace pdfe::scene

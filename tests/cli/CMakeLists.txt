@@ -1,0 +1,54 @@
+# Command-line tests: bad input exits with status 2, a one-line message that
+# names the value and where it came from, and writes nothing.
+set(expect ${CMAKE_CURRENT_SOURCE_DIR}/expect_failure.sh)
+set(scenes ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
+set(work ${CMAKE_CURRENT_BINARY_DIR})
+set(small ${scenes}/small.prm)
+
+# pdfe_bad_input(NAME REGEX ARGS...): pdfe ARGS --output <work>/NAME must fail with status 2
+function(pdfe_bad_input name regex)
+  add_test(NAME cli.bad_input.${name}
+    COMMAND ${expect} 2 "${regex}" ${work}/out_${name} $<TARGET_FILE:pdfe> ${ARGN} --output ${work}/out_${name})
+endfunction()
+
+pdfe_bad_input(missing_scene "cannot read scene file '/nonexistent/scene.prm': no such file"
+  /nonexistent/scene.prm)
+pdfe_bad_input(unreadable_scene "cannot read scene file '${scenes}'" ${scenes})
+pdfe_bad_input(unknown_subsection "Line <4> of file <.*unknown_subsection.prm>.*Materials"
+  ${scenes}/unknown_subsection.prm)
+pdfe_bad_input(unknown_entry "Line <3> of file <.*unknown_entry.prm>.*Youngs modulus"
+  ${scenes}/unknown_entry.prm)
+pdfe_bad_input(unknown_override "command line \\(--set Material/Colour\\)"
+  ${small} --set "Material/Colour=red")
+pdfe_bad_input(negative_modulus "negative_modulus.prm:2: Material/Young's modulus = -30e9: must be > 0"
+  ${scenes}/negative_modulus.prm)
+pdfe_bad_input(zero_thickness "command line \\(--set Material/Thickness\\): Material/Thickness = 0: must be > 0"
+  ${small} --set "Material/Thickness=0")
+pdfe_bad_input(zero_horizon_factor "Peridynamics/Horizon factor = 0: must be > 0"
+  ${small} --set "Peridynamics/Horizon factor=0")
+pdfe_bad_input(infinite_traction "Loads/Traction = .*normal stress 'inf' is not a finite number"
+  ${small} --set "Loads/Traction=y=max: normal inf")
+pdfe_bad_input(nan_traction "Loads/Traction = .*'nan, 0' is neither"
+  ${small} --set "Loads/Traction=y=max: nan, 0")
+pdfe_bad_input(poisson_ratio "Material/Poisson's ratio = 0.3: the bond-based PD model in plane stress has nu = 1/3"
+  ${small} --set "Material/Poisson's ratio=0.3")
+pdfe_bad_input(missing_mesh "cannot read mesh file '/nonexistent/plate.msh'"
+  ${small} --set "Mesh/Source=file" --set "Mesh/File=/nonexistent/plate.msh")
+pdfe_bad_input(unreadable_mesh "cannot read mesh file '${scenes}'"
+  ${small} --set "Mesh/Source=file" --set "Mesh/File=${scenes}")
+pdfe_bad_input(unknown_mesh_format "small.prm'?.*Mesh/File.*\\.xyz"
+  ${small} --set "Mesh/Source=file" --set "Mesh/File=${small}.xyz")
+pdfe_bad_input(triangle_mesh "triangular cells; pdfe needs quadrilaterals"
+  ${small} --set "Mesh/Source=file" --set "Mesh/File=${PROJECT_SOURCE_DIR}/tests/data/triangles.msh")
+pdfe_bad_input(missing_boundary_id "Loads/Traction: the mesh has no boundary id 7 \\(it has: 0, 1, 2, 3\\)"
+  ${small} --set "Loads/Traction=id 7: normal 1e6")
+pdfe_bad_input(boundary_line_not_on_mesh "Loads/Traction: no boundary face of the mesh lies on x=0.5"
+  ${small} --set "Loads/Traction=x=0.5: normal 1e6")
+pdfe_bad_input(horizon_too_small "Peridynamics/Horizon factor: the horizon .* leaves 64 of 64 particles without a bond .* m >= 1.78 would do"
+  ${small} --set "Peridynamics/Horizon factor=1.5")
+pdfe_bad_input(output_under_a_file "output directory '/etc/hostname/run' cannot be written"
+  ${small} --output /etc/hostname/run)
+pdfe_bad_input(unknown_option "command line: unknown option '--colour'" ${small} --colour)
+
+add_test(NAME cli.print_parameters
+  COMMAND sh -c "$<TARGET_FILE:pdfe> --print-parameters | grep -q 'set Horizon factor *= 3'")
