@@ -4,6 +4,7 @@
 #include <pdfe/scene/loads.h>
 #include <pdfe/scene/material.h>
 
+#include <deal.II/base/point.h>
 #include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_system.h>
@@ -13,16 +14,27 @@
 #include <deal.II/lac/vector.h>
 
 #include <memory>
+#include <utility>
+#include <vector>
 
 namespace pdfe::fe
 {
-  /// The FE reference solution (subsection "FE reference").
+  /**
+   * The FE reference solution (subsection "FE reference"):
+   *   set Enabled = true
+   *   set Degree = 2
+   *   set Refinements = 1
+   *   set Solver tolerance = 1e-10
+   */
   struct Parameters
   {
     bool         enabled     = true;
-    unsigned int degree      = 2;      ///< p of FE_Q(p)^2 (1 or 2)
+    unsigned int degree      = 2;      ///< p of FE_Q(p)^2 and MappingQ(p) (1 or 2)
     unsigned int refinements = 1;      ///< global refinements of the scene mesh
     double       tolerance   = 1e-10;  ///< relative residual of CG
+
+    /// The largest accepted `Refinements`: each one quadruples the DoFs.
+    static constexpr unsigned int max_refinements = 8;
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);
@@ -35,28 +47,48 @@ namespace pdfe::fe
   {
     unsigned int n_dofs        = 0;
     unsigned int cg_iterations = 0;
-    double       setup_seconds    = 0;
+    unsigned int n_pinned_dofs = 0;  ///< pinned against free rigid motions (0 to 3)
+    double       setup_seconds    = 0;  ///< mesh copy and refinement, DoFs, constraints, sparsity
     double       assemble_seconds = 0;
-    double       solve_seconds    = 0;
+    double       solve_seconds    = 0;  ///< AMG set-up and CG
   };
 
   /**
    * Plane-stress linear elasticity on a copy of the scene mesh, refined
    * `refinements` times: FESystem(FE_Q(p), 2), tractions as Neumann data,
    * prescribed displacements as Dirichlet constraints, hanging-node
-   * constraints, Trilinos CG + AMG. A pure-traction problem is made definite
-   * by pinning three degrees of freedom at two far-apart vertices; for a
-   * self-equilibrated load that adds no reaction, only a rigid motion.
+   * constraints, Trilinos CG + AMG. The rigid motions the prescribed
+   * displacements leave free (all three for pure traction, the
+   * x-translation for rollers `y=min: free, 0`) are removed by pinning
+   * degrees of freedom at two far-apart vertices; for a load in equilibrium
+   * that adds no reaction, only a rigid motion.
+   *
+   * Stiffness and tractions both scale with the thickness, so for traction
+   * loads the displacement does not depend on it. Prescribed displacements
+   * are evaluated at load factor t = 1. The linear system is serial (one
+   * copy per MPI rank, on MPI_COMM_SELF).
    */
   class ElasticitySolver
   {
   public:
+    /**
+     * Copies @p mesh with copy_mesh() (with its manifolds, so refinement
+     * follows a curved hole; @p mesh may be destroyed afterwards) and
+     * refines the copy `parameters.refinements` times.
+     * @param loads tractions and prescribed displacements; their boundary
+     *   selectors are applied to the refined copy in run()
+     */
     ElasticitySolver(const dealii::Triangulation<2> &mesh,
                      const Parameters               &parameters,
                      const scene::Material          &material,
                      const scene::Loads             &loads);
 
-    /// setup_system, assemble_system, solve (load factor 1).
+    /**
+     * setup_system, assemble_system, solve (load factor 1). Throws
+     * InputError when a load selects no boundary face, NumericalFailure when
+     * a load is not finite or CG does not converge (with the iteration count
+     * and the residual).
+     */
     void
     run();
 
@@ -70,6 +102,7 @@ namespace pdfe::fe
     {
       return dofs;
     }
+    /// MappingQ(p) with its support points precomputed (a MappingQCache).
     const dealii::Mapping<2> &
     mapping() const
     {
@@ -94,6 +127,22 @@ namespace pdfe::fe
     void
     solve();
 
+    /// A DoF with a prescribed value: its support point and component.
+    using PrescribedDoF = std::pair<dealii::Point<2>, unsigned int>;
+
+    /// Dirichlet constraints at the support points on the faces @p load
+    /// selects; appends the constrained DoFs to @p prescribed.
+    void
+    constrain_prescribed_displacement(const scene::DisplacementLoad &load,
+                                      std::vector<PrescribedDoF>    &prescribed);
+    /// Pins DoFs at two far-apart vertices against the rigid motions that
+    /// the @p prescribed DoFs leave free (all three for pure traction).
+    void
+    pin_free_rigid_motions(const std::vector<PrescribedDoF> &prescribed);
+    /// Neumann data: the right-hand side of all traction loads.
+    void
+    assemble_tractions();
+
     const Parameters               parameters;
     const scene::Material          material;
     const scene::Loads             loads;
@@ -113,9 +162,18 @@ namespace pdfe::fe
   stress(const scene::Material &material, const dealii::SymmetricTensor<2, 2> &strain);
 
   /**
-   * The displacement field (a 2-component FE vector on @p dofs) at each of
-   * @p points. A point outside the mesh takes the value at the nearest point
-   * of the closest cell.
+   * The displacement field (the first two components of a Lagrange FE vector
+   * on @p dofs, any degree, hanging-node constraints already distributed) at
+   * each of @p points. Meant for many points (~1e5, located through a
+   * GridTools::Cache, each point's search starting from the previous
+   * point's cell, so points in cell order are fastest; with a curved
+   * MappingQ(2), a MappingQCache such as ElasticitySolver::mapping() halves
+   * the time, to about 5 us per point). Never throws for a
+   * point outside the mesh: within half a cell width of the closest cell
+   * (e.g. a barycentre of a straight-edged coarse cell next to the curved
+   * hole of the refined mesh) the closest cell's polynomial is extrapolated,
+   * which reproduces exactly any field the FE space contains; farther out
+   * the point takes the value at the nearest point of the closest cell.
    */
   std::vector<dealii::Tensor<1, 2>>
   displacement_at_points(const dealii::Mapping<2>            &mapping,
@@ -126,7 +184,9 @@ namespace pdfe::fe
   /**
    * The Cauchy stress of the displacement field at @p point, averaged over all
    * active cells that contain the point (a vertex or an edge point belongs to
-   * several).
+   * several). A point outside the mesh is treated as in
+   * displacement_at_points(). Fine for a few points (each call searches the
+   * mesh afresh).
    */
   dealii::SymmetricTensor<2, 2>
   stress_at_point(const dealii::Mapping<2>     &mapping,

@@ -1,0 +1,50 @@
+#pragma once
+
+#include <pdfe/scene/material.h>
+
+#include <deal.II/numerics/data_postprocessor.h>
+
+#include <string>
+#include <vector>
+
+namespace pdfe::fe
+{
+  /**
+   * Plane-stress Cauchy stress of a 2-component displacement field, for
+   * DataOut: `sigma_xx`, `sigma_yy`, `sigma_xy` and the von Mises stress
+   * `von_mises` = sqrt(sxx^2 - sxx syy + syy^2 + 3 sxy^2), all in Pa. Works on
+   * any DoFHandler whose first two components are the displacement (the FE
+   * solution, or the node-averaged PD displacement on the scene mesh).
+   *
+   * @code
+   *   StressPostprocessor stress_output(material);
+   *   data_out.add_data_vector(dofs, displacement, stress_output);
+   * @endcode
+   */
+  class StressPostprocessor : public dealii::DataPostprocessor<2>
+  {
+  public:
+    explicit StressPostprocessor(const scene::Material &material);
+
+    void
+    evaluate_vector_field(
+      const dealii::DataPostprocessorInputs::Vector<2> &inputs,
+      std::vector<dealii::Vector<double>> &computed_quantities) const override;
+
+    std::vector<std::string>
+    get_names() const override;
+
+    std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>
+    get_data_component_interpretation() const override;
+
+    dealii::UpdateFlags
+    get_needed_update_flags() const override;
+
+  private:
+    const scene::Material material;
+  };
+
+  /// The von Mises stress of a plane-stress state (sigma_zz = 0) [Pa].
+  double
+  von_mises_stress(const dealii::SymmetricTensor<2, 2> &sigma);
+} // namespace pdfe::fe

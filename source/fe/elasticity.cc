@@ -1,0 +1,595 @@
+// Plane-stress linear elasticity (deal.II step-8 structure) as the FE
+// reference of the PD fracture model, and point evaluation of displacement
+// and stress fields on a quad mesh.
+#include <pdfe/base/exceptions.h>
+#include <pdfe/fe/elasticity.h>
+#include <pdfe/fe/mesh_copy.h>
+
+#include <deal.II/base/geometry_info.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q_cache.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/grid_tools_cache.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
+
+#include <chrono>
+#include <cmath>
+#include <iterator>
+#include <limits>
+#include <set>
+#include <sstream>
+
+namespace pdfe::fe
+{
+  using namespace dealii;
+
+  namespace
+  {
+    using Clock    = std::chrono::steady_clock;
+    using TriaCell = Triangulation<2>::active_cell_iterator;
+
+    double
+    seconds_since(const Clock::time_point start)
+    {
+      return std::chrono::duration<double>(Clock::now() - start).count();
+    }
+
+    /// The DoFHandler view of the triangulation cell @p cell.
+    DoFHandler<2>::active_cell_iterator
+    dof_cell(const DoFHandler<2> &dofs, const TriaCell &cell)
+    {
+      return {&dofs.get_triangulation(), cell->level(), cell->index(), &dofs};
+    }
+
+    /// CG is preconditioned by AMG, so this many iterations means it failed.
+    constexpr unsigned int max_cg_iterations = 2000;
+
+    /// How far outside its closest cell [unit-cell lengths] a point may lie
+    /// and still take the extrapolated cell polynomial.
+    constexpr double max_extrapolation = 0.5;
+
+    /// A cell and the unit-cell coordinates of a point in (or near) it.
+    struct Located
+    {
+      TriaCell cell;
+      Point<2> unit;
+    };
+
+    /**
+     * For a point that no cell contains: the nearest point among the cells
+     * at the nearest vertex and their neighbours, each cell's nearest point
+     * taken as the projection onto the unit cell (exact for parallelograms,
+     * close otherwise). The vertex itself is a candidate too, which covers
+     * points so far away that the mapping's inverse is meaningless or fails.
+     * Within max_extrapolation the unprojected unit point is kept.
+     */
+    Located
+    locate_outside(const GridTools::Cache<2> &cache, const Point<2> &point)
+    {
+      std::vector<std::pair<Point<2>, unsigned int>> nearest;
+      cache.get_used_vertices_rtree().query(boost::geometry::index::nearest(point, 1),
+                                            std::back_inserter(nearest));
+      Assert(!nearest.empty(), ExcInternalError());
+      const unsigned int vertex          = nearest.front().second;
+      const auto        &cells_at_vertex = cache.get_vertex_to_cell_map()[vertex];
+      std::set<TriaCell> candidates(cells_at_vertex.begin(), cells_at_vertex.end());
+      for (const auto &cell : cells_at_vertex)
+        {
+          std::vector<TriaCell> neighbours;
+          GridTools::get_active_neighbors<Triangulation<2>>(cell, neighbours);
+          candidates.insert(neighbours.begin(), neighbours.end());
+        }
+
+      const Mapping<2> &mapping = cache.get_mapping();
+      Located           best{*cells_at_vertex.begin(), Point<2>()};
+      for (const auto v : best.cell->vertex_indices())
+        if (best.cell->vertex_index(v) == vertex)
+          best.unit = GeometryInfo<2>::unit_cell_vertex(v);
+      double best_distance = point.distance(nearest.front().first);
+      for (const auto &cell : candidates)
+        try
+          {
+            const Point<2> unit      = mapping.transform_real_to_unit_cell(cell, point);
+            const Point<2> projected = GeometryInfo<2>::project_to_unit_cell(unit);
+            const double   distance =
+              point.distance(mapping.transform_unit_to_real_cell(cell, projected));
+            // the tolerance keeps the vertex on a tie: its value is exact
+            if (distance < best_distance * (1 - 1e-12))
+              {
+                best_distance = distance;
+                best          = {cell, GeometryInfo<2>::distance_to_unit_cell(unit) <=
+                                           max_extrapolation ?
+                                         unit :
+                                         projected};
+              }
+          }
+        catch (const Mapping<2>::ExcTransformationFailed &)
+          {
+            // the point is too far from this cell for the mapping's Newton
+            // iteration: it is not the nearest cell
+          }
+      return best;
+    }
+
+    /// The cell around @p point, searched from @p hint, or locate_outside().
+    Located
+    locate(const GridTools::Cache<2> &cache, const Point<2> &point, const TriaCell &hint)
+    {
+      // not found: the end() iterator
+      const auto found = GridTools::find_active_cell_around_point(cache, point, hint);
+      if (found.first.state() == IteratorState::valid)
+        return {found.first, found.second};
+      return locate_outside(cache, point);
+    }
+
+    /// The first two components of the field with cell values @p local at @p unit.
+    Tensor<1, 2>
+    value_at(const FiniteElement<2> &fe, const Vector<double> &local, const Point<2> &unit)
+    {
+      // A Lagrange shape function has the same value in the real cell as in
+      // the unit cell, so no mapping is needed.
+      Tensor<1, 2> u;
+      for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+        if (fe.is_primitive(i))
+          {
+            const unsigned int c = fe.system_to_component_index(i).first;
+            if (c < 2)
+              u[c] += local[i] * fe.shape_value(i, unit);
+          }
+        else
+          for (unsigned int c = 0; c < 2; ++c)
+            u[c] += local[i] * fe.shape_value_component(i, unit, c);
+      return u;
+    }
+
+    void
+    check_field(const DoFHandler<2> &dofs, const Vector<double> &field)
+    {
+      AssertThrow(dofs.get_fe().n_components() >= 2,
+                  ExcMessage("the displacement field needs two components"));
+      AssertThrow(field.size() == dofs.n_dofs(),
+                  ExcDimensionMismatch(field.size(), dofs.n_dofs()));
+    }
+  } // namespace
+
+  // ------------------------------------------------------------ Parameters
+
+  void
+  Parameters::declare_parameters(ParameterHandler &prm)
+  {
+    using Patterns::Anything;
+    prm.enter_subsection("FE reference");
+    prm.declare_entry("Enabled", "true", Anything(),
+                      "Solve the plane-stress FE reference problem (true or false).");
+    prm.declare_entry("Degree", "2", Anything(),
+                      "Polynomial degree p of the displacement elements FE_Q(p)^2 "
+                      "and of the mapping MappingQ(p): 1 or 2. With 2 the mesh "
+                      "follows a curved hole edge and stress concentrations are "
+                      "resolved far better.");
+    prm.declare_entry("Refinements", "1", Anything(),
+                      "Global refinements of the scene mesh for the FE solve "
+                      "only, 0 to " + std::to_string(max_refinements) +
+                        "; each halves the cell size [m] and quadruples the "
+                        "number of unknowns. The PD particles stay on the "
+                        "unrefined mesh.");
+    prm.declare_entry("Solver tolerance", "1e-10", Anything(),
+                      "Relative residual |r|/|b| [-] at which the CG iteration "
+                      "stops, in (0, 1).");
+    prm.leave_subsection();
+  }
+
+  void
+  Parameters::parse_parameters(scene::Entries &entries)
+  {
+    entries.enter_subsection("FE reference");
+    // The text is checked here because ParameterHandler::get_bool and
+    // get_integer throw deal.II exceptions, not InputError, on bad text.
+    const std::string enabled_text = entries.get("Enabled");
+    if (enabled_text != "true" && enabled_text != "false" &&
+        enabled_text != "yes" && enabled_text != "no")
+      entries.fail("Enabled", "must be true or false");
+    enabled = entries.get_bool("Enabled");
+
+    const std::string degree_text = entries.get("Degree");
+    if (degree_text != "1" && degree_text != "2")
+      entries.fail("Degree", "must be 1 or 2 (the degree of FE_Q and MappingQ)");
+    degree = degree_text == "1" ? 1 : 2;
+
+    const std::string refinements_text = entries.get("Refinements");
+    if (refinements_text.empty() || refinements_text.size() > 2 ||
+        refinements_text.find_first_not_of("0123456789") != std::string::npos ||
+        std::stoul(refinements_text) > max_refinements)
+      entries.fail("Refinements", "must be a whole number from 0 to " +
+                                    std::to_string(max_refinements));
+    refinements = static_cast<unsigned int>(std::stoul(refinements_text));
+
+    tolerance = entries.get_double_above("Solver tolerance", 0);
+    if (!(tolerance < 1))
+      entries.fail("Solver tolerance", "must be < 1 (a relative residual)");
+    entries.leave_subsection();
+  }
+
+  // ------------------------------------------------------ ElasticitySolver
+
+  /// The assembled system; Trilinos types stay out of the header.
+  struct ElasticitySolver::LinearSystem
+  {
+    TrilinosWrappers::SparseMatrix matrix;
+    TrilinosWrappers::MPI::Vector  rhs;
+  };
+
+  ElasticitySolver::ElasticitySolver(const Triangulation<2> &mesh,
+                                     const Parameters       &parameters,
+                                     const scene::Material  &material,
+                                     const scene::Loads     &loads)
+    : parameters(parameters)
+    , material(material)
+    , loads(loads)
+    , fe(FE_Q<2>(parameters.degree), 2)
+    , dofs(tria)
+    , system(std::make_shared<LinearSystem>())
+  {
+    Assert(parameters.degree >= 1, ExcMessage("degree must be at least 1"));
+    const auto start = Clock::now();
+    copy_mesh(mesh, tria);
+    tria.refine_global(parameters.refinements);
+    // The mapping's support points, which on a curved cell come from the
+    // manifolds, computed once for all cells: point location on the FE mesh
+    // (the FE -> PD transfer) is then about twice as fast.
+    auto cached = std::make_unique<MappingQCache<2>>(parameters.degree);
+    cached->initialize(MappingQ<2>(parameters.degree), tria);
+    mapping_q = std::move(cached);
+    stats.setup_seconds = seconds_since(start);
+  }
+
+  void
+  ElasticitySolver::run()
+  {
+    setup_system();
+    assemble_system();
+    solve();
+  }
+
+  void
+  ElasticitySolver::setup_system()
+  {
+    const auto start = Clock::now();
+    dofs.distribute_dofs(fe);
+    stats.n_dofs = dofs.n_dofs();
+
+    // Hanging nodes first: a boundary DoF is never hanging, and close()
+    // resolves hanging nodes whose masters carry prescribed values.
+    constraints.clear();
+    DoFTools::make_hanging_node_constraints(dofs, constraints);
+    std::vector<PrescribedDoF> prescribed;
+    for (const auto &load : loads.displacements)
+      constrain_prescribed_displacement(load, prescribed);
+    pin_free_rigid_motions(prescribed);
+    constraints.close();
+
+    DynamicSparsityPattern sparsity(dofs.n_dofs());
+    DoFTools::make_sparsity_pattern(dofs, sparsity, constraints,
+                                    /*keep_constrained_dofs=*/false);
+    // Serial: every rank holds the whole system on MPI_COMM_SELF, which is
+    // correct whatever the size of MPI_COMM_WORLD.
+    const IndexSet all_dofs = complete_index_set(dofs.n_dofs());
+    system->matrix.reinit(all_dofs, all_dofs, sparsity, MPI_COMM_SELF);
+    system->rhs.reinit(all_dofs, MPI_COMM_SELF);
+    displacement.reinit(dofs.n_dofs());
+    stats.setup_seconds += seconds_since(start);
+  }
+
+  void
+  ElasticitySolver::constrain_prescribed_displacement(const scene::DisplacementLoad &load,
+                                                      std::vector<PrescribedDoF> &prescribed)
+  {
+    // The DoFs of the selected faces themselves, rather than
+    // interpolate_boundary_values by id, so that a geometric selector such
+    // as y=max works on any mesh. MappingQ(p) puts the support points of a
+    // curved face on the manifold.
+    const auto &unit_support_points = fe.get_unit_support_points();
+    FEValues<2> support_points(*mapping_q, fe, Quadrature<2>(unit_support_points),
+                               update_quadrature_points);
+    std::vector<types::global_dof_index> dof_indices(fe.n_dofs_per_cell());
+    for (const auto &[cell, face] : load.boundary.select(tria))
+      {
+        const auto cell_dofs = dof_cell(dofs, cell);
+        support_points.reinit(cell_dofs);
+        cell_dofs->get_dof_indices(dof_indices);
+        for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+          {
+            const unsigned int component = fe.system_to_component_index(i).first;
+            // a DoF shared by two loads keeps the value of the first one
+            if (!fe.has_support_on_face(i, face) || !load.constrains(component) ||
+                constraints.is_constrained(dof_indices[i]))
+              continue;
+            const Point<2> &x = support_points.quadrature_point(i);
+            constraints.add_line(dof_indices[i]);
+            constraints.set_inhomogeneity(dof_indices[i], load.value(x, component, 1.));
+            prescribed.emplace_back(x, component);
+          }
+      }
+  }
+
+  void
+  ElasticitySolver::pin_free_rigid_motions(const std::vector<PrescribedDoF> &prescribed)
+  {
+    // A rigid motion u = (a - w y, b + w x) is ruled out by the prescribed
+    // DoFs unless it vanishes at all of them: the free ones are the null
+    // space of the Gram matrix of the rows (1, 0, -y/L) of the x DoFs and
+    // (0, 1, x/L) of the y DoFs. Pins are added greedily from both
+    // components at the vertex nearest the lower-left corner of the bounding
+    // box and at the vertex farthest from it (the component a rotation
+    // about the first moves most first) until no rigid motion is left:
+    // three pins for pure traction, one (u_x) for rollers `y=min: free, 0`.
+    // A load in equilibrium in the free directions puts no reaction on
+    // them, so they only select one of the rigid motions.
+    const auto   box    = GridTools::compute_bounding_box(tria);
+    const double length = box.get_boundary_points().first.distance(box.get_boundary_points().second);
+    const auto   row    = [&](const Point<2> &x, const unsigned int component) {
+      return component == 0 ? Tensor<1, 3>({1., 0., -x[1] / length}) :
+                                 Tensor<1, 3>({0., 1., x[0] / length});
+    };
+    // Jacobi: the closed-form eigenvalues are off by ~1e-8 for a rank-1 matrix
+    const auto rank = [](const SymmetricTensor<2, 3> &gram) {
+      const auto   pairs = eigenvectors(gram, SymmetricTensorEigenvectorMethod::jacobi);
+      unsigned int r     = 0;
+      for (const auto &pair : pairs)
+        r += pair.first > 1e-9 * std::max(1., pairs[0].first);
+      return r;
+    };
+    stats.n_pinned_dofs = 0;
+    SymmetricTensor<2, 3> gram;
+    for (const auto &[x, component] : prescribed)
+      gram += symmetrize(outer_product(row(x, component), row(x, component)));
+    if (rank(gram) == 3)
+      return;
+
+    const unsigned int dofs_per_vertex = fe.n_dofs_per_vertex();
+    std::vector<std::array<types::global_dof_index, 2>> vertex_dofs(
+      tria.n_vertices(), {numbers::invalid_dof_index, numbers::invalid_dof_index});
+    for (const auto &cell : dofs.active_cell_iterators())
+      for (const auto v : cell->vertex_indices())
+        for (unsigned int i = 0; i < dofs_per_vertex; ++i)
+          {
+            const unsigned int component =
+              fe.system_to_component_index(v * dofs_per_vertex + i).first;
+            const auto dof = cell->vertex_dof_index(v, i);
+            if (component < 2 && !constraints.is_constrained(dof))
+              vertex_dofs[cell->vertex_index(v)][component] = dof;
+          }
+    const auto has_free_dof = [&](const unsigned int v) {
+      return vertex_dofs[v][0] != numbers::invalid_dof_index ||
+             vertex_dofs[v][1] != numbers::invalid_dof_index;
+    };
+    const auto    &vertices = tria.get_vertices();
+    const Point<2> corner   = box.get_boundary_points().first;
+    unsigned int   first    = numbers::invalid_unsigned_int;
+    for (unsigned int v = 0; v < vertices.size(); ++v)
+      if (has_free_dof(v) && (first == numbers::invalid_unsigned_int ||
+                              corner.distance(vertices[v]) < corner.distance(vertices[first])))
+        first = v;
+    AssertThrow(first != numbers::invalid_unsigned_int, ExcInternalError());
+    unsigned int far = first;
+    for (unsigned int v = 0; v < vertices.size(); ++v)
+      if (has_free_dof(v) &&
+          vertices[first].distance(vertices[v]) > vertices[first].distance(vertices[far]))
+        far = v;
+
+    const Tensor<1, 2> arm      = vertices[far] - vertices[first];
+    const unsigned int rotation = std::abs(arm[0]) >= std::abs(arm[1]) ? 1 : 0;
+    const std::array<std::pair<unsigned int, unsigned int>, 4> candidates{
+      {{first, 0}, {first, 1}, {far, rotation}, {far, 1 - rotation}}};
+    for (const auto &[v, component] : candidates)
+      {
+        const auto dof = vertex_dofs[v][component];
+        if (dof == numbers::invalid_dof_index || constraints.is_constrained(dof))
+          continue;
+        const auto more = gram + symmetrize(outer_product(row(vertices[v], component),
+                                                          row(vertices[v], component)));
+        if (rank(more) > rank(gram))
+          {
+            constraints.add_line(dof);
+            gram = more;
+            ++stats.n_pinned_dofs;
+          }
+      }
+    AssertThrow(rank(gram) == 3,
+                ExcMessage("FE reference: could not remove the rigid motions"));
+  }
+
+  void
+  ElasticitySolver::assemble_system()
+  {
+    const auto        start = Clock::now();
+    const QGauss<2>   quadrature(fe.degree + 1);
+    FEValues<2>       fe_values(*mapping_q, fe, quadrature,
+                                update_gradients | update_JxW_values);
+    const unsigned int n = fe.n_dofs_per_cell();
+    FullMatrix<double> cell_matrix(n, n);
+    Vector<double>     cell_rhs(n);
+    std::vector<types::global_dof_index>  dof_indices(n);
+    std::vector<SymmetricTensor<2, 2>>     strain(n);
+    std::vector<SymmetricTensor<2, 2>>     sigma(n);
+    const FEValuesExtractors::Vector       u(0);
+    // Stiffness per unit area times the thickness, as the tractions below.
+    const double thickness = material.thickness;
+
+    for (const auto &cell : dofs.active_cell_iterators())
+      {
+        fe_values.reinit(cell);
+        cell_matrix = 0;
+        cell_rhs    = 0;
+        for (const unsigned int q : fe_values.quadrature_point_indices())
+          {
+            for (unsigned int i = 0; i < n; ++i)
+              {
+                strain[i] = fe_values[u].symmetric_gradient(i, q);
+                sigma[i]  = stress(material, strain[i]);
+              }
+            const double dV = thickness * fe_values.JxW(q);
+            for (unsigned int i = 0; i < n; ++i)
+              for (unsigned int j = 0; j <= i; ++j)
+                cell_matrix(i, j) += strain[i] * sigma[j] * dV;
+          }
+        for (unsigned int i = 0; i < n; ++i)
+          for (unsigned int j = i + 1; j < n; ++j)
+            cell_matrix(i, j) = cell_matrix(j, i);
+        cell->get_dof_indices(dof_indices);
+        // with the matrix, so that prescribed values enter the right-hand side
+        constraints.distribute_local_to_global(cell_matrix, cell_rhs, dof_indices,
+                                               system->matrix, system->rhs);
+      }
+    assemble_tractions();
+    system->matrix.compress(VectorOperation::add);
+    system->rhs.compress(VectorOperation::add);
+    stats.assemble_seconds = seconds_since(start);
+  }
+
+  void
+  ElasticitySolver::assemble_tractions()
+  {
+    const QGauss<1>  quadrature(fe.degree + 1);
+    FEFaceValues<2>  face_values(*mapping_q, fe, quadrature,
+                                 update_values | update_normal_vectors | update_JxW_values);
+    const unsigned int n = fe.n_dofs_per_cell();
+    Vector<double>     face_rhs(n);
+    std::vector<types::global_dof_index> dof_indices(n);
+    const FEValuesExtractors::Vector     u(0);
+    for (const auto &load : loads.tractions)
+      for (const auto &[cell, face] : load.boundary.select(tria))
+        {
+          const auto cell_dofs = dof_cell(dofs, cell);
+          face_values.reinit(cell_dofs, face);
+          face_rhs = 0;
+          for (const unsigned int q : face_values.quadrature_point_indices())
+            {
+              // the normal of the mapped (curved) face at this point
+              const Tensor<1, 2> force_per_area =
+                material.thickness * load.traction(face_values.normal_vector(q));
+              for (unsigned int i = 0; i < n; ++i)
+                face_rhs(i) += force_per_area * face_values[u].value(i, q) *
+                               face_values.JxW(q);
+            }
+          cell_dofs->get_dof_indices(dof_indices);
+          constraints.distribute_local_to_global(face_rhs, dof_indices, system->rhs);
+        }
+  }
+
+  void
+  ElasticitySolver::solve()
+  {
+    const auto start = Clock::now();
+    // Smoothed aggregation for a vector Laplacian-like operator: one
+    // constant mode per displacement component.
+    TrilinosWrappers::PreconditionAMG::AdditionalData amg_data;
+    amg_data.elliptic              = true;
+    amg_data.higher_order_elements = fe.degree > 1;
+    amg_data.smoother_sweeps       = 2;
+    amg_data.aggregation_threshold = 0.02;
+    DoFTools::extract_constant_modes(dofs, fe.component_mask(FEValuesExtractors::Vector(0)),
+                                     amg_data.constant_modes);
+    TrilinosWrappers::PreconditionAMG amg;
+    amg.initialize(system->matrix, amg_data);
+
+    TrilinosWrappers::MPI::Vector solution(system->rhs);
+    solution                = 0;
+    const double rhs_norm   = system->rhs.l2_norm();
+    // SolverCG would stop at once with a NaN tolerance
+    if (!std::isfinite(rhs_norm))
+      throw NumericalFailure("FE reference: the load vector is not finite");
+    SolverControl control(max_cg_iterations, parameters.tolerance * rhs_norm,
+                          /*log_history=*/false, /*log_result=*/false);
+    SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
+    try
+      {
+        cg.solve(system->matrix, solution, system->rhs, amg);
+      }
+    catch (const SolverControl::NoConvergence &failure)
+      {
+        std::ostringstream message;
+        message << "FE reference: CG did not converge in " << failure.last_step
+                << " iterations (relative residual "
+                << failure.last_residual / rhs_norm << ", tolerance "
+                << parameters.tolerance << ", " << dofs.n_dofs() << " DoFs)";
+        throw NumericalFailure(message.str());
+      }
+    stats.cg_iterations = control.last_step();
+
+    displacement = solution;
+    constraints.distribute(displacement);
+    if (!std::isfinite(displacement.l2_norm()))
+      throw NumericalFailure("FE reference: the displacement is not finite");
+    stats.solve_seconds = seconds_since(start);
+  }
+
+  // ------------------------------------------------------- free functions
+
+  SymmetricTensor<2, 2>
+  stress(const scene::Material &material, const SymmetricTensor<2, 2> &strain)
+  {
+    return material.lame_lambda() * trace(strain) * unit_symmetric_tensor<2>() +
+           2 * material.lame_mu() * strain;
+  }
+
+  std::vector<Tensor<1, 2>>
+  displacement_at_points(const Mapping<2>            &mapping,
+                         const DoFHandler<2>         &dofs,
+                         const Vector<double>        &field,
+                         const std::vector<Point<2>> &points)
+  {
+    check_field(dofs, field);
+    const GridTools::Cache<2> cache(dofs.get_triangulation(), mapping);
+    const auto               &fe = dofs.get_fe();
+    Vector<double>            local(fe.n_dofs_per_cell());
+    TriaCell                  hint;
+    std::vector<Tensor<1, 2>> values(points.size());
+    for (std::size_t p = 0; p < points.size(); ++p)
+      {
+        const Located where = locate(cache, points[p], hint);
+        if (hint.state() != IteratorState::valid || where.cell != hint)
+          dof_cell(dofs, where.cell)->get_dof_values(field, local);
+        hint      = where.cell;
+        values[p] = value_at(fe, local, where.unit);
+      }
+    return values;
+  }
+
+  SymmetricTensor<2, 2>
+  stress_at_point(const Mapping<2>      &mapping,
+                  const DoFHandler<2>   &dofs,
+                  const Vector<double>  &field,
+                  const scene::Material &material,
+                  const Point<2>        &point)
+  {
+    check_field(dofs, field);
+    // empty when no cell contains the point
+    auto cells = GridTools::find_all_active_cells_around_point(mapping, dofs, point, 1e-10);
+    if (cells.empty())
+      {
+        const GridTools::Cache<2> cache(dofs.get_triangulation(), mapping);
+        const Located             where = locate_outside(cache, point);
+        cells.emplace_back(dof_cell(dofs, where.cell), where.unit);
+      }
+
+    SymmetricTensor<2, 2>              sum;
+    std::vector<SymmetricTensor<2, 2>> strain(1);
+    for (const auto &[cell, unit] : cells)
+      {
+        FEValues<2> fe_values(mapping, dofs.get_fe(), Quadrature<2>(unit), update_gradients);
+        fe_values.reinit(cell);
+        fe_values[FEValuesExtractors::Vector(0)].get_function_symmetric_gradients(field, strain);
+        sum += stress(material, strain[0]);
+      }
+    return sum / static_cast<double>(cells.size());
+  }
+} // namespace pdfe::fe
