@@ -14,8 +14,10 @@ namespace pdfe::fe
     return std::sqrt(sxx * sxx - sxx * syy + syy * syy + 3 * sxy * sxy);
   }
 
-  StressPostprocessor::StressPostprocessor(const scene::Material &material)
+  StressPostprocessor::StressPostprocessor(const scene::Material &material,
+                                           const std::string     &prefix)
     : material(material)
+    , prefix(prefix)
   {}
 
   void
@@ -43,7 +45,7 @@ namespace pdfe::fe
   std::vector<std::string>
   StressPostprocessor::get_names() const
   {
-    return {"sigma_xx", "sigma_yy", "sigma_xy", "von_mises"};
+    return {prefix + "sigma_xx", prefix + "sigma_yy", prefix + "sigma_xy", prefix + "von_mises"};
   }
 
   std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>

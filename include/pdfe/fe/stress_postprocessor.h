@@ -24,7 +24,9 @@ namespace pdfe::fe
   class StressPostprocessor : public dealii::DataPostprocessor<2>
   {
   public:
-    explicit StressPostprocessor(const scene::Material &material);
+    /// @param prefix put before every name, e.g. "pd_" for the PD stress
+    explicit StressPostprocessor(const scene::Material &material,
+                                 const std::string     &prefix = "");
 
     void
     evaluate_vector_field(
@@ -42,6 +44,7 @@ namespace pdfe::fe
 
   private:
     const scene::Material material;
+    const std::string     prefix;
   };
 
   /// The von Mises stress of a plane-stress state (sigma_zz = 0) [Pa].

@@ -1,0 +1,210 @@
+// Field files, edge profiles and plots of a Simulation.
+#include <pdfe/coupling/simulation.h>
+#include <pdfe/fe/stress_postprocessor.h>
+#include <pdfe/io/files.h>
+#include <pdfe/io/tables.h>
+
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/numerics/data_out.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <ostream>
+
+namespace pdfe::coupling
+{
+  namespace
+  {
+    /// Writes @p data_out as `stem.vtu` + `stem.pvd`, or `stem.h5` + `stem.xdmf`.
+    void
+    write_fields(const dealii::DataOut<2> &data_out, const std::string &folder,
+                 const std::string &stem, const bool hdf5)
+    {
+      const std::string base = folder + "/" + stem;
+      if (!hdf5)
+        {
+          io::write_atomically(base + ".vtu", [&](std::ostream &out) { data_out.write_vtu(out); });
+          io::write_atomically(base + ".pvd", [&](std::ostream &out) {
+            dealii::DataOutBase::write_pvd_record(out, {{0., stem + ".vtu"}});
+          });
+          return;
+        }
+      dealii::DataOutBase::DataOutFilter filter(dealii::DataOutBase::DataOutFilterFlags(true, true));
+      data_out.write_filtered_data(filter);
+      data_out.write_hdf5_parallel(filter, base + ".h5.tmp", MPI_COMM_WORLD);
+      if (std::rename((base + ".h5.tmp").c_str(), (base + ".h5").c_str()) != 0)
+        throw std::runtime_error("cannot rename '" + base + ".h5.tmp'");
+      const auto entry = data_out.create_xdmf_entry(filter, stem + ".h5", 0., MPI_COMM_WORLD);
+      data_out.write_xdmf_file({entry}, base + ".xdmf.tmp", MPI_COMM_WORLD);
+      if (std::rename((base + ".xdmf.tmp").c_str(), (base + ".xdmf").c_str()) != 0)
+        throw std::runtime_error("cannot rename '" + base + ".xdmf.tmp'");
+    }
+
+    dealii::Vector<double>
+    cell_field(const std::vector<double> &values, const unsigned int stride, const unsigned int c)
+    {
+      dealii::Vector<double> v(values.size() / stride);
+      for (unsigned int i = 0; i < v.size(); ++i)
+        v[i] = values[stride * i + c];
+      return v;
+    }
+
+    std::string
+    file_name_of(const mesh::BoundarySelector &selector)
+    {
+      std::string name;
+      for (const char c : selector.description())
+        name += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' ? c : '_';
+      return name;
+    }
+  } // namespace
+
+  void
+  Simulation::output_results() const
+  {
+    const std::string &folder = scene.output.directory;
+    const bool         hdf5   = scene.output.hdf5;
+
+    // the PD mesh: PD particle fields as cell data, PD node averages, the FE
+    // field at the particles and at the vertices
+    dealii::DataOut<2> pd_out;
+    pd_out.attach_triangulation(tria);
+    std::vector<dealii::Vector<double>> cell_data;
+    const fe::StressPostprocessor       pd_stress(scene.material, "pd_");
+    dealii::Vector<double>              fe_nodal;
+    if (scene.peridynamics.enabled)
+      {
+        cell_data.push_back(cell_field(displacement, 2, 0));
+        pd_out.add_data_vector(cell_data.back(), "pd_u_x", dealii::DataOut<2>::type_cell_data);
+        cell_data.push_back(cell_field(displacement, 2, 1));
+        pd_out.add_data_vector(cell_data.back(), "pd_u_y", dealii::DataOut<2>::type_cell_data);
+        cell_data.push_back(cell_field(pd::damage(family, bonds), 1, 0));
+        pd_out.add_data_vector(cell_data.back(), "pd_damage", dealii::DataOut<2>::type_cell_data);
+        if (vector_averaging)
+          {
+            pd_out.add_data_vector(vector_averaging->dof_handler(), pd_nodal_displacement,
+                                   std::vector<std::string>(2, "pd_nodal_displacement"),
+                                   std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
+                                     2, dealii::DataComponentInterpretation::component_is_part_of_vector));
+            pd_out.add_data_vector(vector_averaging->dof_handler(), pd_nodal_displacement, pd_stress);
+            pd_out.add_data_vector(scalar_averaging->dof_handler(), pd_nodal_damage,
+                                   "pd_nodal_damage");
+          }
+        if (!fe_at_particles.empty())
+          {
+            cell_data.push_back(cell_field(fe_at_particles, 2, 0));
+            pd_out.add_data_vector(cell_data.back(), "fe_u_x_at_particles", dealii::DataOut<2>::type_cell_data);
+            cell_data.push_back(cell_field(fe_at_particles, 2, 1));
+            pd_out.add_data_vector(cell_data.back(), "fe_u_y_at_particles", dealii::DataOut<2>::type_cell_data);
+
+            // the FE field at the vertices of the PD mesh, in the PD gauge
+            const auto &q1 = vector_averaging->dof_handler();
+            std::map<unsigned int, std::pair<dealii::Point<2>, std::array<dealii::types::global_dof_index, 2>>> vertex_dofs;
+            for (const auto &cell : q1.active_cell_iterators())
+              for (const unsigned int v : cell->vertex_indices())
+                vertex_dofs[cell->vertex_index(v)] = {cell->vertex(v),
+                                                      {cell->vertex_dof_index(v, 0), cell->vertex_dof_index(v, 1)}};
+            std::vector<dealii::Point<2>> points;
+            for (const auto &[index, entry] : vertex_dofs)
+              points.push_back(entry.first);
+            const auto values = fe::displacement_at_points(fe_solver->mapping(), fe_solver->dof_handler(),
+                                                           fe_solver->solution(), points);
+            fe_nodal.reinit(q1.n_dofs());
+            unsigned int k = 0;
+            for (const auto &[index, entry] : vertex_dofs)
+              {
+                for (unsigned int c = 0; c < 2; ++c)
+                  fe_nodal[entry.second[c]] = values[k][c] - fe_rigid_motion(points[k][0], points[k][1], c);
+                ++k;
+              }
+            pd_out.add_data_vector(q1, fe_nodal, std::vector<std::string>(2, "fe_displacement"),
+                                   std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
+                                     2, dealii::DataComponentInterpretation::component_is_part_of_vector));
+          }
+      }
+    pd_out.build_patches();
+    write_fields(pd_out, folder, "fields", hdf5);
+
+    if (scene.fe_reference.enabled)
+      {
+        dealii::DataOut<2> fe_out;
+        fe_out.attach_dof_handler(fe_solver->dof_handler());
+        const fe::StressPostprocessor fe_stress(scene.material, "fe_");
+        fe_out.add_data_vector(fe_solver->solution(), std::vector<std::string>(2, "fe_displacement"),
+                               dealii::DataOut<2>::type_dof_data,
+                               std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
+                                 2, dealii::DataComponentInterpretation::component_is_part_of_vector));
+        fe_out.add_data_vector(fe_solver->solution(), fe_stress);
+        fe_out.build_patches(fe_solver->mapping(), scene.fe_reference.degree,
+                             dealii::DataOut<2>::curved_inner_cells);
+        write_fields(fe_out, folder, "fe_reference", hdf5);
+      }
+    if (scene.peridynamics.enabled && vector_averaging)
+      output_edge_profiles();
+  }
+
+  void
+  Simulation::output_edge_profiles() const
+  {
+    const auto &q1 = vector_averaging->dof_handler();
+    for (const auto &selector : scene.output.edge_profiles)
+      {
+        // the vertices on the edge, ordered along it
+        std::map<unsigned int, std::pair<dealii::Point<2>, std::array<double, 2>>> vertices;
+        for (const auto &[cell, f] : selector.select(tria))
+          for (const unsigned int v : cell->face(f)->vertex_indices())
+            {
+              const dealii::DoFHandler<2>::active_cell_iterator dof_cell(&tria, cell->level(),
+                                                                         cell->index(), &q1);
+              std::array<double, 2> u;
+              for (unsigned int c = 0; c < 2; ++c)
+                u[c] = pd_nodal_displacement[dof_cell->face(f)->vertex_dof_index(v, c)];
+              vertices[cell->face(f)->vertex_index(v)] = {cell->face(f)->vertex(v), u};
+            }
+        dealii::Point<2> low(1e300, 1e300), high(-1e300, -1e300);
+        for (const auto &[index, value] : vertices)
+          for (unsigned int d = 0; d < 2; ++d)
+            {
+              low[d]  = std::min(low[d], value.first[d]);
+              high[d] = std::max(high[d], value.first[d]);
+            }
+        const unsigned int along = high[0] - low[0] >= high[1] - low[1] ? 0 : 1;
+
+        std::vector<dealii::Point<2>> points;
+        io::Table                     table;
+        table.columns = {along == 0 ? "x" : "y", "x", "y", "pd_u_x", "pd_u_y"};
+        for (const auto &[index, value] : vertices)
+          {
+            points.push_back(value.first);
+            table.rows.push_back({value.first[along], value.first[0], value.first[1],
+                                  value.second[0], value.second[1]});
+          }
+        if (scene.fe_reference.enabled)
+          {
+            table.columns.insert(table.columns.end(), {"fe_u_x", "fe_u_y"});
+            const auto fe_values = fe::displacement_at_points(fe_solver->mapping(),
+                                                              fe_solver->dof_handler(),
+                                                              fe_solver->solution(), points);
+            for (std::size_t k = 0; k < points.size(); ++k)
+              for (unsigned int c = 0; c < 2; ++c)
+                table.rows[k].push_back(fe_values[k][c] - fe_rigid_motion(points[k][0], points[k][1], c));
+          }
+        std::sort(table.rows.begin(), table.rows.end());
+        const std::string stem = scene.output.directory + "/profile_" + file_name_of(selector);
+        table.write_csv(stem + ".csv");
+        if (!scene.output.plots)
+          continue;
+        std::vector<io::Curve> curves = {{1, 4, "PD u_x", "linespoints"}, {1, 5, "PD u_y", "linespoints"}};
+        if (scene.fe_reference.enabled)
+          curves.insert(curves.end(), {{1, 6, "FE u_x", "lines"}, {1, 7, "FE u_y", "lines"}});
+        const std::string why = io::plot_csv(stem + ".csv", stem + ".png",
+                                             "displacement along " + selector.description(),
+                                             std::string(along == 0 ? "x" : "y") + " [m]",
+                                             "displacement [m]", curves);
+        if (!why.empty())
+          log << "  (no plot: " << why << ")\n";
+      }
+  }
+} // namespace pdfe::coupling
