@@ -14,6 +14,12 @@ namespace pdfe::mesh
    * generator or an imported file, then optional global refinement, random
    * vertex distortion and local refinement in a box (hanging nodes).
    * Coordinates inside pdfe are in metres.
+   *
+   * The defaults give the B1 plate (50 mm x 50 mm, hole radius 5 mm) as the
+   * locally refined mesh of benchmarks/b1_plate_hole_elastic/meshes: 14,032
+   * cells, fine band |y| <= 5 mm. The defaults of the struct are those of the
+   * plate with hole; parse_parameters() resolves the entries whose default is
+   * "auto" for the chosen source (a rectangle or a file gets no refinement).
    */
   struct Parameters
   {
@@ -29,25 +35,34 @@ namespace pdfe::mesh
     dealii::Point<2> centre;
     double           hole_radius = 0.005;
     double           half_width  = 0.025;
+    /// half side of the square around the hole whose cells follow the circle
+    /// (GridGenerator::plate_with_a_hole's `outer_radius`); sets the cell count
+    double hole_block_half_width = 0.010;
 
     // rectangle
     dealii::Point<2>          lower_left{-0.025, -0.025};
     dealii::Point<2>          upper_right{0.025, 0.025};
     std::vector<unsigned int> subdivisions{10, 10};
 
-    // file: Gmsh .msh (ASCII 2.2 or 4.1), Abaqus .inp, UCD .ucd/.inp, VTK .vtk
-    std::string file;         ///< absolute, or resolved against the scene's folder
-    std::string file_format;  ///< auto | msh | abaqus | ucd | vtk
-    double      length_unit = 1;  ///< metres per mesh-file unit
-    std::string file_origin;  ///< where the file entry came from, for messages
+    // file: Gmsh .msh (ASCII 2.2 or 4.1), Abaqus .inp, UCD .ucd, VTK .vtk
+    std::string file;                 ///< absolute, or resolved against the scene's folder
+    std::string file_format = "auto"; ///< auto | msh | abaqus | ucd | vtk
+    double      length_unit = 1;      ///< metres per mesh-file unit
+    std::string file_origin;          ///< where the file entry came from, for messages
 
-    unsigned int global_refinements = 0;
-    double       random_distortion  = 0;  ///< fraction of the shortest adjacent edge
+    unsigned int global_refinements = 4; ///< "auto": 4 for the plate with hole, else 0
+    double       random_distortion  = 0; ///< fraction of the shortest adjacent edge
     unsigned int distortion_seed    = 1;
+    std::string  distortion_origin; ///< where the distortion came from, for messages
 
-    // local refinement: every active cell whose barycentre lies in the box, `levels` times
-    std::vector<double> refinement_box;  ///< xmin, ymin, xmax, ymax; empty = none
-    unsigned int        refinement_levels = 0;
+    // local refinement: the active cells whose barycentre lies in the box, `levels` times
+    /// xmin, ymin, xmax, ymax [m]; empty = none; default: the B1 band |y| <= 5 mm
+    std::vector<double> refinement_box{-0.025, -0.005, 0.025, 0.005};
+    unsigned int        refinement_levels = 1;
+    /// at level k only cells larger than this fraction of S_max / 4^k are refined
+    /// (S_max: largest cell before local refinement); 0 = every cell in the box
+    double      refinement_area_fraction = 0.55;
+    std::string refinement_origin; ///< where the box came from, for messages
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);
@@ -59,7 +74,8 @@ namespace pdfe::mesh
   /**
    * Builds the mesh described by @p parameters into the empty @p tria.
    * Throws InputError for an unreadable or unknown file, cells that are not
-   * quadrilaterals, or a distortion that inverts a cell.
+   * quadrilaterals, an empty mesh, a refinement box without cells, or a
+   * distortion that inverts a cell.
    */
   void
   build(const Parameters &parameters, dealii::Triangulation<2> &tria);
@@ -67,4 +83,34 @@ namespace pdfe::mesh
   /// Names of the mesh sources, for Patterns::Selection.
   std::string
   source_names();
+
+  /// Names of the mesh file formats ("auto|msh|abaqus|ucd|vtk"), for Patterns::Selection.
+  std::string
+  file_format_names();
+
+  /**
+   * The format in which build() reads the mesh file of @p parameters: its
+   * `file_format`, or for "auto" the one its extension names (.msh, .inp =
+   * Abaqus, .ucd, .vtk). Throws InputError naming the file for an unknown
+   * extension or format.
+   */
+  std::string
+  resolved_file_format(const Parameters &parameters);
+
+  /**
+   * Throws InputError unless the mesh file of @p parameters is a regular file
+   * that can be opened and has a known format: "cannot read mesh file '/abs/path'
+   * (from scene.prm:7: Mesh/File): no such file" and the like. parse_parameters()
+   * calls it for Source = file, so that a bad file fails before any work.
+   */
+  void
+  check_mesh_file(const Parameters &parameters);
+
+  /**
+   * The smallest Jacobian determinant of the bilinear map of the quadrilateral
+   * @p cell, over its four vertices [m^2]. It is positive exactly when the cell
+   * is convex and not inverted; pdfe rejects a mesh with a cell where it is not.
+   */
+  double
+  min_vertex_jacobian(const dealii::Triangulation<2>::cell_iterator &cell);
 } // namespace pdfe::mesh

@@ -1,0 +1,392 @@
+// Builds the quad mesh of a scene: generator or file, global refinement,
+// random distortion, local refinement in a box, and the checks on the result.
+#include <pdfe/base/exceptions.h>
+#include <pdfe/mesh/mesh.h>
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/grid_tools.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace pdfe::mesh
+{
+  namespace
+  {
+    using Source = Parameters::Source;
+
+    /// A mesh file format that GridIn reads from a stream.
+    struct FileFormat
+    {
+      const char *name;
+      const char *extension;
+      const char *label;
+      void (*read)(dealii::GridIn<2> &, std::istream &);
+    };
+
+    const std::array<FileFormat, 4> file_format_table = {
+      {{"msh", ".msh", "Gmsh",
+        [](dealii::GridIn<2> &g, std::istream &in) { g.read_msh(in); }},
+       {"abaqus", ".inp", "Abaqus",
+        [](dealii::GridIn<2> &g, std::istream &in) { g.read_abaqus(in); }},
+       {"ucd", ".ucd", "UCD",
+        [](dealii::GridIn<2> &g, std::istream &in) { g.read_ucd(in); }},
+       {"vtk", ".vtk", "VTK",
+        [](dealii::GridIn<2> &g, std::istream &in) { g.read_vtk(in); }}}};
+
+    std::string
+    to_text(const double value)
+    {
+      std::ostringstream s;
+      s << value;
+      return s.str();
+    }
+
+    std::string
+    point_text(const dealii::Point<2> &p)
+    {
+      return "(" + to_text(p[0]) + ", " + to_text(p[1]) + ")";
+    }
+
+    /// " (from scene.prm:7: Mesh/File)", or nothing for an unknown origin.
+    std::string
+    from(const std::string &origin)
+    {
+      return origin.empty() ? "" : " (from " + origin + ")";
+    }
+
+    /// @p text with every run of white space replaced by one blank.
+    std::string
+    one_line(const std::string &text)
+    {
+      std::istringstream in(text);
+      std::string        word, line;
+      while (in >> word)
+        line += (line.empty() ? "" : " ") + word;
+      return line;
+    }
+
+    std::string
+    exception_text(const dealii::ExceptionBase &e)
+    {
+      std::ostringstream s;
+      e.print_info(s);
+      return one_line(s.str());
+    }
+
+    /// "the mesh in '/abs/plate.msh' (from scene.prm:7: Mesh/File)", or "the generated mesh"
+    std::string
+    mesh_label(const Parameters &p)
+    {
+      if (p.source == Source::file)
+        return "the mesh in '" + p.file + "'" + from(p.file_origin);
+      return "the generated mesh";
+    }
+
+    void
+    make_plate_with_hole(const Parameters &p, dealii::Triangulation<2> &tria)
+    {
+      const double pad = p.half_width - p.hole_block_half_width;
+      // Keeps the polar manifold (id 0) on the hole and the transfinite
+      // interpolation (id 1) around it, so that refinement follows the circle.
+      dealii::GridGenerator::plate_with_a_hole(tria, p.hole_radius, p.hole_block_half_width,
+                                               pad, pad, pad, pad, p.centre, 0, 1, 1., 2,
+                                               /*colorize*/ true);
+    }
+
+    void
+    make_rectangle(const Parameters &p, dealii::Triangulation<2> &tria)
+    {
+      dealii::GridGenerator::subdivided_hyper_rectangle(tria, p.subdivisions, p.lower_left,
+                                                        p.upper_right,
+                                                        /*colorize*/ true);
+    }
+
+    const FileFormat &
+    file_format(const std::string &name)
+    {
+      for (const auto &f : file_format_table)
+        if (name == f.name)
+          return f;
+      throw InputError("unknown mesh file format '" + name +
+                       "' (one of: " + file_format_names() + ")");
+    }
+
+    void
+    read_mesh_file(const Parameters &p, dealii::Triangulation<2> &tria)
+    {
+      check_mesh_file(p);
+      const FileFormat &format = file_format(resolved_file_format(p));
+      std::ifstream     in(p.file);
+      const std::string invalid = "mesh file '" + p.file + "'" + from(p.file_origin) +
+                                  " is not a valid " + format.label + " file: ";
+      dealii::GridIn<2> grid_in(tria);
+      try
+        {
+          format.read(grid_in, in);
+        }
+      catch (const dealii::ExceptionBase &e)
+        {
+          throw InputError(invalid + exception_text(e));
+        }
+      catch (const std::exception &e)
+        {
+          throw InputError(invalid + one_line(e.what()));
+        }
+    }
+
+    void
+    check_quadrilaterals(const Parameters &p, const dealii::Triangulation<2> &tria)
+    {
+      if (tria.n_active_cells() == 0)
+        throw InputError(mesh_label(p) + " has no cells");
+      unsigned int n_triangles = 0, n_other = 0;
+      for (const auto &cell : tria.active_cell_iterators())
+        if (cell->reference_cell() == dealii::ReferenceCells::Triangle)
+          ++n_triangles;
+        else if (cell->reference_cell() != dealii::ReferenceCells::Quadrilateral)
+          ++n_other;
+      if (n_triangles > 0)
+        throw InputError(mesh_label(p) + " has " + std::to_string(n_triangles) +
+                         " triangular cells; pdfe needs quadrilaterals");
+      if (n_other > 0)
+        throw InputError(mesh_label(p) + " has " + std::to_string(n_other) +
+                         " cells that are not quadrilaterals; pdfe needs quadrilaterals");
+    }
+
+    /**
+     * Throws InputError when an active cell is inverted or not convex. The
+     * message starts with @p cause and names how many cells and the first one.
+     */
+    void
+    check_convex(const dealii::Triangulation<2> &tria,
+                 const std::string              &cause,
+                 const std::string              &advice)
+    {
+      unsigned int                                   n_bad = 0;
+      dealii::Triangulation<2>::active_cell_iterator first;
+      for (const auto &cell : tria.active_cell_iterators())
+        if (!(min_vertex_jacobian(cell) > 0) && n_bad++ == 0)
+          first = cell;
+      if (n_bad == 0)
+        return;
+      throw InputError(cause + ": " + std::to_string(n_bad) + " of " +
+                       std::to_string(tria.n_active_cells()) +
+                       " cells are inverted or not convex (Jacobian determinant <= 0 "
+                       "at a vertex), the first is cell " +
+                       std::to_string(first->active_cell_index()) + " at " +
+                       point_text(first->barycenter()) + advice);
+    }
+
+    std::string
+    distortion_label(const Parameters &p)
+    {
+      return (p.distortion_origin.empty() ? std::string("Mesh/Random distortion") :
+                                            p.distortion_origin) +
+             " = " + to_text(p.random_distortion);
+    }
+
+    /**
+     * Lets the cells and interior faces follow straight lines, keeping the
+     * manifolds of boundary faces (the hole's circle). A distorted vertex may
+     * lie outside the chart of the plate's transfinite interpolation, which
+     * could then not refine the cell any more.
+     */
+    void
+    straighten_interior(dealii::Triangulation<2> &tria)
+    {
+      for (const auto &cell : tria.cell_iterators())
+        {
+          cell->set_manifold_id(dealii::numbers::flat_manifold_id);
+          for (const auto f : cell->face_indices())
+            if (!cell->face(f)->at_boundary())
+              cell->face(f)->set_manifold_id(dealii::numbers::flat_manifold_id);
+        }
+    }
+
+    void
+    distort(const Parameters &p, dealii::Triangulation<2> &tria)
+    {
+      if (p.random_distortion == 0)
+        return;
+      try
+        {
+          dealii::GridTools::distort_random(p.random_distortion, tria,
+                                            /*keep_boundary*/ true, p.distortion_seed);
+        }
+      catch (const dealii::ExceptionBase &e)
+        {
+          throw InputError(distortion_label(p) + ": " + exception_text(e));
+        }
+      straighten_interior(tria);
+      check_convex(tria, distortion_label(p),
+                   "; use a smaller factor (skewed cells invert first; the B1 plate takes "
+                   "0.2, a square grid about 0.35)");
+    }
+
+    bool
+    in_box(const std::vector<double> &box, const dealii::Point<2> &x)
+    {
+      return box[0] <= x[0] && x[0] <= box[2] && box[1] <= x[1] && x[1] <= box[3];
+    }
+
+    std::string
+    box_label(const Parameters &p)
+    {
+      const auto &b = p.refinement_box;
+      return (p.refinement_origin.empty() ? std::string("Mesh/Local refinement/Box") :
+                                            p.refinement_origin) +
+             " = " + to_text(b[0]) + ", " + to_text(b[1]) + ", " + to_text(b[2]) + ", " +
+             to_text(b[3]);
+    }
+
+    /// Marks the cells in the box larger than @p threshold; returns {in box, marked}.
+    std::pair<unsigned int, unsigned int>
+    mark_cells_in_box(const Parameters         &p,
+                      dealii::Triangulation<2> &tria,
+                      const double              threshold)
+    {
+      unsigned int n_in_box = 0, n_marked = 0;
+      for (const auto &cell : tria.active_cell_iterators())
+        if (in_box(p.refinement_box, cell->barycenter()))
+          {
+            ++n_in_box;
+            if (cell->measure() > threshold)
+              {
+                cell->set_refine_flag();
+                ++n_marked;
+              }
+          }
+      return {n_in_box, n_marked};
+    }
+
+    void
+    refine_in_box(const Parameters &p, dealii::Triangulation<2> &tria)
+    {
+      if (p.refinement_box.empty() || p.refinement_levels == 0)
+        return;
+      double largest = 0;
+      for (const auto &cell : tria.active_cell_iterators())
+        largest = std::max(largest, cell->measure());
+
+      for (unsigned int level = 0; level < p.refinement_levels; ++level)
+        {
+          const double threshold =
+            p.refinement_area_fraction * largest / std::pow(4., level);
+          const auto [n_in_box, n_marked] = mark_cells_in_box(p, tria, threshold);
+          if (n_marked == 0 && level == 0)
+            {
+              const auto box = dealii::GridTools::compute_bounding_box(tria);
+              throw InputError(
+                box_label(p) + ": " +
+                (n_in_box == 0 ?
+                   "no cell barycentre lies in the box (the mesh spans " +
+                     point_text(box.get_boundary_points().first) + " to " +
+                     point_text(box.get_boundary_points().second) + " m)" :
+                   "all " + std::to_string(n_in_box) +
+                     " cells in the box are already smaller than Area fraction x "
+                     "the largest cell"));
+            }
+          if (n_marked == 0)
+            break;
+          tria.execute_coarsening_and_refinement();
+        }
+      check_convex(tria,
+                   box_label(p) + ", refined " + std::to_string(p.refinement_levels) +
+                     " times",
+                   p.random_distortion > 0 ? "; use a smaller Random distortion" : "");
+    }
+  } // namespace
+
+  std::string
+  file_format_names()
+  {
+    std::string names = "auto";
+    for (const auto &f : file_format_table)
+      names += "|" + std::string(f.name);
+    return names;
+  }
+
+  std::string
+  resolved_file_format(const Parameters &p)
+  {
+    if (p.file_format != "auto")
+      return file_format(p.file_format).name;
+    std::string extension = std::filesystem::path(p.file).extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](const unsigned char c) {
+                     return static_cast<char>(std::tolower(c));
+                   });
+    for (const auto &f : file_format_table)
+      if (extension == f.extension)
+        return f.name;
+    throw InputError("mesh file '" + p.file + "'" + from(p.file_origin) +
+                     " has an unknown extension '" + extension +
+                     "': use .msh (Gmsh), .inp (Abaqus), .ucd or .vtk, or set "
+                     "Mesh/File format");
+  }
+
+  void
+  check_mesh_file(const Parameters &p)
+  {
+    namespace fs = std::filesystem;
+    std::error_code   error;
+    const std::string cannot_read =
+      "cannot read mesh file '" + p.file + "'" + from(p.file_origin);
+    if (fs::exists(p.file, error) && !fs::is_regular_file(p.file, error))
+      throw InputError(cannot_read + ": not a regular file");
+    resolved_file_format(p);
+    if (!fs::exists(p.file, error))
+      throw InputError(cannot_read + ": no such file");
+    if (!std::ifstream(p.file))
+      throw InputError(cannot_read + ": it cannot be opened");
+  }
+
+  double
+  min_vertex_jacobian(const dealii::Triangulation<2>::cell_iterator &cell)
+  {
+    Assert(cell->n_vertices() == 4, dealii::ExcMessage("not a quadrilateral"));
+    const auto cross = [](const dealii::Tensor<1, 2> &a, const dealii::Tensor<1, 2> &b) {
+      return a[0] * b[1] - a[1] * b[0];
+    };
+    // deal.II numbers the vertices lexicographically: 0 (0,0), 1 (1,0), 2 (0,1), 3 (1,1)
+    const dealii::Tensor<1, 2> bottom = cell->vertex(1) - cell->vertex(0);
+    const dealii::Tensor<1, 2> top    = cell->vertex(3) - cell->vertex(2);
+    const dealii::Tensor<1, 2> left   = cell->vertex(2) - cell->vertex(0);
+    const dealii::Tensor<1, 2> right  = cell->vertex(3) - cell->vertex(1);
+    return std::min(
+      {cross(bottom, left), cross(bottom, right), cross(top, left), cross(top, right)});
+  }
+
+  void
+  build(const Parameters &p, dealii::Triangulation<2> &tria)
+  {
+    AssertThrow(tria.n_cells() == 0,
+                dealii::ExcMessage("mesh::build needs an empty triangulation"));
+    switch (p.source)
+      {
+        case Source::plate_with_hole:
+          make_plate_with_hole(p, tria);
+          break;
+        case Source::rectangle:
+          make_rectangle(p, tria);
+          break;
+        case Source::file:
+          read_mesh_file(p, tria);
+          check_quadrilaterals(p, tria);
+          dealii::GridTools::scale(p.length_unit, tria);
+          break;
+      }
+    check_convex(tria, mesh_label(p), "");
+    tria.refine_global(p.global_refinements);
+    distort(p, tria);
+    refine_in_box(p, tria);
+  }
+
+} // namespace pdfe::mesh
