@@ -137,13 +137,30 @@ namespace pdfe::scene
   bool
   Entries::get_bool(const std::string &name) const
   {
-    return prm.get_bool(name);
+    const std::string value = get(name);
+    if (value == "true" || value == "yes")
+      return true;
+    if (value == "false" || value == "no")
+      return false;
+    fail(name, "must be true or false");
   }
 
   long
   Entries::get_integer(const std::string &name, const long min_value) const
   {
-    const long value = prm.get_integer(name);
+    const std::string text = get(name);
+    std::size_t       used = 0;
+    long              value = 0;
+    try
+      {
+        value = std::stol(text, &used);
+      }
+    catch (const std::exception &)
+      {
+        used = 0;
+      }
+    if (text.empty() || used != text.size())
+      fail(name, "must be an integer");
     if (value < min_value)
       fail(name, "must be >= " + std::to_string(min_value));
     return value;

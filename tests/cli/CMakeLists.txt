@@ -8,15 +8,15 @@ set(small ${scenes}/small.prm)
 # pdfe_bad_input(NAME REGEX ARGS...): pdfe ARGS --output <work>/NAME must fail with status 2
 function(pdfe_bad_input name regex)
   add_test(NAME cli.bad_input.${name}
-    COMMAND ${expect} 2 "${regex}" ${work}/out_${name} $<TARGET_FILE:pdfe> ${ARGN} --output ${work}/out_${name})
+    COMMAND ${expect} 2 "${regex}" ${work}/out_${name} $<TARGET_FILE:pdfe> --output ${work}/out_${name} ${ARGN})
 endfunction()
 
 pdfe_bad_input(missing_scene "cannot read scene file '/nonexistent/scene.prm': no such file"
   /nonexistent/scene.prm)
 pdfe_bad_input(unreadable_scene "cannot read scene file '${scenes}'" ${scenes})
-pdfe_bad_input(unknown_subsection "Line <4> of file <.*unknown_subsection.prm>.*Materials"
+pdfe_bad_input(unknown_subsection "Line <4> of file <.*unknown_subsection.prm: There is no such subsection to be entered: Materials"
   ${scenes}/unknown_subsection.prm)
-pdfe_bad_input(unknown_entry "Line <3> of file <.*unknown_entry.prm>.*Youngs modulus"
+pdfe_bad_input(unknown_entry "Line <3> of file <.*unknown_entry.prm.*Youngs modulus"
   ${scenes}/unknown_entry.prm)
 pdfe_bad_input(unknown_override "command line \\(--set Material/Colour\\)"
   ${small} --set "Material/Colour=red")
