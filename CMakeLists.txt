@@ -31,7 +31,7 @@ endforeach()
 # deal.II and its dependencies, as system headers so that their warnings stay theirs.
 add_library(pdfe_dependencies INTERFACE)
 target_include_directories(pdfe_dependencies SYSTEM INTERFACE
-  ${DEAL_II_INCLUDE_DIRS} ${NANOFLANN_INCLUDE_DIR})
+  ${DEAL_II_INCLUDE_DIRS} ${NANOFLANN_INCLUDE_DIR} ${EIGEN3_INCLUDE_DIR})
 target_compile_definitions(pdfe_dependencies INTERFACE
   ${DEAL_II_USER_DEFINITIONS} OMPI_SKIP_MPICXX
   $<IF:$<CONFIG:Debug>,${DEAL_II_USER_DEFINITIONS_DEBUG},${DEAL_II_USER_DEFINITIONS_RELEASE}>)

@@ -137,8 +137,31 @@ namespace pdfe::coupling
                 << " would do";
         throw InputError(message.str());
       }
-    if (prm.energy_correction)
-      pd::apply_energy_correction(particles, family, scene.material.youngs_modulus, bonds);
+    // a region of particles without shear stiffness is a mechanism (a square
+    // lattice at m < 2.51 with the Huang kernel): no solver can relax it
+    const auto soft = pd::particles_without_shear_stiffness(particles, family, bonds);
+    if (soft.size() > particles.size() / 100)
+      {
+        std::ostringstream message;
+        const unsigned int i = soft.front();
+        message << prm.horizon_origin << ": with the horizon " << delta << " m (m = " << delta / dx_r
+                << ") the bonds of " << soft.size() << " of " << particles.size()
+                << " particles lie along two directions only (the first: particle " << i << " at ("
+                << particles.position[2 * i] << ", " << particles.position[2 * i + 1]
+                << ")), so they have no shear stiffness and the model is a mechanism; use a "
+                   "larger horizon factor (the paper's default is 3) or the constant micromodulus";
+        throw InputError(message.str());
+      }
+    else if (!soft.empty())
+      log << "  note: " << soft.size() << " particles have no shear stiffness of their own\n";
+
+    const auto correction = pd::apply_stiffness_correction(prm.correction, particles, family,
+                                                           scene.material.youngs_modulus, bonds);
+    if (prm.correction != pd::StiffnessCorrection::none)
+      log << "  stiffness correction '" << pd::name(prm.correction) << "': bond factors "
+          << correction.min_factor << " .. " << correction.max_factor
+          << (correction.n_limited > 0 ? ", limited at " + std::to_string(correction.n_limited) + " particles" : "")
+          << "\n";
 
     body_force  = pd::traction_body_force(tria, particles, scene.loads.tractions);
     constraints = std::make_unique<pd::DisplacementConstraints>(tria, particles,
@@ -159,7 +182,7 @@ namespace pdfe::coupling
     summary.set("horizon_factor", delta / dx_r);
     summary.set("reference_spacing", dx_r);
     summary.set("micromodulus", pd::name(prm.micromodulus));
-    summary.set("energy_correction", prm.energy_correction);
+    summary.set("stiffness_correction", pd::name(prm.correction));
     summary.set("partial_volume", pd::name(prm.partial_volume));
   }
 

@@ -94,46 +94,6 @@ namespace pdfe::pd
   }
 
   std::vector<double>
-  apply_energy_correction(const Particles &particles,
-                          const Family    &family,
-                          const double     youngs_modulus,
-                          Bonds           &bonds)
-  {
-    constexpr double    strain = 1e-3;
-    constexpr double    nu     = 1. / 3.;
-    const double        w_continuum = youngs_modulus * strain * strain / (2 * (1 - nu * nu));
-    const unsigned int  n           = particles.size();
-    std::array<std::vector<double>, 2> g;
-    for (unsigned int a = 0; a < 2; ++a)
-      {
-        std::vector<double> u(2 * n, 0.);
-        for (unsigned int i = 0; i < n; ++i)
-          u[2 * i + a] = strain * particles.position[2 * i + a];
-        const auto w = energy_density(particles, family, bonds, u);
-        g[a].resize(n);
-        for (unsigned int i = 0; i < n; ++i)
-          g[a][i] = w[i] > 0 ? w_continuum / w[i] : 1.;
-      }
-
-    std::vector<double> factor(family.n_entries());
-    const auto         &x = particles.position;
-    parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
-      for (std::size_t i = begin; i < end; ++i)
-        for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
-          {
-            const unsigned int j  = family.neighbours[b];
-            const double       gx = (g[0][i] + g[0][j]) / 2;
-            const double       gy = (g[1][i] + g[1][j]) / 2;
-            const double cos_t = (x[2 * j] - x[2 * i]) / bonds.length[b];
-            const double sin_t = (x[2 * j + 1] - x[2 * i + 1]) / bonds.length[b];
-            factor[b] = 1 / std::sqrt(cos_t * cos_t / (gx * gx) + sin_t * sin_t / (gy * gy));
-            bonds.stiffness[b] *= factor[b];
-          }
-    });
-    return factor;
-  }
-
-  std::vector<double>
   damage(const Family &family, const Bonds &bonds)
   {
     std::vector<double> d(family.n_particles());
@@ -149,6 +109,39 @@ namespace pdfe::pd
         d[i] = total > 0 ? 1 - intact / total : 1.;
       }
     return d;
+  }
+
+  std::vector<unsigned int>
+  particles_without_shear_stiffness(const Particles &particles,
+                                    const Family    &family,
+                                    const Bonds     &bonds)
+  {
+    const auto               &x = particles.position;
+    std::vector<unsigned int> singular;
+    for (unsigned int i = 0; i < family.n_particles(); ++i)
+      {
+        // the Voigt (xx, yy, xy) elastic tensor of the particle's bonds
+        double c[3][3] = {};
+        for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+          {
+            const unsigned int j = family.neighbours[b];
+            const double       l = bonds.length[b];
+            const double       n[3] = {std::pow((x[2 * j] - x[2 * i]) / l, 2),
+                                 std::pow((x[2 * j + 1] - x[2 * i + 1]) / l, 2),
+                                 (x[2 * j] - x[2 * i]) * (x[2 * j + 1] - x[2 * i + 1]) / (l * l)};
+            const double w = bonds.intact[b] * bonds.stiffness[b] * l * l;
+            for (unsigned int p = 0; p < 3; ++p)
+              for (unsigned int q = 0; q < 3; ++q)
+                c[p][q] += w * n[p] * n[q];
+          }
+        const double trace = c[0][0] + c[1][1] + c[2][2];
+        const double det   = c[0][0] * (c[1][1] * c[2][2] - c[1][2] * c[2][1]) -
+                           c[0][1] * (c[1][0] * c[2][2] - c[1][2] * c[2][0]) +
+                           c[0][2] * (c[1][0] * c[2][1] - c[1][1] * c[2][0]);
+        if (!(det > 1e-9 * std::pow(trace / 3, 3)))
+          singular.push_back(i);
+      }
+    return singular;
   }
 
   std::vector<unsigned int>

@@ -20,9 +20,12 @@ namespace pdfe::pd
     prm.declare_entry("Partial volume", "paper", Patterns::Selection(partial_volume_names()),
                       "paper: beta_ij V_j as in (14); symmetric: (beta_ij + beta_ji)/2 V_j "
                       "(momentum-conserving on irregular meshes).");
-    prm.declare_entry("Energy correction", "false", Patterns::Bool(),
-                      "Scale bonds so that every particle has the continuum energy "
-                      "under uniform strain (Madenci & Oterkus surface correction).");
+    prm.declare_entry("Stiffness correction", "none",
+                      Patterns::Selection(stiffness_correction_names()),
+                      "Scale the bonds so that particles have the continuum energy under "
+                      "uniform strain (beyond the paper): none; energy = Madenci & Oterkus, "
+                      "exact under eps_xx and eps_yy; tensor = per particle, the whole "
+                      "elastic tensor (also nu = 1/3 on structured meshes).");
     prm.leave_subsection();
   }
 
@@ -36,7 +39,7 @@ namespace pdfe::pd
     horizon_origin = entries.where(horizon > 0 ? "Horizon" : "Horizon factor");
     micromodulus   = micromodulus_kind(entries.get("Micromodulus"));
     partial_volume = partial_volume_kind(entries.get("Partial volume"));
-    energy_correction = entries.get_bool("Energy correction");
+    correction     = stiffness_correction_kind(entries.get("Stiffness correction"));
     entries.leave_subsection();
   }
 } // namespace pdfe::pd

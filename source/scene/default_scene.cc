@@ -23,7 +23,7 @@ end
 subsection Peridynamics
   set Horizon factor    = 3
   set Micromodulus      = huang
-  set Energy correction = true
+  set Stiffness correction = tensor
 end
 subsection Loads
   set Traction = y=max: normal 30e6; y=min: normal 30e6

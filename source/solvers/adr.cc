@@ -121,14 +121,23 @@ namespace pdfe::solvers
     const double target = parameters.tolerance;
     for (unsigned int it = 0;; ++it)
       {
+        // F = internal + body force density
         parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
           pd::internal_force(family, bonds, p.data(), f.data(), begin, end);
+          for (std::size_t d = 2 * begin; d < 2 * end; ++d)
+            f[d] += body_force[d];
         });
         result.bond_evaluations += static_cast<double>(family.n_entries());
+        // Without supports, the part of F along the rigid modes is the
+        // reaction of the gauge (u and v without rigid motion): the discrete
+        // load's small imbalance, or the net force of non-symmetric bonds.
+        // Equilibrium is reached when the rest vanishes.
+        if (remove_rigid_modes)
+          pd::remove_rigid_motion(particles, f);
 
         // ||F||^2 (free), ||b||^2 (free), ||reaction||^2 (fixed), U^T K U, U^T U
         const auto s = parallel::sum<5>(n_dofs, [&](const std::size_t d, std::array<double, 5> &acc) {
-          const double total = f[d] + body_force[d];
+          const double total = f[d];
           if (!is_free[d])
             {
               acc[2] += total * total;
@@ -187,7 +196,7 @@ namespace pdfe::solvers
         parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
           for (std::size_t d = 2 * begin; d < 2 * end; ++d)
             {
-              const double total = is_free[d] ? f[d] + body_force[d] : 0.;
+              const double total = is_free[d] ? f[d] : 0.;
               const double l     = lambda[d / 2];
               // (23) at the start, (21) after
               v[d] = it == 0 ? total / (2 * l) :

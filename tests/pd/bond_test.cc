@@ -1,6 +1,7 @@
 // Bond-level physics: force of one bond, partial volumes, critical stretch,
 // and the discrete bulk stiffness of SPEC §9.
 #include <pdfe/pd/bonds.h>
+#include <pdfe/pd/stiffness_correction.h>
 #include <pdfe/pd/force.h>
 
 #include <deal.II/base/quadrature_lib.h>
@@ -103,9 +104,14 @@ TEST(Bond, CriticalStretchClosedFormsMatchIntegral)
 
 namespace
 {
-  /// W_PD / W_continuum of the centre particle of a uniform grid under strain (exx, eyy).
+  /// W_PD / W_continuum of the centre particle of a uniform grid under the
+  /// uniform strain (exx, eyy, exy).
   double
-  energy_ratio(const double m, const bool corrected, const double exx, const double eyy)
+  energy_ratio(const double                  m,
+               const pd::StiffnessCorrection correction,
+               const double                  exx,
+               const double                  eyy,
+               const double                  exy = 0)
   {
     const double             h = 1e-3, E = 30e9, t = 1e-3, nu = 1. / 3.;
     dealii::Triangulation<2> tria;
@@ -115,17 +121,17 @@ namespace
     const pd::Family    family = pd::build_family(p, delta);
     const pd::Micromodulus c(pd::MicromodulusKind::huang, E, t, delta);
     pd::Bonds bonds = pd::make_bonds(p, family, c, pd::PartialVolume::paper);
-    if (corrected)
-      pd::apply_energy_correction(p, family, E, bonds);
+    pd::apply_stiffness_correction(correction, p, family, E, bonds);
     std::vector<double> u(2 * p.size());
     for (unsigned int i = 0; i < p.size(); ++i)
       {
-        u[2 * i]     = exx * p.position[2 * i];
-        u[2 * i + 1] = eyy * p.position[2 * i + 1];
+        u[2 * i]     = exx * p.position[2 * i] + exy * p.position[2 * i + 1];
+        u[2 * i + 1] = eyy * p.position[2 * i + 1] + exy * p.position[2 * i];
       }
     const unsigned int centre = test::closest_particle(p, dealii::Point<2>(15.5 * h, 15.5 * h));
     const double       w      = pd::energy_density(p, family, bonds, u)[centre];
-    const double w_cont = E / (2 * (1 - nu * nu)) * (exx * exx + eyy * eyy + 2 * nu * exx * eyy);
+    const double w_cont = E / (2 * (1 - nu * nu)) * (exx * exx + eyy * eyy + 2 * nu * exx * eyy) +
+                          2 * E / (2 * (1 + nu)) * exy * exy;
     return w / w_cont;
   }
 } // namespace
@@ -137,7 +143,7 @@ TEST(Bond, DiscreteBulkStiffnessMatchesSpecTable)
     {2, 0.16}, {3, 0.90}, {4, 0.90}, {5, 0.99}, {8, 0.99}};
   for (const auto &[m, expected] : table)
     {
-      const double ratio = energy_ratio(m, false, 1e-6, 1e-6);
+      const double ratio = energy_ratio(m, pd::StiffnessCorrection::none, 1e-6, 1e-6);
       std::cout << "m = " << m << ": W_PD/W = " << ratio << std::endl;
       EXPECT_NEAR(ratio, expected, 0.005) << "m = " << m;
     }
@@ -145,14 +151,30 @@ TEST(Bond, DiscreteBulkStiffnessMatchesSpecTable)
 
 TEST(Bond, EnergyCorrectionGivesContinuumEnergy)
 {
+  const auto energy = pd::StiffnessCorrection::energy;
   for (const double m : {2., 3., 5.})
     {
       // exact under the calibration strains, on an interior particle
-      EXPECT_NEAR(energy_ratio(m, true, 1e-3, 0), 1.0, 1e-9) << "m = " << m;
-      EXPECT_NEAR(energy_ratio(m, true, 0, 1e-3), 1.0, 1e-9) << "m = " << m;
-      // isotropic strain is not a calibration state: the lattice's angular
-      // sums differ from the continuum's (printed, for the record)
-      std::cout << "m = " << m << ": corrected W_PD/W under isotropic strain = "
-                << energy_ratio(m, true, 1e-3, 1e-3) << std::endl;
+      EXPECT_NEAR(energy_ratio(m, energy, 1e-3, 0), 1.0, 1e-9) << "m = " << m;
+      EXPECT_NEAR(energy_ratio(m, energy, 0, 1e-3), 1.0, 1e-9) << "m = " << m;
+      // isotropic strain is not a calibration state: the square lattice's
+      // effective Poisson ratio stays low (printed, for the record)
+      std::cout << "m = " << m << ": energy-corrected W_PD/W under isotropic strain = "
+                << energy_ratio(m, energy, 1e-3, 1e-3) << std::endl;
+    }
+}
+
+TEST(Bond, TensorCorrectionGivesContinuumEnergyUnderAnyStrain)
+{
+  const auto tensor = pd::StiffnessCorrection::tensor;
+  // small strains: the fit is on the linearised energy
+  const double e = 1e-7;
+  for (const double m : {3., 4., 5.})
+    {
+      EXPECT_NEAR(energy_ratio(m, tensor, e, 0), 1.0, 1e-6) << "m = " << m;
+      EXPECT_NEAR(energy_ratio(m, tensor, 0, e), 1.0, 1e-6) << "m = " << m;
+      EXPECT_NEAR(energy_ratio(m, tensor, e, e), 1.0, 1e-6) << "m = " << m;
+      EXPECT_NEAR(energy_ratio(m, tensor, e, -0.3 * e, 0.7 * e), 1.0, 1e-6) << "m = " << m;
+      EXPECT_NEAR(energy_ratio(m, tensor, 0, 0, e), 1.0, 1e-6) << "m = " << m;
     }
 }

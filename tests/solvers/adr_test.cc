@@ -1,6 +1,7 @@
 // Adaptive dynamic relaxation: a bar under traction against the analytic
 // solution, and results independent of the number of threads.
 #include <pdfe/pd/bonds.h>
+#include <pdfe/pd/stiffness_correction.h>
 #include <pdfe/pd/loading.h>
 #include <pdfe/solvers/adr.h>
 
@@ -36,7 +37,7 @@ namespace
       c0    = c.peak();
       bonds = pd::make_bonds(particles, family, c, pd::PartialVolume::paper);
       if (corrected)
-        pd::apply_energy_correction(particles, family, E, bonds);
+        pd::apply_stiffness_correction(pd::StiffnessCorrection::energy, particles, family, E, bonds);
       std::vector<scene::TractionLoad> tractions(2);
       tractions[0].boundary      = mesh::BoundarySelector::parse("x=max", "test");
       tractions[1].boundary      = mesh::BoundarySelector::parse("x=min", "test");

@@ -72,22 +72,20 @@ namespace pdfe::pd
                  const Bonds               &bonds,
                  const std::vector<double> &displacement);
 
-  /**
-   * The energy (surface) correction of Madenci & Oterkus (SPEC §2): with the
-   * uniform strains eps_xx = 1e-3 and eps_yy = 1e-3 applied separately,
-   * g_i^a = W_cont / W_i^a, W_cont = E eps^2 / (2 (1 - nu^2)), nu = 1/3; each
-   * bond's stiffness is scaled by [cos^2/G_x^2 + sin^2/G_y^2]^(-1/2),
-   * G_a = (g_i^a + g_j^a)/2. Returns the per-bond factors it applied.
-   */
-  std::vector<double>
-  apply_energy_correction(const Particles &particles,
-                          const Family    &family,
-                          double           youngs_modulus,
-                          Bonds           &bonds);
-
   /// Damage (16): D_i = 1 - sum_j mu_ij Vc_j / sum_j Vc_j.
   std::vector<double>
   damage(const Family &family, const Bonds &bonds);
+
+  /**
+   * Particles whose bonds give them no stiffness against some uniform strain:
+   * the elastic tensor sum_j w_j n n n n (w = stiffness |xi|^2) is singular,
+   * e.g. four bonds at right angles and no shear stiffness. A region of such
+   * particles is a mechanism.
+   */
+  std::vector<unsigned int>
+  particles_without_shear_stiffness(const Particles &particles,
+                                    const Family    &family,
+                                    const Bonds     &bonds);
 
   /// Particles with no force-carrying bond (stiffness > 0).
   std::vector<unsigned int>

@@ -2,6 +2,7 @@
 
 #include <pdfe/pd/bonds.h>
 #include <pdfe/pd/micromodulus.h>
+#include <pdfe/pd/stiffness_correction.h>
 #include <pdfe/scene/entries.h>
 
 namespace pdfe::pd
@@ -14,7 +15,7 @@ namespace pdfe::pd
     double           horizon        = 0;  ///< absolute delta [m]; 0 = from the factor
     MicromodulusKind micromodulus   = MicromodulusKind::huang;
     PartialVolume    partial_volume = PartialVolume::paper;
-    bool             energy_correction = false;
+    StiffnessCorrection correction  = StiffnessCorrection::none;
     std::string      horizon_origin;      ///< where the horizon came from, for messages
 
     /// delta for reference spacing @p dx_r.

@@ -73,8 +73,11 @@ namespace pdfe::solvers
     /**
      * Relaxes @p displacement (2 per particle; the start value, overwritten
      * with the result) under the body force density @p body_force and the
-     * fixed degrees of freedom @p fixed. With @p remove_rigid_modes the mean
-     * translation and rotation are projected out of u and v every iteration.
+     * fixed degrees of freedom @p fixed. With @p remove_rigid_modes (a problem
+     * without supports) the volume-weighted rigid motion is projected out of
+     * u and v, and out of F, every iteration: the rigid part of F is the
+     * reaction of that gauge (a small load imbalance of the discrete
+     * traction, or the net force of non-symmetric bonds).
      * @p log receives progress lines (may be null).
      * Throws NumericalFailure on non-finite values, naming particle and iteration.
      */
