@@ -52,3 +52,17 @@ pdfe_bad_input(unknown_option "command line: unknown option '--colour'" ${small}
 
 add_test(NAME cli.print_parameters
   COMMAND sh -c "$<TARGET_FILE:pdfe> --print-parameters | grep -q 'set Horizon factor *= 3'")
+
+# The coarse B1 variant (868 cells instead of 14,032): PD (m = 3, tensor
+# correction) against the FE reference. Measured error_u_rel_l2 = 0.0279 on
+# this mesh (0.0149 at 3,496 cells, 0.0135 at 14,032); the bound 0.035 leaves
+# room for round-off-level changes but not for a lost correction (energy
+# correction: 0.14, none: 0.15) or a broken transfer. The FE hole-edge stress
+# converges to 3.36 (3.374 here); the PD one, from node averaging and FE
+# differentiation, is measured 3.51.
+set(b1 ${PROJECT_SOURCE_DIR}/benchmarks/b1_plate_hole_elastic)
+add_test(NAME cli.b1_coarse
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh ${work}/out_b1_coarse
+    "converged==true;error_u_rel_l2<0.035;stress_concentration_fe>3.33;stress_concentration_fe<3.42;stress_concentration_pd>3.3;stress_concentration_pd<3.7;n_cells==868"
+    $<TARGET_FILE:pdfe> ${b1}/b1_locally_refined.prm --set "Mesh/Global refinements=2"
+    --output ${work}/out_b1_coarse)

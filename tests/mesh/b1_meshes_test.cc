@@ -1,4 +1,4 @@
-// The four B1 mesh schemes (benchmarks/b1_plate_hole_elastic/meshes): each scheme's
+// The four B1 mesh schemes (benchmarks/b1_plate_hole_elastic/b1_*.prm): each scene's
 // Mesh subsection builds an all-quad plate 50 x 50 mm with a hole of radius 5 mm,
 // the cell count of the paper's Table 1 within 2 %, and boundary ids 0-4.
 #include <gtest/gtest.h>
@@ -26,14 +26,14 @@ namespace
     return s.str();
   }
 
-  /// Builds the scheme of meshes/<scheme>.prm, checks it and prints its statistics.
+  /// Builds the mesh of the scene b1_<scheme>.prm, checks it and prints its statistics.
   void
   check_scheme(const std::string &scheme, const double paper_cells)
   {
-    const std::string text = read_text(b1_folder + "/meshes/" + scheme + ".prm");
+    const std::string text = read_text(b1_folder + "/b1_" + scheme + ".prm");
     ASSERT_FALSE(text.empty()) << scheme;
     dealii::Triangulation<2> tria;
-    mesh::build(test::parse_mesh(text, b1_folder), tria);
+    mesh::build(test::parse_mesh(text, b1_folder, true), tria);
 
     EXPECT_NEAR(tria.n_active_cells(), paper_cells, 0.02 * paper_cells) << scheme;
     EXPECT_EQ(test::n_invalid_cells(tria), 0u) << scheme;

@@ -14,13 +14,16 @@
 
 namespace pdfe::test
 {
-  /// The Mesh parameters of the scene @p text, read as file "scene.prm" in @p folder.
+  /// The Mesh parameters of the scene @p text, read as file "scene.prm" in @p folder;
+  /// with @p whole_scene the other subsections of a full scene are skipped.
   inline mesh::Parameters
-  parse_mesh(const std::string &text, const std::string &folder = PDFE_TEST_DATA)
+  parse_mesh(const std::string &text,
+             const std::string &folder      = PDFE_TEST_DATA,
+             const bool         whole_scene = false)
   {
     dealii::ParameterHandler prm;
     mesh::Parameters::declare_parameters(prm);
-    prm.parse_input_from_string(text, "", false);
+    prm.parse_input_from_string(text, "", whole_scene);
     scene::EntryOrigins origins;
     origins.index_scene_text(text, "scene.prm");
     scene::Entries   entries(prm, origins);
