@@ -7,6 +7,7 @@
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_in.h>
 #include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/manifold_lib.h>
 
 #include <algorithm>
 #include <array>
@@ -364,6 +365,32 @@ namespace pdfe::mesh
       {cross(bottom, left), cross(bottom, right), cross(top, left), cross(top, right)});
   }
 
+  namespace
+  {
+    /// Puts the faces of each circular boundary on a polar manifold.
+    void
+    attach_circles(const Parameters &p, dealii::Triangulation<2> &tria)
+    {
+      for (unsigned int k = 0; k < p.circular_boundaries.size(); ++k)
+        {
+          const auto [id, centre]                    = p.circular_boundaries[k];
+          const dealii::types::manifold_id manifold  = 100 + k;
+          unsigned int                     n_faces   = 0;
+          for (const auto &cell : tria.active_cell_iterators())
+            for (const auto f : cell->face_indices())
+              if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == id)
+                {
+                  cell->face(f)->set_manifold_id(manifold);
+                  ++n_faces;
+                }
+          if (n_faces == 0)
+            throw InputError(mesh_label(p) + ": Circular boundaries names boundary id " +
+                             std::to_string(id) + ", which the mesh does not have");
+          tria.set_manifold(manifold, dealii::SphericalManifold<2>(centre));
+        }
+    }
+  } // namespace
+
   void
   build(const Parameters &p, dealii::Triangulation<2> &tria)
   {
@@ -381,6 +408,7 @@ namespace pdfe::mesh
           read_mesh_file(p, tria);
           check_quadrilaterals(p, tria);
           dealii::GridTools::scale(p.length_unit, tria);
+          attach_circles(p, tria);
           break;
       }
     check_convex(tria, mesh_label(p), "");

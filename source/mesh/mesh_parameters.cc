@@ -187,6 +187,11 @@ namespace pdfe::mesh
     prm.declare_entry("Length unit", "1", Anything(),
                       "Metres per length unit of the mesh file [m], e.g. 1e-3 for a "
                       "mesh drawn in millimetres. The generators take metres.");
+    prm.declare_entry("Circular boundaries", "", Anything(),
+                      "For a mesh file: boundaries that lie on circles, 'ID: CX, CY' "
+                      "(centre [m], after the length unit), separated by ';', e.g. "
+                      "'4: 0, 0' for the B1 hole. Refined cells (the FE reference) then "
+                      "follow the circle instead of the polygon of the file.");
     prm.declare_entry("Global refinements", "auto", Anything(),
                       "Uniform refinements of the mesh [-]; auto = 4 for the plate with "
                       "hole (10,240 cells for the B1 plate, 14,032 with the default "
@@ -250,6 +255,22 @@ namespace pdfe::mesh
     source = it->second;
 
     parse_file(*this, entries, scene_folder);
+    circular_boundaries.clear();
+    for (const auto &item : scene::split(entries.get("Circular boundaries"), ';'))
+      {
+        if (item.empty())
+          continue;
+        const auto   colon = item.find(':');
+        const auto   xy    = scene::split(colon == std::string::npos ? "" : item.substr(colon + 1), ',');
+        const auto   id    = scene::trim(item.substr(0, colon));
+        double       x = 0, y = 0;
+        if (colon == std::string::npos || id.empty() ||
+            id.find_first_not_of("0123456789") != std::string::npos || id.size() > 4 ||
+            xy.size() != 2 || !scene::parse_double(xy[0], x) || !scene::parse_double(xy[1], y))
+          entries.fail("Circular boundaries", "'" + item + "' is not 'ID: CX, CY'");
+        circular_boundaries.emplace_back(static_cast<dealii::types::boundary_id>(std::stoi(id)),
+                                         dealii::Point<2>(x, y));
+      }
     if (source == Source::file)
       check_mesh_file(*this); // a missing file fails before any work
     global_refinements = entries.get("Global refinements") == "auto" ?

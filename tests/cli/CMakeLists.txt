@@ -62,7 +62,26 @@ add_test(NAME cli.print_parameters
 # differentiation, is measured 3.51.
 set(b1 ${PROJECT_SOURCE_DIR}/benchmarks/b1_plate_hole_elastic)
 add_test(NAME cli.b1_coarse
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh ${work}/out_b1_coarse
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_b1_coarse
     "converged==true;error_u_rel_l2<0.035;stress_concentration_fe>3.33;stress_concentration_fe<3.42;stress_concentration_pd>3.3;stress_concentration_pd<3.7;n_cells==868"
+    "fields.vtu fields.pvd fe_reference.vtu fe_reference.pvd profile_y_max.csv profile_x_min.csv"
     $<TARGET_FILE:pdfe> ${b1}/b1_locally_refined.prm --set "Mesh/Global refinements=2"
     --output ${work}/out_b1_coarse)
+
+# HDF5 + XDMF instead of VTU + PVD
+add_test(NAME cli.hdf5_output
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_hdf5 "converged==true"
+    "fields.h5 fields.xdmf fe_reference.h5 fe_reference.xdmf"
+    $<TARGET_FILE:pdfe> ${small} --set "Output/Format=hdf5" --set "FE reference/Enabled=true"
+    --output ${work}/out_hdf5)
+
+# no convergence within the iteration limit: exit status 1, and still a summary
+add_test(NAME cli.no_convergence_exits_1
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 1 ${work}/out_no_convergence
+    "converged==false;iterations==5" "summary.json"
+    $<TARGET_FILE:pdfe> ${small} --set "Solver/Maximum iterations=5" --output ${work}/out_no_convergence)
+
+# results do not depend on the number of threads: bitwise identical fields
+add_test(NAME cli.same_fields_for_1_and_2_threads
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_fields_for_threads.sh ${work} $<TARGET_FILE:pdfe>
+    ${b1}/b1_irregular_sparse.prm --set "FE reference/Refinements=0" --set "Output/Plots=false")

@@ -92,3 +92,22 @@ TEST(B1Meshes, Oriented)
 {
   check_scheme("oriented", 10371);
 }
+
+TEST(B1Meshes, RefinedIrregularHoleFollowsTheCircle)
+{
+  // Circular boundaries = 4: 0, 0 puts the imported polygonal hole on a circle
+  dealii::Triangulation<2> tria;
+  mesh::build(test::parse_mesh(read_text(b1_folder + "/b1_irregular_sparse.prm"), b1_folder, true),
+              tria);
+  tria.refine_global(1);
+  unsigned int n_new = 0;
+  for (const auto &cell : tria.active_cell_iterators())
+    for (const auto f : cell->face_indices())
+      if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == 4)
+        for (const unsigned int v : {0u, 1u})
+          {
+            EXPECT_NEAR(cell->face(f)->vertex(v).norm(), 0.005, 1e-12);
+            ++n_new;
+          }
+  EXPECT_GT(n_new, 0u);
+}

@@ -49,6 +49,9 @@ namespace pdfe::mesh
     std::string file_format = "auto"; ///< auto | msh | abaqus | ucd | vtk
     double      length_unit = 1;      ///< metres per mesh-file unit
     std::string file_origin;          ///< where the file entry came from, for messages
+    /// file: boundary ids whose faces lie on a circle of the given centre [m];
+    /// refinement (e.g. of the FE reference) then follows the circle
+    std::vector<std::pair<dealii::types::boundary_id, dealii::Point<2>>> circular_boundaries;
 
     unsigned int global_refinements = 4; ///< "auto": 4 for the plate with hole, else 0
     double       random_distortion  = 0; ///< fraction of the shortest adjacent edge

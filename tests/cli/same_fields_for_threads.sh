@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# same_fields_for_threads.sh WORKDIR PDFE SCENE [ARGS...]
+# Runs the scene with 1 and with 2 threads: the field files must be identical.
+set -u
+work=$1 pdfe=$2
+shift 2
+rm -rf "$work/threads1" "$work/threads2"
+"$pdfe" "$@" --threads 1 --output "$work/threads1" > /dev/null || exit 1
+"$pdfe" "$@" --threads 2 --output "$work/threads2" > /dev/null || exit 1
+for f in fields.vtu profile_y_max.csv; do
+  cmp "$work/threads1/$f" "$work/threads2/$f" || { echo "$f differs between 1 and 2 threads"; exit 1; }
+done
+grep -h '"threads"\|"iterations"' "$work/threads1/summary.json" "$work/threads2/summary.json"
