@@ -19,10 +19,14 @@ namespace pdfe::coupling
   {
     /// Writes @p data_out as `stem.vtu` + `stem.pvd`, or `stem.h5` + `stem.xdmf`.
     void
-    write_fields(const dealii::DataOut<2> &data_out, const std::string &folder,
+    write_fields(dealii::DataOut<2> &data_out, const std::string &folder,
                  const std::string &stem, const bool hdf5)
     {
       const std::string base = folder + "/" + stem;
+      // no time stamp: the same run gives the same bytes
+      dealii::DataOutBase::VtkFlags flags;
+      flags.print_date_and_time = false;
+      data_out.set_flags(flags);
       if (!hdf5)
         {
           io::write_atomically(base + ".vtu", [&](std::ostream &out) { data_out.write_vtu(out); });
