@@ -59,4 +59,35 @@ unset multiplot
 GP
 mv "$out/error_vs_m.png.tmp" "$out/error_vs_m.png"
 rm -f "$out"/.err_*.dat
-echo "wrote $md and $out/error_vs_m.png"
+
+# the paper's Fig. 6: displacement along the top and the left edge, locally
+# refined mesh, m = 3, FE against PD with each stiffness correction
+mkdir -p "$out/profiles"
+for corr in none energy tensor; do
+  for edge in y_max x_min; do
+    src=$out/runs/locally_refined_m3_$corr/profile_$edge.csv
+    [ -f "$src" ] && cp "$src" "$out/profiles/locally_refined_m3_${corr}_$edge.csv"
+  done
+done
+p=$out/profiles/locally_refined_m3
+gnuplot <<GP
+set terminal pngcairo size 1200,500 enhanced font 'Sans,11'
+set output '$out/fig6_edge_profiles.png.tmp'
+set datafile separator ','
+set multiplot layout 1,2 title 'B1, locally refined mesh, m = 3: displacement along the edges (rigid motion removed)'
+set grid
+set key bottom center
+set title 'top edge y = 25 mm: u_y'
+set xlabel 'x [mm]'
+set ylabel 'u_y [{/Symbol m}m]'
+plot '${p}_tensor_y_max.csv' using (\$1*1e3):(\$7*1e6) with lines lw 2 title 'FE (Q2)', \
+     for [c in "none energy tensor"] '${p}_'.c.'_y_max.csv' using (\$1*1e3):(\$5*1e6) with linespoints pt 7 ps 0.4 title 'PD, '.c
+set title 'left edge x = -25 mm: u_x'
+set xlabel 'y [mm]'
+set ylabel 'u_x [{/Symbol m}m]'
+plot '${p}_tensor_x_min.csv' using (\$1*1e3):(\$6*1e6) with lines lw 2 title 'FE (Q2)', \
+     for [c in "none energy tensor"] '${p}_'.c.'_x_min.csv' using (\$1*1e3):(\$4*1e6) with linespoints pt 7 ps 0.4 title 'PD, '.c
+unset multiplot
+GP
+mv "$out/fig6_edge_profiles.png.tmp" "$out/fig6_edge_profiles.png"
+echo "wrote $md, $out/error_vs_m.png and $out/fig6_edge_profiles.png"
