@@ -41,19 +41,6 @@ namespace pdfe::mesh
        {"vtk", ".vtk", "VTK",
         [](dealii::GridIn<2> &g, std::istream &in) { g.read_vtk(in); }}}};
 
-    std::string
-    to_text(const double value)
-    {
-      std::ostringstream s;
-      s << value;
-      return s.str();
-    }
-
-    std::string
-    point_text(const dealii::Point<2> &p)
-    {
-      return "(" + to_text(p[0]) + ", " + to_text(p[1]) + ")";
-    }
 
     /// " (from scene.prm:7: Mesh/File)", or nothing for an unknown origin.
     std::string
@@ -182,7 +169,7 @@ namespace pdfe::mesh
                        " cells are inverted or not convex (Jacobian determinant <= 0 "
                        "at a vertex), the first is cell " +
                        std::to_string(first->active_cell_index()) + " at " +
-                       point_text(first->barycenter()) + advice);
+                       scene::point_text(first->barycenter()) + advice);
     }
 
     std::string
@@ -190,7 +177,7 @@ namespace pdfe::mesh
     {
       return (p.distortion_origin.empty() ? std::string("Mesh/Random distortion") :
                                             p.distortion_origin) +
-             " = " + to_text(p.random_distortion);
+             " = " + scene::to_text(p.random_distortion);
     }
 
     /**
@@ -243,8 +230,8 @@ namespace pdfe::mesh
       const auto &b = p.refinement_box;
       return (p.refinement_origin.empty() ? std::string("Mesh/Local refinement/Box") :
                                             p.refinement_origin) +
-             " = " + to_text(b[0]) + ", " + to_text(b[1]) + ", " + to_text(b[2]) + ", " +
-             to_text(b[3]);
+             " = " + scene::to_text(b[0]) + ", " + scene::to_text(b[1]) + ", " + scene::to_text(b[2]) + ", " +
+             scene::to_text(b[3]);
     }
 
     /// Marks the cells in the box larger than @p threshold; returns {in box, marked}.
@@ -288,8 +275,8 @@ namespace pdfe::mesh
                 box_label(p) + ": " +
                 (n_in_box == 0 ?
                    "no cell barycentre lies in the box (the mesh spans " +
-                     point_text(box.get_boundary_points().first) + " to " +
-                     point_text(box.get_boundary_points().second) + " m)" :
+                     scene::point_text(box.get_boundary_points().first) + " to " +
+                     scene::point_text(box.get_boundary_points().second) + " m)" :
                    "all " + std::to_string(n_in_box) +
                      " cells in the box are already smaller than Area fraction x "
                      "the largest cell"));

@@ -21,19 +21,6 @@ namespace pdfe::mesh
     /// The plate with hole's default refinement: the B1 mesh schemes.
     constexpr unsigned int plate_refinements = 4;
 
-    std::string
-    to_text(const double value)
-    {
-      std::ostringstream s;
-      s << value;
-      return s.str();
-    }
-
-    std::string
-    point_text(const dealii::Point<2> &p)
-    {
-      return "(" + to_text(p[0]) + ", " + to_text(p[1]) + ")";
-    }
 
     /// A whole number in [min_value, max_value].
     unsigned int
@@ -70,7 +57,7 @@ namespace pdfe::mesh
       if (!(p.hole_radius < p.half_width))
         entries.fail("Hole radius",
                      "the hole must be smaller than the plate (Half width = " +
-                       to_text(p.half_width) + " m)");
+                       scene::to_text(p.half_width) + " m)");
       if (entries.get("Hole block half width") == "auto")
         p.hole_block_half_width = std::min(2 * p.hole_radius, p.half_width);
       else
@@ -80,7 +67,7 @@ namespace pdfe::mesh
                 p.hole_block_half_width <= p.half_width))
             entries.fail("Hole block half width",
                          "must lie in (Hole radius, Half width] = (" +
-                           to_text(p.hole_radius) + ", " + to_text(p.half_width) + "] m");
+                           scene::to_text(p.hole_radius) + ", " + scene::to_text(p.half_width) + "] m");
         }
       entries.leave_subsection();
     }
@@ -94,7 +81,7 @@ namespace pdfe::mesh
       if (!(p.upper_right[0] > p.lower_left[0] && p.upper_right[1] > p.lower_left[1]))
         entries.fail("Upper right corner", "must lie above and to the right of the "
                                            "Lower left corner " +
-                                             point_text(p.lower_left));
+                                             scene::point_text(p.lower_left));
       const auto pieces = scene::split(entries.get("Subdivisions"), ',');
       if (pieces.size() != 2)
         entries.fail("Subdivisions", "must be two whole numbers NX, NY");

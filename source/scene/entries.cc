@@ -7,6 +7,20 @@
 namespace pdfe::scene
 {
   std::string
+  to_text(const double value)
+  {
+    std::ostringstream s;
+    s << value;
+    return s.str();
+  }
+
+  std::string
+  point_text(const dealii::Point<2> &p)
+  {
+    return "(" + to_text(p[0]) + ", " + to_text(p[1]) + ")";
+  }
+
+  std::string
   trim(const std::string &text)
   {
     const auto first = text.find_first_not_of(" \t\r\n");

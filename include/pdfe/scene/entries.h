@@ -1,6 +1,7 @@
 #pragma once
 
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
 
 #include <map>
 #include <string>
@@ -88,6 +89,14 @@ namespace pdfe::scene
   /// Splits @p text at @p separator and trims white space from each piece.
   std::vector<std::string>
   split(const std::string &text, char separator);
+
+  /// @p value as the shortest text that a stream writes by default.
+  std::string
+  to_text(double value);
+
+  /// "(x, y)".
+  std::string
+  point_text(const dealii::Point<2> &p);
 
   /// @p text without leading and trailing white space.
   std::string
