@@ -55,7 +55,7 @@ target_include_directories(pdfe_core PUBLIC
   ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/coupling/include)
 target_link_libraries(pdfe_core PUBLIC pdfe_dependencies)
 target_compile_options(pdfe_core PUBLIC ${PDFE_WARNINGS}
-  $<$<CONFIG:Release>:-O3> $<$<BOOL:${PDFE_NATIVE}>:-march=native>)
+  -fopenmp-simd -fno-math-errno $<$<CONFIG:Release>:-O3> $<$<BOOL:${PDFE_NATIVE}>:-march=native>)
 target_compile_definitions(pdfe_core PUBLIC
   PDFE_GNUPLOT="${GNUPLOT_EXECUTABLE}"
   PDFE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

@@ -1,1 +1,4 @@
-# Benchmark programs (speed) live here; scenes and results in benchmarks/<name>/.
+# Benchmark programs (speed); scenes, scripts and results live in benchmarks/<name>/.
+add_executable(pdfe_kernel_benchmark ${CMAKE_CURRENT_SOURCE_DIR}/kernel/kernel_benchmark.cc)
+target_link_libraries(pdfe_kernel_benchmark PRIVATE pdfe_core)
+target_precompile_headers(pdfe_kernel_benchmark REUSE_FROM pdfe_core)

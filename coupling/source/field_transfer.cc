@@ -38,20 +38,20 @@ namespace pdfe::coupling
 
   dealii::Vector<double>
   NodeAveraging::average(const std::vector<double> &particle_field,
-                         const std::vector<double> &area) const
+                         const pd::Particles       &particles) const
   {
     const unsigned int                           n_components = fe.n_components();
     dealii::Vector<double>                       sum(dofs.n_dofs()), weight(dofs.n_dofs());
     std::vector<dealii::types::global_dof_index> cell_dofs(fe.n_dofs_per_cell());
     for (const auto &cell : dofs.active_cell_iterators())
       {
-        const unsigned int i = cell->active_cell_index();
+        const unsigned int i = particles.particle_of_cell[cell->active_cell_index()];
         cell->get_dof_indices(cell_dofs);
         for (unsigned int k = 0; k < cell_dofs.size(); ++k)
           {
             const unsigned int c = fe.system_to_component_index(k).first;
-            sum[cell_dofs[k]] += area[i] * particle_field[n_components * i + c];
-            weight[cell_dofs[k]] += area[i];
+            sum[cell_dofs[k]] += particles.area[i] * particle_field[n_components * i + c];
+            weight[cell_dofs[k]] += particles.area[i];
           }
       }
     for (unsigned int d = 0; d < sum.size(); ++d)

@@ -24,13 +24,13 @@ namespace pdfe::coupling
       double     largest_gap  = 0;
       for (const auto &cell : tria.active_cell_iterators())
         {
-          const unsigned int i       = cell->active_cell_index();
+          const unsigned int i       = particles.particle_of_cell[cell->active_cell_index()];
           double             nearest = std::numeric_limits<double>::max();
           for (const auto v : cell->vertex_indices())
             for (const auto &other : vertex_cells[cell->vertex_index(v)])
               if (other != cell)
                 {
-                  const unsigned int j = other->active_cell_index();
+                  const unsigned int j = particles.particle_of_cell[other->active_cell_index()];
                   nearest = std::min(nearest, std::hypot(particles.position[2 * j] - particles.position[2 * i],
                                                          particles.position[2 * j + 1] - particles.position[2 * i + 1]));
                 }
@@ -227,8 +227,8 @@ namespace pdfe::coupling
       {
         vector_averaging      = std::make_unique<NodeAveraging>(tria, 2);
         scalar_averaging      = std::make_unique<NodeAveraging>(tria, 1);
-        pd_nodal_displacement = vector_averaging->average(displacement, particles.area);
-        pd_nodal_damage       = scalar_averaging->average(pd::damage(family, bonds), particles.area);
+        pd_nodal_displacement = vector_averaging->average(displacement, particles);
+        pd_nodal_damage       = scalar_averaging->average(pd::damage(family, bonds), particles);
       }
     if (scene.peridynamics.enabled && scene.fe_reference.enabled)
       {

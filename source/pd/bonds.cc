@@ -60,7 +60,7 @@ namespace pdfe::pd
                 (beta_ij + partial_volume_factor(xi, delta, particles.radius[i])) / 2;
             bonds.length[b]        = xi;
             bonds.damage_weight[b] = beta_ij * particles.volume[j];
-            bonds.stiffness[b] = micromodulus(xi) * beta * particles.volume[j] / xi;
+            bonds.stiffness[b] = static_cast<float>(micromodulus(xi) * beta * particles.volume[j] / xi);
           }
     });
     return bonds;
@@ -85,7 +85,7 @@ namespace pdfe::pd
               const double y0 = x[2 * j] + u[2 * j] - x[2 * i] - u[2 * i];
               const double y1 = x[2 * j + 1] + u[2 * j + 1] - x[2 * i + 1] - u[2 * i + 1];
               const double e  = std::hypot(y0, y1) - bonds.length[b];
-              sum += bonds.intact[b] * bonds.stiffness[b] * e * e;
+              sum += bonds.stiffness[b] * e * e;
             }
           w[i] = sum / 4;
         }
@@ -129,7 +129,7 @@ namespace pdfe::pd
             const double       n[3] = {std::pow((x[2 * j] - x[2 * i]) / l, 2),
                                  std::pow((x[2 * j + 1] - x[2 * i + 1]) / l, 2),
                                  (x[2 * j] - x[2 * i]) * (x[2 * j + 1] - x[2 * i + 1]) / (l * l)};
-            const double w = bonds.intact[b] * bonds.stiffness[b] * l * l;
+            const double w = bonds.stiffness[b] * l * l;
             for (unsigned int p = 0; p < 3; ++p)
               for (unsigned int q = 0; q < 3; ++q)
                 c[p][q] += w * n[p] * n[q];
@@ -152,7 +152,7 @@ namespace pdfe::pd
       {
         bool bonded = false;
         for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1] && !bonded; ++b)
-          bonded = bonds.intact[b] && bonds.stiffness[b] > 0;
+          bonded = bonds.stiffness[b] > 0;
         if (!bonded)
           lonely.push_back(i);
       }

@@ -45,7 +45,7 @@ namespace pdfe::pd
       for (const auto &face : load.boundary.select(tria))
         {
           const auto [normal, length] = face_normal(face);
-          const unsigned int   i      = face.first->active_cell_index();
+          const unsigned int   i      = particles.particle_of_cell[face.first->active_cell_index()];
           const dealii::Tensor<1, 2> t = load.traction(normal);
           for (unsigned int c = 0; c < 2; ++c)
             b[2 * i + c] += t[c] * length * particles.thickness / particles.volume[i];
@@ -67,7 +67,7 @@ namespace pdfe::pd
         const auto          faces = loads[l].boundary.select(tria);
         std::vector<bool>   in_layer(particles.size(), false);
         for (const auto &[cell, f] : faces)
-          in_layer[cell->active_cell_index()] = true;
+          in_layer[particles.particle_of_cell[cell->active_cell_index()]] = true;
         if (layer_depth > 0)
           for (unsigned int i = 0; i < particles.size(); ++i)
             {

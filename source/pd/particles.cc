@@ -2,6 +2,8 @@
 #include <pdfe/pd/particles.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <limits>
 #include <cmath>
 
 namespace pdfe::pd
@@ -18,57 +20,112 @@ namespace pdfe::pd
     return std::sqrt(max_area() / M_PI);
   }
 
+  std::vector<unsigned int>
+  hilbert_order(const std::vector<double> &points)
+  {
+    const std::size_t n = points.size() / 2;
+    double            low[2]  = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
+    double            high[2] = {-low[0], -low[1]};
+    for (std::size_t i = 0; i < n; ++i)
+      for (unsigned int d = 0; d < 2; ++d)
+        {
+          low[d]  = std::min(low[d], points[2 * i + d]);
+          high[d] = std::max(high[d], points[2 * i + d]);
+        }
+    const double side = std::max({high[0] - low[0], high[1] - low[1], 1e-300});
+    constexpr std::uint32_t cells = 1u << 16;  // a 65536 x 65536 grid
+    std::vector<std::pair<std::uint64_t, unsigned int>> keys(n);
+    for (std::size_t i = 0; i < n; ++i)
+      {
+        std::uint32_t x = std::min<std::uint32_t>(cells - 1, (points[2 * i] - low[0]) / side * cells);
+        std::uint32_t y = std::min<std::uint32_t>(cells - 1, (points[2 * i + 1] - low[1]) / side * cells);
+        // the classic xy -> distance along the curve (Hilbert 1891; "xy2d")
+        std::uint64_t d = 0;
+        for (std::uint32_t s = cells / 2; s > 0; s /= 2)
+          {
+            const std::uint32_t rx = (x & s) > 0, ry = (y & s) > 0;
+            d += static_cast<std::uint64_t>(s) * s * ((3 * rx) ^ ry);
+            if (ry == 0)
+              {
+                if (rx == 1)
+                  {
+                    x = cells - 1 - x;
+                    y = cells - 1 - y;
+                  }
+                std::swap(x, y);
+              }
+          }
+        keys[i] = {d, static_cast<unsigned int>(i)};
+      }
+    std::sort(keys.begin(), keys.end());
+    std::vector<unsigned int> order(n);
+    for (std::size_t k = 0; k < n; ++k)
+      order[k] = keys[k].second;
+    return order;
+  }
+
   Particles
   make_particles(const dealii::Triangulation<2> &tria, const double thickness)
   {
-    Particles          p;
-    const unsigned int n = tria.n_active_cells();
-    p.thickness          = thickness;
-    p.position.resize(2 * n);
-    p.area.resize(n);
-    p.volume.resize(n);
-    p.radius.resize(n);
+    const unsigned int  n = tria.n_active_cells();
+    std::vector<double> centroid(2 * n);
     for (const auto &cell : tria.active_cell_iterators())
       {
         // the area centroid, not the vertex average cell->center(): the two
         // differ on distorted quads (SPEC §1)
-        const unsigned int     i = cell->active_cell_index();
         const dealii::Point<2> c = cell->barycenter();
-        p.position[2 * i]        = c[0];
-        p.position[2 * i + 1]    = c[1];
-        p.area[i]                = cell->measure();
-        p.volume[i]              = p.area[i] * thickness;
-        p.radius[i]              = std::sqrt(p.area[i] / M_PI);
+        centroid[2 * cell->active_cell_index()]     = c[0];
+        centroid[2 * cell->active_cell_index() + 1] = c[1];
+      }
+    Particles p;
+    p.thickness = thickness;
+    p.cell      = hilbert_order(centroid);
+    p.particle_of_cell.resize(n);
+    p.position.resize(2 * n);
+    p.area.resize(n);
+    p.volume.resize(n);
+    p.radius.resize(n);
+    for (unsigned int i = 0; i < n; ++i)
+      p.particle_of_cell[p.cell[i]] = i;
+    for (const auto &cell : tria.active_cell_iterators())
+      {
+        const unsigned int i  = p.particle_of_cell[cell->active_cell_index()];
+        p.position[2 * i]     = centroid[2 * cell->active_cell_index()];
+        p.position[2 * i + 1] = centroid[2 * cell->active_cell_index() + 1];
+        p.area[i]             = cell->measure();
+        p.volume[i]           = p.area[i] * thickness;
+        p.radius[i]           = std::sqrt(p.area[i] / M_PI);
       }
     return p;
   }
+
+  RigidModes::RigidModes(const Particles &particles)
+    : position(particles.position)
+    , volume(particles.volume)
+  {
+    const std::size_t n = particles.size();
+    const auto        m = parallel::sum<3>(n, [&](const std::size_t i, std::array<double, 3> &s) {
+      s[0] += volume[i];
+      s[1] += volume[i] * position[2 * i];
+      s[2] += volume[i] * position[2 * i + 1];
+    });
+    total_volume = m[0];
+    centre[0]    = m[1] / m[0];
+    centre[1]    = m[2] / m[0];
+    polar_moment = parallel::sum<1>(n, [&](const std::size_t i, std::array<double, 1> &s) {
+      const double rx = position[2 * i] - centre[0], ry = position[2 * i + 1] - centre[1];
+      s[0] += volume[i] * (rx * rx + ry * ry);
+    })[0];
+  }
+
   RigidMotion
   rigid_motion(const Particles &particles, const std::vector<double> &field)
   {
-    const auto       &x = particles.position;
-    const auto       &v = particles.volume;
-    const std::size_t n = particles.size();
-    const auto m = parallel::sum<5>(n, [&](const std::size_t i, std::array<double, 5> &s) {
-      s[0] += v[i];
-      s[1] += v[i] * x[2 * i];
-      s[2] += v[i] * x[2 * i + 1];
-      s[3] += v[i] * field[2 * i];
-      s[4] += v[i] * field[2 * i + 1];
+    const RigidModes modes(particles);
+    const auto sums = parallel::sum<3>(particles.size(), [&](const std::size_t i, std::array<double, 3> &s) {
+      modes.add_moments(i, field[2 * i], field[2 * i + 1], s.data());
     });
-    RigidMotion motion;
-    motion.centre[0]      = m[1] / m[0];
-    motion.centre[1]      = m[2] / m[0];
-    motion.translation[0] = m[3] / m[0];
-    motion.translation[1] = m[4] / m[0];
-    // with the centroid as centre, rotation and translation decouple
-    const auto r = parallel::sum<2>(n, [&](const std::size_t i, std::array<double, 2> &s) {
-      const double rx = x[2 * i] - motion.centre[0], ry = x[2 * i + 1] - motion.centre[1];
-      s[0] += v[i] * (rx * (field[2 * i + 1] - motion.translation[1]) -
-                      ry * (field[2 * i] - motion.translation[0]));
-      s[1] += v[i] * (rx * rx + ry * ry);
-    });
-    motion.rotation = r[0] / r[1];
-    return motion;
+    return modes.motion(sums.data());
   }
 
   void

@@ -258,7 +258,7 @@ namespace pdfe::pd
     for (std::size_t b = 0; b < factor.size(); ++b)
       if (bonds.stiffness[b] > 0)
         {
-          bonds.stiffness[b] *= factor[b];
+          bonds.stiffness[b] = static_cast<float>(bonds.stiffness[b] * factor[b]);
           report.min_factor = std::min(report.min_factor, factor[b]);
           report.max_factor = std::max(report.max_factor, factor[b]);
         }

@@ -1,6 +1,5 @@
 #include <pdfe/base/exceptions.h>
 #include <pdfe/base/parallel.h>
-#include <pdfe/pd/force.h>
 #include <pdfe/solvers/adr.h>
 
 #include <chrono>
@@ -57,6 +56,7 @@ namespace pdfe::solvers
     , bonds(bonds_)
     , parameters(parameters_)
     , lambda(particles_.size())
+    , kernel(family_, bonds_)
   {
     const unsigned int n = particles.size();
     if (parameters.density == FictitiousDensity::paper)
@@ -80,7 +80,7 @@ namespace pdfe::solvers
               const unsigned int j  = family.neighbours[b];
               const double       ex = std::abs(x[2 * j] - x[2 * i]) / bonds.length[b];
               const double       ey = std::abs(x[2 * j + 1] - x[2 * i + 1]) / bonds.length[b];
-              const double       k  = bonds.intact[b] * bonds.stiffness[b];
+              const double       k  = bonds.stiffness[b];
               row[0] += 2 * k * ex * (ex + ey);
               row[1] += 2 * k * ey * (ex + ey);
             }
@@ -102,10 +102,10 @@ namespace pdfe::solvers
                    std::vector<double>       &u,
                    std::ostream              *log) const
   {
-    const auto         start = std::chrono::steady_clock::now();
-    const std::size_t  n     = particles.size();
-    const std::size_t  n_dofs = 2 * n;
-    const auto        &x     = particles.position;
+    const auto        start  = std::chrono::steady_clock::now();
+    const std::size_t n      = particles.size();
+    const std::size_t n_dofs = 2 * n;
+    const auto       &x      = particles.position;
 
     std::vector<std::uint8_t> is_free(n_dofs, 1);
     for (std::size_t k = 0; k < fixed.dofs.size(); ++k)
@@ -116,42 +116,47 @@ namespace pdfe::solvers
     std::vector<double> p(n_dofs), v(n_dofs, 0.), f(n_dofs), f_old(n_dofs);
     for (std::size_t d = 0; d < n_dofs; ++d)
       p[d] = x[d] + u[d];
+    const pd::RigidModes modes(particles);
 
     Result       result;
     const double target = parameters.tolerance;
     for (unsigned int it = 0;; ++it)
       {
         // F = internal + body force density
-        parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
-          pd::internal_force(family, bonds, p.data(), f.data(), begin, end);
-          for (std::size_t d = 2 * begin; d < 2 * end; ++d)
-            f[d] += body_force[d];
-        });
+        kernel.compute(p, body_force, f);
         result.bond_evaluations += static_cast<double>(family.n_entries());
         // Without supports, the part of F along the rigid modes is the
         // reaction of the gauge (u and v without rigid motion): the discrete
         // load's small imbalance, or the net force of non-symmetric bonds.
         // Equilibrium is reached when the rest vanishes.
+        pd::RigidMotion reaction;
         if (remove_rigid_modes)
-          pd::remove_rigid_motion(particles, f);
+          {
+            const auto m = parallel::sum<3>(n, [&](const std::size_t i, std::array<double, 3> &acc) {
+              modes.add_moments(i, f[2 * i], f[2 * i + 1], acc.data());
+            });
+            reaction = modes.motion(m.data());
+          }
 
         // ||F||^2 (free), ||b||^2 (free), ||reaction||^2 (fixed), U^T K U, U^T U
-        const auto s = parallel::sum<5>(n_dofs, [&](const std::size_t d, std::array<double, 5> &acc) {
-          const double total = f[d];
-          if (!is_free[d])
+        const auto s = parallel::sum<5>(n, [&](const std::size_t i, std::array<double, 5> &acc) {
+          for (std::size_t d = 2 * i; d < 2 * i + 2; ++d)
             {
-              acc[2] += total * total;
-              return;
+              if (remove_rigid_modes)
+                f[d] -= reaction(x[2 * i], x[2 * i + 1], d - 2 * i);
+              const double total = f[d];
+              if (!is_free[d])
+                {
+                  acc[2] += total * total;
+                  continue;
+                }
+              acc[0] += total * total;
+              acc[1] += body_force[d] * body_force[d];
+              const double lv = lambda[i] * v[d];
+              if (it > 0 && lv != 0)
+                acc[3] += u[d] * (-(total - f_old[d]) / lv) * u[d];
+              acc[4] += u[d] * u[d];
             }
-          acc[0] += total * total;
-          acc[1] += body_force[d] * body_force[d];
-          const double lv = lambda[d / 2] * v[d];
-          if (it > 0 && lv != 0)
-            {
-              const double k = -(total - f_old[d]) / lv;
-              acc[3] += u[d] * k * u[d];
-            }
-          acc[4] += u[d] * u[d];
         });
         const double residual_norm = std::sqrt(s[0]);
         result.reference           = std::max(std::sqrt(s[1]), std::sqrt(s[2]));
@@ -193,26 +198,35 @@ namespace pdfe::solvers
         if (it > 0 && s[3] > 0 && s[4] > 0)
           c = std::min(2 * std::sqrt(s[3] / s[4]), 1.999);
 
-        parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
-          for (std::size_t d = 2 * begin; d < 2 * end; ++d)
+        // (23) at the start, (21) after, then (22); with the rigid moments of u and v
+        const auto m = parallel::sum<6>(n, [&](const std::size_t i, std::array<double, 6> &acc) {
+          const double l = lambda[i];
+          for (std::size_t d = 2 * i; d < 2 * i + 2; ++d)
             {
               const double total = is_free[d] ? f[d] : 0.;
-              const double l     = lambda[d / 2];
-              // (23) at the start, (21) after
-              v[d] = it == 0 ? total / (2 * l) :
-                               ((2 - c) * v[d] + 2 * total / l) / (2 + c);
-              u[d] += v[d];  // (22)
+              v[d]     = it == 0 ? total / (2 * l) : ((2 - c) * v[d] + 2 * total / l) / (2 + c);
+              u[d]    += v[d];
               f_old[d] = total;
             }
+          if (remove_rigid_modes)
+            {
+              modes.add_moments(i, u[2 * i], u[2 * i + 1], acc.data());
+              modes.add_moments(i, v[2 * i], v[2 * i + 1], acc.data() + 3);
+            }
         });
-        if (remove_rigid_modes)
-          {
-            pd::remove_rigid_motion(particles, u);
-            pd::remove_rigid_motion(particles, v);
-          }
-        parallel::for_each_range(n_dofs, [&](const std::size_t begin, const std::size_t end) {
-          for (std::size_t d = begin; d < end; ++d)
-            p[d] = x[d] + u[d];
+        const pd::RigidMotion drift_u = modes.motion(m.data()), drift_v = modes.motion(m.data() + 3);
+        parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
+          for (std::size_t i = begin; i < end; ++i)
+            for (unsigned int c2 = 0; c2 < 2; ++c2)
+              {
+                const std::size_t d = 2 * i + c2;
+                if (remove_rigid_modes)
+                  {
+                    u[d] -= drift_u(x[2 * i], x[2 * i + 1], c2);
+                    v[d] -= drift_v(x[2 * i], x[2 * i + 1], c2);
+                  }
+                p[d] = x[d] + u[d];
+              }
         });
       }
     result.seconds =

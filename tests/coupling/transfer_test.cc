@@ -59,7 +59,7 @@ TEST(Transfer, RoundTripOfLinearFieldIsExactAtInteriorNodes)
   // PD -> FE: interior vertices are exact; a boundary vertex averages the
   // barycentres on one side only, which is the field half a cell inwards
   const coupling::NodeAveraging averaging(tria, 2);
-  const auto                    nodal = averaging.average(at_particles, particles.area);
+  const auto                    nodal = averaging.average(at_particles, particles);
   unsigned int                  n_interior = 0, n_boundary = 0;
   for (const auto &cell : averaging.dof_handler().active_cell_iterators())
     for (const unsigned int v : cell->vertex_indices())
@@ -97,7 +97,7 @@ TEST(Transfer, AveragingOfConstantIsExactOnDistortedRefinedMesh)
   const pd::Particles           particles = pd::make_particles(tria, 1e-3);
   const coupling::NodeAveraging averaging(tria, 1);
   const std::vector<double>     constant(particles.size(), 0.37);
-  const auto                    nodal = averaging.average(constant, particles.area);
+  const auto                    nodal = averaging.average(constant, particles);
   for (unsigned int d = 0; d < nodal.size(); ++d)
     EXPECT_NEAR(nodal[d], 0.37, 1e-15) << "dof " << d;
 }

@@ -4,6 +4,8 @@
 #include <pdfe/pd/stiffness_correction.h>
 #include <pdfe/pd/force.h>
 
+#include <deal.II/grid/grid_tools.h>
+
 #include <deal.II/base/quadrature_lib.h>
 
 #include <gtest/gtest.h>
@@ -37,15 +39,39 @@ TEST(Bond, TwoParticleForceMatchesHandFormula)
   // (8) and (14): |xi| <= delta - R_j, so beta = 1
   const double c_xi  = 315 * E / (8 * M_PI * p.thickness * std::pow(delta, 3)) *
                       std::pow(1 - std::pow(xi / delta, 2), 2);
-  const double expected_on_0 = c_xi * s * p.volume[1];  // along y / |y|
-  double       current[4] = {u[0], u[1], 0.003 + u[2], 0.004 + u[3]};
-  double       f[4];
-  pd::internal_force(family, bonds, current, f, 0, 2);
-  EXPECT_NEAR(f[0], expected_on_0 * y[0] / l, 1e-12 * std::abs(expected_on_0));
-  EXPECT_NEAR(f[1], expected_on_0 * y[1] / l, 1e-12 * std::abs(expected_on_0));
+  // the stored stiffness c V_j / |xi| is kept in single precision
+  EXPECT_NEAR(bonds.stiffness[0], c_xi * p.volume[1] / xi, 1e-7 * c_xi * p.volume[1] / xi);
+  EXPECT_NEAR(bonds.stiffness[1], c_xi * p.volume[0] / xi, 1e-7 * c_xi * p.volume[0] / xi);
+  // (7): f = c s V_j along y / |y|, with the stored stiffness
+  const double expected_on_0 = bonds.stiffness[0] * xi * s;
+  const std::vector<double> current = {u[0], u[1], 0.003 + u[2], 0.004 + u[3]};
+  std::vector<double>       f(4);
+  pd::ForceKernel(family, bonds).compute(current, std::vector<double>(4, 0.), f);
+  EXPECT_NEAR(f[0], expected_on_0 * y[0] / l, 1e-10 * std::abs(expected_on_0));
+  EXPECT_NEAR(f[1], expected_on_0 * y[1] / l, 1e-10 * std::abs(expected_on_0));
   // the reaction on particle 1 carries V_0 instead of V_1
-  EXPECT_NEAR(f[2], -f[0] * p.volume[0] / p.volume[1], 1e-12 * std::abs(f[0]));
-  EXPECT_NEAR(f[3], -f[1] * p.volume[0] / p.volume[1], 1e-12 * std::abs(f[1]));
+  const double expected_on_1 = -bonds.stiffness[1] * xi * s;
+  EXPECT_NEAR(f[2], expected_on_1 * y[0] / l, 1e-10 * std::abs(expected_on_1));
+  EXPECT_NEAR(f[3], expected_on_1 * y[1] / l, 1e-10 * std::abs(expected_on_1));
+}
+
+TEST(Bond, ReferenceStateIsForceFree)
+{
+  dealii::Triangulation<2> tria;
+  test::uniform_grid(tria, 20, 20, 1e-3);
+  dealii::GridTools::distort_random(0.3, tria, true, 3);
+  const pd::Particles    p     = pd::make_particles(tria, 1e-3);
+  const double           delta = 4 * p.reference_spacing();
+  const pd::Family       family = pd::build_family(p, delta);
+  const pd::Micromodulus c(pd::MicromodulusKind::huang, 30e9, 1e-3, delta);
+  const pd::Bonds        bonds = pd::make_bonds(p, family, c, pd::PartialVolume::paper);
+  std::vector<double>    f(2 * p.size());
+  pd::ForceKernel(family, bonds).compute(p.position, std::vector<double>(2 * p.size(), 0.), f);
+  // one bond's force density at a stretch of 1e-3 is c0 V 1e-3 (7); at rest
+  // only round-off remains
+  const double scale = c.peak() * p.volume[0] * 1e-3;
+  for (const double fi : f)
+    EXPECT_LT(std::abs(fi), 1e-9 * scale);
 }
 
 TEST(Bond, PartialVolumeLimits)
@@ -154,9 +180,10 @@ TEST(Bond, EnergyCorrectionGivesContinuumEnergy)
   const auto energy = pd::StiffnessCorrection::energy;
   for (const double m : {2., 3., 5.})
     {
-      // exact under the calibration strains, on an interior particle
-      EXPECT_NEAR(energy_ratio(m, energy, 1e-3, 0), 1.0, 1e-9) << "m = " << m;
-      EXPECT_NEAR(energy_ratio(m, energy, 0, 1e-3), 1.0, 1e-9) << "m = " << m;
+      // exact under the calibration strains, on an interior particle, up to
+      // the single-precision storage of the stiffness (6e-8 per bond)
+      EXPECT_NEAR(energy_ratio(m, energy, 1e-3, 0), 1.0, 1e-7) << "m = " << m;
+      EXPECT_NEAR(energy_ratio(m, energy, 0, 1e-3), 1.0, 1e-7) << "m = " << m;
       // isotropic strain is not a calibration state: the square lattice's
       // effective Poisson ratio stays low (printed, for the record)
       std::cout << "m = " << m << ": energy-corrected W_PD/W under isotropic strain = "

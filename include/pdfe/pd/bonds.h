@@ -42,17 +42,29 @@ namespace pdfe::pd
 
   /**
    * Per-bond constants, aligned with Family::neighbours. The force density on
-   * i from an intact bond (i, j) is (7), (13)
+   * i from bond (i, j) is (7), (13)
    *   f_ij = stiffness_ij (|y| - |xi|) / |y| y,   y = x_j + u_j - x_i - u_i,
-   * with stiffness_ij = c(|xi|) g_ij Vc_ij / |xi| (g_ij: energy correction).
+   * with stiffness_ij = mu_ij c(|xi|) g_ij Vc_ij / |xi| (g_ij: stiffness
+   * correction): 0 once the bond is broken. The force kernel reads 16 bytes per
+   * bond: the neighbour index, the length in double precision (so that the
+   * reference state is exactly force-free) and the stiffness in single
+   * precision (a relative change of the modulus below 6e-8).
    */
   struct Bonds
   {
     std::vector<double>       length;         ///< |xi_ij| [m]
-    std::vector<double>       stiffness;      ///< c g Vc / |xi| [N/m^4]
+    std::vector<float>        stiffness;      ///< mu c g Vc / |xi| [N/m^4]
     std::vector<double>       damage_weight;  ///< beta_ij V_j, the weight in (16) [m^3]
     std::vector<std::uint8_t> intact;         ///< mu_ij: 1 intact, 0 broken for ever
   };
+
+  /// Breaks bond @p b for ever: mu = 0, no stiffness.
+  inline void
+  break_bond(Bonds &bonds, const std::size_t b)
+  {
+    bonds.intact[b]    = 0;
+    bonds.stiffness[b] = 0;
+  }
 
   /// Bond constants without energy correction.
   Bonds

@@ -4,44 +4,85 @@
 #include <pdfe/pd/family.h>
 
 #include <cstddef>
+#include <vector>
 
 namespace pdfe::pd
 {
   /**
-   * The internal force density (13) of particles [begin, end):
-   *   force_i = sum_j mu_ij stiffness_ij (|y| - |xi|) / |y| y,  y = p_j - p_i,
-   * with @p current the current positions p = x + u (2 per particle).
-   * Overwrites force[2i], force[2i+1]. Each particle sums its own row in
-   * family order, so the result does not depend on how rows are split.
+   * The internal force density (13) in a layout made for it:
+   *   force_i = b_i + sum_j stiffness_ij (1 - |xi_ij| / |y|) y,  y = p_j - p_i,
+   * with p = x + u the current positions.
+   *
+   * The bonds are stored in slices of 8 consecutive particles ("SELL-8"):
+   * within a slice, bond k of all 8 particles lies side by side, so that one
+   * SIMD instruction treats 8 particles at once and each lane sums its own
+   * row in family order; short rows are padded with weightless bonds. Per
+   * stored bond the kernel reads 16 bytes: the neighbour (4), |xi| in double
+   * precision (8; the reference state stays force-free) and the stiffness in
+   * single precision (4). With AVX-512, 1/|y| is the hardware estimate
+   * refined by two Newton steps; elsewhere a plain loop the compiler
+   * vectorises. Either way every particle's sum has a fixed order, so the
+   * result does not depend on how slices are split among threads.
+   *
+   * The layout holds its own copy of the stiffnesses: after changing
+   * Bonds::stiffness (breaking a bond), call update().
    */
-  inline void
-  internal_force(const Family      &family,
-                 const Bonds       &bonds,
-                 const double      *current,
-                 double            *force,
-                 const std::size_t  begin,
-                 const std::size_t  end)
+  class ForceKernel
   {
-    const unsigned int *neighbour = family.neighbours.data();
-    const double       *length    = bonds.length.data();
-    const double       *stiffness = bonds.stiffness.data();
-    const std::uint8_t *intact    = bonds.intact.data();
-    for (std::size_t i = begin; i < end; ++i)
-      {
-        const double xi0 = current[2 * i], xi1 = current[2 * i + 1];
-        double       f0 = 0, f1 = 0;
-        for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
-          {
-            const unsigned int j  = neighbour[b];
-            const double       y0 = current[2 * j] - xi0;
-            const double       y1 = current[2 * j + 1] - xi1;
-            const double       l  = std::sqrt(y0 * y0 + y1 * y1);
-            const double       k  = intact[b] * stiffness[b] * (1 - length[b] / l);
-            f0 += k * y0;
-            f1 += k * y1;
-          }
-        force[2 * i]     = f0;
-        force[2 * i + 1] = f1;
-      }
-  }
+  public:
+    static constexpr unsigned int lanes = 8;
+
+    ForceKernel(const Family &family, const Bonds &bonds);
+
+    /// Number of slices of 8 particles (the last may be partial).
+    std::size_t
+    n_slices() const
+    {
+      return slice_offsets.size() - 1;
+    }
+
+    /// Stored bonds, padding included.
+    std::size_t
+    n_stored() const
+    {
+      return neighbour.size();
+    }
+
+    /// Bytes the force kernel reads per stored bond.
+    static constexpr std::size_t bytes_per_bond =
+      sizeof(unsigned int) + sizeof(double) + sizeof(float);
+
+    /**
+     * force[2i..2i+1] = body_force[2i..2i+1] + internal force density, for the
+     * particles of slices [slice_begin, slice_end). @p current: p = x + u.
+     */
+    void
+    compute(const double *current,
+            const double *body_force,
+            double       *force,
+            std::size_t   slice_begin,
+            std::size_t   slice_end) const;
+
+    /// The whole force, in parallel over slices.
+    void
+    compute(const std::vector<double> &current,
+            const std::vector<double> &body_force,
+            std::vector<double>       &force) const;
+
+    /// Copies the stiffness of family entry @p b from @p bonds.
+    void
+    update(const Bonds &bonds, std::size_t b)
+    {
+      stiffness[position[b]] = bonds.stiffness[b];
+    }
+
+  private:
+    std::size_t               n_particles;
+    std::vector<std::size_t>  slice_offsets;  ///< first stored bond of each slice
+    std::vector<unsigned int> width;          ///< bonds per lane in each slice
+    std::vector<unsigned int> neighbour;
+    std::vector<double>       length;
+    std::vector<float>        stiffness;
+    std::vector<unsigned int> position;  ///< stored place of each family entry
+  };
 } // namespace pdfe::pd

@@ -2,6 +2,7 @@
 
 #include <pdfe/pd/bonds.h>
 #include <pdfe/pd/family.h>
+#include <pdfe/pd/force.h>
 #include <pdfe/pd/particles.h>
 #include <pdfe/scene/entries.h>
 
@@ -101,6 +102,7 @@ namespace pdfe::solvers
     const pd::Bonds     &bonds;
     const Parameters     parameters;
     std::vector<double>  lambda;
+    const pd::ForceKernel kernel;
   };
 
 } // namespace pdfe::solvers

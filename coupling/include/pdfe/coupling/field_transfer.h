@@ -39,12 +39,11 @@ namespace pdfe::coupling
     NodeAveraging(const dealii::Triangulation<2> &tria, unsigned int n_components);
 
     /**
-     * The nodal field of @p particle_field (n_components values per particle,
-     * particle i = active cell i) with weights @p area.
+     * The nodal field of @p particle_field (n_components values per particle
+     * of @p particles), weighted by the particles' areas.
      */
     dealii::Vector<double>
-    average(const std::vector<double> &particle_field,
-            const std::vector<double> &area) const;
+    average(const std::vector<double> &particle_field, const pd::Particles &particles) const;
 
     const dealii::DoFHandler<2> &
     dof_handler() const
