@@ -117,6 +117,13 @@ namespace pdfe::solvers
     for (std::size_t d = 0; d < n_dofs; ++d)
       p[d] = x[d] + u[d];
     const pd::RigidModes modes(particles);
+    std::vector<double>  inverse_lambda(n);
+    for (std::size_t i = 0; i < n; ++i)
+      inverse_lambda[i] = 1 / lambda[i];
+    // ||F_ext||^2 over the free degrees of freedom does not change
+    const double body_force_norm = std::sqrt(parallel::sum<1>(n_dofs, [&](const std::size_t d, std::array<double, 1> &acc) {
+      acc[0] += is_free[d] * body_force[d] * body_force[d];
+    })[0]);
 
     Result       result;
     const double target = parameters.tolerance;
@@ -138,8 +145,8 @@ namespace pdfe::solvers
             reaction = modes.motion(m.data());
           }
 
-        // ||F||^2 (free), ||b||^2 (free), ||reaction||^2 (fixed), U^T K U, U^T U
-        const auto s = parallel::sum<5>(n, [&](const std::size_t i, std::array<double, 5> &acc) {
+        // ||F||^2 (free), ||reaction||^2 (fixed), U^T K U, U^T U
+        const auto s = parallel::sum<4>(n, [&](const std::size_t i, std::array<double, 4> &acc) {
           for (std::size_t d = 2 * i; d < 2 * i + 2; ++d)
             {
               if (remove_rigid_modes)
@@ -147,19 +154,18 @@ namespace pdfe::solvers
               const double total = f[d];
               if (!is_free[d])
                 {
-                  acc[2] += total * total;
+                  acc[1] += total * total;
                   continue;
                 }
               acc[0] += total * total;
-              acc[1] += body_force[d] * body_force[d];
-              const double lv = lambda[i] * v[d];
-              if (it > 0 && lv != 0)
-                acc[3] += u[d] * (-(total - f_old[d]) / lv) * u[d];
-              acc[4] += u[d] * u[d];
+              // (20): K_ii = -(F^n - F^(n-1)) / (lambda v^(n-1/2)), skipped where v = 0
+              if (it > 0 && v[d] != 0)
+                acc[2] += u[d] * u[d] * (f_old[d] - total) * inverse_lambda[i] / v[d];
+              acc[3] += u[d] * u[d];
             }
         });
         const double residual_norm = std::sqrt(s[0]);
-        result.reference           = std::max(std::sqrt(s[1]), std::sqrt(s[2]));
+        result.reference           = std::max(body_force_norm, std::sqrt(s[1]));
         result.residual = result.reference > 0 ? residual_norm / result.reference :
                                                  residual_norm;
         result.iterations = it;
@@ -195,16 +201,17 @@ namespace pdfe::solvers
 
         // damping (18): c = 2 sqrt(U^T K U / U^T U), 0 when not positive, below critical
         double c = 0;
-        if (it > 0 && s[3] > 0 && s[4] > 0)
-          c = std::min(2 * std::sqrt(s[3] / s[4]), 1.999);
+        if (it > 0 && s[2] > 0 && s[3] > 0)
+          c = std::min(2 * std::sqrt(s[2] / s[3]), 1.999);
+        const double keep = (2 - c) / (2 + c), push = 2 / (2 + c);
 
         // (23) at the start, (21) after, then (22); with the rigid moments of u and v
         const auto m = parallel::sum<6>(n, [&](const std::size_t i, std::array<double, 6> &acc) {
-          const double l = lambda[i];
+          const double inverse_l = inverse_lambda[i];
           for (std::size_t d = 2 * i; d < 2 * i + 2; ++d)
             {
               const double total = is_free[d] ? f[d] : 0.;
-              v[d]     = it == 0 ? total / (2 * l) : ((2 - c) * v[d] + 2 * total / l) / (2 + c);
+              v[d] = it == 0 ? 0.5 * total * inverse_l : keep * v[d] + push * total * inverse_l;
               u[d]    += v[d];
               f_old[d] = total;
             }
