@@ -15,29 +15,6 @@ namespace pdfe::coupling
 {
   namespace
   {
-    /// The smallest horizon factor m at which every particle has a neighbour
-    /// inside its horizon (nearest particle among the cells sharing a vertex).
-    double
-    horizon_factor_for_bonds(const dealii::Triangulation<2> &tria, const pd::Particles &particles)
-    {
-      const auto vertex_cells = dealii::GridTools::vertex_to_cell_map(tria);
-      double     largest_gap  = 0;
-      for (const auto &cell : tria.active_cell_iterators())
-        {
-          const unsigned int i       = particles.particle_of_cell[cell->active_cell_index()];
-          double             nearest = std::numeric_limits<double>::max();
-          for (const auto v : cell->vertex_indices())
-            for (const auto &other : vertex_cells[cell->vertex_index(v)])
-              if (other != cell)
-                {
-                  const unsigned int j = particles.particle_of_cell[other->active_cell_index()];
-                  nearest = std::min(nearest, std::hypot(particles.position[2 * j] - particles.position[2 * i],
-                                                         particles.position[2 * j + 1] - particles.position[2 * i + 1]));
-                }
-          largest_gap = std::max(largest_gap, nearest);
-        }
-      return largest_gap / particles.reference_spacing();
-    }
   } // namespace
 
   Simulation::Simulation(const scene::Scene &scene_, std::ostream &log_)
@@ -114,72 +91,13 @@ namespace pdfe::coupling
   Simulation::setup_peridynamics()
   {
     dealii::TimerOutput::Scope t(timer, "PD set-up");
-    const auto                &prm = scene.peridynamics;
-    particles                      = pd::make_particles(tria, scene.material.thickness);
-    const double dx_r              = particles.reference_spacing();
-    const double delta             = prm.horizon_for(dx_r);
-    family                         = pd::build_family(particles, delta);
-    const pd::Micromodulus micromodulus(prm.micromodulus, scene.material.youngs_modulus,
-                                        scene.material.thickness, delta);
-    peak_micromodulus = micromodulus.peak();
-    bonds             = pd::make_bonds(particles, family, micromodulus, prm.partial_volume);
-
-    const auto lonely = pd::particles_without_bonds(family, bonds);
-    if (!lonely.empty())
-      {
-        std::ostringstream message;
-        const unsigned int i = lonely.front();
-        message << prm.horizon_origin << ": the horizon " << delta << " m (m = " << delta / dx_r
-                << ") leaves " << lonely.size() << " of " << particles.size()
-                << " particles without a bond (the first: particle " << i << " at ("
-                << particles.position[2 * i] << ", " << particles.position[2 * i + 1]
-                << ")); m >= " << (std::floor(horizon_factor_for_bonds(tria, particles) * 100) + 1) / 100
-                << " would do";
-        throw InputError(message.str());
-      }
-    // a region of particles without shear stiffness is a mechanism (a square
-    // lattice at m < 2.51 with the Huang kernel): no solver can relax it
-    const auto soft = pd::particles_without_shear_stiffness(particles, family, bonds);
-    if (soft.size() > particles.size() / 100)
-      {
-        std::ostringstream message;
-        const unsigned int i = soft.front();
-        message << prm.horizon_origin << ": with the horizon " << delta << " m (m = " << delta / dx_r
-                << ") the bonds of " << soft.size() << " of " << particles.size()
-                << " particles lie along two directions only (the first: particle " << i << " at ("
-                << particles.position[2 * i] << ", " << particles.position[2 * i + 1]
-                << ")), so they have no shear stiffness and the model is a mechanism; use a "
-                   "larger horizon factor (the paper's default is 3) or the constant micromodulus";
-        throw InputError(message.str());
-      }
-    else if (!soft.empty())
-      log << "  note: " << soft.size() << " particles have no shear stiffness of their own\n";
-
-    const auto correction = pd::apply_stiffness_correction(prm.correction, particles, family,
-                                                           scene.material.youngs_modulus, bonds);
-    if (prm.correction != pd::StiffnessCorrection::none)
-      log << "  stiffness correction '" << pd::name(prm.correction) << "': bond factors "
-          << correction.min_factor << " .. " << correction.max_factor
-          << (correction.n_limited > 0 ? ", limited at " + std::to_string(correction.n_limited) + " particles" : "")
-          << "\n";
-
-    body_force  = pd::traction_body_force(tria, particles, scene.loads.tractions);
-    constraints = std::make_unique<pd::DisplacementConstraints>(tria, particles,
-                                                                scene.loads.displacements,
-                                                                scene.loads.layer_depth);
-    std::size_t force_bonds = 0;
-    for (const double k : bonds.stiffness)
-      force_bonds += k > 0;
-    log << "  peridynamics: " << particles.size() << " particles, dx_r = " << dx_r
-        << " m, horizon = " << delta << " m (m = " << delta / dx_r << "), "
-        << family.n_entries() / 2 << " bonds, " << std::setprecision(3)
-        << static_cast<double>(force_bonds) / particles.size() << std::setprecision(6)
-        << " force-carrying family members per particle, " << constraints->dofs().size()
-        << " prescribed DOFs\n";
-    summary.set("n_particles", particles.size());
-    summary.set("n_bonds", static_cast<unsigned long>(family.n_entries() / 2));
-    summary.set("horizon", delta);
-    summary.set("horizon_factor", delta / dx_r);
+    model = std::make_unique<pd::Model>(tria, scene.material, scene.peridynamics, scene.loads, log);
+    const auto  &prm  = scene.peridynamics;
+    const double dx_r = model->particles.reference_spacing();
+    summary.set("n_particles", model->particles.size());
+    summary.set("n_bonds", static_cast<unsigned long>(model->family.n_entries() / 2));
+    summary.set("horizon", model->family.horizon);
+    summary.set("horizon_factor", model->family.horizon / dx_r);
     summary.set("reference_spacing", dx_r);
     summary.set("micromodulus", pd::name(prm.micromodulus));
     summary.set("stiffness_correction", pd::name(prm.correction));
@@ -208,12 +126,12 @@ namespace pdfe::coupling
   Simulation::solve_peridynamics()
   {
     dealii::TimerOutput::Scope t(timer, "PD solve (ADR)");
-    const solvers::FixedDofs   fixed{constraints->dofs(), constraints->values(1.)};
-    displacement.assign(2 * particles.size(), 0.);
-    const solvers::AdrSolver solver(particles, family, bonds, scene.solver, peak_micromodulus);
+    const solvers::FixedDofs   fixed{model->constraints.dofs(), model->constraints.values(1.)};
+    displacement.assign(2 * model->particles.size(), 0.);
+    const solvers::AdrSolver solver(model->particles, model->family, model->bonds, scene.solver, model->peak_micromodulus);
     log << "  ADR: tolerance " << scene.solver.tolerance << ", at most "
         << scene.solver.max_iterations << " iterations\n";
-    adr = solver.solve(body_force, fixed, scene.loads.pure_traction(), displacement, &log);
+    adr = solver.solve(model->body_force, fixed, scene.loads.pure_traction(), displacement, &log);
     log << "  ADR: " << (adr.converged ? "converged" : "NOT converged") << " after "
         << adr.iterations << " iterations, residual " << adr.residual << ", " << adr.seconds
         << " s, " << adr.bond_evaluations / adr.seconds / 1e6 << " million bond evaluations/s\n";
@@ -227,21 +145,21 @@ namespace pdfe::coupling
       {
         vector_averaging      = std::make_unique<NodeAveraging>(tria, 2);
         scalar_averaging      = std::make_unique<NodeAveraging>(tria, 1);
-        pd_nodal_displacement = vector_averaging->average(displacement, particles);
-        pd_nodal_damage       = scalar_averaging->average(pd::damage(family, bonds), particles);
+        pd_nodal_displacement = vector_averaging->average(displacement, model->particles);
+        pd_nodal_damage       = scalar_averaging->average(pd::damage(model->family, model->bonds), model->particles);
       }
     if (scene.peridynamics.enabled && scene.fe_reference.enabled)
       {
         fe_at_particles = fe_to_particles(fe_solver->mapping(), fe_solver->dof_handler(),
-                                          fe_solver->solution(), particles);
+                                          fe_solver->solution(), model->particles);
         // the PD solution of a pure-traction problem has no rigid motion;
         // give the FE field the same gauge
         if (scene.loads.pure_traction())
           {
-            fe_rigid_motion = pd::rigid_motion(particles, fe_at_particles);
-            pd::remove_rigid_motion(particles, fe_at_particles);
+            fe_rigid_motion = pd::rigid_motion(model->particles, fe_at_particles);
+            pd::remove_rigid_motion(model->particles, fe_at_particles);
           }
-        const double error = relative_l2_difference(particles, displacement, fe_at_particles);
+        const double error = relative_l2_difference(model->particles, displacement, fe_at_particles);
         log << "  PD vs FE: relative L2 error of u (rigid motion removed) " << error << "\n";
         summary.set("error_u_rel_l2", error);
       }

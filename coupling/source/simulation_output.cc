@@ -82,11 +82,11 @@ namespace pdfe::coupling
     dealii::Vector<double>              fe_nodal;
     if (scene.peridynamics.enabled)
       {
-        cell_data.push_back(cell_field(particles, displacement, 2, 0));
+        cell_data.push_back(cell_field(model->particles, displacement, 2, 0));
         pd_out.add_data_vector(cell_data.back(), "pd_u_x", dealii::DataOut<2>::type_cell_data);
-        cell_data.push_back(cell_field(particles, displacement, 2, 1));
+        cell_data.push_back(cell_field(model->particles, displacement, 2, 1));
         pd_out.add_data_vector(cell_data.back(), "pd_u_y", dealii::DataOut<2>::type_cell_data);
-        cell_data.push_back(cell_field(particles, pd::damage(family, bonds), 1, 0));
+        cell_data.push_back(cell_field(model->particles, pd::damage(model->family, model->bonds), 1, 0));
         pd_out.add_data_vector(cell_data.back(), "pd_damage", dealii::DataOut<2>::type_cell_data);
         if (vector_averaging)
           {
@@ -100,9 +100,9 @@ namespace pdfe::coupling
           }
         if (!fe_at_particles.empty())
           {
-            cell_data.push_back(cell_field(particles, fe_at_particles, 2, 0));
+            cell_data.push_back(cell_field(model->particles, fe_at_particles, 2, 0));
             pd_out.add_data_vector(cell_data.back(), "fe_u_x_at_particles", dealii::DataOut<2>::type_cell_data);
-            cell_data.push_back(cell_field(particles, fe_at_particles, 2, 1));
+            cell_data.push_back(cell_field(model->particles, fe_at_particles, 2, 1));
             pd_out.add_data_vector(cell_data.back(), "fe_u_y_at_particles", dealii::DataOut<2>::type_cell_data);
 
             // the FE field at the vertices of the PD mesh, in the PD gauge

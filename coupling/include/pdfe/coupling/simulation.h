@@ -3,8 +3,7 @@
 #include <pdfe/coupling/field_transfer.h>
 #include <pdfe/fe/elasticity.h>
 #include <pdfe/io/json.h>
-#include <pdfe/pd/bonds.h>
-#include <pdfe/pd/loading.h>
+#include <pdfe/pd/model.h>
 #include <pdfe/scene/scene.h>
 #include <pdfe/solvers/adr.h>
 
@@ -61,14 +60,9 @@ namespace pdfe::coupling
     dealii::Triangulation<2>                     tria;
 
     // peridynamics
-    pd::Particles                                particles;
-    pd::Family                                   family;
-    pd::Bonds                                    bonds;
-    double                                       peak_micromodulus = 0;
-    std::vector<double>                          body_force;
-    std::unique_ptr<pd::DisplacementConstraints> constraints;
-    std::vector<double>                          displacement;
-    solvers::Result                              adr;
+    std::unique_ptr<pd::Model> model;
+    std::vector<double>        displacement;
+    solvers::Result            adr;
 
     // FE reference and comparison
     std::unique_ptr<fe::ElasticitySolver> fe_solver;

@@ -1,0 +1,107 @@
+#include <pdfe/base/exceptions.h>
+#include <pdfe/pd/model.h>
+
+#include <deal.II/grid/grid_tools.h>
+
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <ostream>
+#include <sstream>
+
+namespace pdfe::pd
+{
+  namespace
+  {
+    /// The smallest horizon factor m at which every particle has a neighbour
+    /// inside its horizon (nearest particle among the cells sharing a vertex).
+    double
+    horizon_factor_for_bonds(const dealii::Triangulation<2> &tria, const Particles &particles)
+    {
+      const auto vertex_cells = dealii::GridTools::vertex_to_cell_map(tria);
+      double     largest_gap  = 0;
+      for (const auto &cell : tria.active_cell_iterators())
+        {
+          const unsigned int i       = particles.particle_of_cell[cell->active_cell_index()];
+          double             nearest = std::numeric_limits<double>::max();
+          for (const auto v : cell->vertex_indices())
+            for (const auto &other : vertex_cells[cell->vertex_index(v)])
+              if (other != cell)
+                {
+                  const unsigned int j = particles.particle_of_cell[other->active_cell_index()];
+                  nearest = std::min(nearest, std::hypot(particles.position[2 * j] - particles.position[2 * i],
+                                                         particles.position[2 * j + 1] - particles.position[2 * i + 1]));
+                }
+          largest_gap = std::max(largest_gap, nearest);
+        }
+      return largest_gap / particles.reference_spacing();
+    }
+  } // namespace
+
+  Model::Model(const dealii::Triangulation<2> &tria,
+               const scene::Material          &material,
+               const Parameters               &parameters,
+               const scene::Loads             &loads,
+               std::ostream                   &log)
+    : particles(make_particles(tria, material.thickness))
+    , constraints(tria, particles, loads.displacements, loads.layer_depth)
+  {
+    const double dx_r              = particles.reference_spacing();
+    const double delta             = parameters.horizon_for(dx_r);
+    family                         = build_family(particles, delta);
+    const Micromodulus micromodulus(parameters.micromodulus, material.youngs_modulus,
+                                        material.thickness, delta);
+    peak_micromodulus = micromodulus.peak();
+    bonds             = make_bonds(particles, family, micromodulus, parameters.partial_volume);
+
+    const auto lonely = particles_without_bonds(family, bonds);
+    if (!lonely.empty())
+      {
+        std::ostringstream message;
+        const unsigned int i = lonely.front();
+        message << parameters.horizon_origin << ": the horizon " << delta << " m (m = " << delta / dx_r
+                << ") leaves " << lonely.size() << " of " << particles.size()
+                << " particles without a bond (the first: particle " << i << " at ("
+                << particles.position[2 * i] << ", " << particles.position[2 * i + 1]
+                << ")); m >= " << (std::floor(horizon_factor_for_bonds(tria, particles) * 100) + 1) / 100
+                << " would do";
+        throw InputError(message.str());
+      }
+    // a region of particles without shear stiffness is a mechanism (a square
+    // lattice at m < 2.51 with the Huang kernel): no solver can relax it
+    const auto soft = particles_without_shear_stiffness(particles, family, bonds);
+    if (soft.size() > particles.size() / 100)
+      {
+        std::ostringstream message;
+        const unsigned int i = soft.front();
+        message << parameters.horizon_origin << ": with the horizon " << delta << " m (m = " << delta / dx_r
+                << ") the bonds of " << soft.size() << " of " << particles.size()
+                << " particles lie along two directions only (the first: particle " << i << " at ("
+                << particles.position[2 * i] << ", " << particles.position[2 * i + 1]
+                << ")), so they have no shear stiffness and the model is a mechanism; use a "
+                   "larger horizon factor (the paper's default is 3) or the constant micromodulus";
+        throw InputError(message.str());
+      }
+    else if (!soft.empty())
+      log << "  note: " << soft.size() << " particles have no shear stiffness of their own\n";
+
+    correction = apply_stiffness_correction(parameters.correction, particles, family,
+                                                           material.youngs_modulus, bonds);
+    if (parameters.correction != StiffnessCorrection::none)
+      log << "  stiffness correction '" << name(parameters.correction) << "': bond factors "
+          << correction.min_factor << " .. " << correction.max_factor
+          << (correction.n_limited > 0 ? ", limited at " + std::to_string(correction.n_limited) + " particles" : "")
+          << "\n";
+
+    body_force  = traction_body_force(tria, particles, loads.tractions);
+    std::size_t force_bonds = 0;
+    for (const double k : bonds.stiffness)
+      force_bonds += k > 0;
+    log << "  peridynamics: " << particles.size() << " particles, dx_r = " << dx_r
+        << " m, horizon = " << delta << " m (m = " << delta / dx_r << "), "
+        << family.n_entries() / 2 << " bonds, " << std::setprecision(3)
+        << static_cast<double>(force_bonds) / particles.size() << std::setprecision(6)
+        << " force-carrying family members per particle, " << constraints.dofs().size()
+        << " prescribed DOFs\n";
+  }
+} // namespace pdfe::pd
