@@ -1,0 +1,260 @@
+// pdfe_speed_vs_error: wall time and peak memory against error for B1.
+//
+// One fine FE solution is the reference (Q2 on the B1 mesh with the finest
+// level of global refinement). Then, on a ladder of mesh densities, every
+// configuration runs from scratch (mesh, model, solve) and its displacement
+// is compared with the reference, rigid motion removed:
+//  - PD (horizon factors, stiffness corrections, solvers): at its particles;
+//  - FE (Q1, Q2 on the coarser meshes): at the barycentres of the finest mesh.
+// Both errors are area-weighted discrete L2 norms relative to the reference.
+//
+// Sample runs:
+//   pdfe_speed_vs_error --output results                 (the full ladder)
+//   pdfe_speed_vs_error --levels 2,3 --reference-level 4 --output /tmp/quick
+#include <pdfe/coupling/field_transfer.h>
+#include <pdfe/fe/elasticity.h>
+#include <pdfe/io/files.h>
+#include <pdfe/io/tables.h>
+#include <pdfe/mesh/mesh.h>
+#include <pdfe/pd/model.h>
+#include <pdfe/scene/scene.h>
+#include <pdfe/solvers/solver.h>
+
+#include <deal.II/base/mpi.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+using namespace pdfe;
+
+namespace
+{
+  using Clock = std::chrono::steady_clock;
+
+  double
+  seconds_since(const Clock::time_point start)
+  {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+  }
+
+  /// A field of /proc/self/status in MiB (VmRSS, VmHWM).
+  double
+  status_mib(const std::string &field)
+  {
+    std::ifstream in("/proc/self/status");
+    std::string   line;
+    while (std::getline(in, line))
+      if (line.rfind(field + ":", 0) == 0)
+        return std::stod(line.substr(field.size() + 1)) / 1024;
+    return 0;
+  }
+
+  /// Resets the peak resident memory (Linux: writing 5 to clear_refs).
+  void
+  reset_peak_memory()
+  {
+    std::ofstream("/proc/self/clear_refs") << "5";
+  }
+
+  std::vector<std::string>
+  split_list(const std::string &text)
+  {
+    std::vector<std::string> items;
+    std::stringstream        in(text);
+    std::string              item;
+    while (std::getline(in, item, ','))
+      items.push_back(item);
+    return items;
+  }
+
+  struct Run
+  {
+    std::string  method;  ///< "PD adr", "PD implicit", "FE"
+    std::string  configuration;
+    unsigned int level = 0, n_cells = 0, iterations = 0;
+    double       unknowns = 0, seconds = 0, peak_mib = 0, error = 0;
+    bool         converged = true;
+  };
+} // namespace
+
+int
+main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv);
+  std::string scene_file = std::string(PDFE_SOURCE_DIR) +
+                           "/benchmarks/b1_plate_hole_elastic/b1_locally_refined.prm";
+  std::vector<std::string> levels = {"2", "3", "4", "5", "6"}, horizons = {"3", "5"},
+                           corrections = {"none", "tensor"}, methods = {"adr", "implicit"};
+  std::string reference_level = "6", output = "results";
+  for (int k = 1; k + 1 < argc; k += 2)
+    {
+      const std::string arg = argv[k], value = argv[k + 1];
+      if (arg == "--scene")
+        scene_file = value;
+      else if (arg == "--levels")
+        levels = split_list(value);
+      else if (arg == "--reference-level")
+        reference_level = value;
+      else if (arg == "--horizons")
+        horizons = split_list(value);
+      else if (arg == "--methods")
+        methods = split_list(value);
+      else if (arg == "--output")
+        output = value;
+      else
+        {
+          std::cerr << "unknown option " << arg << "\n";
+          return 2;
+        }
+    }
+  io::create_directory(output);
+  std::ostringstream quiet;  // the solvers' own log lines
+
+  const auto scene_at = [&](const std::vector<std::string> &overrides) {
+    return scene::read_scene(scene_file, overrides, output);
+  };
+
+  // 1. the reference: Q2 on the finest mesh, and its barycentres as sample points
+  std::cout << "reference: Q2 at level " << reference_level << std::flush;
+  const auto reference_scene =
+    scene_at({"Mesh/Global refinements=" + reference_level, "FE reference/Refinements=0"});
+  dealii::Triangulation<2> reference_mesh;
+  mesh::build(reference_scene.mesh, reference_mesh);
+  fe::ElasticitySolver reference(reference_mesh, reference_scene.fe_reference,
+                                 reference_scene.material, reference_scene.loads);
+  reference.run();
+  const pd::Particles samples = pd::make_particles(reference_mesh, reference_scene.material.thickness);
+  const auto          reference_at_samples =
+    coupling::fe_to_particles(reference.mapping(), reference.dof_handler(), reference.solution(), samples);
+  std::cout << ": " << reference.statistics().n_dofs << " DoFs, "
+            << reference_mesh.n_active_cells() << " cells\n";
+
+  std::vector<Run> runs;
+  const auto       report = [&](const Run &r) {
+    runs.push_back(r);
+    std::printf("%-12s %-26s level %s  %8u cells  %8.3g s  %7.0f MiB  error %.4g  %u iterations%s\n",
+                r.method.c_str(), r.configuration.c_str(), std::to_string(r.level).c_str(), r.n_cells,
+                r.seconds, r.peak_mib, r.error, r.iterations, r.converged ? "" : "  NOT CONVERGED");
+    std::fflush(stdout);
+  };
+
+  // 2. PD: every level x horizon x correction x solver, from scratch
+  for (const auto &level : levels)
+    for (const auto &m : horizons)
+      for (const auto &correction : corrections)
+        for (const auto &method : methods)
+          {
+            const auto s = scene_at({"Mesh/Global refinements=" + level, "Peridynamics/Horizon factor=" + m,
+                                     "Peridynamics/Stiffness correction=" + correction,
+                                     "Solver/Method=" + method});
+            reset_peak_memory();
+            const double baseline = status_mib("VmRSS");
+            const auto   start    = Clock::now();
+            dealii::Triangulation<2> tria;
+            mesh::build(s.mesh, tria);
+            const pd::Model model(tria, s.material, s.peridynamics, s.loads, quiet);
+            const auto      solver = solvers::make_solver(model, s.solver);
+            std::vector<double> u(2 * model.particles.size(), 0.);
+            const auto result = solver->solve(model.body_force,
+                                              {model.constraints.dofs(), model.constraints.values(1.)},
+                                              s.loads.pure_traction(), u, nullptr);
+            Run r;
+            r.seconds    = seconds_since(start);
+            r.peak_mib   = status_mib("VmHWM") - baseline;
+            r.method     = "PD " + method;
+            r.configuration = "m=" + m + " " + correction;
+            r.level      = std::stoi(level);
+            r.n_cells    = tria.n_active_cells();
+            r.unknowns   = 2. * model.particles.size();
+            r.iterations = result.iterations;
+            r.converged  = result.converged;
+            const auto reference_at = coupling::fe_to_particles(reference.mapping(), reference.dof_handler(),
+                                                                reference.solution(), model.particles);
+            r.error = coupling::relative_l2_difference(model.particles, u, reference_at);
+            report(r);
+          }
+
+  // 3. FE: Q1 and Q2 on the coarser meshes
+  for (const std::string degree : {"1", "2"})
+    for (const auto &level : levels)
+      {
+        if (std::stoi(level) >= std::stoi(reference_level))
+          continue;
+        const auto s = scene_at({"Mesh/Global refinements=" + level, "FE reference/Degree=" + degree,
+                                 "FE reference/Refinements=0"});
+        reset_peak_memory();
+        const double baseline = status_mib("VmRSS");
+        const auto   start    = Clock::now();
+        dealii::Triangulation<2> tria;
+        mesh::build(s.mesh, tria);
+        fe::ElasticitySolver solver(tria, s.fe_reference, s.material, s.loads);
+        solver.run();
+        Run r;
+        r.seconds       = seconds_since(start);
+        r.peak_mib      = status_mib("VmHWM") - baseline;
+        r.method        = "FE";
+        r.configuration = "Q" + degree;
+        r.level         = std::stoi(level);
+        r.n_cells       = tria.n_active_cells();
+        r.unknowns      = solver.statistics().n_dofs;
+        r.iterations    = solver.statistics().cg_iterations;
+        const auto at_samples =
+          coupling::fe_to_particles(solver.mapping(), solver.dof_handler(), solver.solution(), samples);
+        r.error = coupling::relative_l2_difference(samples, at_samples, reference_at_samples);
+        report(r);
+      }
+
+  // 4. the table, and one CSV file per curve for the Pareto plot
+  const std::vector<std::string> columns = {"level", "n_cells", "unknowns", "seconds", "peak_mib",
+                                            "error_u_rel_l2", "iterations", "converged"};
+  std::ofstream md(output + "/speed_vs_error.md");
+  md << "| method | configuration | level | cells | unknowns | wall [s] | peak memory [MiB] | error u | iterations |\n"
+     << "|---|---|---|---|---|---|---|---|---|\n";
+  std::vector<std::pair<std::string, io::Table>> curves;
+  for (const auto &r : runs)
+    {
+      char line[256];
+      std::snprintf(line, sizeof(line), "| %s | %s | %u | %u | %.0f | %.3g | %.0f | %.3g | %u%s |\n",
+                    r.method.c_str(), r.configuration.c_str(), r.level, r.n_cells, r.unknowns,
+                    r.seconds, r.peak_mib, r.error, r.iterations, r.converged ? "" : " (not converged)");
+      md << line;
+      const std::string curve = r.method + ", " + r.configuration;
+      auto it = std::find_if(curves.begin(), curves.end(), [&](const auto &c) { return c.first == curve; });
+      if (it == curves.end())
+        {
+          curves.emplace_back(curve, io::Table{columns, {}});
+          it = curves.end() - 1;
+        }
+      it->second.rows.push_back({double(r.level), double(r.n_cells), r.unknowns, r.seconds, r.peak_mib,
+                                 r.error, double(r.iterations), r.converged ? 1. : 0.});
+    }
+  std::ofstream csv(output + "/speed_vs_error.csv");
+  csv << "method,configuration," << "level,n_cells,unknowns,seconds,peak_mib,error_u_rel_l2,iterations,converged\n";
+  for (const auto &r : runs)
+    csv << r.method << ',' << r.configuration << ',' << r.level << ',' << r.n_cells << ',' << r.unknowns << ','
+        << r.seconds << ',' << r.peak_mib << ',' << r.error << ',' << r.iterations << ',' << r.converged << '\n';
+
+  for (std::size_t k = 0; k < curves.size(); ++k)
+    curves[k].second.write_csv(output + "/curve_" + std::to_string(k) + ".csv");
+  // one curve per file: io::plot_csv draws from one file, so this plot has its own script
+  std::ofstream gp(output + "/pareto.gp");
+  gp << "set terminal pngcairo size 1100,750 enhanced font 'Sans,11'\nset output 'pareto.png'\n"
+     << "set datafile separator ','\nset logscale xy\nset grid\nset key outside right\n"
+     << "set xlabel 'wall time [s] (mesh, model and solve, from scratch)'\n"
+     << "set ylabel 'relative L2 error of u against the fine FE reference'\n"
+     << "set title 'B1 plate with a hole: speed against error'\nplot ";
+  for (std::size_t k = 0; k < curves.size(); ++k)
+    gp << (k ? ", \\\n     " : "") << "'curve_" << k << ".csv' skip 1 using 4:6 with linespoints title '"
+       << curves[k].first << "'";
+  gp << "\n";
+  gp.close();
+  const std::string command = "cd '" + output + "' && gnuplot pareto.gp";
+  if (std::system(command.c_str()) != 0)
+    std::cerr << "gnuplot failed on " << output << "/pareto.gp\n";
+  return 0;
+}
