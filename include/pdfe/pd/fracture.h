@@ -1,0 +1,87 @@
+#pragma once
+
+#include <pdfe/pd/bonds.h>
+#include <pdfe/pd/family.h>
+#include <pdfe/pd/particles.h>
+
+#include <deal.II/base/point.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace pdfe::pd
+{
+  /// A pre-existing crack: a polyline of at least two points [m].
+  using Polyline = std::vector<dealii::Point<2>>;
+
+  /**
+   * For every family entry b = (i, j), the entry of (j, i) (the family
+   * relation is symmetric).
+   */
+  std::vector<unsigned int>
+  reverse_entries(const Family &family);
+
+  /**
+   * Breaks every bond whose reference segment [x_i, x_j] crosses one of the
+   * @p cracks (SPEC §3). Returns the number of bonds (pairs) broken.
+   */
+  std::size_t
+  cut_bonds(const Particles             &particles,
+            const Family                &family,
+            const std::vector<Polyline> &cracks,
+            Bonds                       &bonds);
+
+  /// The bond stretch s = (|y| - |xi|) / |xi| of entry @p b = (i, j) (6).
+  inline double
+  stretch(const Particles           &particles,
+          const Family              &family,
+          const Bonds               &bonds,
+          const std::vector<double> &u,
+          const unsigned int         i,
+          const std::size_t          b)
+  {
+    const unsigned int j  = family.neighbours[b];
+    const auto        &x  = particles.position;
+    const double       y0 = x[2 * j] + u[2 * j] - x[2 * i] - u[2 * i];
+    const double       y1 = x[2 * j + 1] + u[2 * j + 1] - x[2 * i + 1] - u[2 * i + 1];
+    return (std::sqrt(y0 * y0 + y1 * y1) - bonds.length[b]) / bonds.length[b];
+  }
+
+  /// What one breaking pass did.
+  struct Breakage
+  {
+    std::size_t n_broken = 0;  ///< bonds (pairs) broken
+    double      energy   = 0;  ///< their strain energy at breaking [J]
+  };
+
+  /**
+   * Brittle failure (9): breaks, for ever, every intact bond (including
+   * those beyond delta that only count in the damage) whose stretch exceeds @p critical_stretch (tension only), in both
+   * directions, unless one of its particles is marked in @p unbreakable (may
+   * be empty). The energy of a broken pair is
+   * (V_i k_ij + V_j k_ji) (|y| - |xi|)^2 / 4.
+   * @p broken_entries receives the family entries broken (both directions).
+   */
+  Breakage
+  break_overstretched(const Particles                 &particles,
+                      const Family                    &family,
+                      const std::vector<unsigned int> &reverse,
+                      const std::vector<double>       &u,
+                      double                           critical_stretch,
+                      const std::vector<std::uint8_t> &unbreakable,
+                      Bonds                           &bonds,
+                      std::vector<std::size_t>        &broken_entries);
+
+  /**
+   * The largest s / s0 over the intact breakable bonds, and the entry where
+   * it occurs (sequentially linear analysis breaks the worst bond first).
+   */
+  std::pair<double, std::size_t>
+  largest_stretch_ratio(const Particles                 &particles,
+                        const Family                    &family,
+                        const Bonds                     &bonds,
+                        const std::vector<double>       &u,
+                        double                           critical_stretch,
+                        const std::vector<std::uint8_t> &unbreakable);
+} // namespace pdfe::pd

@@ -1,0 +1,144 @@
+#include <pdfe/base/parallel.h>
+#include <pdfe/pd/fracture.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace pdfe::pd
+{
+  namespace
+  {
+    double
+    cross(const double ax, const double ay, const double bx, const double by)
+    {
+      return ax * by - ay * bx;
+    }
+
+    /// Whether the segments [p, q] and [a, b] intersect (touching counts).
+    bool
+    segments_cross(const double px, const double py, const double qx, const double qy,
+                   const dealii::Point<2> &a, const dealii::Point<2> &b)
+    {
+      const double d1 = cross(qx - px, qy - py, a[0] - px, a[1] - py);
+      const double d2 = cross(qx - px, qy - py, b[0] - px, b[1] - py);
+      const double d3 = cross(b[0] - a[0], b[1] - a[1], px - a[0], py - a[1]);
+      const double d4 = cross(b[0] - a[0], b[1] - a[1], qx - a[0], qy - a[1]);
+      if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
+        return true;
+      // collinear or touching: an end point on the other segment
+      const auto on = [](const double ux, const double uy, const double vx, const double vy,
+                         const double wx, const double wy, const double c) {
+        return c == 0 && std::min(ux, vx) <= wx && wx <= std::max(ux, vx) &&
+               std::min(uy, vy) <= wy && wy <= std::max(uy, vy);
+      };
+      return on(px, py, qx, qy, a[0], a[1], d1) || on(px, py, qx, qy, b[0], b[1], d2) ||
+             on(a[0], a[1], b[0], b[1], px, py, d3) || on(a[0], a[1], b[0], b[1], qx, qy, d4);
+    }
+  } // namespace
+
+  std::vector<unsigned int>
+  reverse_entries(const Family &family)
+  {
+    std::vector<unsigned int> reverse(family.n_entries());
+    parallel::for_each_range(family.n_particles(), [&](const std::size_t begin, const std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i)
+        for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+          {
+            const unsigned int j     = family.neighbours[b];
+            const auto         first = family.neighbours.begin() + family.offsets[j];
+            const auto         last  = family.neighbours.begin() + family.offsets[j + 1];
+            reverse[b] = static_cast<unsigned int>(
+              std::lower_bound(first, last, static_cast<unsigned int>(i)) - family.neighbours.begin());
+          }
+    });
+    return reverse;
+  }
+
+  std::size_t
+  cut_bonds(const Particles             &particles,
+            const Family                &family,
+            const std::vector<Polyline> &cracks,
+            Bonds                       &bonds)
+  {
+    const auto &x = particles.position;
+    std::size_t n = 0;
+    for (unsigned int i = 0; i < family.n_particles(); ++i)
+      for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+        {
+          const unsigned int j = family.neighbours[b];
+          if (!bonds.intact[b])
+            continue;
+          bool crossed = false;
+          for (const auto &crack : cracks)
+            for (std::size_t k = 0; k + 1 < crack.size() && !crossed; ++k)
+              crossed = segments_cross(x[2 * i], x[2 * i + 1], x[2 * j], x[2 * j + 1], crack[k], crack[k + 1]);
+          if (crossed)
+            {
+              break_bond(bonds, b);
+              n += i < j;  // each pair is seen from both ends
+            }
+        }
+    return n;
+  }
+
+  Breakage
+  break_overstretched(const Particles                 &particles,
+                      const Family                    &family,
+                      const std::vector<unsigned int> &reverse,
+                      const std::vector<double>       &u,
+                      const double                     critical_stretch,
+                      const std::vector<std::uint8_t> &unbreakable,
+                      Bonds                           &bonds,
+                      std::vector<std::size_t>        &broken_entries)
+  {
+    Breakage breakage;
+    broken_entries.clear();
+    // in particle order, i < j: the same bonds break for any number of threads
+    for (unsigned int i = 0; i < family.n_particles(); ++i)
+      for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+        {
+          const unsigned int j = family.neighbours[b];
+          // bonds beyond delta carry no force (Huang) but count in the damage:
+          // they break by their stretch too
+          if (j < i || !bonds.intact[b] ||
+              (!unbreakable.empty() && (unbreakable[i] || unbreakable[j])))
+            continue;
+          const double s = stretch(particles, family, bonds, u, i, b);
+          if (!(s > critical_stretch))
+            continue;
+          const std::size_t r = reverse[b];
+          const double      e = s * bonds.length[b];
+          breakage.energy += (particles.volume[i] * bonds.stiffness[b] +
+                              particles.volume[j] * bonds.stiffness[r]) * e * e / 4;
+          break_bond(bonds, b);
+          break_bond(bonds, r);
+          broken_entries.push_back(b);
+          broken_entries.push_back(r);
+          ++breakage.n_broken;
+        }
+    return breakage;
+  }
+
+  std::pair<double, std::size_t>
+  largest_stretch_ratio(const Particles                 &particles,
+                        const Family                    &family,
+                        const Bonds                     &bonds,
+                        const std::vector<double>       &u,
+                        const double                     critical_stretch,
+                        const std::vector<std::uint8_t> &unbreakable)
+  {
+    std::pair<double, std::size_t> worst{0., family.n_entries()};
+    for (unsigned int i = 0; i < family.n_particles(); ++i)
+      for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+        {
+          const unsigned int j = family.neighbours[b];
+          if (j < i || !bonds.intact[b] ||
+              (!unbreakable.empty() && (unbreakable[i] || unbreakable[j])))
+            continue;
+          const double ratio = stretch(particles, family, bonds, u, i, b) / critical_stretch;
+          if (ratio > worst.first)
+            worst = {ratio, b};
+        }
+    return worst;
+  }
+} // namespace pdfe::pd
