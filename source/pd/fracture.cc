@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace pdfe::pd
 {
@@ -127,7 +128,8 @@ namespace pdfe::pd
                         const double                     critical_stretch,
                         const std::vector<std::uint8_t> &unbreakable)
   {
-    std::pair<double, std::size_t> worst{0., family.n_entries()};
+    // not 0: under compression the largest ratio is negative, and its entry must be valid
+    std::pair<double, std::size_t> worst{-std::numeric_limits<double>::infinity(), family.n_entries()};
     for (unsigned int i = 0; i < family.n_particles(); ++i)
       for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
         {

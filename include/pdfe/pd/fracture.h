@@ -76,6 +76,8 @@ namespace pdfe::pd
   /**
    * The largest s / s0 over the intact breakable bonds, and the entry where
    * it occurs (sequentially linear analysis breaks the worst bond first).
+   * Negative when every such bond is compressed; (-infinity, n_entries) when
+   * there is none.
    */
   std::pair<double, std::size_t>
   largest_stretch_ratio(const Particles                 &particles,
