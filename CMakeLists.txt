@@ -21,6 +21,9 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(MPI REQUIRED COMPONENTS CXX)
 find_path(NANOFLANN_INCLUDE_DIR nanoflann.hpp REQUIRED)
 find_program(GNUPLOT_EXECUTABLE gnuplot)
+# the direct solver of the implicit method: CHOLMOD (SuiteSparse, as deal.II's UMFPACK)
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
 
 foreach(feature TRILINOS P4EST MPI HDF5 TBB)
   if(NOT DEAL_II_WITH_${feature})
@@ -31,13 +34,13 @@ endforeach()
 # deal.II and its dependencies, as system headers so that their warnings stay theirs.
 add_library(pdfe_dependencies INTERFACE)
 target_include_directories(pdfe_dependencies SYSTEM INTERFACE
-  ${DEAL_II_INCLUDE_DIRS} ${NANOFLANN_INCLUDE_DIR} ${EIGEN3_INCLUDE_DIR})
+  ${DEAL_II_INCLUDE_DIRS} ${NANOFLANN_INCLUDE_DIR} ${EIGEN3_INCLUDE_DIR} ${CHOLMOD_INCLUDE_DIR})
 target_compile_definitions(pdfe_dependencies INTERFACE
   ${DEAL_II_USER_DEFINITIONS} OMPI_SKIP_MPICXX
   $<IF:$<CONFIG:Debug>,${DEAL_II_USER_DEFINITIONS_DEBUG},${DEAL_II_USER_DEFINITIONS_RELEASE}>)
 target_link_libraries(pdfe_dependencies INTERFACE
   $<IF:$<CONFIG:Debug>,${DEAL_II_TARGET_DEBUG},${DEAL_II_TARGET_RELEASE}>
-  MPI::MPI_CXX Eigen3::Eigen)
+  MPI::MPI_CXX Eigen3::Eigen ${CHOLMOD_LIBRARY})
 target_link_options(pdfe_dependencies INTERFACE -fuse-ld=gold)
 
 set(PDFE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor -Wold-style-cast

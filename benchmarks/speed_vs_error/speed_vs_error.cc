@@ -21,6 +21,7 @@
 #include <pdfe/solvers/solver.h>
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
 
 #include <chrono>
 #include <cstdio>
@@ -72,12 +73,34 @@ namespace
     return items;
   }
 
+  /// CPU model, cores, memory and threads, from /proc.
+  std::string
+  machine_description()
+  {
+    std::ifstream cpuinfo("/proc/cpuinfo");
+    std::string   line, model;
+    unsigned int  cores = 0;
+    while (std::getline(cpuinfo, line))
+      if (line.rfind("model name", 0) == 0)
+        {
+          ++cores;
+          model = line.substr(line.find(':') + 2);
+        }
+    std::ifstream meminfo("/proc/meminfo");
+    std::getline(meminfo, line);
+    std::ostringstream s;
+    s << "Machine: " << model << ", " << cores << " cores, "
+      << std::stod(line.substr(line.find(':') + 1)) / 1024 / 1024 << " GiB; "
+      << dealii::MultithreadInfo::n_threads() << " threads";
+    return s.str();
+  }
+
   struct Run
   {
     std::string  method;  ///< "PD adr", "PD implicit", "FE"
     std::string  configuration;
     unsigned int level = 0, n_cells = 0, iterations = 0;
-    double       unknowns = 0, seconds = 0, peak_mib = 0, error = 0;
+    double       unknowns = 0, seconds = 0, solver_seconds = 0, peak_mib = 0, error = 0;
     bool         converged = true;
   };
 } // namespace
@@ -89,8 +112,10 @@ main(int argc, char **argv)
   std::string scene_file = std::string(PDFE_SOURCE_DIR) +
                            "/benchmarks/b1_plate_hole_elastic/b1_locally_refined.prm";
   std::vector<std::string> levels = {"2", "3", "4", "5", "6"}, horizons = {"3", "5"},
-                           corrections = {"none", "tensor"}, methods = {"adr", "implicit"};
-  std::string reference_level = "6", output = "results";
+                           corrections = {"none", "energy", "tensor"}, methods = {"adr", "implicit"};
+  // symmetric partial volumes: ADR and the implicit solver then solve the same
+  // discrete model (with the paper's, the implicit stiffness averages V_i k_ij and V_j k_ji)
+  std::string reference_level = "6", output = "results", partial_volume = "symmetric";
   for (int k = 1; k + 1 < argc; k += 2)
     {
       const std::string arg = argv[k], value = argv[k + 1];
@@ -104,6 +129,8 @@ main(int argc, char **argv)
         horizons = split_list(value);
       else if (arg == "--methods")
         methods = split_list(value);
+      else if (arg == "--partial-volume")
+        partial_volume = value;
       else if (arg == "--output")
         output = value;
       else
@@ -113,6 +140,8 @@ main(int argc, char **argv)
         }
     }
   io::create_directory(output);
+  const std::string machine = machine_description();
+  std::cout << machine << "\n";
   std::ostringstream quiet;  // the solvers' own log lines
 
   const auto scene_at = [&](const std::vector<std::string> &overrides) {
@@ -151,6 +180,7 @@ main(int argc, char **argv)
           {
             const auto s = scene_at({"Mesh/Global refinements=" + level, "Peridynamics/Horizon factor=" + m,
                                      "Peridynamics/Stiffness correction=" + correction,
+                                     "Peridynamics/Partial volume=" + partial_volume,
                                      "Solver/Method=" + method});
             reset_peak_memory();
             const double baseline = status_mib("VmRSS");
@@ -172,6 +202,7 @@ main(int argc, char **argv)
             r.n_cells    = tria.n_active_cells();
             r.unknowns   = 2. * model.particles.size();
             r.iterations = result.iterations;
+            r.solver_seconds = result.seconds;
             r.converged  = result.converged;
             const auto reference_at = coupling::fe_to_particles(reference.mapping(), reference.dof_handler(),
                                                                 reference.solution(), model.particles);
@@ -203,6 +234,7 @@ main(int argc, char **argv)
         r.n_cells       = tria.n_active_cells();
         r.unknowns      = solver.statistics().n_dofs;
         r.iterations    = solver.statistics().cg_iterations;
+        r.solver_seconds = r.seconds;
         const auto at_samples =
           coupling::fe_to_particles(solver.mapping(), solver.dof_handler(), solver.solution(), samples);
         r.error = coupling::relative_l2_difference(samples, at_samples, reference_at_samples);
@@ -213,15 +245,37 @@ main(int argc, char **argv)
   const std::vector<std::string> columns = {"level", "n_cells", "unknowns", "seconds", "peak_mib",
                                             "error_u_rel_l2", "iterations", "converged"};
   std::ofstream md(output + "/speed_vs_error.md");
-  md << "| method | configuration | level | cells | unknowns | wall [s] | peak memory [MiB] | error u | iterations |\n"
-     << "|---|---|---|---|---|---|---|---|---|\n";
+  md << "# B1 speed against error\n\n" << machine
+     << ". Wall: mesh, model and solve from scratch; solver: the solve call alone. "
+        "Error: relative L2 of u against Q2 FE at level "
+     << reference_level << ", rigid motion removed. PD partial volumes: " << partial_volume
+     << "; solver tolerance 1e-6 (ADR: ||F|| / ||F_ext||, CG: the same relative residual).\n\n";
+
+  // ADR against implicit on the same mesh and model
+  md << "## ADR and implicit on the same model\n\n"
+     << "| level | cells | configuration | ADR error | implicit error | ADR solver [s] | implicit solver [s] | "
+        "solver time ratio | wall ratio |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto &a : runs)
+    for (const auto &b : runs)
+      if (a.method == "PD adr" && b.method == "PD implicit" && a.level == b.level &&
+          a.configuration == b.configuration)
+        {
+          char line[320];
+          std::snprintf(line, sizeof(line), "| %u | %u | %s | %.4g | %.4g | %.3g | %.3g | %.1f | %.1f |\n", a.level,
+                        a.n_cells, a.configuration.c_str(), a.error, b.error, a.solver_seconds,
+                        b.solver_seconds, a.solver_seconds / b.solver_seconds, a.seconds / b.seconds);
+          md << line;
+        }
+  md << "\n## Every run\n\n";
+  md << "| method | configuration | level | cells | unknowns | wall [s] | solver [s] | peak memory [MiB] | error u | iterations |\n"
+     << "|---|---|---|---|---|---|---|---|---|---|\n";
   std::vector<std::pair<std::string, io::Table>> curves;
   for (const auto &r : runs)
     {
       char line[256];
-      std::snprintf(line, sizeof(line), "| %s | %s | %u | %u | %.0f | %.3g | %.0f | %.3g | %u%s |\n",
+      std::snprintf(line, sizeof(line), "| %s | %s | %u | %u | %.0f | %.3g | %.3g | %.0f | %.3g | %u%s |\n",
                     r.method.c_str(), r.configuration.c_str(), r.level, r.n_cells, r.unknowns,
-                    r.seconds, r.peak_mib, r.error, r.iterations, r.converged ? "" : " (not converged)");
+                    r.seconds, r.solver_seconds, r.peak_mib, r.error, r.iterations, r.converged ? "" : " (not converged)");
       md << line;
       const std::string curve = r.method + ", " + r.configuration;
       auto it = std::find_if(curves.begin(), curves.end(), [&](const auto &c) { return c.first == curve; });
@@ -234,10 +288,10 @@ main(int argc, char **argv)
                                  r.error, double(r.iterations), r.converged ? 1. : 0.});
     }
   std::ofstream csv(output + "/speed_vs_error.csv");
-  csv << "method,configuration," << "level,n_cells,unknowns,seconds,peak_mib,error_u_rel_l2,iterations,converged\n";
+  csv << "method,configuration,level,n_cells,unknowns,seconds,solver_seconds,peak_mib,error_u_rel_l2,iterations,converged\n";
   for (const auto &r : runs)
     csv << r.method << ',' << r.configuration << ',' << r.level << ',' << r.n_cells << ',' << r.unknowns << ','
-        << r.seconds << ',' << r.peak_mib << ',' << r.error << ',' << r.iterations << ',' << r.converged << '\n';
+        << r.seconds << ',' << r.solver_seconds << ',' << r.peak_mib << ',' << r.error << ',' << r.iterations << ',' << r.converged << '\n';
 
   for (std::size_t k = 0; k < curves.size(); ++k)
     curves[k].second.write_csv(output + "/curve_" + std::to_string(k) + ".csv");

@@ -42,10 +42,10 @@ namespace pdfe::coupling
         try
           {
             solve_peridynamics();
-            converged = adr.converged;
+            converged = solve_result.converged;
             if (!converged)
-              failure = "ADR did not converge within " +
-                        std::to_string(scene.solver.max_iterations) + " iterations";
+              failure = solver_name + " did not converge within " +
+                        std::to_string(solve_result.iterations) + " iterations";
           }
         catch (const NumericalFailure &e)
           {
@@ -54,7 +54,7 @@ namespace pdfe::coupling
           }
       }
     io::create_directory(scene.output.directory);
-    if (failure.empty() || adr.iterations > 0)
+    if (failure.empty() || solve_result.iterations > 0)
       {
         if (converged)
           compare_fields();
@@ -125,16 +125,20 @@ namespace pdfe::coupling
   void
   Simulation::solve_peridynamics()
   {
-    dealii::TimerOutput::Scope t(timer, "PD solve (ADR)");
+    dealii::TimerOutput::Scope t(timer, "PD solve");
     const solvers::FixedDofs   fixed{model->constraints.dofs(), model->constraints.values(1.)};
     displacement.assign(2 * model->particles.size(), 0.);
-    const solvers::AdrSolver solver(model->particles, model->family, model->bonds, scene.solver, model->peak_micromodulus);
-    log << "  ADR: tolerance " << scene.solver.tolerance << ", at most "
-        << scene.solver.max_iterations << " iterations\n";
-    adr = solver.solve(model->body_force, fixed, scene.loads.pure_traction(), displacement, &log);
-    log << "  ADR: " << (adr.converged ? "converged" : "NOT converged") << " after "
-        << adr.iterations << " iterations, residual " << adr.residual << ", " << adr.seconds
-        << " s, " << adr.bond_evaluations / adr.seconds / 1e6 << " million bond evaluations/s\n";
+    const auto solver = solvers::make_solver(*model, scene.solver);
+    solver_name       = solver->name();
+    solve_result =
+      solver->solve(model->body_force, fixed, scene.loads.pure_traction(), displacement, &log);
+    const auto &r = solve_result;
+    log << "  " << solver_name << ": " << (r.converged ? "converged" : "NOT converged") << " after "
+        << r.iterations << " iterations, residual " << r.residual << ", " << r.seconds << " s (set-up "
+        << r.setup_seconds << " s, solve " << r.solve_seconds << " s)";
+    if (r.bond_evaluations > 0 && r.solve_seconds > 0)
+      log << ", " << r.bond_evaluations / r.solve_seconds / 1e6 << " million bond evaluations/s";
+    log << "\n";
   }
 
   void
@@ -207,12 +211,16 @@ namespace pdfe::coupling
   {
     if (scene.peridynamics.enabled)
       {
-        summary.set("solver", "adr");
-        summary.set("iterations", adr.iterations);
-        summary.set("residual", adr.residual);
-        summary.set("adr_seconds", adr.seconds);
-        summary.set("bond_evaluations_per_second",
-                    adr.seconds > 0 ? adr.bond_evaluations / adr.seconds : 0.);
+        const auto &r = solve_result;
+        summary.set("solver", solver_name.empty() ? solvers::name(scene.solver.method) : solver_name);
+        summary.set("iterations", r.iterations);
+        summary.set("linear_iterations", r.linear_iterations);
+        summary.set("residual", r.residual);
+        summary.set("solver_setup_seconds", r.setup_seconds);
+        summary.set("solver_solve_seconds", r.solve_seconds);
+        // a rate of the force kernel: only a solver that evaluates it (ADR) has one
+        if (r.bond_evaluations > 0 && r.solve_seconds > 0)
+          summary.set("bond_evaluations_per_second", r.bond_evaluations / r.solve_seconds);
       }
     summary.set("converged", converged);
     if (!failure.empty())

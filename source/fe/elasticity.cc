@@ -2,6 +2,7 @@
 // reference of the PD fracture model, and point evaluation of displacement
 // and stress fields on a quad mesh.
 #include <pdfe/base/exceptions.h>
+#include <pdfe/base/rigid_pins.h>
 #include <pdfe/fe/elasticity.h>
 #include <pdfe/fe/mesh_copy.h>
 
@@ -323,37 +324,7 @@ namespace pdfe::fe
   void
   ElasticitySolver::pin_free_rigid_motions(const std::vector<PrescribedDoF> &prescribed)
   {
-    // A rigid motion u = (a - w y, b + w x) is ruled out by the prescribed
-    // DoFs unless it vanishes at all of them: the free ones are the null
-    // space of the Gram matrix of the rows (1, 0, -y/L) of the x DoFs and
-    // (0, 1, x/L) of the y DoFs. Pins are added greedily from both
-    // components at the vertex nearest the lower-left corner of the bounding
-    // box and at the vertex farthest from it (the component a rotation
-    // about the first moves most first) until no rigid motion is left:
-    // three pins for pure traction, one (u_x) for rollers `y=min: free, 0`.
-    // A load in equilibrium in the free directions puts no reaction on
-    // them, so they only select one of the rigid motions.
-    const auto   box    = GridTools::compute_bounding_box(tria);
-    const double length = box.get_boundary_points().first.distance(box.get_boundary_points().second);
-    const auto   row    = [&](const Point<2> &x, const unsigned int component) {
-      return component == 0 ? Tensor<1, 3>({1., 0., -x[1] / length}) :
-                                 Tensor<1, 3>({0., 1., x[0] / length});
-    };
-    // Jacobi: the closed-form eigenvalues are off by ~1e-8 for a rank-1 matrix
-    const auto rank = [](const SymmetricTensor<2, 3> &gram) {
-      const auto   pairs = eigenvectors(gram, SymmetricTensorEigenvectorMethod::jacobi);
-      unsigned int r     = 0;
-      for (const auto &pair : pairs)
-        r += pair.first > 1e-9 * std::max(1., pairs[0].first);
-      return r;
-    };
-    stats.n_pinned_dofs = 0;
-    SymmetricTensor<2, 3> gram;
-    for (const auto &[x, component] : prescribed)
-      gram += symmetrize(outer_product(row(x, component), row(x, component)));
-    if (rank(gram) == 3)
-      return;
-
+    // the unconstrained vertex DoFs are the candidates (rigid_motion_pins)
     const unsigned int dofs_per_vertex = fe.n_dofs_per_vertex();
     std::vector<std::array<types::global_dof_index, 2>> vertex_dofs(
       tria.n_vertices(), {numbers::invalid_dof_index, numbers::invalid_dof_index});
@@ -367,44 +338,16 @@ namespace pdfe::fe
             if (component < 2 && !constraints.is_constrained(dof))
               vertex_dofs[cell->vertex_index(v)][component] = dof;
           }
-    const auto has_free_dof = [&](const unsigned int v) {
-      return vertex_dofs[v][0] != numbers::invalid_dof_index ||
-             vertex_dofs[v][1] != numbers::invalid_dof_index;
-    };
-    const auto    &vertices = tria.get_vertices();
-    const Point<2> corner   = box.get_boundary_points().first;
-    unsigned int   first    = numbers::invalid_unsigned_int;
-    for (unsigned int v = 0; v < vertices.size(); ++v)
-      if (has_free_dof(v) && (first == numbers::invalid_unsigned_int ||
-                              corner.distance(vertices[v]) < corner.distance(vertices[first])))
-        first = v;
-    AssertThrow(first != numbers::invalid_unsigned_int, ExcInternalError());
-    unsigned int far = first;
-    for (unsigned int v = 0; v < vertices.size(); ++v)
-      if (has_free_dof(v) &&
-          vertices[first].distance(vertices[v]) > vertices[first].distance(vertices[far]))
-        far = v;
+    std::vector<std::uint8_t> can_pin(2 * vertex_dofs.size());
+    for (std::size_t v = 0; v < vertex_dofs.size(); ++v)
+      for (unsigned int c = 0; c < 2; ++c)
+        can_pin[2 * v + c] = vertex_dofs[v][c] != numbers::invalid_dof_index;
 
-    const Tensor<1, 2> arm      = vertices[far] - vertices[first];
-    const unsigned int rotation = std::abs(arm[0]) >= std::abs(arm[1]) ? 1 : 0;
-    const std::array<std::pair<unsigned int, unsigned int>, 4> candidates{
-      {{first, 0}, {first, 1}, {far, rotation}, {far, 1 - rotation}}};
-    for (const auto &[v, component] : candidates)
-      {
-        const auto dof = vertex_dofs[v][component];
-        if (dof == numbers::invalid_dof_index || constraints.is_constrained(dof))
-          continue;
-        const auto more = gram + symmetrize(outer_product(row(vertices[v], component),
-                                                          row(vertices[v], component)));
-        if (rank(more) > rank(gram))
-          {
-            constraints.add_line(dof);
-            gram = more;
-            ++stats.n_pinned_dofs;
-          }
-      }
-    AssertThrow(rank(gram) == 3,
-                ExcMessage("FE reference: could not remove the rigid motions"));
+    const RigidPins pins = rigid_motion_pins(tria.get_vertices(), can_pin, prescribed);
+    for (const auto &pin : pins.pins)
+      constraints.add_line(vertex_dofs[pin.point][pin.component]);
+    stats.n_pinned_dofs = pins.pins.size();
+    AssertThrow(pins.complete, ExcMessage("FE reference: could not remove the rigid motions"));
   }
 
   void

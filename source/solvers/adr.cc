@@ -10,42 +10,6 @@
 
 namespace pdfe::solvers
 {
-  void
-  Parameters::declare_parameters(dealii::ParameterHandler &prm)
-  {
-    using namespace dealii;
-    prm.enter_subsection("Solver");
-    prm.declare_entry("Method", "adr", Patterns::Selection("adr"),
-                      "Quasi-static solver: adr = adaptive dynamic relaxation.");
-    prm.declare_entry("Tolerance", "1e-6", Patterns::Anything(),
-                      "Converged when ||F||_2 <= tolerance ||F_ext||_2 (F: total "
-                      "force density; F_ext: body force or reaction).");
-    prm.declare_entry("Maximum iterations", "200000", Patterns::Integer(1),
-                      "ADR iterations before giving up (exit status 1).");
-    prm.declare_entry("Fictitious density", "gershgorin",
-                      Patterns::Selection("gershgorin|paper"),
-                      "gershgorin: per particle, safe on irregular meshes; paper: "
-                      "the global estimate (19).");
-    prm.declare_entry("Progress interval", "2000", Patterns::Integer(0),
-                      "Iterations between progress lines; 0 = quiet.");
-    prm.leave_subsection();
-  }
-
-  void
-  Parameters::parse_parameters(scene::Entries &entries)
-  {
-    entries.enter_subsection("Solver");
-    tolerance = entries.get_double_above("Tolerance", 0);
-    if (tolerance >= 1)
-      entries.fail("Tolerance", "must be < 1");
-    max_iterations    = entries.get_integer("Maximum iterations", 1);
-    density           = entries.get("Fictitious density") == "paper" ?
-                          FictitiousDensity::paper :
-                          FictitiousDensity::gershgorin;
-    progress_interval = entries.get_integer("Progress interval", 0);
-    entries.leave_subsection();
-  }
-
   AdrSolver::AdrSolver(const pd::Particles &particles_,
                        const pd::Family    &family_,
                        const pd::Bonds     &bonds_,
@@ -238,6 +202,7 @@ namespace pdfe::solvers
       }
     result.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.solve_seconds = result.seconds;
     return result;
   }
 } // namespace pdfe::solvers

@@ -85,3 +85,18 @@ add_test(NAME cli.no_convergence_exits_1
 add_test(NAME cli.same_fields_for_1_and_2_threads
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_fields_for_threads.sh ${work} $<TARGET_FILE:pdfe>
     ${b1}/b1_irregular_sparse.prm --set "FE reference/Refinements=0" --set "Output/Plots=false")
+
+# The same coarse B1 with the implicit solver (CG + AMG and the direct
+# solver). Its stiffness takes the symmetric bond weight (V_i k_ij + V_j k_ji)/2
+# where the paper's partial volumes are not symmetric, a slightly different
+# model: measured error_u_rel_l2 = 0.0365 (ADR on symmetric partial volumes:
+# 0.0353). The bound 0.04 rules out a lost correction (0.14) or a broken load.
+foreach(linear cg-amg direct)
+  add_test(NAME cli.b1_coarse_implicit_${linear}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_b1_coarse_implicit_${linear}
+      "converged==true;solver==implicit;linear_iterations>0;residual<1e-9;error_u_rel_l2<0.04;stress_concentration_pd>3.3;stress_concentration_pd<3.7;n_cells==868"
+      "fields.vtu summary.json"
+      $<TARGET_FILE:pdfe> ${b1}/b1_locally_refined.prm --set "Mesh/Global refinements=2"
+      --set "Solver/Method=implicit" --set "Solver/Linear solver=${linear}"
+      --output ${work}/out_b1_coarse_implicit_${linear})
+endforeach()

@@ -4,7 +4,7 @@
 #include <pdfe/pd/family.h>
 #include <pdfe/pd/force.h>
 #include <pdfe/pd/particles.h>
-#include <pdfe/scene/entries.h>
+#include <pdfe/solvers/solver.h>
 
 #include <iosfwd>
 #include <string>
@@ -12,45 +12,6 @@
 
 namespace pdfe::solvers
 {
-  /// The fictitious diagonal density lambda of ADR (SPEC §5).
-  enum class FictitiousDensity
-  {
-    gershgorin,  ///< per particle, from the Gershgorin bound of the stiffness
-    paper        ///< global (19): 1/4 pi delta^2 t c0 / dx_r
-  };
-
-  /// The quasi-static solver (subsection "Solver").
-  struct Parameters
-  {
-    double            tolerance          = 1e-6;
-    unsigned int      max_iterations     = 200000;
-    FictitiousDensity density            = FictitiousDensity::gershgorin;
-    unsigned int      progress_interval  = 2000;  ///< iterations between progress lines; 0 = none
-
-    static void
-    declare_parameters(dealii::ParameterHandler &prm);
-    void
-    parse_parameters(scene::Entries &entries);
-  };
-
-  /// What one solve did.
-  struct Result
-  {
-    unsigned int iterations = 0;
-    bool         converged  = false;
-    double       residual   = 0;  ///< ||F|| / reference at the end
-    double       reference  = 0;  ///< ||F_ext|| or ||reaction||
-    double       bond_evaluations = 0;
-    double       seconds    = 0;
-  };
-
-  /// The degrees of freedom 2 i + c held at given values.
-  struct FixedDofs
-  {
-    std::vector<unsigned int> dofs;    ///< sorted
-    std::vector<double>       values;
-  };
-
   /**
    * Adaptive dynamic relaxation (Kilic & Madenci 2010; SPEC §5) with Δt = 1:
    * per-particle fictitious density, local-stiffness damping (18)-(20) from
@@ -59,7 +20,7 @@ namespace pdfe::solvers
    * ||F||_2 <= tolerance ||F_ext||_2 over the free degrees of freedom, with
    * F_ext the body force, or the reaction force under displacement control.
    */
-  class AdrSolver
+  class AdrSolver : public QuasiStaticSolver
   {
   public:
     /**
@@ -87,7 +48,13 @@ namespace pdfe::solvers
           const FixedDofs           &fixed,
           bool                       remove_rigid_modes,
           std::vector<double>       &displacement,
-          std::ostream              *log) const;
+          std::ostream              *log) const override;
+
+    std::string
+    name() const override
+    {
+      return "adr";
+    }
 
     /// The fictitious density lambda_i of every particle.
     const std::vector<double> &

@@ -5,7 +5,7 @@
 #include <pdfe/io/json.h>
 #include <pdfe/pd/model.h>
 #include <pdfe/scene/scene.h>
-#include <pdfe/solvers/adr.h>
+#include <pdfe/solvers/solver.h>
 
 #include <deal.II/base/timer.h>
 #include <deal.II/grid/tria.h>
@@ -17,8 +17,8 @@
 namespace pdfe::coupling
 {
   /**
-   * Runs one scene: the mesh; the PD model on its barycentres, relaxed by
-   * ADR; the FE reference; the fields between them; outputs and summary.json.
+   * Runs one scene: the mesh; the PD model on its barycentres, solved by
+   * the quasi-static solver of the scene; the FE reference; the fields between them; outputs and summary.json.
    * Only what the scene asks for is built. Every input check happens before
    * the first file is written.
    */
@@ -62,7 +62,8 @@ namespace pdfe::coupling
     // peridynamics
     std::unique_ptr<pd::Model> model;
     std::vector<double>        displacement;
-    solvers::Result            adr;
+    std::string                solver_name;  ///< Solver/Method
+    solvers::Result            solve_result;
 
     // FE reference and comparison
     std::unique_ptr<fe::ElasticitySolver> fe_solver;

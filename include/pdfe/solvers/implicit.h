@@ -1,0 +1,140 @@
+#pragma once
+
+#include <pdfe/solvers/solver.h>
+
+#include <Epetra_CrsMatrix.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pdfe::solvers
+{
+  /**
+   * The linearised PD stiffness in compressed rows, degrees of freedom 2 i + c,
+   * with the held degrees of freedom eliminated: their rows and columns keep
+   * only the diagonal, and the right-hand side is that of the correction
+   * K du = f - K g (g: the held values, du = 0 where held).
+   */
+  struct StiffnessRows
+  {
+    std::vector<std::size_t>  offsets;  ///< 2n + 1 row starts
+    std::vector<unsigned int> columns;  ///< sorted within each row
+    std::vector<double>       values;
+    std::vector<double>       rhs;
+
+    std::size_t
+    n_rows() const
+    {
+      return offsets.size() - 1;
+    }
+  };
+
+  /**
+   * Implicit quasi-static solution of small-displacement bond-based PD
+   * (SPEC §6). Linearised about the reference state, bond (i, j) gives
+   * particle i the force w_ij e e^T (u_j - u_i), e = xi / |xi|, with the
+   * pair stiffness w_ij = (V_i k_ij + V_j k_ji) / 2 [N/m] (k: Bonds::stiffness):
+   * the momentum-conserving symmetric average where the paper's partial
+   * volumes give V_i k_ij != V_j k_ji, and exactly V_i k_ij for symmetric
+   * partial volumes and the stiffness corrections. The stiffness K (force
+   * units, symmetric, rigid motions in its null space) is assembled row by
+   * row and K u = f, f_i = V_i b_i, solved by CG with smoothed-aggregation
+   * AMG or by a sparse Cholesky factorisation.
+   *
+   * Without supports the load is made self-equilibrated (its volume-weighted
+   * rigid part, the gauge's reaction as in ADR, is removed), three degrees
+   * of freedom are pinned (rigid_motion_pins(); likewise the rigid motions
+   * that rollers leave free), and the rigid motion is removed from u, so the
+   * result is in ADR's gauge. Bonds are read at each solve(): breaking bonds
+   * between solves needs no update.
+   */
+  class ImplicitSolver : public QuasiStaticSolver
+  {
+  public:
+    ImplicitSolver(const pd::Particles &particles,
+                   const pd::Family    &family,
+                   const pd::Bonds     &bonds,
+                   const Parameters    &parameters);
+
+    /**
+     * Solves K u = f (see QuasiStaticSolver::solve; @p u needs no start
+     * value). Result::residual is ||f - K u|| over the free and pinned
+     * degrees of freedom relative to the norm of the right-hand side of the
+     * held-values correction. Throws NumericalFailure naming the cause: a
+     * particle without an intact bond, particles detached from the body or
+     * the supports, CG without convergence, a direct solve with a relative
+     * residual above 1e-8, a load that pushes against the pins.
+     */
+    Result
+    solve(const std::vector<double> &body_force,
+          const FixedDofs           &fixed,
+          bool                       remove_rigid_modes,
+          std::vector<double>       &u,
+          std::ostream              *log) const override;
+
+    std::string
+    name() const override
+    {
+      return "implicit";
+    }
+
+    /**
+     * The pair stiffness w_ij of every family entry [N/m]: the same value in
+     * both directions of a bond, 0 for a broken bond.
+     */
+    std::vector<double>
+    pair_stiffness() const;
+
+    /**
+     * The rows of K with the degrees of freedom @p held (held[d] != 0)
+     * eliminated as in StiffnessRows, right-hand side from the force
+     * @p force (force units) and the held values @p values (per degree of
+     * freedom). With nothing held: the whole, singular K.
+     */
+    StiffnessRows
+    assemble(const std::vector<std::uint8_t> &held,
+             const std::vector<double>       &values,
+             const std::vector<double>       &force) const;
+
+    /// K as a Trilinos matrix (serial, on MPI_COMM_SELF).
+    static std::unique_ptr<Epetra_CrsMatrix>
+    to_epetra(const StiffnessRows &rows);
+
+    /// The elastic force f_int = -K u (force units), matrix-free.
+    std::vector<double>
+    internal_force(const std::vector<double> &u) const;
+
+  private:
+    /// assemble() with the pair stiffness @p w at hand
+    StiffnessRows
+    assemble(const std::vector<double>       &w,
+             const std::vector<std::uint8_t> &held,
+             const std::vector<double>       &values,
+             const std::vector<double>       &force) const;
+
+    /**
+     * Throws NumericalFailure for a particle without intact bonds (unless it
+     * is held whole) and for a group of particles that no intact bond joins
+     * to the rest: without supports (nothing @p prescribed) to the largest
+     * group, with supports to a prescribed degree of freedom.
+     */
+    void
+    check_connectivity(const std::vector<double>       &w,
+                       const std::vector<std::uint8_t> &prescribed) const;
+
+    /// The true residual f - K u over the degrees of freedom not in @p prescribed.
+    double
+    residual_norm(const std::vector<double>       &force,
+                  const std::vector<std::uint8_t> &prescribed,
+                  const std::vector<double>       &u) const;
+
+    const pd::Particles      &particles;
+    const pd::Family         &family;
+    const pd::Bonds          &bonds;
+    const Parameters          parameters;
+    std::vector<unsigned int> reverse;  ///< the family entry (j, i) of entry (i, j)
+  };
+} // namespace pdfe::solvers

@@ -1,0 +1,600 @@
+// The implicit quasi-static PD solver (SPEC §6): the small-displacement
+// stiffness assembled row by row, solved by CG + AMG or a sparse Cholesky.
+#include <pdfe/base/exceptions.h>
+#include <pdfe/base/parallel.h>
+#include <pdfe/base/rigid_pins.h>
+#include <pdfe/pd/fracture.h>
+#include <pdfe/solvers/implicit.h>
+
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_solver.h>
+#include <deal.II/lac/trilinos_vector.h>
+
+#include <Epetra_CrsMatrix.h>
+#include <Epetra_IntSerialDenseVector.h>
+#include <Epetra_Map.h>
+#include <Epetra_MpiComm.h>
+#include <Epetra_MultiVector.h>
+#include <Teuchos_ParameterList.hpp>
+#include <cholmod.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <ostream>
+#include <sstream>
+
+namespace pdfe::solvers
+{
+  using namespace dealii;
+
+  namespace
+  {
+    using Clock = std::chrono::steady_clock;
+
+    double
+    seconds_since(const Clock::time_point start)
+    {
+      return std::chrono::duration<double>(Clock::now() - start).count();
+    }
+
+    /// CG is preconditioned by AMG, so this many iterations means it failed.
+    constexpr unsigned int max_cg_iterations = 2000;
+
+    /// A direct solve with a larger relative residual is singular or ill-conditioned.
+    constexpr double max_direct_residual = 1e-8;
+
+    /// What a failed solve says about the system.
+    const char *const singular_hint =
+      "the stiffness is singular or ill-conditioned (a mechanism, or particles held by "
+      "too few bonds or supports)";
+
+    std::string
+    particle_text(const pd::Particles &particles, const unsigned int i)
+    {
+      std::ostringstream s;
+      s << "particle " << i << " at (" << particles.position[2 * i] << ", "
+        << particles.position[2 * i + 1] << ")";
+      return s.str();
+    }
+
+    /// The unit bond vector e of family entry @p b of particle @p i.
+    std::array<double, 2>
+    direction(const pd::Particles &particles,
+              const pd::Family    &family,
+              const pd::Bonds     &bonds,
+              const std::size_t    i,
+              const std::size_t    b)
+    {
+      const auto        &x = particles.position;
+      const unsigned int j = family.neighbours[b];
+      return {(x[2 * j] - x[2 * i]) / bonds.length[b], (x[2 * j + 1] - x[2 * i + 1]) / bonds.length[b]};
+    }
+
+    /// One linear solve: the correction du and its cost.
+    struct LinearSolve
+    {
+      std::vector<double> du;
+      unsigned int        iterations    = 0;
+      double              setup_seconds = 0;
+      double              solve_seconds = 0;
+    };
+
+    /// The rigid-body modes x, y, rotation as ML's near null space (column-major).
+    std::vector<double>
+    rigid_body_modes(const pd::Particles &particles)
+    {
+      const std::size_t   n_dofs = particles.position.size();
+      std::vector<double> modes(3 * n_dofs, 0.);
+      for (std::size_t i = 0; i < n_dofs / 2; ++i)
+        {
+          modes[2 * i]                  = 1;
+          modes[n_dofs + 2 * i + 1]     = 1;
+          modes[2 * n_dofs + 2 * i]     = -particles.position[2 * i + 1];
+          modes[2 * n_dofs + 2 * i + 1] = particles.position[2 * i];
+        }
+      return modes;
+    }
+
+    LinearSolve
+    solve_cg_amg(const StiffnessRows &rows, const pd::Particles &particles, const double tolerance)
+    {
+      LinearSolve result;
+      auto        start  = Clock::now();
+      const auto  matrix = ImplicitSolver::to_epetra(rows);
+
+      // Smoothed aggregation of the 2 x 2 blocks of each particle, with the
+      // exact null space of the PD stiffness: the three rigid-body modes (the
+      // rotation as well: e e^T (u_j - u_i) vanishes for u = w e_z x x).
+      TrilinosWrappers::PreconditionAMG::AdditionalData data;
+      data.elliptic              = true;
+      data.smoother_sweeps       = 2;
+      data.aggregation_threshold = 1e-4;
+      Teuchos::ParameterList              ml;
+      std::unique_ptr<Epetra_MultiVector> unused_modes;
+      data.set_parameters(ml, unused_modes, *matrix);
+      std::vector<double> modes = rigid_body_modes(particles);
+      ml.set("PDE equations", 2);
+      ml.set("null space: type", "pre-computed");
+      ml.set("null space: dimension", 3);
+      ml.set("null space: vectors", modes.data());
+      TrilinosWrappers::PreconditionAMG amg;
+      amg.initialize(*matrix, ml);
+      result.setup_seconds = seconds_since(start);
+
+      start = Clock::now();
+      const IndexSet                all = complete_index_set(rows.n_rows());
+      TrilinosWrappers::MPI::Vector rhs(all, MPI_COMM_SELF), du(all, MPI_COMM_SELF);
+      for (std::size_t d = 0; d < rows.n_rows(); ++d)
+        rhs[d] = rows.rhs[d];
+      const double                 rhs_norm = rhs.l2_norm();
+      SolverControl                control(max_cg_iterations, tolerance * rhs_norm);
+      TrilinosWrappers::SolverCG   cg(control);
+      try
+        {
+          cg.solve(*matrix, du, rhs, amg);
+        }
+      catch (const SolverControl::NoConvergence &failure)
+        {
+          std::ostringstream message;
+          message << "implicit: CG did not converge in " << failure.last_step
+                  << " iterations (relative residual " << failure.last_residual / rhs_norm
+                  << ", tolerance " << tolerance << "): " << singular_hint;
+          throw NumericalFailure(message.str());
+        }
+      result.iterations = control.last_step();
+      result.du.assign(du.begin(), du.end());
+      result.solve_seconds = seconds_since(start);
+      return result;
+    }
+
+    LinearSolve
+    solve_direct(const StiffnessRows &rows)
+    {
+      LinearSolve result;
+      auto        start = Clock::now();
+      // CHOLMOD reads the rows of the symmetric matrix as its columns
+      std::vector<int> offsets(rows.offsets.begin(), rows.offsets.end());
+      std::vector<int> columns(rows.columns.begin(), rows.columns.end());
+      cholmod_common   common;
+      cholmod_start(&common);
+      common.supernodal = CHOLMOD_SUPERNODAL;
+      common.print      = 0;  // failures are reported below, in one line
+      cholmod_sparse K{};
+      K.nrow = K.ncol = rows.n_rows();
+      K.nzmax         = rows.values.size();
+      K.p             = offsets.data();
+      K.i             = columns.data();
+      K.x             = const_cast<double *>(rows.values.data());
+      K.stype         = 1;
+      K.itype         = CHOLMOD_INT;
+      K.xtype         = CHOLMOD_REAL;
+      K.dtype         = CHOLMOD_DOUBLE;
+      K.sorted        = 1;
+      K.packed        = 1;
+      cholmod_factor *L = cholmod_analyze(&K, &common);
+      if (L)
+        cholmod_factorize(&K, L, &common);
+      if (!L || common.status != CHOLMOD_OK)
+        {
+          const bool not_positive = L && common.status == CHOLMOD_NOT_POSDEF;
+          std::ostringstream message;
+          message << "implicit: the Cholesky factorisation failed ("
+                  << (not_positive ? "not positive definite at column " + std::to_string(L->minor) :
+                                     "CHOLMOD status " + std::to_string(common.status))
+                  << "): " << singular_hint;
+          cholmod_free_factor(&L, &common);
+          cholmod_finish(&common);
+          throw NumericalFailure(message.str());
+        }
+      result.setup_seconds = seconds_since(start);
+
+      start = Clock::now();
+      cholmod_dense b{};
+      b.nrow = b.d = b.nzmax = rows.n_rows();
+      b.ncol                 = 1;
+      b.x                    = const_cast<double *>(rows.rhs.data());
+      b.xtype                = CHOLMOD_REAL;
+      b.dtype                = CHOLMOD_DOUBLE;
+      cholmod_dense *x       = cholmod_solve(CHOLMOD_A, L, &b, &common);
+      const auto    *values  = static_cast<const double *>(x->x);
+      result.du.assign(values, values + rows.n_rows());
+      cholmod_free_dense(&x, &common);
+      cholmod_free_factor(&L, &common);
+      cholmod_finish(&common);
+      result.iterations    = 1;
+      result.solve_seconds = seconds_since(start);
+      return result;
+    }
+  } // namespace
+
+  ImplicitSolver::ImplicitSolver(const pd::Particles &particles_,
+                                 const pd::Family    &family_,
+                                 const pd::Bonds     &bonds_,
+                                 const Parameters    &parameters_)
+    : particles(particles_)
+    , family(family_)
+    , bonds(bonds_)
+    , parameters(parameters_)
+    , reverse(pd::reverse_entries(family_))
+  {}
+
+  std::vector<double>
+  ImplicitSolver::pair_stiffness() const
+  {
+    std::vector<double> w(family.n_entries());
+    const auto         &v = particles.volume;
+    parallel::for_each_range(family.n_particles(), [&](const std::size_t begin, const std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i)
+        for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+          {
+            // the same operations in both directions, lower particle first,
+            // so that w_ij == w_ji bitwise (also where the compiler fuses a
+            // multiply and an add)
+            const unsigned int j     = family.neighbours[b];
+            const bool         lower = i < j;
+            const std::size_t  first = lower ? b : reverse[b], second = lower ? reverse[b] : b;
+            const double       v_first = v[lower ? i : j], v_second = v[lower ? j : i];
+            w[b] = (v_first * static_cast<double>(bonds.stiffness[first]) +
+                    v_second * static_cast<double>(bonds.stiffness[second])) / 2;
+          }
+    });
+    return w;
+  }
+
+  StiffnessRows
+  ImplicitSolver::assemble(const std::vector<std::uint8_t> &held,
+                           const std::vector<double>       &values,
+                           const std::vector<double>       &force) const
+  {
+    return assemble(pair_stiffness(), held, values, force);
+  }
+
+  StiffnessRows
+  ImplicitSolver::assemble(const std::vector<double>       &w,
+                           const std::vector<std::uint8_t> &held,
+                           const std::vector<double>       &values,
+                           const std::vector<double>       &force) const
+  {
+    const std::size_t         n      = particles.size();
+    const auto               &nb     = family.neighbours;
+    StiffnessRows             rows;
+    rows.offsets.assign(2 * n + 1, 0);
+    rows.rhs.resize(2 * n);
+
+    // row lengths: the diagonal for a held row, else the free columns
+    parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i)
+        {
+          std::size_t free_columns = !held[2 * i] + !held[2 * i + 1];
+          for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+            if (w[b] > 0)
+              free_columns += !held[2 * nb[b]] + !held[2 * nb[b] + 1];
+          for (unsigned int c = 0; c < 2; ++c)
+            rows.offsets[2 * i + c + 1] = held[2 * i + c] ? 1 : free_columns;
+        }
+    });
+    std::partial_sum(rows.offsets.begin(), rows.offsets.end(), rows.offsets.begin());
+    rows.columns.resize(rows.offsets.back());
+    rows.values.resize(rows.offsets.back());
+
+    parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i)
+        {
+          // The products e_c e_d before the weight, so that the entries of
+          // (i, j) and (j, i) are bitwise the same: e_ji = -e_ij.
+          double diagonal[2][2] = {{0, 0}, {0, 0}};
+          for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+            if (w[b] > 0)
+              {
+                const auto e = direction(particles, family, bonds, i, b);
+                diagonal[0][0] += w[b] * (e[0] * e[0]);
+                diagonal[0][1] += w[b] * (e[0] * e[1]);
+                diagonal[1][1] += w[b] * (e[1] * e[1]);
+              }
+          diagonal[1][0] = diagonal[0][1];
+          for (unsigned int c = 0; c < 2; ++c)
+            {
+              const std::size_t row = 2 * i + c;
+              std::size_t       pos = rows.offsets[row];
+              if (held[row])
+                {
+                  // keeps K's scale, so that AMG and Cholesky see a uniform diagonal
+                  rows.columns[pos] = row;
+                  rows.values[pos]  = diagonal[c][c] > 0 ? diagonal[c][c] : 1.;
+                  rows.rhs[row]     = 0;
+                  continue;
+                }
+              double     rhs  = force[row];
+              const auto emit = [&](const unsigned int column, const double value) {
+                if (held[column])
+                  rhs -= value * values[column];
+                else
+                  {
+                    rows.columns[pos] = column;
+                    rows.values[pos]  = value;
+                    ++pos;
+                  }
+              };
+              bool own_done = false;  // columns in increasing order: i among its neighbours
+              for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+                if (w[b] > 0)
+                  {
+                    const unsigned int j = nb[b];
+                    if (!own_done && j > i)
+                      {
+                        emit(2 * i, diagonal[c][0]);
+                        emit(2 * i + 1, diagonal[c][1]);
+                        own_done = true;
+                      }
+                    const auto e = direction(particles, family, bonds, i, b);
+                    emit(2 * j, -w[b] * (e[c] * e[0]));
+                    emit(2 * j + 1, -w[b] * (e[c] * e[1]));
+                  }
+              if (!own_done)
+                {
+                  emit(2 * i, diagonal[c][0]);
+                  emit(2 * i + 1, diagonal[c][1]);
+                }
+              Assert(pos == rows.offsets[row + 1], ExcInternalError());
+              rows.rhs[row] = rhs;
+            }
+        }
+    });
+    return rows;
+  }
+
+  std::unique_ptr<Epetra_CrsMatrix>
+  ImplicitSolver::to_epetra(const StiffnessRows &rows)
+  {
+    // Serial: the column map is the row map, and the compressed rows are
+    // copied into Epetra's own arrays as they are (the EpetraExt way; the
+    // row-by-row insertion searches each row for duplicates).
+    static const Epetra_MpiComm comm(MPI_COMM_SELF);
+    const int                   n   = static_cast<int>(rows.n_rows());
+    const std::size_t           nnz = rows.values.size();
+    AssertThrow(nnz < static_cast<std::size_t>(std::numeric_limits<int>::max()),
+                ExcMessage("implicit: more matrix entries than Epetra's int indices hold"));
+    const Epetra_Map map(n, 0, comm);
+    auto             matrix = std::make_unique<Epetra_CrsMatrix>(Copy, map, map, 0);
+    matrix->ExpertMakeUniqueCrsGraphData();
+    Epetra_IntSerialDenseVector &offsets = matrix->ExpertExtractIndexOffset();
+    Epetra_IntSerialDenseVector &columns = matrix->ExpertExtractIndices();
+    double                     *&values  = matrix->ExpertExtractValues();
+    offsets.Resize(n + 1);
+    columns.Resize(static_cast<int>(nnz));
+    delete[] values;
+    values = new double[nnz];
+    std::copy(rows.offsets.begin(), rows.offsets.end(), offsets.Values());
+    std::copy(rows.columns.begin(), rows.columns.end(), columns.Values());
+    std::copy(rows.values.begin(), rows.values.end(), values);
+    AssertThrow(matrix->ExpertStaticFillComplete(map, map) == 0,
+                ExcMessage("Epetra_CrsMatrix::ExpertStaticFillComplete failed"));
+    return matrix;
+  }
+
+  std::vector<double>
+  ImplicitSolver::internal_force(const std::vector<double> &u) const
+  {
+    const std::vector<double> w = pair_stiffness();
+    std::vector<double>       f(u.size());
+    parallel::for_each_range(particles.size(), [&](const std::size_t begin, const std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i)
+        {
+          double sum[2] = {0, 0};
+          for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+            if (w[b] > 0)
+              {
+                const unsigned int j  = family.neighbours[b];
+                const auto         e  = direction(particles, family, bonds, i, b);
+                const double       de = e[0] * (u[2 * j] - u[2 * i]) + e[1] * (u[2 * j + 1] - u[2 * i + 1]);
+                sum[0] += w[b] * de * e[0];
+                sum[1] += w[b] * de * e[1];
+              }
+          f[2 * i]     = sum[0];
+          f[2 * i + 1] = sum[1];
+        }
+    });
+    return f;
+  }
+
+  void
+  ImplicitSolver::check_connectivity(const std::vector<double>       &w,
+                                     const std::vector<std::uint8_t> &prescribed) const
+  {
+    const unsigned int n = particles.size();
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        bool bonded = prescribed[2 * i] && prescribed[2 * i + 1];
+        for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1] && !bonded; ++b)
+          bonded = w[b] > 0;
+        if (!bonded)
+          throw NumericalFailure("implicit: " + particle_text(particles, i) +
+                                 " has no intact bond, so its rows of the stiffness are zero");
+      }
+
+    // Groups of particles joined by intact bonds. Without supports there must
+    // be one; with supports, each must hold a prescribed degree of freedom.
+    constexpr unsigned int    none = std::numeric_limits<unsigned int>::max();
+    std::vector<unsigned int> group(n, none), stack;
+    struct Group
+    {
+      unsigned int first, size;
+      bool         held;
+    };
+    std::vector<Group> groups;
+    for (unsigned int seed = 0; seed < n; ++seed)
+      if (group[seed] == none)
+        {
+          Group g{seed, 0, false};
+          group[seed] = groups.size();
+          stack.assign(1, seed);
+          while (!stack.empty())
+            {
+              const unsigned int i = stack.back();
+              stack.pop_back();
+              ++g.size;
+              g.held = g.held || prescribed[2 * i] || prescribed[2 * i + 1];
+              for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+                if (w[b] > 0 && group[family.neighbours[b]] == none)
+                  {
+                    group[family.neighbours[b]] = groups.size();
+                    stack.push_back(family.neighbours[b]);
+                  }
+            }
+          groups.push_back(g);
+        }
+    const bool supported = std::find(prescribed.begin(), prescribed.end(), 1) != prescribed.end();
+    const auto body      = std::max_element(groups.begin(), groups.end(), [](const Group &a, const Group &b) {
+      return a.size < b.size;
+    });
+    for (auto g = groups.begin(); g != groups.end(); ++g)
+      if (supported ? !g->held : g != body)
+        {
+          std::ostringstream message;
+          message << "implicit: " << g->size << " particle" << (g->size > 1 ? "s" : "")
+                  << " (the first: " << particle_text(particles, g->first) << ") "
+                  << (g->size > 1 ? "are" : "is") << " detached from the "
+                  << (supported ? "supports" : "body") << ": no intact bond connects them";
+          throw NumericalFailure(message.str());
+        }
+  }
+
+  double
+  ImplicitSolver::residual_norm(const std::vector<double>       &force,
+                                const std::vector<std::uint8_t> &prescribed,
+                                const std::vector<double>       &u) const
+  {
+    const std::vector<double> f_int = internal_force(u);
+    double                    sum   = 0;
+    for (std::size_t d = 0; d < u.size(); ++d)
+      if (!prescribed[d])
+        sum += std::pow(force[d] + f_int[d], 2);
+    return std::sqrt(sum);
+  }
+
+  namespace
+  {
+    /**
+     * Adds to @p held the pins against the rigid motions that the @p held
+     * degrees of freedom leave free; returns how many.
+     */
+    unsigned int
+    pin_free_rigid_motions(const pd::Particles &particles, std::vector<std::uint8_t> &held)
+    {
+      const unsigned int                               n = particles.size();
+      std::vector<Point<2>>                            points(n);
+      std::vector<std::pair<Point<2>, unsigned int>>   held_points;
+      std::vector<std::uint8_t>                        can_pin(2 * n);
+      for (unsigned int i = 0; i < n; ++i)
+        {
+          points[i] = Point<2>(particles.position[2 * i], particles.position[2 * i + 1]);
+          for (unsigned int c = 0; c < 2; ++c)
+            {
+              can_pin[2 * i + c] = !held[2 * i + c];
+              if (held[2 * i + c])
+                held_points.emplace_back(points[i], c);
+            }
+        }
+      const RigidPins pins = rigid_motion_pins(points, can_pin, held_points);
+      if (!pins.complete)
+        throw NumericalFailure("implicit: no degrees of freedom are left to pin the free rigid motions");
+      for (const auto &pin : pins.pins)
+        held[2 * pin.point + pin.component] = 1;
+      return pins.pins.size();
+    }
+
+    /**
+     * The nodal force f_i = V_i b_i; without supports less the volume-weighted
+     * rigid part of b, the reaction of the gauge (as in ADR), so that f is
+     * self-equilibrated.
+     */
+    std::vector<double>
+    load(const pd::Particles &particles, const std::vector<double> &body_force, const bool remove_rigid_modes)
+    {
+      std::vector<double> b = body_force;
+      if (remove_rigid_modes)
+        pd::remove_rigid_motion(particles, b);
+      for (std::size_t d = 0; d < b.size(); ++d)
+        b[d] *= particles.volume[d / 2];
+      return b;
+    }
+  } // namespace
+
+  Result
+  ImplicitSolver::solve(const std::vector<double> &body_force,
+                        const FixedDofs           &fixed,
+                        const bool                 remove_rigid_modes,
+                        std::vector<double>       &u,
+                        std::ostream              *log) const
+  {
+    const auto        start  = Clock::now();
+    const std::size_t n_dofs = 2 * particles.size();
+    std::vector<std::uint8_t> prescribed(n_dofs, 0);
+    std::vector<double>       values(n_dofs, 0.);
+    for (std::size_t k = 0; k < fixed.dofs.size(); ++k)
+      {
+        prescribed[fixed.dofs[k]] = 1;
+        values[fixed.dofs[k]]     = fixed.values[k];
+      }
+    const std::vector<double> w = pair_stiffness();
+    check_connectivity(w, prescribed);
+    std::vector<std::uint8_t> held     = prescribed;
+    const unsigned int        n_pinned = pin_free_rigid_motions(particles, held);
+    const std::vector<double> force    = load(particles, body_force, remove_rigid_modes);
+    for (std::size_t d = 0; d < n_dofs; ++d)
+      if (!std::isfinite(force[d]) || !std::isfinite(values[d]))
+        throw NumericalFailure("implicit: the load is not finite at " + particle_text(particles, d / 2));
+    const StiffnessRows       rows     = assemble(w, held, values, force);
+    const double              assembly_seconds = seconds_since(start);
+    if (log)
+      *log << "  implicit: " << n_dofs << " unknowns, " << rows.columns.size()
+           << " matrix entries, " << n_pinned << " pinned against rigid motion; assembled in "
+           << assembly_seconds << " s" << std::endl;
+
+    const LinearSolve linear = parameters.linear_solver == LinearSolver::cg_amg ?
+                                 solve_cg_amg(rows, particles, parameters.tolerance) :
+                                 solve_direct(rows);
+    u.resize(n_dofs);
+    for (std::size_t d = 0; d < n_dofs; ++d)
+      u[d] = held[d] ? values[d] : linear.du[d];
+
+    Result result;
+    result.reference = std::sqrt(std::inner_product(rows.rhs.begin(), rows.rhs.end(), rows.rhs.begin(), 0.));
+    const double residual = residual_norm(force, prescribed, u);
+    result.residual       = result.reference > 0 ? residual / result.reference : residual;
+    const double bound    = parameters.linear_solver == LinearSolver::cg_amg ?
+                              10 * parameters.tolerance :
+                              max_direct_residual;
+    if (!(result.residual <= bound))
+      {
+        std::ostringstream message;
+        message << "implicit: the solution leaves a relative residual " << result.residual
+                << " (accepted: " << bound << "): "
+                << (n_pinned > 0 && !remove_rigid_modes ?
+                      "the load is not in equilibrium along the rigid motions the supports "
+                      "leave free, or " :
+                      "")
+                << singular_hint;
+        throw NumericalFailure(message.str());
+      }
+    if (remove_rigid_modes)
+      pd::remove_rigid_motion(particles, u);
+
+    result.converged         = true;
+    result.iterations        = linear.iterations;
+    result.linear_iterations = linear.iterations;
+    result.setup_seconds     = assembly_seconds + linear.setup_seconds;
+    result.solve_seconds     = linear.solve_seconds;
+    result.seconds           = seconds_since(start);
+    if (log)
+      *log << "  implicit: " << solvers::name(parameters.linear_solver) << " set-up "
+           << linear.setup_seconds << " s, solve " << linear.solve_seconds << " s, "
+           << linear.iterations << " linear iterations, relative residual " << result.residual
+           << std::endl;
+    return result;
+  }
+} // namespace pdfe::solvers

@@ -1,0 +1,78 @@
+#include <pdfe/base/exceptions.h>
+#include <pdfe/solvers/parameters.h>
+
+namespace pdfe::solvers
+{
+  std::string
+  method_names()
+  {
+    return "adr|implicit";
+  }
+
+  std::string
+  linear_solver_names()
+  {
+    return "cg-amg|direct";
+  }
+
+  std::string
+  name(const Method method)
+  {
+    return method == Method::adr ? "adr" : "implicit";
+  }
+
+  std::string
+  name(const LinearSolver solver)
+  {
+    return solver == LinearSolver::cg_amg ? "cg-amg" : "direct";
+  }
+
+  void
+  Parameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii;
+    prm.enter_subsection("Solver");
+    prm.declare_entry("Method", "adr", Patterns::Selection(method_names()),
+                      "Quasi-static solver: adr = adaptive dynamic relaxation (nonlinear "
+                      "bond stretch); implicit = one linear solve K u = f of the "
+                      "small-displacement PD stiffness, with the symmetric pair weight "
+                      "(V_i k_ij + V_j k_ji)/2.");
+    prm.declare_entry("Tolerance", "1e-6", Patterns::Anything(),
+                      "Converged when ||F||_2 <= tolerance ||F_ext||_2 (F: total force; "
+                      "F_ext: the load, or the reaction under displacement control): ADR "
+                      "iterates to it; the implicit solver's CG stops at the same relative "
+                      "residual ||f - K u||_2 / ||f||_2.");
+    prm.declare_entry("Maximum iterations", "200000", Patterns::Integer(1),
+                      "ADR iterations before giving up (exit status 1).");
+    prm.declare_entry("Fictitious density", "gershgorin",
+                      Patterns::Selection("gershgorin|paper"),
+                      "ADR: gershgorin = per particle, safe on irregular meshes; paper = "
+                      "the global estimate (19).");
+    prm.declare_entry("Progress interval", "2000", Patterns::Integer(0),
+                      "ADR iterations between progress lines; 0 = quiet.");
+    prm.declare_entry("Linear solver", "cg-amg", Patterns::Selection(linear_solver_names()),
+                      "Implicit: cg-amg = conjugate gradients with smoothed-aggregation "
+                      "multigrid (Trilinos ML; memory ~ the matrix; for large meshes); "
+                      "direct = supernodal sparse Cholesky (CHOLMOD; exact; memory grows "
+                      "faster than the mesh, for small and medium meshes).");
+    prm.leave_subsection();
+  }
+
+  void
+  Parameters::parse_parameters(scene::Entries &entries)
+  {
+    entries.enter_subsection("Solver");
+    method    = entries.get("Method") == "implicit" ? Method::implicit : Method::adr;
+    tolerance = entries.get_double_above("Tolerance", 0);
+    if (tolerance >= 1)
+      entries.fail("Tolerance", "must be < 1");
+    max_iterations    = entries.get_integer("Maximum iterations", 1);
+    density           = entries.get("Fictitious density") == "paper" ?
+                          FictitiousDensity::paper :
+                          FictitiousDensity::gershgorin;
+    progress_interval = entries.get_integer("Progress interval", 0);
+    linear_solver     = entries.get("Linear solver") == "direct" ? LinearSolver::direct :
+                                                                   LinearSolver::cg_amg;
+    entries.leave_subsection();
+  }
+} // namespace pdfe::solvers
