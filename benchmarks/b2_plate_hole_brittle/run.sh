@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Runs B2: the four B1 mesh schemes x protocol (once | steps) x m = 2, 3.
+#   benchmarks/b2_plate_hole_brittle/run.sh            (after `make build`)
+#   PDFE=/path/to/pdfe benchmarks/b2_plate_hole_brittle/run.sh
+# Each case writes results/<case>/ (fields, damage maps, summary.json) and
+# results/<case>.log; results/runs.csv lists the exit status and wall time.
+# Case names: <scheme>_<protocol>_m<m>, e.g. locally_refined_steps_m3.
+# m = 2 on the structured schemes (locally refined, oriented) is a mechanism with
+# Huang's kernel: pdfe rejects it at once (exit status 2, see B1's README).
+set -u
+here=$(cd "$(dirname "$0")" && pwd)
+pdfe=${PDFE:-$here/../../build/pdfe}
+out=$here/results
+mkdir -p "$out"
+
+csv=$out/runs.csv
+echo "case,scheme,protocol,m,status,seconds" > "$csv"
+for scheme in locally_refined oriented irregular_sparse irregular_dense; do
+  for protocol in once steps; do
+    for m in 2 3; do
+      case=${scheme}_${protocol}_m${m}
+      echo "B2 $case"
+      start=$(date +%s.%N)
+      "$pdfe" "$here/b2_${scheme}_${protocol}.prm" --set "Peridynamics/Horizon factor=$m" \
+        --output "$out/$case" > "$out/$case.log" 2>&1
+      status=$?
+      seconds=$(echo "$(date +%s.%N) - $start" | bc)
+      [ $status -ne 0 ] && tail -n 1 "$out/$case.log"
+      echo "$case,$scheme,$protocol,$m,$status,$seconds" >> "$csv"
+    done
+  done
+done
