@@ -24,6 +24,7 @@
 #include <deal.II/base/multithread_info.h>
 
 #include <chrono>
+#include <malloc.h>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -55,10 +56,12 @@ namespace
     return 0;
   }
 
-  /// Resets the peak resident memory (Linux: writing 5 to clear_refs).
+  /// Resets the peak resident memory (Linux: writing 5 to clear_refs), after
+  /// handing freed heap memory back, so that the next run's pages are its own.
   void
   reset_peak_memory()
   {
+    malloc_trim(0);
     std::ofstream("/proc/self/clear_refs") << "5";
   }
 
@@ -187,7 +190,7 @@ main(int argc, char **argv)
             const auto   start    = Clock::now();
             dealii::Triangulation<2> tria;
             mesh::build(s.mesh, tria);
-            const pd::Model model(tria, s.material, s.peridynamics, s.loads, quiet);
+            const pd::Model model(tria, s.material, s.peridynamics, s.fracture, s.loads, quiet);
             const auto      solver = solvers::make_solver(model, s.solver);
             std::vector<double> u(2 * model.particles.size(), 0.);
             const auto result = solver->solve(model.body_force,

@@ -43,7 +43,7 @@ namespace pdfe::coupling
           {
             solve_peridynamics();
             converged = solve_result.converged;
-            if (!converged)
+            if (!converged && failure.empty() && stop_signal.empty())
               failure = solver_name + " did not converge within " +
                         std::to_string(solve_result.iterations) + " iterations";
           }
@@ -59,12 +59,16 @@ namespace pdfe::coupling
         if (converged)
           compare_fields();
         output_results();
+        if (!history.empty())
+          write_protocol_outputs();
       }
     write_summary(converged);
     timer.print_summary();
     if (!failure.empty())
       log << "pdfe: numerical failure: " << failure << "\n";
     log << "pdfe: results in " << scene.output.directory << "\n";
+    if (!stop_signal.empty())
+      return 3;
     return converged ? 0 : 1;
   }
 
@@ -91,7 +95,8 @@ namespace pdfe::coupling
   Simulation::setup_peridynamics()
   {
     dealii::TimerOutput::Scope t(timer, "PD set-up");
-    model = std::make_unique<pd::Model>(tria, scene.material, scene.peridynamics, scene.loads, log);
+    model = std::make_unique<pd::Model>(tria, scene.material, scene.peridynamics, scene.fracture,
+                                        scene.loads, log);
     const auto  &prm  = scene.peridynamics;
     const double dx_r = model->particles.reference_spacing();
     summary.set("n_particles", model->particles.size());
@@ -125,6 +130,11 @@ namespace pdfe::coupling
   void
   Simulation::solve_peridynamics()
   {
+    if (scene.fracture.enabled || scene.loading.protocol != solvers::Protocol::once)
+      {
+        run_protocol();
+        return;
+      }
     dealii::TimerOutput::Scope t(timer, "PD solve");
     const solvers::FixedDofs   fixed{model->constraints.dofs(), model->constraints.values(1.)};
     displacement.assign(2 * model->particles.size(), 0.);
@@ -222,6 +232,34 @@ namespace pdfe::coupling
         if (r.bond_evaluations > 0 && r.solve_seconds > 0)
           summary.set("bond_evaluations_per_second", r.bond_evaluations / r.solve_seconds);
       }
+    if (!history.empty())
+      {
+        const State &last = history.back();
+        double       peak = 0;
+        for (const auto &h : history)
+          peak = std::max(peak, h.stress);
+        summary.set("load_protocol", scene.loading.protocol == solvers::Protocol::steps ? "steps" :
+                                     scene.loading.protocol == solvers::Protocol::ramp  ? "ramp" :
+                                                                                          "once");
+        summary.set("load_steps", static_cast<unsigned int>(history.size()));
+        summary.set("final_load_factor", last.load_factor);
+        summary.set("broken_bonds", static_cast<unsigned long>(broken_bonds));
+        summary.set("precut_bonds", static_cast<unsigned long>(model->n_precut));
+        summary.set("max_damage", last.max_damage);
+        summary.set("dissipated_energy", dissipated_energy);
+        summary.set("peak_stress", peak);
+        summary.set("critical_stretch", model->critical_stretch);
+        summary.set("pieces", last.pieces);
+        summary.set("crack_tip", std::vector<double>{last.tip_x, last.tip_y});
+        if (scene.postprocessing.has_expected_crack_line)
+          summary.set("crack_deviation", last.crack_deviation);
+        summary.set("stress_strain_csv", "load_steps.csv");
+        summary.set("specimen_failed", specimen_failed);
+        if (specimen_failed)
+          summary.set("specimen_failure", specimen_failure);
+      }
+    if (!stop_signal.empty())
+      summary.set("stopped_by", stop_signal);
     summary.set("converged", converged);
     if (!failure.empty())
       summary.set("failure", failure);

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <map>
 #include <ostream>
+#include <sstream>
 
 namespace pdfe::coupling
 {
@@ -20,7 +21,8 @@ namespace pdfe::coupling
     /// Writes @p data_out as `stem.vtu` + `stem.pvd`, or `stem.h5` + `stem.xdmf`.
     void
     write_fields(dealii::DataOut<2> &data_out, const std::string &folder,
-                 const std::string &stem, const bool hdf5)
+                 const std::string &stem, const bool hdf5,
+                 const std::vector<std::pair<double, std::string>> &series = {})
     {
       const std::string base = folder + "/" + stem;
       // no time stamp: the same run gives the same bytes
@@ -31,7 +33,9 @@ namespace pdfe::coupling
         {
           io::write_atomically(base + ".vtu", [&](std::ostream &out) { data_out.write_vtu(out); });
           io::write_atomically(base + ".pvd", [&](std::ostream &out) {
-            dealii::DataOutBase::write_pvd_record(out, {{0., stem + ".vtu"}});
+            dealii::DataOutBase::write_pvd_record(out, series.empty() ?
+                                                         std::vector<std::pair<double, std::string>>{{0., stem + ".vtu"}} :
+                                                         series);
           });
           return;
         }
@@ -131,7 +135,7 @@ namespace pdfe::coupling
           }
       }
     pd_out.build_patches();
-    write_fields(pd_out, folder, "fields", hdf5);
+    write_fields(pd_out, folder, "fields", hdf5, frames);
 
     if (scene.fe_reference.enabled)
       {
@@ -212,5 +216,99 @@ namespace pdfe::coupling
         if (!why.empty())
           log << "  (no plot: " << why << ")\n";
       }
+  }
+
+  void
+  Simulation::write_frame(const bool last)
+  {
+    const State &s       = history.back();
+    const auto  &out_dir = scene.output.directory;
+    io::create_directory(out_dir);
+    const bool due = last || (scene.output.frame_interval > 0 && s.step % scene.output.frame_interval == 0);
+    const auto damage = pd::damage(model->family, model->bonds);
+    if (due && s.step != last_frame_step)
+      {
+        // the frames of the time series (over the load factor): PD fields as cell data
+        io::create_directory(out_dir + "/frames");
+        dealii::DataOut<2> out;
+        out.attach_triangulation(tria);
+        const auto ux = cell_field(model->particles, displacement, 2, 0);
+        const auto uy = cell_field(model->particles, displacement, 2, 1);
+        const auto d  = cell_field(model->particles, damage, 1, 0);
+        out.add_data_vector(ux, "pd_u_x", dealii::DataOut<2>::type_cell_data);
+        out.add_data_vector(uy, "pd_u_y", dealii::DataOut<2>::type_cell_data);
+        out.add_data_vector(d, "pd_damage", dealii::DataOut<2>::type_cell_data);
+        out.build_patches();
+        char name[32];
+        std::snprintf(name, sizeof(name), "frames/fields_%05u.vtu", s.step);
+        dealii::DataOutBase::VtkFlags flags;
+        flags.print_date_and_time = false;
+        out.set_flags(flags);
+        io::write_atomically(out_dir + "/" + name, [&](std::ostream &o) { out.write_vtu(o); });
+        frames.emplace_back(s.load_factor, name);
+        last_frame_step = s.step;
+      }
+
+    // damage maps: the first state at or past each requested load factor, and the last
+    std::vector<std::string> tags;
+    while (!pending_maps.empty() && s.load_factor >= pending_maps.front() * (1 - 1e-12))
+      {
+        tags.push_back("f" + scene::to_text(pending_maps.front()));
+        pending_maps.erase(pending_maps.begin());
+      }
+    if (last)
+      tags.push_back("final");
+    if (!scene.fracture.enabled || !scene.output.plots)
+      return;
+    for (const auto &tag : tags)
+      {
+        io::Table table;
+        table.columns = {"x", "y", "damage"};
+        const auto &x = model->particles.position;
+        for (unsigned int i = 0; i < model->particles.size(); ++i)
+          table.rows.push_back({x[2 * i], x[2 * i + 1], damage[i]});
+        const std::string stem = out_dir + "/damage_map_" + tag;
+        table.write_csv(stem + ".csv");
+        std::ostringstream title;
+        title << "damage, load factor " << s.load_factor << " (" << s.broken_bonds << " bonds broken)";
+        const std::string why = io::plot_map(stem + ".csv", stem + ".png", title.str(), "damage", 1);
+        if (!why.empty())
+          log << "  (no damage map: " << why << ")\n";
+      }
+  }
+
+  void
+  Simulation::write_protocol_outputs()
+  {
+    const auto &out_dir = scene.output.directory;
+    io::Table   table;
+    table.columns = {"step", "load_factor", "iterations", "broken_bonds", "dissipated_energy", "max_damage",
+                     "strain", "stress", "pieces", "tip_x", "tip_y", "crack_deviation"};
+    for (const auto &s : history)
+      table.rows.push_back({double(s.step), s.load_factor, double(s.iterations), double(s.broken_bonds),
+                            s.dissipated_energy, s.max_damage, s.strain, s.stress, double(s.pieces), s.tip_x,
+                            s.tip_y, s.crack_deviation});
+    table.write_csv(out_dir + "/load_steps.csv");
+
+    // the crack path: the particles with D >= 1/2
+    const auto damage = pd::damage(model->family, model->bonds);
+    io::Table  path;
+    path.columns = {"x", "y", "damage"};
+    const auto &x = model->particles.position;
+    for (unsigned int i = 0; i < model->particles.size(); ++i)
+      if (damage[i] >= 0.5)
+        path.rows.push_back({x[2 * i], x[2 * i + 1], damage[i]});
+    std::sort(path.rows.begin(), path.rows.end());
+    path.write_csv(out_dir + "/crack_path.csv");
+    if (!scene.output.plots)
+      return;
+    const std::string why =
+      io::plot_csv(out_dir + "/load_steps.csv", out_dir + "/stress_strain.png", "macroscopic stress-strain (27)-(28)",
+                   "strain 2 Delta / L [-]", "stress [Pa]", {{7, 8, "PD", "linespoints"}});
+    if (!why.empty())
+      log << "  (no stress-strain plot: " << why << ")\n";
+    if (scene.fracture.enabled)
+      io::plot_csv(out_dir + "/load_steps.csv", out_dir + "/crack_tip.png", "crack-tip trajectory", "x [m]",
+                   "y [m]", {{10, 11, "tip (D >= 1/2, farthest from the crack origin)", "linespoints"}});
   }
 } // namespace pdfe::coupling

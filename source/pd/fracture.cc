@@ -90,34 +90,92 @@ namespace pdfe::pd
                       const double                     critical_stretch,
                       const std::vector<std::uint8_t> &unbreakable,
                       Bonds                           &bonds,
-                      std::vector<std::size_t>        &broken_entries)
+                      std::vector<std::size_t>        &broken_entries,
+                      const std::size_t                max_count)
   {
+    // The candidates (s > s0, i < j) in parallel, per fixed block of
+    // particles; then broken in a fixed order (the largest stretch first,
+    // ties by entry): the same bonds for any number of threads.
+    constexpr std::size_t block    = 1024;
+    const std::size_t     n        = family.n_particles();
+    const std::size_t     n_blocks = (n + block - 1) / block;
+    std::vector<std::vector<std::pair<double, std::size_t>>> found(n_blocks);
+    parallel::for_each_range(n_blocks, [&](const std::size_t first, const std::size_t last) {
+      for (std::size_t k = first; k < last; ++k)
+        for (std::size_t i = k * block; i < std::min(n, (k + 1) * block); ++i)
+          for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+            {
+              const unsigned int j = family.neighbours[b];
+              // bonds beyond delta carry no force (Huang) but count in the
+              // damage: they break by their stretch too
+              if (j < i || !bonds.intact[b] ||
+                  (!unbreakable.empty() && (unbreakable[i] || unbreakable[j])))
+                continue;
+              const double s = stretch(particles, family, bonds, u, i, b);
+              if (s > critical_stretch)
+                found[k].emplace_back(s, b);
+            }
+    }, 1);
+    std::vector<std::pair<double, std::size_t>> candidates;
+    for (const auto &f : found)
+      candidates.insert(candidates.end(), f.begin(), f.end());
+    if (max_count > 0 && candidates.size() > max_count)
+      {
+        std::partial_sort(candidates.begin(), candidates.begin() + max_count, candidates.end(),
+                          [](const auto &a, const auto &b) {
+                            return a.first > b.first || (a.first == b.first && a.second < b.second);
+                          });
+        candidates.resize(max_count);
+      }
+
     Breakage breakage;
     broken_entries.clear();
-    // in particle order, i < j: the same bonds break for any number of threads
-    for (unsigned int i = 0; i < family.n_particles(); ++i)
-      for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
-        {
-          const unsigned int j = family.neighbours[b];
-          // bonds beyond delta carry no force (Huang) but count in the damage:
-          // they break by their stretch too
-          if (j < i || !bonds.intact[b] ||
-              (!unbreakable.empty() && (unbreakable[i] || unbreakable[j])))
-            continue;
-          const double s = stretch(particles, family, bonds, u, i, b);
-          if (!(s > critical_stretch))
-            continue;
-          const std::size_t r = reverse[b];
-          const double      e = s * bonds.length[b];
-          breakage.energy += (particles.volume[i] * bonds.stiffness[b] +
-                              particles.volume[j] * bonds.stiffness[r]) * e * e / 4;
-          break_bond(bonds, b);
-          break_bond(bonds, r);
-          broken_entries.push_back(b);
-          broken_entries.push_back(r);
-          ++breakage.n_broken;
-        }
+    const auto owner = [&](const std::size_t b) {
+      return static_cast<unsigned int>(std::upper_bound(family.offsets.begin(), family.offsets.end(), b) -
+                                       family.offsets.begin() - 1);
+    };
+    for (const auto &[s, b] : candidates)
+      {
+        const unsigned int i = owner(b), j = family.neighbours[b];
+        const std::size_t  r = reverse[b];
+        const double       e = s * bonds.length[b];
+        breakage.energy += (particles.volume[i] * bonds.stiffness[b] + particles.volume[j] * bonds.stiffness[r]) *
+                           e * e / 4;
+        break_bond(bonds, b);
+        break_bond(bonds, r);
+        broken_entries.push_back(b);
+        broken_entries.push_back(r);
+        ++breakage.n_broken;
+      }
     return breakage;
+  }
+
+  std::vector<unsigned int>
+  pieces(const Family &family, const Bonds &bonds, unsigned int &n_pieces)
+  {
+    constexpr unsigned int    none = std::numeric_limits<unsigned int>::max();
+    const unsigned int        n    = family.n_particles();
+    std::vector<unsigned int> piece(n, none), stack;
+    n_pieces = 0;
+    for (unsigned int seed = 0; seed < n; ++seed)
+      if (piece[seed] == none)
+        {
+          piece[seed] = n_pieces;
+          stack.assign(1, seed);
+          while (!stack.empty())
+            {
+              const unsigned int i = stack.back();
+              stack.pop_back();
+              for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+                if (bonds.stiffness[b] > 0 && piece[family.neighbours[b]] == none)
+                  {
+                    piece[family.neighbours[b]] = n_pieces;
+                    stack.push_back(family.neighbours[b]);
+                  }
+            }
+          ++n_pieces;
+        }
+    return piece;
   }
 
   std::pair<double, std::size_t>

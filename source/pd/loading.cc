@@ -35,6 +35,30 @@ namespace pdfe::pd
     }
   } // namespace
 
+  std::vector<std::uint8_t>
+  boundary_layer(const dealii::Triangulation<2> &tria,
+                 const Particles                &particles,
+                 const mesh::BoundarySelector   &boundary,
+                 const double                    depth)
+  {
+    const auto                faces = boundary.select(tria);
+    std::vector<std::uint8_t> in_layer(particles.size(), 0);
+    for (const auto &[cell, f] : faces)
+      in_layer[particles.particle_of_cell[cell->active_cell_index()]] = 1;
+    if (depth > 0)
+      for (unsigned int i = 0; i < particles.size(); ++i)
+        {
+          const dealii::Point<2> p(particles.position[2 * i], particles.position[2 * i + 1]);
+          for (const auto &[cell, f] : faces)
+            if (distance_to_segment(p, cell->face(f)->vertex(0), cell->face(f)->vertex(1)) < depth)
+              {
+                in_layer[i] = 1;
+                break;
+              }
+        }
+    return in_layer;
+  }
+
   std::vector<double>
   traction_body_force(const dealii::Triangulation<2>         &tria,
                       const Particles                        &particles,
@@ -64,23 +88,7 @@ namespace pdfe::pd
     std::map<unsigned int, unsigned int> owner;  // dof -> load
     for (unsigned int l = 0; l < loads.size(); ++l)
       {
-        const auto          faces = loads[l].boundary.select(tria);
-        std::vector<bool>   in_layer(particles.size(), false);
-        for (const auto &[cell, f] : faces)
-          in_layer[particles.particle_of_cell[cell->active_cell_index()]] = true;
-        if (layer_depth > 0)
-          for (unsigned int i = 0; i < particles.size(); ++i)
-            {
-              const dealii::Point<2> p(particles.position[2 * i],
-                                       particles.position[2 * i + 1]);
-              for (const auto &[cell, f] : faces)
-                if (distance_to_segment(p, cell->face(f)->vertex(0),
-                                        cell->face(f)->vertex(1)) < layer_depth)
-                  {
-                    in_layer[i] = true;
-                    break;
-                  }
-            }
+        const auto in_layer = boundary_layer(tria, particles, loads[l].boundary, layer_depth);
         for (unsigned int i = 0; i < particles.size(); ++i)
           if (in_layer[i])
             for (unsigned int c = 0; c < 2; ++c)

@@ -41,6 +41,7 @@ namespace pdfe::pd
   Model::Model(const dealii::Triangulation<2> &tria,
                const scene::Material          &material,
                const Parameters               &parameters,
+               const FractureParameters       &fracture,
                const scene::Loads             &loads,
                std::ostream                   &log)
     : particles(make_particles(tria, material.thickness))
@@ -92,6 +93,27 @@ namespace pdfe::pd
           << correction.min_factor << " .. " << correction.max_factor
           << (correction.n_limited > 0 ? ", limited at " + std::to_string(correction.n_limited) + " particles" : "")
           << "\n";
+
+    critical_stretch = micromodulus.critical_stretch(material.fracture_energy, fracture.paper_critical_stretch);
+    reverse          = reverse_entries(family);
+    if (!fracture.no_fail_zones.empty())
+      {
+        unbreakable.assign(particles.size(), 0);
+        for (const auto &zone : fracture.no_fail_zones)
+          {
+            const auto layer = boundary_layer(tria, particles, zone.boundary, zone.depth);
+            for (unsigned int i = 0; i < particles.size(); ++i)
+              unbreakable[i] |= layer[i];
+          }
+      }
+    if (!fracture.pre_cracks.empty())
+      {
+        n_precut = cut_bonds(particles, family, fracture.pre_cracks, bonds);
+        log << "  pre-cracks: " << fracture.pre_cracks.size() << " polylines cut " << n_precut << " bonds\n";
+      }
+    if (fracture.enabled)
+      log << "  fracture: critical stretch s0 = " << critical_stretch << " (G0 = " << material.fracture_energy
+          << " J/m^2" << (fracture.paper_critical_stretch ? ", the paper's constant" : "") << ")\n";
 
     body_force  = traction_body_force(tria, particles, loads.tractions);
     std::size_t force_bonds = 0;

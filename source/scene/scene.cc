@@ -86,6 +86,13 @@ namespace pdfe::scene
     prm.declare_entry("Edge profiles", "y=max; x=min", Patterns::Anything(),
                       "Boundaries along which PD and FE displacements are tabulated "
                       "and plotted (paper Fig. 6), separated by ';'.");
+    prm.declare_entry("Frames", "final", Patterns::Anything(),
+                      "Field files of a load protocol: final = the last state only; "
+                      "every step; or N = every N-th load step (and the last), as a PVD "
+                      "time series over the load factor.");
+    prm.declare_entry("Damage maps", "1", Patterns::Anything(),
+                      "Load factors 'f1, f2, ...' at whose first reached state a PNG map "
+                      "of the damage is drawn (with fracture; the final state always).");
     prm.leave_subsection();
   }
 
@@ -100,6 +107,26 @@ namespace pdfe::scene
     for (const auto &item : split(entries.get("Edge profiles"), ';'))
       if (!item.empty())
         edge_profiles.push_back(mesh::BoundarySelector::parse(item, entries.where("Edge profiles")));
+    const std::string frames = trim(entries.get("Frames"));
+    long              every  = 0;
+    if (frames == "final")
+      frame_interval = 0;
+    else if (frames == "every step")
+      frame_interval = 1;
+    else if (std::istringstream in(frames); (in >> every) && in.eof() && every >= 1)
+      frame_interval = every;
+    else
+      entries.fail("Frames", "'" + frames + "' is none of final, every step, or a step interval N >= 1");
+    damage_maps.clear();
+    for (const auto &item : split(entries.get("Damage maps"), ','))
+      {
+        double f = 0;
+        if (item.empty())
+          continue;
+        if (!parse_double(item, f) || f <= 0)
+          entries.fail("Damage maps", "'" + item + "' is not a load factor > 0");
+        damage_maps.push_back(f);
+      }
     entries.leave_subsection();
   }
 
@@ -114,6 +141,14 @@ namespace pdfe::scene
     prm.declare_entry("Nominal stress", "0", Patterns::Anything(),
                       "The nominal stress sigma [Pa] of the stress concentration; "
                       "0 = report none.");
+    prm.declare_entry("Expected crack line", "", Patterns::Anything(),
+                      "y_expected [m] of the crack-path error indicator (26), "
+                      "Delta_c = mean |y_i - y_expected| over the damaged particles; "
+                      "empty = not computed.");
+    prm.declare_entry("Stress-strain boundary", "", Patterns::Anything(),
+                      "A loaded boundary (x=max, y=max, ...) whose layer gives the "
+                      "macroscopic strain 2 Delta / L and stress (27)-(28) of every load "
+                      "step; empty = the first loaded boundary.");
     prm.leave_subsection();
   }
 
@@ -135,6 +170,15 @@ namespace pdfe::scene
     nominal_stress = entries.get_double("Nominal stress");
     if (nominal_stress == 0 && !stress_points.empty())
       entries.fail("Nominal stress", "must be non-zero when stress concentration points are given");
+    const std::string line = trim(entries.get("Expected crack line"));
+    has_expected_crack_line = !line.empty();
+    if (has_expected_crack_line && !parse_double(line, expected_crack_line))
+      entries.fail("Expected crack line", "'" + line + "' is not a finite y [m]");
+    stress_strain_boundary.clear();
+    const std::string boundary = trim(entries.get("Stress-strain boundary"));
+    if (!boundary.empty())
+      stress_strain_boundary.push_back(
+        mesh::BoundarySelector::parse(boundary, entries.where("Stress-strain boundary")));
     entries.leave_subsection();
   }
 
@@ -147,8 +191,10 @@ namespace pdfe::scene
     mesh::Parameters::declare_parameters(prm);
     Material::declare_parameters(prm);
     pd::Parameters::declare_parameters(prm);
+    pd::FractureParameters::declare_parameters(prm);
     Loads::declare_parameters(prm);
     solvers::Parameters::declare_parameters(prm);
+    solvers::Loading::declare_parameters(prm);
     fe::Parameters::declare_parameters(prm);
     Output::declare_parameters(prm);
     Postprocessing::declare_parameters(prm);
@@ -193,8 +239,10 @@ namespace pdfe::scene
     scene.mesh.parse_parameters(entries, folder);
     scene.material.parse_parameters(entries);
     scene.peridynamics.parse_parameters(entries);
+    scene.fracture.parse_parameters(entries);
     scene.loads.parse_parameters(entries);
     scene.solver.parse_parameters(entries);
+    scene.loading.parse_parameters(entries, scene.solver.method);
     scene.fe_reference.parse_parameters(entries);
     scene.output.parse_parameters(entries);
     scene.postprocessing.parse_parameters(entries);

@@ -64,7 +64,36 @@ namespace pdfe::solvers
                    const FixedDofs           &fixed,
                    const bool                 remove_rigid_modes,
                    std::vector<double>       &u,
-                   std::ostream              *log) const
+                   std::ostream              *log)
+  {
+    return iterate(body_force, fixed, remove_rigid_modes, u, log, nullptr);
+  }
+
+  Result
+  AdrSolver::solve(const std::vector<double> &body_force,
+                   const FixedDofs           &fixed,
+                   const bool                 remove_rigid_modes,
+                   std::vector<double>       &u,
+                   std::ostream              *log,
+                   const IterationControl    &control)
+  {
+    return iterate(body_force, fixed, remove_rigid_modes, u, log, &control);
+  }
+
+  void
+  AdrSolver::bonds_broken(const std::vector<std::size_t> &entries)
+  {
+    for (const std::size_t b : entries)
+      kernel.update(bonds, b);
+  }
+
+  Result
+  AdrSolver::iterate(const std::vector<double> &body_force_1,
+                     const FixedDofs           &fixed,
+                     const bool                 remove_rigid_modes,
+                     std::vector<double>       &u,
+                     std::ostream              *log,
+                     const IterationControl    *control)
   {
     const auto        start  = std::chrono::steady_clock::now();
     const std::size_t n      = particles.size();
@@ -84,15 +113,48 @@ namespace pdfe::solvers
     std::vector<double>  inverse_lambda(n);
     for (std::size_t i = 0; i < n; ++i)
       inverse_lambda[i] = 1 / lambda[i];
-    // ||F_ext||^2 over the free degrees of freedom does not change
-    const double body_force_norm = std::sqrt(parallel::sum<1>(n_dofs, [&](const std::size_t d, std::array<double, 1> &acc) {
-      acc[0] += is_free[d] * body_force[d] * body_force[d];
+    // ||F_ext||^2 over the free degrees of freedom at load factor 1
+    const double body_force_norm_1 = std::sqrt(parallel::sum<1>(n_dofs, [&](const std::size_t d, std::array<double, 1> &acc) {
+      acc[0] += is_free[d] * body_force_1[d] * body_force_1[d];
     })[0]);
+    // under a protocol, b = factor x b_1 and the held values follow the factor
+    std::vector<double>  scaled_body_force;
+    double               factor = 1, body_force_norm = body_force_norm_1;
+    std::vector<std::size_t> broken;
+    const std::vector<double> &body_force = control ? scaled_body_force : body_force_1;
+
+    // the divergence guard: no displacement may exceed the body's size
+    double low[2] = {1e300, 1e300}, high[2] = {-1e300, -1e300};
+    for (std::size_t i = 0; i < n; ++i)
+      for (unsigned int c = 0; c < 2; ++c)
+        {
+          low[c]  = std::min(low[c], x[2 * i + c]);
+          high[c] = std::max(high[c], x[2 * i + c]);
+        }
+    const double body_size = std::hypot(high[0] - low[0], high[1] - low[1]);
 
     Result       result;
     const double target = parameters.tolerance;
     for (unsigned int it = 0;; ++it)
       {
+        if (control)
+          {
+            const double next = std::min(control->load_factor(it), control->final_factor);
+            if (it == 0 || next != factor)
+              {
+                factor = next;
+                scaled_body_force.resize(n_dofs);
+                for (std::size_t d = 0; d < n_dofs; ++d)
+                  scaled_body_force[d] = factor * body_force_1[d];
+                body_force_norm = factor * body_force_norm_1;
+                const std::vector<double> held = control->fixed_values(factor);
+                for (std::size_t k = 0; k < fixed.dofs.size(); ++k)
+                  {
+                    u[fixed.dofs[k]] = held[k];
+                    p[fixed.dofs[k]] = x[fixed.dofs[k]] + held[k];
+                  }
+              }
+          }
         // F = internal + body force density
         kernel.compute(p, body_force, f);
         result.bond_evaluations += static_cast<double>(family.n_entries());
@@ -145,7 +207,26 @@ namespace pdfe::solvers
                     << ", y = " << x[2 * (bad / 2) + 1] << ") in iteration " << it;
             throw NumericalFailure(message.str());
           }
-        if (residual_norm <= target * result.reference || residual_norm == 0)
+        if (it % 100 == 0)
+          {
+            std::size_t worst = 0;
+            for (std::size_t i = 1; i < n; ++i)
+              if (std::hypot(u[2 * i], u[2 * i + 1]) > std::hypot(u[2 * worst], u[2 * worst + 1]))
+                worst = i;
+            const double largest = std::hypot(u[2 * worst], u[2 * worst + 1]);
+            if (largest > body_size)
+              {
+                std::ostringstream message;
+                message << "ADR diverged: the displacement of particle " << worst << " (x = " << x[2 * worst]
+                        << ", y = " << x[2 * worst + 1] << ") reached " << largest << " m, more than the body's size "
+                        << body_size << " m, in iteration " << it << " (residual " << result.residual
+                        << "): a mechanism, a loaded piece without support, or a load beyond what the "
+                           "body can carry";
+                throw NumericalFailure(message.str());
+              }
+          }
+        const bool final_load = !control || factor >= control->final_factor;
+        if (final_load && (residual_norm <= target * result.reference || residual_norm == 0))
           {
             result.converged = true;
             break;
@@ -199,6 +280,17 @@ namespace pdfe::solvers
                 p[d] = x[d] + u[d];
               }
         });
+        if (control && control->after_iteration)
+          {
+            broken.clear();
+            const bool go_on = control->after_iteration(it, factor, u, broken);
+            bonds_broken(broken);
+            if (!go_on)
+              {
+                result.stopped = true;
+                break;
+              }
+          }
       }
     result.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -529,7 +529,7 @@ namespace pdfe::solvers
                         const FixedDofs           &fixed,
                         const bool                 remove_rigid_modes,
                         std::vector<double>       &u,
-                        std::ostream              *log) const
+                        std::ostream              *log)
   {
     const auto        start  = Clock::now();
     const std::size_t n_dofs = 2 * particles.size();

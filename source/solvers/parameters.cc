@@ -75,4 +75,48 @@ namespace pdfe::solvers
                                                                    LinearSolver::cg_amg;
     entries.leave_subsection();
   }
+
+  void
+  Loading::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii;
+    prm.enter_subsection("Loading");
+    prm.declare_entry("Protocol", "once", Patterns::Selection("once|steps|ramp"),
+                      "once = the final load at once (ADR breaks bonds every iteration; "
+                      "implicit: break and re-solve at that load); steps = load steps: "
+                      "equilibrium, break every bond above s0 (implicit: see Bonds per "
+                      "solve), re-equilibrate until none breaks, raise the load; ramp = "
+                      "the paper's protocol (ADR only): the load factor grows by Ramp rate "
+                      "every iteration, bonds break every iteration.");
+    prm.declare_entry("Load steps", "10", Patterns::Integer(1),
+                      "steps: load factors k / N x Final load factor, k = 1 .. N.");
+    prm.declare_entry("Final load factor", "1", Patterns::Anything(),
+                      "The last load factor: tractions and the t of prescribed "
+                      "displacements are scaled by it [-], > 0.");
+    prm.declare_entry("Ramp rate", "1e-4", Patterns::Anything(),
+                      "ramp: load factor added per ADR iteration [-], > 0.");
+    prm.declare_entry("Bonds per solve", "0", Patterns::Integer(0),
+                      "implicit with fracture: bonds broken per re-solve, the most "
+                      "over-stretched first (sequentially linear analysis); 0 = every "
+                      "bond above s0.");
+    prm.declare_entry("Maximum re-solves", "10000", Patterns::Integer(1),
+                      "Re-equilibrations after breaking, per load step, before giving up.");
+    prm.leave_subsection();
+  }
+
+  void
+  Loading::parse_parameters(scene::Entries &entries, const Method method)
+  {
+    entries.enter_subsection("Loading");
+    const std::string p = entries.get("Protocol");
+    protocol        = p == "steps" ? Protocol::steps : p == "ramp" ? Protocol::ramp : Protocol::once;
+    steps           = entries.get_integer("Load steps", 1);
+    final_factor    = entries.get_double_above("Final load factor", 0);
+    ramp_rate       = entries.get_double_above("Ramp rate", 0);
+    bonds_per_solve = entries.get_integer("Bonds per solve", 0);
+    max_resolves    = entries.get_integer("Maximum re-solves", 1);
+    if (protocol == Protocol::ramp && method != Method::adr)
+      entries.fail("Protocol", "ramp raises the load every ADR iteration: it needs Solver/Method = adr");
+    entries.leave_subsection();
+  }
 } // namespace pdfe::solvers

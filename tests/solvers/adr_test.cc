@@ -50,7 +50,7 @@ namespace
     {
       solvers::Parameters prm;
       prm.tolerance = tolerance;
-      const solvers::AdrSolver adr(particles, family, bonds, prm, c0);
+      solvers::AdrSolver adr(particles, family, bonds, prm, c0);
       u.assign(2 * particles.size(), 0.);
       return adr.solve(body_force, {}, true, u, nullptr);
     }
@@ -80,7 +80,7 @@ TEST(Adr, BarUnderTractionMatchesAnalyticDisplacement)
 
   solvers::Parameters prm;
   prm.tolerance = 1e-8;
-  const solvers::AdrSolver adr(p, bar.family, bar.bonds, prm, bar.c0);
+  solvers::AdrSolver adr(p, bar.family, bar.bonds, prm, bar.c0);
   std::vector<double>      u(2 * p.size(), 0.);
   const auto               result = adr.solve(body_force, fixed, false, u, nullptr);
   ASSERT_TRUE(result.converged) << "residual " << result.residual;

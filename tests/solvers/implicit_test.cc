@@ -321,7 +321,7 @@ TEST(Implicit, AgreesWithAdrOnCoarseB1)
   solvers::Parameters prm;
   // ADR's own floor on this mesh is a residual of ~1e-7 (rounding in the force sums)
   prm.tolerance = 1e-7;
-  const solvers::AdrSolver adr(model.particles, model.family, model.bonds, prm, model.c0);
+  solvers::AdrSolver adr(model.particles, model.family, model.bonds, prm, model.c0);
   const auto               relaxed = adr.solve(model.body_force, {}, true, u_adr, nullptr);
   const double difference = relative_difference(u_adr, u_implicit);
   std::cout << "B1 coarse: implicit residual " << implicit.residual << "; ADR " << relaxed.iterations

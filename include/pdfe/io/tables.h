@@ -37,4 +37,16 @@ namespace pdfe::io
            const std::string        &x_label,
            const std::string        &y_label,
            const std::vector<Curve> &curves);
+
+  /**
+   * A map of a particle field: the CSV @p csv has columns x, y, value (one
+   * header line); points coloured by value in [0, @p value_max]. As
+   * plot_csv(): the script is kept, an empty string on success.
+   */
+  std::string
+  plot_map(const std::string &csv,
+           const std::string &png,
+           const std::string &title,
+           const std::string &value_label,
+           double             value_max);
 } // namespace pdfe::io

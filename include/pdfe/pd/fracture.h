@@ -62,6 +62,9 @@ namespace pdfe::pd
    * be empty). The energy of a broken pair is
    * (V_i k_ij + V_j k_ji) (|y| - |xi|)^2 / 4.
    * @p broken_entries receives the family entries broken (both directions).
+   * With @p max_count > 0 only the @p max_count most stretched of them break
+   * (sequentially linear analysis). The same bonds break for any number of
+   * threads.
    */
   Breakage
   break_overstretched(const Particles                 &particles,
@@ -71,7 +74,16 @@ namespace pdfe::pd
                       double                           critical_stretch,
                       const std::vector<std::uint8_t> &unbreakable,
                       Bonds                           &bonds,
-                      std::vector<std::size_t>        &broken_entries);
+                      std::vector<std::size_t>        &broken_entries,
+                      std::size_t                      max_count = 0);
+
+  /**
+   * The pieces of the body: particles joined by force-carrying bonds, as a
+   * piece number per particle (0 .. @p n_pieces - 1, numbered from the
+   * lowest particle).
+   */
+  std::vector<unsigned int>
+  pieces(const Family &family, const Bonds &bonds, unsigned int &n_pieces);
 
   /**
    * The largest s / s0 over the intact breakable bonds, and the entry where

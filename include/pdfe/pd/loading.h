@@ -5,10 +5,22 @@
 
 #include <deal.II/grid/tria.h>
 
+#include <cstdint>
 #include <vector>
 
 namespace pdfe::pd
 {
+  /**
+   * The particles of the layer along @p boundary: those whose cell has a face
+   * on it and, for @p depth > 0, every particle closer than @p depth [m] to
+   * one of its faces (1 = in the layer).
+   */
+  std::vector<std::uint8_t>
+  boundary_layer(const dealii::Triangulation<2> &tria,
+                 const Particles                &particles,
+                 const mesh::BoundarySelector   &boundary,
+                 double                          depth);
+
   /**
    * The body force density b (2 per particle, load factor 1) of the tractions
    * (24): a particle whose cell has faces on a loaded boundary gets
@@ -34,6 +46,13 @@ namespace pdfe::pd
                             double                                     layer_depth);
 
     /// Constrained degrees of freedom 2 i + component, sorted.
+    /// The load that prescribes each of dofs().
+    const std::vector<unsigned int> &
+    load_of_dof() const
+    {
+      return load_of;
+    }
+
     const std::vector<unsigned int> &
     dofs() const
     {

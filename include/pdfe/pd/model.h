@@ -2,6 +2,7 @@
 
 #include <pdfe/pd/bonds.h>
 #include <pdfe/pd/family.h>
+#include <pdfe/pd/fracture_parameters.h>
 #include <pdfe/pd/loading.h>
 #include <pdfe/pd/parameters.h>
 #include <pdfe/pd/particles.h>
@@ -21,6 +22,8 @@ namespace pdfe::pd
    * particles that follow prescribed displacements. Building it checks that
    * the horizon gives every particle a bond and does not leave a mechanism
    * (InputError otherwise, naming the horizon's origin and what would do).
+   * The pre-cracks are cut after the stiffness correction (a crack face is
+   * a free surface, not a defect to correct).
    * Not copyable: the constraints refer to the particles.
    */
   class Model
@@ -29,6 +32,7 @@ namespace pdfe::pd
     Model(const dealii::Triangulation<2> &tria,
           const scene::Material          &material,
           const Parameters               &parameters,
+          const FractureParameters       &fracture,
           const scene::Loads             &loads,
           std::ostream                   &log);
     Model(const Model &) = delete;
@@ -42,5 +46,11 @@ namespace pdfe::pd
     CorrectionReport         correction;
     std::vector<double>      body_force;  ///< at load factor 1, 2 per particle
     DisplacementConstraints  constraints;
+
+    // fracture
+    double                    critical_stretch = 0;  ///< s0 of Material/Fracture energy
+    std::vector<unsigned int> reverse;      ///< the family entry (j, i) of each (i, j)
+    std::vector<std::uint8_t> unbreakable;  ///< per particle: in a no-fail zone (empty: none)
+    std::size_t               n_precut = 0; ///< bonds (pairs) cut by the pre-cracks
   };
 } // namespace pdfe::pd

@@ -2,11 +2,12 @@
 
 #include <pdfe/fe/elasticity.h>
 #include <pdfe/mesh/mesh.h>
+#include <pdfe/pd/fracture_parameters.h>
 #include <pdfe/pd/parameters.h>
 #include <pdfe/scene/entries.h>
 #include <pdfe/scene/loads.h>
 #include <pdfe/scene/material.h>
-#include <pdfe/solvers/adr.h>
+#include <pdfe/solvers/parameters.h>
 
 #include <deal.II/base/point.h>
 
@@ -22,6 +23,9 @@ namespace pdfe::scene
     bool        hdf5  = false;  ///< HDF5 + XDMF instead of VTU + PVD
     bool        plots = true;
     std::vector<mesh::BoundarySelector> edge_profiles;  ///< edges for the Fig. 6 profiles
+    /// field frames of a load protocol: 0 = the final state only, N = every N-th step
+    unsigned int        frame_interval = 0;
+    std::vector<double> damage_maps;  ///< load factors of the PNG damage maps
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);
@@ -34,6 +38,10 @@ namespace pdfe::scene
   {
     std::vector<dealii::Point<2>> stress_points;  ///< where sigma_yy / sigma is reported
     double                        nominal_stress = 0;  ///< sigma [Pa]; 0 = no concentration
+    bool                          has_expected_crack_line = false;
+    double                        expected_crack_line     = 0;  ///< y_expected of (26) [m]
+    /// the boundary whose layer gives the macroscopic stress and strain (27)-(28)
+    std::vector<mesh::BoundarySelector> stress_strain_boundary;  ///< empty or one
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);
@@ -49,8 +57,10 @@ namespace pdfe::scene
     mesh::Parameters     mesh;
     Material             material;
     pd::Parameters       peridynamics;
+    pd::FractureParameters fracture;
     Loads                loads;
     solvers::Parameters  solver;
+    solvers::Loading     loading;
     fe::Parameters       fe_reference;
     Output               output;
     Postprocessing       postprocessing;
@@ -71,6 +81,6 @@ namespace pdfe::scene
              const std::vector<std::string> &overrides,
              const std::string              &output_directory);
 
-  /// The built-in default scene: B1 (plate with a hole, elastic), locally refined mesh, m = 3.
+  /// The built-in default scene: B2 (plate with a hole, brittle), locally refined mesh, m = 3.
   extern const char *const default_scene;
 } // namespace pdfe::scene

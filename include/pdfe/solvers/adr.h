@@ -6,6 +6,7 @@
 #include <pdfe/pd/particles.h>
 #include <pdfe/solvers/solver.h>
 
+#include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -48,7 +49,42 @@ namespace pdfe::solvers
           const FixedDofs           &fixed,
           bool                       remove_rigid_modes,
           std::vector<double>       &displacement,
-          std::ostream              *log) const override;
+          std::ostream              *log) override;
+
+    /**
+     * A per-iteration protocol (the paper's): the load factor of iteration n
+     * and, after every update of u, a hook that may break bonds and stop.
+     */
+    struct IterationControl
+    {
+      /// the load factor of iteration n; converged only once it reaches final_factor
+      std::function<double(unsigned int)> load_factor;
+      double                              final_factor = 1;
+      /// the values of FixedDofs::dofs at a load factor
+      std::function<std::vector<double>(double)> fixed_values;
+      /**
+       * After iteration n at load factor t with the new u: breaks bonds,
+       * appending the entries to @p broken; returns false to stop.
+       */
+      std::function<bool(unsigned int n, double t, const std::vector<double> &u,
+                         std::vector<std::size_t> &broken)>
+        after_iteration;
+    };
+
+    /**
+     * solve() under @p control: the body force is load_factor(n) x
+     * @p body_force, the fixed values those of fixed_values(load_factor(n)).
+     */
+    Result
+    solve(const std::vector<double> &body_force,
+          const FixedDofs           &fixed,
+          bool                       remove_rigid_modes,
+          std::vector<double>       &displacement,
+          std::ostream              *log,
+          const IterationControl    &control);
+
+    void
+    bonds_broken(const std::vector<std::size_t> &entries) override;
 
     std::string
     name() const override
@@ -69,7 +105,15 @@ namespace pdfe::solvers
     const pd::Bonds     &bonds;
     const Parameters     parameters;
     std::vector<double>  lambda;
-    const pd::ForceKernel kernel;
+    pd::ForceKernel      kernel;
+
+    Result
+    iterate(const std::vector<double> &body_force,
+            const FixedDofs           &fixed,
+            bool                       remove_rigid_modes,
+            std::vector<double>       &displacement,
+            std::ostream              *log,
+            const IterationControl    *control);
   };
 
 } // namespace pdfe::solvers

@@ -73,7 +73,12 @@ namespace pdfe::solvers
           const FixedDofs           &fixed,
           bool                       remove_rigid_modes,
           std::vector<double>       &u,
-          std::ostream              *log) const override;
+          std::ostream              *log) override;
+
+    /// Bonds are read at every solve: nothing to do.
+    void
+    bonds_broken(const std::vector<std::size_t> &) override
+    {}
 
     std::string
     name() const override

@@ -52,4 +52,29 @@ namespace pdfe::solvers
     void
     parse_parameters(scene::Entries &entries);
   };
+
+  /// How the load is applied (SPEC §5 loading protocols).
+  enum class Protocol
+  {
+    once,   ///< the final load at once (ADR: bonds break every iteration)
+    steps,  ///< load steps: converge, break, re-equilibrate until none break, raise
+    ramp    ///< ADR: the load factor grows by a fixed rate every iteration (the paper's)
+  };
+
+  /// The load protocol (subsection "Loading").
+  struct Loading
+  {
+    Protocol     protocol        = Protocol::once;
+    unsigned int steps           = 10;
+    double       final_factor    = 1;
+    double       ramp_rate       = 1e-4;  ///< load factor per ADR iteration
+    unsigned int bonds_per_solve = 0;     ///< implicit: 0 = every bond above s0
+    unsigned int max_resolves    = 10000; ///< re-equilibrations per load step
+
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+    /// @p method: ramp needs ADR
+    void
+    parse_parameters(scene::Entries &entries, Method method);
+  };
 } // namespace pdfe::solvers

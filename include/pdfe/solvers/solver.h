@@ -26,6 +26,8 @@ namespace pdfe::solvers
     double       setup_seconds = 0;
     /// implicit: CG or the triangular solves (ADR: its relaxation)
     double       solve_seconds = 0;
+    /// ADR under a per-iteration protocol: stopped by IterationControl
+    bool         stopped = false;
   };
 
   /// The degrees of freedom 2 i + c held at given values.
@@ -61,7 +63,14 @@ namespace pdfe::solvers
           const FixedDofs           &fixed,
           bool                       remove_rigid_modes,
           std::vector<double>       &u,
-          std::ostream              *log) const = 0;
+          std::ostream              *log) = 0;
+
+    /**
+     * Bonds broken since the last solve (family entries, both directions of
+     * each): ADR's force kernel keeps its own copy of the stiffnesses.
+     */
+    virtual void
+    bonds_broken(const std::vector<std::size_t> &entries) = 0;
 
     /// The method's name, as in `Solver/Method`.
     virtual std::string

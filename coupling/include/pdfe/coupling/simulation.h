@@ -16,6 +16,7 @@
 
 namespace pdfe::coupling
 {
+  struct MacroscopicGauge;
   /**
    * Runs one scene: the mesh; the PD model on its barycentres, solved by
    * the quasi-static solver of the scene; the FE reference; the fields between them; outputs and summary.json.
@@ -44,6 +45,17 @@ namespace pdfe::coupling
     solve_fe_reference();
     void
     solve_peridynamics();
+    /// A load protocol (steps, ramp, or breaking at once): see simulation_protocol.cc.
+    void
+    run_protocol();
+    /// One row of the load history at load factor @p factor.
+    void
+    record_state(double factor, unsigned int iterations);
+    /// A field frame and the damage maps due at the last recorded state.
+    void
+    write_frame(bool last);
+    void
+    write_protocol_outputs();
     void
     compare_fields();
     void
@@ -64,6 +76,31 @@ namespace pdfe::coupling
     std::vector<double>        displacement;
     std::string                solver_name;  ///< Solver/Method
     solvers::Result            solve_result;
+
+    // load protocol and fracture
+    struct State
+    {
+      unsigned int step = 0;
+      double       load_factor = 0;
+      unsigned int iterations  = 0;  ///< solver iterations so far (ADR) or solves (implicit)
+      std::size_t  broken_bonds = 0;  ///< broken in loading (pre-cracks not counted)
+      double       dissipated_energy = 0;  ///< [J]
+      double       max_damage = 0;
+      double       strain = 0, stress = 0;  ///< (27)-(28)
+      unsigned int pieces = 1;
+      double       tip_x = 0, tip_y = 0;  ///< the damaged particle farthest from the crack origin
+      double       crack_deviation = 0;   ///< (26), when the expected line is given
+    };
+    std::vector<State>         history;
+    std::size_t                broken_bonds      = 0;
+    double                     dissipated_energy = 0;
+    bool                       specimen_failed   = false;  ///< broke into free, loaded pieces
+    std::string                specimen_failure;          ///< how
+    std::shared_ptr<const MacroscopicGauge> gauge; ///< of (27)-(28)
+    unsigned int               last_frame_step = 0;
+    std::string                stop_signal;               ///< the signal that stopped the run
+    std::vector<std::pair<double, std::string>> frames;    ///< load factor, file
+    std::vector<double>        pending_maps;              ///< damage-map load factors not reached yet
 
     // FE reference and comparison
     std::unique_ptr<fe::ElasticitySolver> fe_solver;

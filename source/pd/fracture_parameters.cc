@@ -1,0 +1,73 @@
+#include <pdfe/pd/fracture_parameters.h>
+
+namespace pdfe::pd
+{
+  void
+  FractureParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii;
+    prm.enter_subsection("Fracture");
+    prm.declare_entry("Enabled", "false", Patterns::Bool(),
+                      "Bonds break for ever when their stretch exceeds the critical "
+                      "stretch s0 (tension only), from Material/Fracture energy.");
+    prm.declare_entry("Critical stretch", "exact", Patterns::Selection("exact|paper"),
+                      "exact = s0 from the closed form of the kernel in use; paper = the "
+                      "paper's rounded constant G0 = 8 E delta s0^2 / (5 pi) (Huang kernel, "
+                      "s0 1.3 % larger).");
+    prm.declare_entry("Pre-cracks", "", Patterns::Anything(),
+                      "Pre-existing cracks: polylines 'x0, y0; x1, y1; ...' [m], several "
+                      "separated by '|'. Every bond whose reference segment crosses one "
+                      "starts broken (also when breaking is off).");
+    prm.declare_entry("No-fail zones", "", Patterns::Anything(),
+                      "'BOUNDARY: DEPTH; ...': the particles within DEPTH [m] of the "
+                      "boundary (0 = the cells on it) keep all their bonds, e.g. loaded "
+                      "layers.");
+    prm.leave_subsection();
+  }
+
+  void
+  FractureParameters::parse_parameters(scene::Entries &entries)
+  {
+    using scene::parse_double;
+    using scene::split;
+    using scene::trim;
+    entries.enter_subsection("Fracture");
+    enabled                = entries.get_bool("Enabled");
+    paper_critical_stretch = entries.get("Critical stretch") == "paper";
+
+    pre_cracks.clear();
+    const std::string cracks = trim(entries.get("Pre-cracks"));
+    if (!cracks.empty())
+      for (const auto &line : split(cracks, '|'))
+        {
+          Polyline polyline;
+          for (const auto &point : split(line, ';'))
+            {
+              const auto xy = split(point, ',');
+              double     x = 0, y = 0;
+              if (xy.size() != 2 || !parse_double(xy[0], x) || !parse_double(xy[1], y))
+                entries.fail("Pre-cracks", "'" + point + "' is not a point 'x, y' [m]");
+              polyline.emplace_back(x, y);
+            }
+          if (polyline.size() < 2)
+            entries.fail("Pre-cracks", "the crack '" + line + "' needs at least two points");
+          pre_cracks.push_back(polyline);
+        }
+
+    no_fail_zones.clear();
+    const std::string where = entries.where("No-fail zones");
+    for (const auto &item : split(entries.get("No-fail zones"), ';'))
+      {
+        if (item.empty())
+          continue;
+        const auto colon = item.find(':');
+        NoFailZone zone;
+        if (colon == std::string::npos || !parse_double(item.substr(colon + 1), zone.depth) ||
+            zone.depth < 0)
+          entries.fail("No-fail zones", "'" + item + "' is not 'BOUNDARY: DEPTH' with a depth >= 0 [m]");
+        zone.boundary = mesh::BoundarySelector::parse(trim(item.substr(0, colon)), where);
+        no_fail_zones.push_back(zone);
+      }
+    entries.leave_subsection();
+  }
+} // namespace pdfe::pd
