@@ -237,20 +237,30 @@ namespace pdfe::coupling
         const State &last = history.back();
         double       peak = 0;
         for (const auto &h : history)
-          peak = std::max(peak, h.stress);
+          if (h.equilibrium)
+            peak = std::max(peak, h.stress);
         summary.set("load_protocol", scene.loading.protocol == solvers::Protocol::steps ? "steps" :
                                      scene.loading.protocol == solvers::Protocol::ramp  ? "ramp" :
                                                                                           "once");
         summary.set("load_steps", static_cast<unsigned int>(history.size()));
         summary.set("final_load_factor", last.load_factor);
+        double carried = 0;  // the largest load factor in equilibrium
+        for (const auto &h : history)
+          if (h.equilibrium)
+            carried = std::max(carried, h.load_factor);
+        summary.set("largest_equilibrium_load_factor", carried);
         summary.set("broken_bonds", static_cast<unsigned long>(broken_bonds));
         summary.set("precut_bonds", static_cast<unsigned long>(model->n_precut));
         summary.set("max_damage", last.max_damage);
         summary.set("dissipated_energy", dissipated_energy);
+        summary.set("fracture_work", fracture_work);
         summary.set("peak_stress", peak);
         summary.set("critical_stretch", model->critical_stretch);
         summary.set("pieces", last.pieces);
-        summary.set("crack_tip", std::vector<double>{last.tip_x, last.tip_y});
+        summary.set("crack_tip_x", last.tip_x);
+        summary.set("crack_tip_y", last.tip_y);
+        summary.set("crack_x_min", last.crack_x_min);
+        summary.set("crack_x_max", last.crack_x_max);
         if (scene.postprocessing.has_expected_crack_line)
           summary.set("crack_deviation", last.crack_deviation);
         summary.set("stress_strain_csv", "load_steps.csv");

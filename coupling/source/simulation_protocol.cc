@@ -151,6 +151,11 @@ namespace pdfe::coupling
             ++n_damaged;
           }
         const double r = origin.distance(dealii::Point<2>(x[2 * i], x[2 * i + 1]));
+        if (damage[i] >= 0.5)
+          {
+            s.crack_x_min = farthest < 0 ? x[2 * i] : std::min(s.crack_x_min, x[2 * i]);
+            s.crack_x_max = farthest < 0 ? x[2 * i] : std::max(s.crack_x_max, x[2 * i]);
+          }
         if (damage[i] >= 0.5 && r > farthest)
           {
             farthest = r;
@@ -187,7 +192,8 @@ namespace pdfe::coupling
         s.stress = gauge->traction ? factor * gauge->applied :
                                      reaction / (gauge->width * m.particles.thickness);
       }
-    s.pieces = history.empty() ? 1 : history.back().pieces;
+    pd::pieces(m.family, m.bonds, s.pieces);
+    s.equilibrium = !specimen_failed;
     history.push_back(s);
   }
 
@@ -296,6 +302,7 @@ namespace pdfe::coupling
                                                   m.unbreakable, m.bonds, entries, max_count);
       broken_bonds += broken.n_broken;
       dissipated_energy += broken.energy;
+      fracture_work += broken.fracture_work;
       return broken.n_broken;
     };
     const auto progress = [&](const State &s) {
@@ -342,7 +349,6 @@ namespace pdfe::coupling
             {
               displacement = u;
               record_state(factor, it);
-              history.back().pieces = n_pieces;
               write_frame(false);
               if (history.size() % 20 == 0)
                 progress(history.back());
@@ -361,13 +367,13 @@ namespace pdfe::coupling
             last    = adr.solve(load, {constraints.dofs(), held_at(ramp ? 0. : factor)}, free_body,
                                 displacement, nullptr, control);
             iterations += last.iterations;
+            control.reference_floor = std::max(control.reference_floor, last.reference);
             if (!last.converged && !last.stopped)
               failure = "adr did not converge within " + std::to_string(last.iterations) +
                         " iterations at load factor " + std::to_string(factor) +
                         (ramp ? " (the ramp)" : "");
             record_state(ramp ? std::min(goal, loading.ramp_rate * (last.iterations + 1)) : factor,
                          iterations);
-            history.back().pieces = n_pieces;
             progress(history.back());
             if (!last.converged)
               break;
@@ -410,7 +416,6 @@ namespace pdfe::coupling
                   }
               }
             record_state(factor, iterations);
-            history.back().pieces = n_pieces;
             progress(history.back());
             if (!last.converged)
               break;

@@ -138,9 +138,10 @@ namespace pdfe::pd
       {
         const unsigned int i = owner(b), j = family.neighbours[b];
         const std::size_t  r = reverse[b];
-        const double       e = s * bonds.length[b];
-        breakage.energy += (particles.volume[i] * bonds.stiffness[b] + particles.volume[j] * bonds.stiffness[r]) *
-                           e * e / 4;
+        const double       e = s * bonds.length[b], e0 = critical_stretch * bonds.length[b];
+        const double       k = particles.volume[i] * bonds.stiffness[b] + particles.volume[j] * bonds.stiffness[r];
+        breakage.energy += k * e * e / 4;
+        breakage.fracture_work += k * e0 * e0 / 4;
         break_bond(bonds, b);
         break_bond(bonds, r);
         broken_entries.push_back(b);

@@ -134,7 +134,8 @@ namespace pdfe::solvers
     const double body_size = std::hypot(high[0] - low[0], high[1] - low[1]);
 
     Result       result;
-    const double target = parameters.tolerance;
+    const double target            = parameters.tolerance;
+    double       largest_reference = control ? control->reference_floor : 0.;
     for (unsigned int it = 0;; ++it)
       {
         if (control)
@@ -192,6 +193,11 @@ namespace pdfe::solvers
         });
         const double residual_norm = std::sqrt(s[0]);
         result.reference           = std::max(body_force_norm, std::sqrt(s[1]));
+        if (control)
+          {
+            largest_reference = std::max(largest_reference, result.reference);
+            result.reference  = largest_reference;
+          }
         result.residual = result.reference > 0 ? residual_norm / result.reference :
                                                  residual_norm;
         result.iterations = it;

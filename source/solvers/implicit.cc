@@ -401,35 +401,29 @@ namespace pdfe::solvers
     return f;
   }
 
-  void
-  ImplicitSolver::check_connectivity(const std::vector<double>       &w,
-                                     const std::vector<std::uint8_t> &prescribed) const
+  std::vector<std::uint8_t>
+  ImplicitSolver::frozen_pieces(const std::vector<double>       &w,
+                                const std::vector<std::uint8_t> &prescribed,
+                                const std::vector<double>       &body_force) const
   {
-    const unsigned int n = particles.size();
-    for (unsigned int i = 0; i < n; ++i)
-      {
-        bool bonded = prescribed[2 * i] && prescribed[2 * i + 1];
-        for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1] && !bonded; ++b)
-          bonded = w[b] > 0;
-        if (!bonded)
-          throw NumericalFailure("implicit: " + particle_text(particles, i) +
-                                 " has no intact bond, so its rows of the stiffness are zero");
-      }
-
-    // Groups of particles joined by intact bonds. Without supports there must
-    // be one; with supports, each must hold a prescribed degree of freedom.
+    // Groups of particles joined by intact bonds. Without supports the body
+    // is the largest; with supports, every group must hold a prescribed
+    // degree of freedom. Any other group (a piece cut off, a particle with
+    // every bond broken) is frozen where it is if it carries no load, and
+    // has no equilibrium if it does.
+    const unsigned int        n    = particles.size();
     constexpr unsigned int    none = std::numeric_limits<unsigned int>::max();
     std::vector<unsigned int> group(n, none), stack;
     struct Group
     {
       unsigned int first, size;
-      bool         held;
+      bool         held, loaded;
     };
     std::vector<Group> groups;
     for (unsigned int seed = 0; seed < n; ++seed)
       if (group[seed] == none)
         {
-          Group g{seed, 0, false};
+          Group g{seed, 0, false, false};
           group[seed] = groups.size();
           stack.assign(1, seed);
           while (!stack.empty())
@@ -437,7 +431,8 @@ namespace pdfe::solvers
               const unsigned int i = stack.back();
               stack.pop_back();
               ++g.size;
-              g.held = g.held || prescribed[2 * i] || prescribed[2 * i + 1];
+              g.held   = g.held || prescribed[2 * i] || prescribed[2 * i + 1];
+              g.loaded = g.loaded || body_force[2 * i] != 0 || body_force[2 * i + 1] != 0;
               for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
                 if (w[b] > 0 && group[family.neighbours[b]] == none)
                   {
@@ -450,17 +445,53 @@ namespace pdfe::solvers
     const bool supported = std::find(prescribed.begin(), prescribed.end(), 1) != prescribed.end();
     const auto body      = std::max_element(groups.begin(), groups.end(), [](const Group &a, const Group &b) {
       return a.size < b.size;
-    });
-    for (auto g = groups.begin(); g != groups.end(); ++g)
-      if (supported ? !g->held : g != body)
-        {
-          std::ostringstream message;
-          message << "implicit: " << g->size << " particle" << (g->size > 1 ? "s" : "")
-                  << " (the first: " << particle_text(particles, g->first) << ") "
-                  << (g->size > 1 ? "are" : "is") << " detached from the "
-                  << (supported ? "supports" : "body") << ": no intact bond connects them";
-          throw NumericalFailure(message.str());
-        }
+    }) - groups.begin();
+    std::vector<std::uint8_t> frozen_group(groups.size(), 0);
+    for (std::size_t k = 0; k < groups.size(); ++k)
+      {
+        const Group &g = groups[k];
+        if (supported ? g.held : static_cast<long>(k) == body)
+          continue;
+        if (!g.loaded)
+          {
+            frozen_group[k] = 1;
+            continue;
+          }
+        std::ostringstream message;
+        message << "implicit: " << g.size << " particle" << (g.size > 1 ? "s" : "")
+                << " (the first: " << particle_text(particles, g.first) << ") "
+                << (g.size > 1 ? "are" : "is") << " detached from the " << (supported ? "supports" : "body")
+                << " and loaded: no intact bond connects them, so no equilibrium exists";
+        throw NumericalFailure(message.str());
+      }
+    std::vector<std::uint8_t> frozen(n, 0);
+    for (unsigned int i = 0; i < n; ++i)
+      frozen[i] = frozen_group[group[i]];
+
+    // A particle whose intact bonds lie along one line (hanging by one bond,
+    // after fracture) is a mechanism across it: marked 2, for a spring to
+    // ground of 1e-6 of its stiffness (holding it would support the body)
+    const auto &x = particles.position;
+    for (unsigned int i = 0; i < n; ++i)
+      {
+        if (frozen[i] || prescribed[2 * i] || prescribed[2 * i + 1])
+          continue;
+        double t[3] = {0, 0, 0};
+        for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+          if (w[b] > 0)
+            {
+              const unsigned int j  = family.neighbours[b];
+              const double       ex = (x[2 * j] - x[2 * i]) / bonds.length[b];
+              const double       ey = (x[2 * j + 1] - x[2 * i + 1]) / bonds.length[b];
+              t[0] += w[b] * ex * ex;
+              t[1] += w[b] * ex * ey;
+              t[2] += w[b] * ey * ey;
+            }
+        const double trace = t[0] + t[2];
+        if (trace > 0 && t[0] * t[2] - t[1] * t[1] < 1e-8 * trace * trace)
+          frozen[i] = 2;
+      }
+    return frozen;
   }
 
   double
@@ -483,7 +514,9 @@ namespace pdfe::solvers
      * degrees of freedom leave free; returns how many.
      */
     unsigned int
-    pin_free_rigid_motions(const pd::Particles &particles, std::vector<std::uint8_t> &held)
+    pin_free_rigid_motions(const pd::Particles             &particles,
+                           const std::vector<std::uint8_t> &frozen,
+                           std::vector<std::uint8_t>       &held)
     {
       const unsigned int                               n = particles.size();
       std::vector<Point<2>>                            points(n);
@@ -494,7 +527,7 @@ namespace pdfe::solvers
           points[i] = Point<2>(particles.position[2 * i], particles.position[2 * i + 1]);
           for (unsigned int c = 0; c < 2; ++c)
             {
-              can_pin[2 * i + c] = !held[2 * i + c];
+              can_pin[2 * i + c] = !held[2 * i + c] && frozen[i] == 0;
               if (held[2 * i + c])
                 held_points.emplace_back(points[i], c);
             }
@@ -540,15 +573,30 @@ namespace pdfe::solvers
         prescribed[fixed.dofs[k]] = 1;
         values[fixed.dofs[k]]     = fixed.values[k];
       }
-    const std::vector<double> w = pair_stiffness();
-    check_connectivity(w, prescribed);
-    std::vector<std::uint8_t> held     = prescribed;
-    const unsigned int        n_pinned = pin_free_rigid_motions(particles, held);
+    const std::vector<double>       w      = pair_stiffness();
+    const std::vector<std::uint8_t> frozen = frozen_pieces(w, prescribed, body_force);
+    std::vector<std::uint8_t>       held   = prescribed;
+    const unsigned int n_pinned = pin_free_rigid_motions(particles, frozen, held);
+    // frozen pieces stay where they are (the start value of u, else 0)
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      if (frozen[i] == 1)
+        for (unsigned int c = 0; c < 2; ++c)
+          {
+            held[2 * i + c]   = 1;
+            values[2 * i + c] = u.size() == n_dofs ? u[2 * i + c] : 0.;
+          }
     const std::vector<double> force    = load(particles, body_force, remove_rigid_modes);
     for (std::size_t d = 0; d < n_dofs; ++d)
       if (!std::isfinite(force[d]) || !std::isfinite(values[d]))
         throw NumericalFailure("implicit: the load is not finite at " + particle_text(particles, d / 2));
-    const StiffnessRows       rows     = assemble(w, held, values, force);
+    StiffnessRows rows = assemble(w, held, values, force);
+    for (std::size_t d = 0; d < n_dofs; ++d)
+      if (frozen[d / 2] == 2 && !held[d])
+        {
+          const auto first = rows.columns.begin() + rows.offsets[d], last = rows.columns.begin() + rows.offsets[d + 1];
+          const auto diagonal = std::lower_bound(first, last, static_cast<unsigned int>(d));
+          rows.values[diagonal - rows.columns.begin()] *= 1 + 1e-6;
+        }
     const double              assembly_seconds = seconds_since(start);
     if (log)
       *log << "  implicit: " << n_dofs << " unknowns, " << rows.columns.size()
@@ -564,7 +612,10 @@ namespace pdfe::solvers
 
     Result result;
     result.reference = std::sqrt(std::inner_product(rows.rhs.begin(), rows.rhs.end(), rows.rhs.begin(), 0.));
-    const double residual = residual_norm(force, prescribed, u);
+    std::vector<std::uint8_t> excluded = prescribed;  // from the residual: held and frozen
+    for (std::size_t d = 0; d < n_dofs; ++d)
+      excluded[d] = excluded[d] || frozen[d / 2] != 0;
+    const double residual = residual_norm(force, excluded, u);
     result.residual       = result.reference > 0 ? residual / result.reference : residual;
     const double bound    = parameters.linear_solver == LinearSolver::cg_amg ?
                               10 * parameters.tolerance :

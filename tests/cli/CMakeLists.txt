@@ -100,3 +100,53 @@ foreach(linear cg-amg direct)
       --set "Solver/Method=implicit" --set "Solver/Linear solver=${linear}"
       --output ${work}/out_b1_coarse_implicit_${linear})
 endforeach()
+
+# --- fracture ---------------------------------------------------------------
+set(b2 ${PROJECT_SOURCE_DIR}/benchmarks/b2_plate_hole_brittle)
+set(hard ${PROJECT_SOURCE_DIR}/benchmarks/hard_cases)
+
+# B2 coarse (868 cells, m = 3, 20 load steps): two cracks from the hole along
+# y = 0 to both side edges, then the plate separates. Bounds: every damaged
+# particle of a straight crack on y = 0 lies within the horizon delta = 3.66 mm
+# of it, so its mean |y| (the indicator (26), over D > 0) is about delta / 2 and
+# below delta unless the crack leaves the line (measured 2.16 mm); the tips
+# reach both edges (|x| > 20 mm of the 25 mm half width) and stay within one
+# particle spacing (1.2 mm) of y = 0.
+add_test(NAME cli.b2_coarse_crack_on_y0
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_b2
+    "converged==true;specimen_failed==true;crack_deviation<0.00366;crack_x_min<-0.02;crack_x_max>0.02;crack_tip_y<0.0013;crack_tip_y>-0.0013;broken_bonds>100"
+    "fields.pvd load_steps.csv crack_path.csv damage_map_final.csv summary.json"
+    $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --output ${work}/out_b2)
+# The implicit solver's sequentially linear analysis of the same case: once
+# the cracks leave particles or small groups hanging by collinear bonds
+# (mechanisms of the linear stiffness) it stops with a message; it must end
+# cleanly, with the load history up to there.
+add_test(NAME cli.b2_coarse_implicit_ends_cleanly
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/clean_end.sh ${work}/out_b2_implicit
+    $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Solver/Method=implicit" --output ${work}/out_b2_implicit)
+
+# A clean stop on SIGTERM: exit status 3, a valid summary, the frames so far
+add_test(NAME cli.sigterm_leaves_summary_and_frames
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sigterm.sh ${work}/out_sigterm
+    $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Loading/Load steps=400"
+    --set "Output/Frames=every step" --output ${work}/out_sigterm)
+
+# Hard cases H1-H6: converged, or stopped with a message; no NaN/Inf, no crash
+foreach(case h1_size_ratio h2_distorted h3_load_at_once h4_fragments h5_large_horizon h6_fast_rate)
+  add_test(NAME cli.hard_case.${case}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/clean_end.sh ${work}/out_${case}
+      $<TARGET_FILE:pdfe> ${hard}/${case}.prm --output ${work}/out_${case})
+endforeach()
+
+# The energy dissipated by a straight crack: the 30 mm ligament of a notched
+# strip breaks under displacement control. Quasi-statically each bond breaks
+# at s0, and the bonds across a line of length L then hold G0 L t = 30 J/m^2 x
+# 0.03 m x 1e-3 m = 9.0e-4 J (the derivation of s0): fracture_work (their
+# energy at s0) within 10 %. dissipated_energy, their energy at the moment
+# they broke, is larger where the crack runs unstably (measured 1.13e-3 J,
+# +26 %): the released elastic energy overshoots the bonds ahead.
+add_test(NAME cli.dissipated_energy_of_a_straight_crack
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_straight_crack
+    "converged==true;fracture_work>8.1e-4;fracture_work<9.9e-4;pieces>1"
+    "load_steps.csv summary.json"
+    $<TARGET_FILE:pdfe> ${scenes}/straight_crack.prm --output ${work}/out_straight_crack)

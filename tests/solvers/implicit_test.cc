@@ -359,14 +359,29 @@ TEST(Implicit, DetachedPiecesAreReportedNotSolved)
       EXPECT_NE(free.find("detached from the body"), std::string::npos);
     }
 
-  // a particle with every bond broken
+  // a particle with every bond broken: frozen where it is when it carries
+  // no load, no equilibrium when it does
   Bar lonely;
-  const unsigned int i = test::closest_particle(lonely.particles, {0.03, 0.01});
-  for (std::size_t b = lonely.family.offsets[i]; b < lonely.family.offsets[i + 1]; ++b)
-    lonely.cut(i, lonely.family.neighbours[b]);
-  std::vector<double> u;
-  const std::string   message =
+  const auto cut_all = [&](const unsigned int i) {
+    for (std::size_t b = lonely.family.offsets[i]; b < lonely.family.offsets[i + 1]; ++b)
+      lonely.cut(i, lonely.family.neighbours[b]);
+  };
+  const unsigned int inner = test::closest_particle(lonely.particles, {0.03, 0.01});
+  cut_all(inner);
+  std::vector<double> u(2 * lonely.particles.size(), 0.);
+  u[2 * inner]     = 1e-7;
+  u[2 * inner + 1] = -2e-7;
+  const auto result = lonely.solve_implicit(solvers::LinearSolver::direct, fixed, false, u);
+  EXPECT_TRUE(result.converged);
+  EXPECT_EQ(u[2 * inner], 1e-7);
+  EXPECT_EQ(u[2 * inner + 1], -2e-7);
+
+  const unsigned int edge = test::closest_particle(lonely.particles, {0.1, 0.01});
+  ASSERT_NE(lonely.body_force[2 * edge], 0.);
+  cut_all(edge);
+  const std::string message =
     failure_of([&] { lonely.solve_implicit(solvers::LinearSolver::direct, fixed, false, u); });
   std::cout << message << std::endl;
-  EXPECT_NE(message.find("has no intact bond"), std::string::npos);
+  EXPECT_NE(message.find("1 particle"), std::string::npos);
+  EXPECT_NE(message.find("detached from the supports and loaded"), std::string::npos);
 }

@@ -53,6 +53,9 @@ namespace pdfe::pd
   {
     std::size_t n_broken = 0;  ///< bonds (pairs) broken
     double      energy   = 0;  ///< their strain energy at breaking [J]
+    /// their strain energy at the critical stretch [J]: the fracture energy
+    /// they dissipate when they break quasi-statically (G0 per crack area)
+    double fracture_work = 0;
   };
 
   /**

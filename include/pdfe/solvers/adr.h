@@ -60,6 +60,12 @@ namespace pdfe::solvers
       /// the load factor of iteration n; converged only once it reaches final_factor
       std::function<double(unsigned int)> load_factor;
       double                              final_factor = 1;
+      /**
+       * The smallest reference of the convergence test, and under the control
+       * the largest reference met so far: once a crack has cut the body, the
+       * reaction can vanish, and with it a relative test.
+       */
+      double reference_floor = 0;
       /// the values of FixedDofs::dofs at a load factor
       std::function<std::vector<double>(double)> fixed_values;
       /**

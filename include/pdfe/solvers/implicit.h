@@ -61,10 +61,10 @@ namespace pdfe::solvers
 
     /**
      * Solves K u = f (see QuasiStaticSolver::solve; @p u needs no start
-     * value). Result::residual is ||f - K u|| over the free and pinned
+     * value; pieces that come loose without load keep it). Result::residual is ||f - K u|| over the free and pinned
      * degrees of freedom relative to the norm of the right-hand side of the
      * held-values correction. Throws NumericalFailure naming the cause: a
-     * particle without an intact bond, particles detached from the body or
+     * loaded piece detached from the body or
      * the supports, CG without convergence, a direct solve with a relative
      * residual above 1e-8, a load that pushes against the pins.
      */
@@ -121,14 +121,16 @@ namespace pdfe::solvers
              const std::vector<double>       &force) const;
 
     /**
-     * Throws NumericalFailure for a particle without intact bonds (unless it
-     * is held whole) and for a group of particles that no intact bond joins
-     * to the rest: without supports (nothing @p prescribed) to the largest
-     * group, with supports to a prescribed degree of freedom.
+     * The particles to hold where they are: groups that no intact bond joins
+     * to the supports (without supports: to the largest group) and that
+     * carry no load (1); the particles whose intact bonds lie along one line,
+     * a mechanism across it, that get a weak spring to ground (2). Throws
+     * NumericalFailure for a detached group under load.
      */
-    void
-    check_connectivity(const std::vector<double>       &w,
-                       const std::vector<std::uint8_t> &prescribed) const;
+    std::vector<std::uint8_t>
+    frozen_pieces(const std::vector<double>       &w,
+                  const std::vector<std::uint8_t> &prescribed,
+                  const std::vector<double>       &body_force) const;
 
     /// The true residual f - K u over the degrees of freedom not in @p prescribed.
     double

@@ -89,11 +89,14 @@ namespace pdfe::coupling
       double       strain = 0, stress = 0;  ///< (27)-(28)
       unsigned int pieces = 1;
       double       tip_x = 0, tip_y = 0;  ///< the damaged particle farthest from the crack origin
+      double       crack_x_min = 0, crack_x_max = 0;  ///< x extent of the particles with D >= 1/2
+      bool         equilibrium = true;    ///< false: the state in which the specimen failed
       double       crack_deviation = 0;   ///< (26), when the expected line is given
     };
     std::vector<State>         history;
     std::size_t                broken_bonds      = 0;
-    double                     dissipated_energy = 0;
+    double                     dissipated_energy = 0;  ///< at breaking [J]
+    double                     fracture_work     = 0;  ///< at the critical stretch [J]
     bool                       specimen_failed   = false;  ///< broke into free, loaded pieces
     std::string                specimen_failure;          ///< how
     std::shared_ptr<const MacroscopicGauge> gauge; ///< of (27)-(28)
