@@ -7,7 +7,7 @@
 //   pdfe scene.prm --set "Peridynamics/Horizon factor=4" --output /tmp/run4
 //   pdfe --print-parameters                every entry, its default and help
 //
-// Exit status: 0 done, 1 numerical failure, 2 bad input.
+// Exit status: 0 done, 1 numerical failure, 2 bad input, 3 stopped by SIGINT/SIGTERM.
 #include <pdfe/base/exceptions.h>
 #include <pdfe/coupling/simulation.h>
 #include <pdfe/scene/scene.h>
