@@ -12,6 +12,7 @@
 //   pdfe_kernel_benchmark --sizes 1e4,1e5 --horizons 3 --seconds 0.2
 //   pdfe_kernel_benchmark --csv results.csv --markdown results.md
 #include <pdfe/base/parallel.h>
+#include <pdfe/base/timing.h>
 #include <pdfe/pd/bonds.h>
 #include <pdfe/pd/force.h>
 #include <pdfe/pd/particles.h>
@@ -36,14 +37,6 @@ using namespace pdfe;
 
 namespace
 {
-  using Clock = std::chrono::steady_clock;
-
-  double
-  seconds_since(const Clock::time_point start)
-  {
-    return std::chrono::duration<double>(Clock::now() - start).count();
-  }
-
   /// A field of /proc/self/status in MiB (VmHWM: peak resident memory).
   double
   status_mib(const std::string &field)

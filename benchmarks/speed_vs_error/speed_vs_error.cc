@@ -12,6 +12,7 @@
 //   pdfe_speed_vs_error --output results                 (the full ladder)
 //   pdfe_speed_vs_error --levels 2,3 --reference-level 4 --output /tmp/quick
 #include <pdfe/coupling/field_transfer.h>
+#include <pdfe/base/timing.h>
 #include <pdfe/fe/elasticity.h>
 #include <pdfe/io/files.h>
 #include <pdfe/io/tables.h>
@@ -36,14 +37,6 @@ using namespace pdfe;
 
 namespace
 {
-  using Clock = std::chrono::steady_clock;
-
-  double
-  seconds_since(const Clock::time_point start)
-  {
-    return std::chrono::duration<double>(Clock::now() - start).count();
-  }
-
   /// A field of /proc/self/status in MiB (VmRSS, VmHWM).
   double
   status_mib(const std::string &field)

@@ -327,7 +327,7 @@ namespace pdfe::coupling
         const unsigned int every =
           std::max(1u, static_cast<unsigned int>(ramp ? goal / loading.ramp_rate / 200 : 1));
         unsigned int last_check = 0;
-        bool         checked    = false;
+        bool         checked = false, unchecked = false;
         solvers::AdrSolver::IterationControl control;
         control.fixed_values    = held_at;
         control.after_iteration = [&](const unsigned int it, const double factor,
@@ -336,14 +336,17 @@ namespace pdfe::coupling
             return false;
           if (break_bonds(u, 0) > 0)
             {
-              broken = entries;
-              if (!checked || it - last_check >= 20)
-                {
-                  checked    = true;
-                  last_check = it;
-                  if (!check_pieces(factor))
-                    return false;
-                }
+              broken    = entries;
+              unchecked = true;
+            }
+          // the pieces, at most every 20 iterations, after bonds broke
+          if (unchecked && (!checked || it - last_check >= 20))
+            {
+              checked    = true;
+              unchecked  = false;
+              last_check = it;
+              if (!check_pieces(factor))
+                return false;
             }
           if (ramp && it % every == 0 && factor < goal)
             {

@@ -3,6 +3,7 @@
 #include <pdfe/base/exceptions.h>
 #include <pdfe/base/parallel.h>
 #include <pdfe/base/rigid_pins.h>
+#include <pdfe/base/timing.h>
 #include <pdfe/pd/fracture.h>
 #include <pdfe/solvers/implicit.h>
 
@@ -33,14 +34,6 @@ namespace pdfe::solvers
 
   namespace
   {
-    using Clock = std::chrono::steady_clock;
-
-    double
-    seconds_since(const Clock::time_point start)
-    {
-      return std::chrono::duration<double>(Clock::now() - start).count();
-    }
-
     /// CG is preconditioned by AMG, so this many iterations means it failed.
     constexpr unsigned int max_cg_iterations = 2000;
 
