@@ -535,18 +535,51 @@ namespace pdfe::solvers
 
     /**
      * The nodal force f_i = V_i b_i; without supports less the volume-weighted
-     * rigid part of b, the reaction of the gauge (as in ADR), so that f is
-     * self-equilibrated.
+     * rigid part of b over the particles not frozen (@p frozen != 1), the reaction
+     * of the gauge (as in ADR), so that f is self-equilibrated on the body.
      */
     std::vector<double>
-    load(const pd::Particles &particles, const std::vector<double> &body_force, const bool remove_rigid_modes)
+    load(const pd::Particles             &particles,
+         const std::vector<double>       &body_force,
+         const bool                       remove_rigid_modes,
+         const std::vector<std::uint8_t> &frozen)
     {
-      std::vector<double> b = body_force;
-      if (remove_rigid_modes)
-        pd::remove_rigid_motion(particles, b);
-      for (std::size_t d = 0; d < b.size(); ++d)
-        b[d] *= particles.volume[d / 2];
-      return b;
+      const std::size_t   n = particles.size();
+      const auto         &x = particles.position;
+      std::vector<double> f(2 * n);
+      for (std::size_t d = 0; d < f.size(); ++d)
+        f[d] = body_force[d] * particles.volume[d / 2];
+      if (!remove_rigid_modes)
+        return f;
+      // b - (a + w e_z x (x - c)) with the volume-weighted fit (a, w)
+      double volume = 0, c[2] = {0, 0};
+      for (std::size_t i = 0; i < n; ++i)
+        if (frozen[i] != 1)
+          {
+            volume += particles.volume[i];
+            c[0] += particles.volume[i] * x[2 * i];
+            c[1] += particles.volume[i] * x[2 * i + 1];
+          }
+      c[0] /= volume;
+      c[1] /= volume;
+      double force[2] = {0, 0}, moment = 0, polar = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        if (frozen[i] != 1)
+          {
+            const double rx = x[2 * i] - c[0], ry = x[2 * i + 1] - c[1];
+            force[0] += f[2 * i];
+            force[1] += f[2 * i + 1];
+            moment += rx * f[2 * i + 1] - ry * f[2 * i];
+            polar += particles.volume[i] * (rx * rx + ry * ry);
+          }
+      for (std::size_t i = 0; i < n; ++i)
+        if (frozen[i] != 1)
+          {
+            const double rx = x[2 * i] - c[0], ry = x[2 * i + 1] - c[1], v = particles.volume[i];
+            f[2 * i] -= v * (force[0] / volume - moment / polar * ry);
+            f[2 * i + 1] -= v * (force[1] / volume + moment / polar * rx);
+          }
+      return f;
     }
   } // namespace
 
@@ -578,17 +611,23 @@ namespace pdfe::solvers
             held[2 * i + c]   = 1;
             values[2 * i + c] = u.size() == n_dofs ? u[2 * i + c] : 0.;
           }
-    const std::vector<double> force    = load(particles, body_force, remove_rigid_modes);
+    const std::vector<double> force    = load(particles, body_force, remove_rigid_modes, frozen);
     for (std::size_t d = 0; d < n_dofs; ++d)
       if (!std::isfinite(force[d]) || !std::isfinite(values[d]))
         throw NumericalFailure("implicit: the load is not finite at " + particle_text(particles, d / 2));
     StiffnessRows rows = assemble(w, held, values, force);
-    for (std::size_t d = 0; d < n_dofs; ++d)
-      if (frozen[d / 2] == 2 && !held[d])
+    // the spring to ground of a particle with collinear bonds: 1e-6 of the
+    // trace of its own 2 x 2 block, on both components
+    const auto diagonal = [&](const std::size_t d) -> double & {
+      const auto first = rows.columns.begin() + rows.offsets[d], last = rows.columns.begin() + rows.offsets[d + 1];
+      return rows.values[std::lower_bound(first, last, static_cast<unsigned int>(d)) - rows.columns.begin()];
+    };
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      if (frozen[i] == 2 && !held[2 * i] && !held[2 * i + 1])
         {
-          const auto first = rows.columns.begin() + rows.offsets[d], last = rows.columns.begin() + rows.offsets[d + 1];
-          const auto diagonal = std::lower_bound(first, last, static_cast<unsigned int>(d));
-          rows.values[diagonal - rows.columns.begin()] *= 1 + 1e-6;
+          const double spring = 1e-6 * (diagonal(2 * i) + diagonal(2 * i + 1));
+          diagonal(2 * i) += spring;
+          diagonal(2 * i + 1) += spring;
         }
     const double              assembly_seconds = seconds_since(start);
     if (log)
