@@ -7,7 +7,8 @@ Reads <benchmark>/results/runs.csv (case, ..., status, seconds, written by the
 benchmark's run.sh) and every results/<case>/summary.json; writes
 results/results.md and results/results.csv, and copies the plots of each case
 (damage maps, stress-strain curve, crack-tip trajectory) to
-results/figures_<case>_<plot>.png, which git keeps (results/<case>/ is ignored).
+results/figures_<case>_<plot>.png (the final damage map, the stress-strain curve and
+the crack-tip trajectory), which git keeps (results/<case>/ is ignored).
 """
 import csv
 import json
@@ -18,6 +19,7 @@ from pathlib import Path
 FIELDS = [
     ("status", "exit"), ("seconds", "wall [s]"), ("solver", "solver"),
     ("iterations", "iterations"), ("load_steps", "states"),
+    ("first_break", "first breaking load factor"),
     ("largest_equilibrium_load_factor", "last equilibrium load factor"),
     ("specimen_failed", "failed"), ("broken_bonds", "broken bonds"),
     ("max_damage", "max D"), ("crack_deviation", "Δc [m]"),
@@ -50,13 +52,21 @@ def main():
                 if key in summary:
                     row[key] = summary[key]
             row["failure"] = summary.get("failure", "")
+            history = results / case / "load_steps.csv"
+            if history.exists():
+                with open(history) as h:
+                    for state in csv.DictReader(h):
+                        if float(state["broken_bonds"]) > 0:
+                            row["first_break"] = float(state["load_factor"])
+                            break
             log = results / f"{case}.log"
             if not summary and log.exists():
                 lines = log.read_text().strip().splitlines()
                 row["failure"] = lines[-1] if lines else ""
             rows.append(row)
-            for png in sorted((results / case).glob("*.png")):
-                shutil.copy(png, results / f"figures_{case}_{png.name}")
+            for name in ("damage_map_final.png", "stress_strain.png", "crack_tip.png"):
+                if (results / case / name).exists():
+                    shutil.copy(results / case / name, results / f"figures_{case}_{name}")
 
     with open(results / "results.csv", "w", newline="") as f:
         writer = csv.writer(f)

@@ -24,7 +24,7 @@ for scheme in locally_refined oriented irregular_sparse irregular_dense; do
       "$pdfe" "$here/b2_${scheme}_${protocol}.prm" --set "Peridynamics/Horizon factor=$m" \
         --output "$out/$case" > "$out/$case.log" 2>&1
       status=$?
-      seconds=$(echo "$(date +%s.%N) - $start" | bc)
+      seconds=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
       [ $status -ne 0 ] && tail -n 1 "$out/$case.log"
       echo "$case,$scheme,$protocol,$m,$status,$seconds" >> "$csv"
     done

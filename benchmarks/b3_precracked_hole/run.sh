@@ -18,7 +18,7 @@ for model in a b c; do
   start=$(date +%s.%N)
   "$pdfe" "$here/b3_$case.prm" --output "$out/$case" > "$out/$case.log" 2>&1
   status=$?
-  seconds=$(echo "$(date +%s.%N) - $start" | bc)
+  seconds=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
   [ $status -ne 0 ] && tail -n 1 "$out/$case.log"
   echo "$case,$status,$seconds" >> "$csv"
 done

@@ -20,7 +20,7 @@ for cells in 100 200; do
     "$pdfe" "$here/b5_$cells.prm" --set "Peridynamics/Horizon factor=$m" \
       --output "$out/$case" > "$out/$case.log" 2>&1
     status=$?
-    seconds=$(echo "$(date +%s.%N) - $start" | bc)
+    seconds=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
     [ $status -ne 0 ] && tail -n 1 "$out/$case.log"
     echo "$case,$cells,$m,$status,$seconds" >> "$csv"
   done

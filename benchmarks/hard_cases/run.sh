@@ -20,7 +20,7 @@ for scene in "$here"/h*.prm; do
   start=$(date +%s.%N)
   timeout 600 "$pdfe" "$scene" --output "$out/$case" > "$out/$case.log" 2>&1
   status=$?
-  seconds=$(echo "$(date +%s.%N) - $start" | bc)
+  seconds=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
   nan=$(grep -ciE '\b(nan|inf)\b' "$out/$case.log")
   last=$(grep -v '^\s*$' "$out/$case.log" | grep -v '^[|+]' | tail -n 1 | tr ',' ';')
   echo "  status $status, $seconds s: $last"
