@@ -305,6 +305,58 @@ namespace pdfe::coupling
       fracture_work += broken.fracture_work;
       return broken.n_broken;
     };
+    // Sequentially linear analysis: a particle whose intact bonds all lie
+    // along one line hangs as a mechanism of the linear stiffness (it would
+    // turn in the nonlinear model); unloaded and unheld, it is released: its
+    // last bonds break, their energy at the current state counted as
+    // dissipated. Repeated, as releasing can leave another one hanging.
+    // releases particle i: its last bonds break, their energy at the current
+    // state counted as dissipated
+    const auto release = [&](const unsigned int i) {
+      for (std::size_t b = m.family.offsets[i]; b < m.family.offsets[i + 1]; ++b)
+        if (m.bonds.stiffness[b] > 0)
+          {
+            const unsigned int j = m.family.neighbours[b];
+            const std::size_t  r = m.reverse[b];
+            const double       e = pd::stretch(m.particles, m.family, m.bonds, displacement, i, b) * m.bonds.length[b];
+            dissipated_energy +=
+              (m.particles.volume[i] * m.bonds.stiffness[b] + m.particles.volume[j] * m.bonds.stiffness[r]) * e * e / 4;
+            pd::break_bond(m.bonds, b);
+            pd::break_bond(m.bonds, r);
+            ++broken_bonds;
+          }
+    };
+    const auto release_hanging = [&]() {
+      const auto  &x        = m.particles.position;
+      std::size_t  released = 0;
+      for (bool again = true; again;)
+        {
+          again = false;
+          for (unsigned int i = 0; i < n; ++i)
+            {
+              if (constrained[i] || load[2 * i] != 0 || load[2 * i + 1] != 0)
+                continue;
+              double tensor[3] = {0, 0, 0};
+              for (std::size_t b = m.family.offsets[i]; b < m.family.offsets[i + 1]; ++b)
+                if (m.bonds.stiffness[b] > 0)
+                  {
+                    const unsigned int j  = m.family.neighbours[b];
+                    const double       ex = (x[2 * j] - x[2 * i]) / m.bonds.length[b];
+                    const double       ey = (x[2 * j + 1] - x[2 * i + 1]) / m.bonds.length[b];
+                    tensor[0] += m.bonds.stiffness[b] * ex * ex;
+                    tensor[1] += m.bonds.stiffness[b] * ex * ey;
+                    tensor[2] += m.bonds.stiffness[b] * ey * ey;
+                  }
+              const double trace = tensor[0] + tensor[2];
+              if (!(trace > 0) || tensor[0] * tensor[2] - tensor[1] * tensor[1] >= 1e-8 * trace * trace)
+                continue;
+              release(i);
+              ++released;
+              again = true;
+            }
+        }
+      return released;
+    };
     const auto progress = [&](const State &s) {
       log << "  load factor " << std::setprecision(4) << s.load_factor << ": " << s.iterations
           << (solver_name == "adr" ? " ADR iterations" : " linear solves") << ", " << s.broken_bonds
@@ -386,7 +438,8 @@ namespace pdfe::coupling
     else
       {
         // the implicit solver: sequentially linear analysis
-        const std::size_t batch = loading.bonds_per_solve;
+        const std::size_t batch    = loading.bonds_per_solve;
+        unsigned int      releases = 0;
         for (unsigned int k = 1; k <= n_steps && !specimen_failed && !received_signal; ++k)
           {
             const double       factor = loading.final_factor * k / n_steps;
@@ -396,7 +449,34 @@ namespace pdfe::coupling
                 std::vector<double> b(2 * n);
                 for (std::size_t d = 0; d < 2 * n; ++d)
                   b[d] = factor * load[d];
-                last = solver->solve(b, fixed, free_body, displacement, nullptr);
+                try
+                  {
+                    last = solver->solve(b, fixed, free_body, displacement, nullptr);
+                  }
+                catch (const MechanismFailure &mechanism)
+                  {
+                    // after fracture: a particle or a small group turning
+                    // freely; release the particle where it showed, re-solve
+                    if (!breaking || broken_bonds == 0 || ++releases > loading.max_resolves)
+                      throw;
+                    const unsigned int i = mechanism.particle;
+                    if (load[2 * i] == 0 && load[2 * i + 1] == 0 && !constrained[i])
+                      {
+                        release(i);
+                        continue;
+                      }
+                    // a loaded or held particle moves freely: the cracked body
+                    // is a mechanism under the load, the linear analysis's
+                    // structural failure
+                    const auto        &x = m.particles.position;
+                    std::ostringstream message;
+                    message << "the cracked body is a mechanism under the load at load factor " << factor
+                            << " (the loaded particle at (" << x[2 * i] << ", " << x[2 * i + 1]
+                            << ") moves freely): the specimen has failed";
+                    specimen_failure = message.str();
+                    specimen_failed  = true;
+                    break;
+                  }
                 ++iterations;
                 if (!last.converged)
                   {
@@ -406,7 +486,7 @@ namespace pdfe::coupling
                   }
                 if (received_signal || break_bonds(displacement, batch) == 0)
                   break;
-                solver->bonds_broken(entries);
+                release_hanging();
                 if (!check_pieces(factor))
                   break;
                 if (resolve + 1 >= loading.max_resolves)

@@ -179,8 +179,12 @@ namespace pdfe::solvers
                   << (not_positive ? "not positive definite at column " + std::to_string(L->minor) :
                                      "CHOLMOD status " + std::to_string(common.status))
                   << "): " << singular_hint;
+          const unsigned int column =
+            not_positive ? static_cast<const int *>(L->Perm)[L->minor] : 0;  // the original row
           cholmod_free_factor(&L, &common);
           cholmod_finish(&common);
+          if (not_positive)
+            throw MechanismFailure(message.str(), column / 2);
           throw NumericalFailure(message.str());
         }
       result.setup_seconds = seconds_since(start);
@@ -638,9 +642,39 @@ namespace pdfe::solvers
     const LinearSolve linear = parameters.linear_solver == LinearSolver::cg_amg ?
                                  solve_cg_amg(rows, particles, parameters.tolerance) :
                                  solve_direct(rows);
+    // the result goes to u only when it is accepted: a failed solve leaves u as it was
+    const std::vector<double> start_value = u;
+    const auto                reject      = [&](const auto &failure) {
+      u = start_value;
+      throw failure;
+    };
     u.resize(n_dofs);
     for (std::size_t d = 0; d < n_dofs; ++d)
       u[d] = held[d] ? values[d] : linear.du[d];
+
+    // a mechanism (a null-space component of the solution, after fracture):
+    // no displacement may exceed the body's size
+    double low[2] = {1e300, 1e300}, high[2] = {-1e300, -1e300};
+    std::size_t worst = 0;
+    for (std::size_t i = 0; i < particles.size(); ++i)
+      {
+        for (unsigned int c = 0; c < 2; ++c)
+          {
+            low[c]  = std::min(low[c], particles.position[2 * i + c]);
+            high[c] = std::max(high[c], particles.position[2 * i + c]);
+          }
+        if (std::hypot(u[2 * i], u[2 * i + 1]) > std::hypot(u[2 * worst], u[2 * worst + 1]))
+          worst = i;
+      }
+    const double size = std::hypot(high[0] - low[0], high[1] - low[1]);
+    if (std::hypot(u[2 * worst], u[2 * worst + 1]) > size)
+      {
+        std::ostringstream message;
+        message << "implicit: the displacement of " << particle_text(particles, worst) << " is "
+                << std::hypot(u[2 * worst], u[2 * worst + 1]) << " m, more than the body's size " << size
+                << " m: " << singular_hint;
+        reject(MechanismFailure(message.str(), worst));
+      }
 
     Result result;
     result.reference = std::sqrt(std::inner_product(rows.rhs.begin(), rows.rhs.end(), rows.rhs.begin(), 0.));
@@ -662,10 +696,11 @@ namespace pdfe::solvers
                       "leave free, or " :
                       "")
                 << singular_hint;
-        throw NumericalFailure(message.str());
+        reject(NumericalFailure(message.str()));
       }
     if (remove_rigid_modes)
       pd::remove_rigid_motion(particles, u);
+
 
     result.converged         = true;
     result.iterations        = linear.iterations;

@@ -95,10 +95,11 @@ namespace pdfe::solvers
                       "displacements are scaled by it [-], > 0.");
     prm.declare_entry("Ramp rate", "1e-4", Patterns::Anything(),
                       "ramp: load factor added per ADR iteration [-], > 0.");
-    prm.declare_entry("Bonds per solve", "0", Patterns::Integer(0),
+    prm.declare_entry("Bonds per solve", "10", Patterns::Integer(0),
                       "implicit with fracture: bonds broken per re-solve, the most "
                       "over-stretched first (sequentially linear analysis); 0 = every "
-                      "bond above s0.");
+                      "bond above s0 (a linear solution far past the strength then "
+                      "breaks a wide band at once).");
     prm.declare_entry("Maximum re-solves", "10000", Patterns::Integer(1),
                       "Re-equilibrations after breaking, per load step, before giving up.");
     prm.leave_subsection();

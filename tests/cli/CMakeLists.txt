@@ -110,20 +110,20 @@ set(hard ${PROJECT_SOURCE_DIR}/benchmarks/hard_cases)
 # particle of a straight crack on y = 0 lies within the horizon delta = 3.66 mm
 # of it, so its mean |y| (the indicator (26), over D > 0) is about delta / 2 and
 # below delta unless the crack leaves the line (measured 2.16 mm); the tips
-# reach both edges (|x| > 20 mm of the 25 mm half width) and stay within one
-# particle spacing (1.2 mm) of y = 0.
-add_test(NAME cli.b2_coarse_crack_on_y0
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_b2
-    "converged==true;specimen_failed==true;crack_deviation<0.00366;crack_x_min<-0.02;crack_x_max>0.02;crack_tip_y<0.0013;crack_tip_y>-0.0013;broken_bonds>100"
-    "fields.pvd load_steps.csv crack_path.csv damage_map_final.csv summary.json"
-    $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --output ${work}/out_b2)
-# The implicit solver's sequentially linear analysis of the same case: once
-# the cracks leave particles or small groups hanging by collinear bonds
-# (mechanisms of the linear stiffness) it stops with a message; it must end
-# cleanly, with the load history up to there.
-add_test(NAME cli.b2_coarse_implicit_ends_cleanly
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/clean_end.sh ${work}/out_b2_implicit
-    $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Solver/Method=implicit" --output ${work}/out_b2_implicit)
+# reach both edges (|x| > 20 mm of the 25 mm half width) and stay within the
+# horizon of y = 0 (measured: ADR 0.16 mm, implicit 1.9 mm, the second row of
+# particles; a crack that left the line would put its tip farther).
+foreach(method adr implicit)
+  add_test(NAME cli.b2_coarse_crack_on_y0_${method}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_b2_${method}
+      "converged==true;specimen_failed==true;crack_deviation<0.00366;crack_x_min<-0.02;crack_x_max>0.02;crack_tip_y<0.00366;crack_tip_y>-0.00366;broken_bonds>100"
+      "fields.pvd load_steps.csv crack_path.csv damage_map_final.csv summary.json"
+      $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Solver/Method=${method}"
+      --output ${work}/out_b2_${method})
+endforeach()
+# (implicit: sequentially linear analysis, 10 bonds per solve, the cholesky
+# or CG + AMG; it ends when the cracked body becomes a mechanism under the
+# load: measured at the same load factor as ADR, 0.6, Delta_c 2.14 mm.)
 
 # A clean stop on SIGTERM: exit status 3, a valid summary, the frames so far
 add_test(NAME cli.sigterm_leaves_summary_and_frames

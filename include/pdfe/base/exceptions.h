@@ -26,6 +26,21 @@ namespace pdfe
     using std::runtime_error::runtime_error;
   };
 
+  /**
+   * A linear stiffness with a mechanism (after fracture): the particle where
+   * it showed (the Cholesky pivot that was not positive, or the particle that
+   * moved farthest), so that a fracture driver can release it.
+   */
+  class MechanismFailure : public NumericalFailure
+  {
+  public:
+    MechanismFailure(const std::string &message, const unsigned int particle_)
+      : NumericalFailure(message)
+      , particle(particle_)
+    {}
+    unsigned int particle;
+  };
+
   /// Throws InputError(message) unless @p condition holds.
   inline void
   require_input(const bool condition, const std::string &message)

@@ -68,7 +68,7 @@ namespace pdfe::solvers
     unsigned int steps           = 10;
     double       final_factor    = 1;
     double       ramp_rate       = 1e-4;  ///< load factor per ADR iteration
-    unsigned int bonds_per_solve = 0;     ///< implicit: 0 = every bond above s0
+    unsigned int bonds_per_solve = 10;    ///< implicit: 0 = every bond above s0
     unsigned int max_resolves    = 10000; ///< re-equilibrations per load step
 
     static void
