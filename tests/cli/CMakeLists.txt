@@ -111,7 +111,7 @@ set(hard ${PROJECT_SOURCE_DIR}/benchmarks/hard_cases)
 # of it, so its mean |y| (the indicator (26), over D > 0) is about delta / 2 and
 # below delta unless the crack leaves the line (measured 2.16 mm); the tips
 # reach both edges (|x| > 20 mm of the 25 mm half width) and stay within the
-# horizon of y = 0 (measured: ADR 0.16 mm, implicit 1.9 mm, the second row of
+# horizon of y = 0 (measured: ADR 0.6 mm, implicit 1.9 mm, the second row of
 # particles; a crack that left the line would put its tip farther).
 foreach(method adr implicit)
   add_test(NAME cli.b2_coarse_crack_on_y0_${method}
