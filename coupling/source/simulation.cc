@@ -7,6 +7,7 @@
 #include <deal.II/grid/grid_tools.h>
 
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <ostream>
 #include <sstream>
@@ -67,6 +68,9 @@ namespace pdfe::coupling
     if (!failure.empty())
       log << "pdfe: numerical failure: " << failure << "\n";
     log << "pdfe: results in " << scene.output.directory << "\n";
+    const std::string damage_map = scene.output.directory + "/damage_map_final.png";
+    if (scene.fracture.enabled && std::filesystem::exists(damage_map))
+      log << "pdfe: damage map " << damage_map << "\n";
     if (!stop_signal.empty())
       return 3;
     return converged ? 0 : 1;
