@@ -12,6 +12,7 @@
 //   pdfe_kernel_benchmark --sizes 1e4,1e5 --horizons 3 --seconds 0.2
 //   pdfe_kernel_benchmark --csv results.csv --markdown results.md
 #include <pdfe/base/parallel.h>
+#include <pdfe/base/memory.h>
 #include <pdfe/base/timing.h>
 #include <pdfe/pd/bonds.h>
 #include <pdfe/pd/force.h>
@@ -37,25 +38,6 @@ using namespace pdfe;
 
 namespace
 {
-  /// A field of /proc/self/status in MiB (VmHWM: peak resident memory).
-  double
-  status_mib(const std::string &field)
-  {
-    std::ifstream in("/proc/self/status");
-    std::string   line;
-    while (std::getline(in, line))
-      if (line.rfind(field + ":", 0) == 0)
-        return std::stod(line.substr(field.size() + 1)) / 1024;
-    return 0;
-  }
-
-  /// Resets the peak resident memory (Linux: writing 5 to clear_refs).
-  void
-  reset_peak_memory()
-  {
-    std::ofstream("/proc/self/clear_refs") << "5";
-  }
-
   /// Calls @p sweep until @p min_seconds have passed; returns seconds per sweep.
   template <typename Sweep>
   double

@@ -12,6 +12,7 @@
 //   pdfe_speed_vs_error --output results                 (the full ladder)
 //   pdfe_speed_vs_error --levels 2,3 --reference-level 4 --output /tmp/quick
 #include <pdfe/coupling/field_transfer.h>
+#include <pdfe/base/memory.h>
 #include <pdfe/base/timing.h>
 #include <pdfe/fe/elasticity.h>
 #include <pdfe/io/files.h>
@@ -37,25 +38,13 @@ using namespace pdfe;
 
 namespace
 {
-  /// A field of /proc/self/status in MiB (VmRSS, VmHWM).
-  double
-  status_mib(const std::string &field)
-  {
-    std::ifstream in("/proc/self/status");
-    std::string   line;
-    while (std::getline(in, line))
-      if (line.rfind(field + ":", 0) == 0)
-        return std::stod(line.substr(field.size() + 1)) / 1024;
-    return 0;
-  }
-
-  /// Resets the peak resident memory (Linux: writing 5 to clear_refs), after
-  /// handing freed heap memory back, so that the next run's pages are its own.
+  /// Resets the peak resident memory after handing freed heap memory back,
+  /// so that the next run's pages are its own.
   void
-  reset_peak_memory()
+  reset_peak_memory_of_run()
   {
     malloc_trim(0);
-    std::ofstream("/proc/self/clear_refs") << "5";
+    reset_peak_memory();
   }
 
   std::vector<std::string>
@@ -178,7 +167,7 @@ main(int argc, char **argv)
                                      "Peridynamics/Stiffness correction=" + correction,
                                      "Peridynamics/Partial volume=" + partial_volume,
                                      "Solver/Method=" + method});
-            reset_peak_memory();
+            reset_peak_memory_of_run();
             const double baseline = status_mib("VmRSS");
             const auto   start    = Clock::now();
             dealii::Triangulation<2> tria;
@@ -214,7 +203,7 @@ main(int argc, char **argv)
           continue;
         const auto s = scene_at({"Mesh/Global refinements=" + level, "FE reference/Degree=" + degree,
                                  "FE reference/Refinements=0"});
-        reset_peak_memory();
+        reset_peak_memory_of_run();
         const double baseline = status_mib("VmRSS");
         const auto   start    = Clock::now();
         dealii::Triangulation<2> tria;
