@@ -327,8 +327,6 @@ namespace pdfe::coupling
           }
     };
     const auto release_hanging = [&]() {
-      const auto  &x        = m.particles.position;
-      std::size_t  released = 0;
       for (bool again = true; again;)
         {
           again = false;
@@ -336,26 +334,12 @@ namespace pdfe::coupling
             {
               if (constrained[i] || load[2 * i] != 0 || load[2 * i + 1] != 0)
                 continue;
-              double tensor[3] = {0, 0, 0};
-              for (std::size_t b = m.family.offsets[i]; b < m.family.offsets[i + 1]; ++b)
-                if (m.bonds.stiffness[b] > 0)
-                  {
-                    const unsigned int j  = m.family.neighbours[b];
-                    const double       ex = (x[2 * j] - x[2 * i]) / m.bonds.length[b];
-                    const double       ey = (x[2 * j + 1] - x[2 * i + 1]) / m.bonds.length[b];
-                    tensor[0] += m.bonds.stiffness[b] * ex * ex;
-                    tensor[1] += m.bonds.stiffness[b] * ex * ey;
-                    tensor[2] += m.bonds.stiffness[b] * ey * ey;
-                  }
-              const double trace = tensor[0] + tensor[2];
-              if (!(trace > 0) || tensor[0] * tensor[2] - tensor[1] * tensor[1] >= 1e-8 * trace * trace)
+              if (!pd::bonds_along_one_line(m.particles, m.family, m.bonds, m.bonds.stiffness, i))
                 continue;
               release(i);
-              ++released;
               again = true;
             }
         }
-      return released;
     };
     const auto progress = [&](const State &s) {
       log << "  load factor " << std::setprecision(4) << s.load_factor << ": " << s.iterations

@@ -20,6 +20,29 @@ namespace pdfe::pd
     return std::sqrt(max_area() / M_PI);
   }
 
+  double
+  Particles::diameter() const
+  {
+    double low[2] = {1e300, 1e300}, high[2] = {-1e300, -1e300};
+    for (std::size_t i = 0; i < size(); ++i)
+      for (unsigned int c = 0; c < 2; ++c)
+        {
+          low[c]  = std::min(low[c], position[2 * i + c]);
+          high[c] = std::max(high[c], position[2 * i + c]);
+        }
+    return std::hypot(high[0] - low[0], high[1] - low[1]);
+  }
+
+  unsigned int
+  farthest_moved(const Particles &particles, const std::vector<double> &u)
+  {
+    unsigned int worst = 0;
+    for (unsigned int i = 1; i < particles.size(); ++i)
+      if (std::hypot(u[2 * i], u[2 * i + 1]) > std::hypot(u[2 * worst], u[2 * worst + 1]))
+        worst = i;
+    return worst;
+  }
+
   std::vector<unsigned int>
   hilbert_order(const std::vector<double> &points)
   {

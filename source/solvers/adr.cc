@@ -124,14 +124,7 @@ namespace pdfe::solvers
     const std::vector<double> &body_force = control ? scaled_body_force : body_force_1;
 
     // the divergence guard: no displacement may exceed the body's size
-    double low[2] = {1e300, 1e300}, high[2] = {-1e300, -1e300};
-    for (std::size_t i = 0; i < n; ++i)
-      for (unsigned int c = 0; c < 2; ++c)
-        {
-          low[c]  = std::min(low[c], x[2 * i + c]);
-          high[c] = std::max(high[c], x[2 * i + c]);
-        }
-    const double body_size = std::hypot(high[0] - low[0], high[1] - low[1]);
+    const double body_size = particles.diameter();
 
     Result       result;
     const double target            = parameters.tolerance;
@@ -215,10 +208,7 @@ namespace pdfe::solvers
           }
         if (it % 100 == 0)
           {
-            std::size_t worst = 0;
-            for (std::size_t i = 1; i < n; ++i)
-              if (std::hypot(u[2 * i], u[2 * i + 1]) > std::hypot(u[2 * worst], u[2 * worst + 1]))
-                worst = i;
+            const unsigned int worst = pd::farthest_moved(particles, u);
             const double largest = std::hypot(u[2 * worst], u[2 * worst + 1]);
             if (largest > body_size)
               {

@@ -468,24 +468,11 @@ namespace pdfe::solvers
     // A particle whose intact bonds lie along one line (hanging by one bond,
     // after fracture) is a mechanism across it: marked 2, for a spring to
     // ground of 1e-6 of its stiffness (holding it would support the body)
-    const auto &x = particles.position;
     for (unsigned int i = 0; i < n; ++i)
       {
         if (frozen[i] || prescribed[2 * i] || prescribed[2 * i + 1])
           continue;
-        double t[3] = {0, 0, 0};
-        for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
-          if (w[b] > 0)
-            {
-              const unsigned int j  = family.neighbours[b];
-              const double       ex = (x[2 * j] - x[2 * i]) / bonds.length[b];
-              const double       ey = (x[2 * j + 1] - x[2 * i + 1]) / bonds.length[b];
-              t[0] += w[b] * ex * ex;
-              t[1] += w[b] * ex * ey;
-              t[2] += w[b] * ey * ey;
-            }
-        const double trace = t[0] + t[2];
-        if (trace > 0 && t[0] * t[2] - t[1] * t[1] < 1e-8 * trace * trace)
+        if (pd::bonds_along_one_line(particles, family, bonds, w, i))
           frozen[i] = 2;
       }
     return frozen;
@@ -654,19 +641,8 @@ namespace pdfe::solvers
 
     // a mechanism (a null-space component of the solution, after fracture):
     // no displacement may exceed the body's size
-    double low[2] = {1e300, 1e300}, high[2] = {-1e300, -1e300};
-    std::size_t worst = 0;
-    for (std::size_t i = 0; i < particles.size(); ++i)
-      {
-        for (unsigned int c = 0; c < 2; ++c)
-          {
-            low[c]  = std::min(low[c], particles.position[2 * i + c]);
-            high[c] = std::max(high[c], particles.position[2 * i + c]);
-          }
-        if (std::hypot(u[2 * i], u[2 * i + 1]) > std::hypot(u[2 * worst], u[2 * worst + 1]))
-          worst = i;
-      }
-    const double size = std::hypot(high[0] - low[0], high[1] - low[1]);
+    const unsigned int worst = pd::farthest_moved(particles, u);
+    const double       size  = particles.diameter();
     if (std::hypot(u[2 * worst], u[2 * worst + 1]) > size)
       {
         std::ostringstream message;

@@ -48,6 +48,35 @@ namespace pdfe::pd
     return (std::sqrt(y0 * y0 + y1 * y1) - bonds.length[b]) / bonds.length[b];
   }
 
+  /**
+   * True when the force-carrying bonds of particle @p i (entries with
+   * weight[b] > 0) all lie along one line: after fracture a mechanism of the
+   * linear stiffness across that line. False for a particle without such bonds.
+   */
+  template <typename Weights>
+  bool
+  bonds_along_one_line(const Particles &particles,
+                       const Family    &family,
+                       const Bonds     &bonds,
+                       const Weights   &weight,
+                       const unsigned int i)
+  {
+    const auto &x = particles.position;
+    double      t[3] = {0, 0, 0};
+    for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+      if (weight[b] > 0)
+        {
+          const unsigned int j  = family.neighbours[b];
+          const double       ex = (x[2 * j] - x[2 * i]) / bonds.length[b];
+          const double       ey = (x[2 * j + 1] - x[2 * i + 1]) / bonds.length[b];
+          t[0] += weight[b] * ex * ex;
+          t[1] += weight[b] * ex * ey;
+          t[2] += weight[b] * ey * ey;
+        }
+    const double trace = t[0] + t[2];
+    return trace > 0 && t[0] * t[2] - t[1] * t[1] < 1e-8 * trace * trace;
+  }
+
   /// What one breaking pass did.
   struct Breakage
   {

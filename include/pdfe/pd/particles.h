@@ -36,7 +36,16 @@ namespace pdfe::pd
     /// dx_r = sqrt(S_max / pi), the reference spacing of the horizon (3.1.2).
     double
     reference_spacing() const;
+
+    /// The diagonal of the particles' bounding box [m]: no displacement of a
+    /// converging solution may exceed it (the solvers' divergence guard).
+    double
+    diameter() const;
   };
+
+  /// The particle that moved farthest under the displacement @p u (2 per particle).
+  unsigned int
+  farthest_moved(const Particles &particles, const std::vector<double> &u);
 
   /// One particle per active cell of @p tria, at `cell->barycenter()`, in Hilbert order.
   Particles
