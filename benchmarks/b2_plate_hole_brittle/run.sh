@@ -8,10 +8,7 @@
 # m = 2 on the structured schemes (locally refined, oriented) is a mechanism with
 # Huang's kernel: pdfe rejects it at once (exit status 2, see B1's README).
 set -u
-here=$(cd "$(dirname "$0")" && pwd)
-pdfe=${PDFE:-$here/../../build/pdfe}
-out=$here/results
-mkdir -p "$out"
+source "$(dirname "$0")/../run_case.sh"
 
 csv=$out/runs.csv
 echo "case,scheme,protocol,m,status,seconds" > "$csv"
@@ -20,12 +17,7 @@ for scheme in locally_refined oriented irregular_sparse irregular_dense; do
     for m in 2 3; do
       case=${scheme}_${protocol}_m${m}
       echo "B2 $case"
-      start=$(date +%s.%N)
-      "$pdfe" "$here/b2_${scheme}_${protocol}.prm" --set "Peridynamics/Horizon factor=$m" \
-        --output "$out/$case" > "$out/$case.log" 2>&1
-      status=$?
-      seconds=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
-      [ $status -ne 0 ] && tail -n 1 "$out/$case.log"
+      run_case "$case" "$here/b2_${scheme}_${protocol}.prm" --set "Peridynamics/Horizon factor=$m"
       echo "$case,$scheme,$protocol,$m,$status,$seconds" >> "$csv"
     done
   done

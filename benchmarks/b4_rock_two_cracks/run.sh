@@ -9,10 +9,7 @@
 # curve, summary.json) and results/model_<x>_<rate>.log; results/runs.csv lists
 # the exit status and wall time. The scenes come from make_scenes.py.
 set -u
-here=$(cd "$(dirname "$0")" && pwd)
-pdfe=${PDFE:-$here/../../build/pdfe}
-out=$here/results
-mkdir -p "$out"
+source "$(dirname "$0")/../run_case.sh"
 rates=${1:-fast slow}
 
 csv=$out/runs.csv
@@ -26,11 +23,7 @@ for rate in $rates; do
   for model in ${MODELS:-a b c a1 a2 a3 a4 a5 a6}; do
     case=model_${model}_$rate
     echo "B4 $case"
-    start=$(date +%s.%N)
-    "$pdfe" "$here/b4_model_$model.prm" "${set_rate[@]}" --output "$out/$case" > "$out/$case.log" 2>&1
-    status=$?
-    seconds=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
-    [ $status -ne 0 ] && tail -n 1 "$out/$case.log"
+    run_case "$case" "$here/b4_model_$model.prm" "${set_rate[@]}"
     echo "$case,$model,$rate,$status,$seconds" >> "$csv"
   done
 done
