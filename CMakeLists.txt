@@ -53,7 +53,8 @@ endif()
 file(GLOB_RECURSE PDFE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/source/*.cc ${CMAKE_SOURCE_DIR}/coupling/source/*.cc)
 list(REMOVE_ITEM PDFE_SOURCES ${CMAKE_SOURCE_DIR}/source/main.cc)
-add_library(pdfe_core STATIC ${PDFE_SOURCES})
+# shared: the models that register themselves (base/registry.h) are all kept
+add_library(pdfe_core SHARED ${PDFE_SOURCES})
 target_include_directories(pdfe_core PUBLIC
   ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/coupling/include)
 target_link_libraries(pdfe_core PUBLIC pdfe_dependencies)
