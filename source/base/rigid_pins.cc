@@ -27,7 +27,34 @@ namespace pdfe
         r += pair.first > 1e-9 * std::max(1., pairs[0].first);
       return r;
     }
+
+    /// The row of held component @p component at @p x: the rigid motion's value there.
+    Tensor<1, 3>
+    rigid_row(const Point<2> &x, const unsigned int component, const double length)
+    {
+      return component == 0 ? Tensor<1, 3>({1., 0., -x[1] / length}) :
+                              Tensor<1, 3>({0., 1., x[0] / length});
+    }
   } // namespace
+
+  std::vector<Tensor<1, 3>>
+  free_rigid_motions(const std::vector<std::pair<Point<2>, unsigned int>> &held,
+                     const Point<2>                                       &centre,
+                     const double                                          length)
+  {
+    SymmetricTensor<2, 3> gram;
+    for (const auto &[x, component] : held)
+      {
+        const auto r = rigid_row(Point<2>(x - centre), component, length);
+        gram += symmetrize(outer_product(r, r));
+      }
+    const auto pairs = eigenvectors(gram, dealii::SymmetricTensorEigenvectorMethod::jacobi);
+    std::vector<Tensor<1, 3>> free;
+    for (const auto &pair : pairs)
+      if (!(pair.first > 1e-9 * std::max(1., pairs[0].first)))
+        free.push_back(pair.second);
+    return free;
+  }
 
   RigidPins
   rigid_motion_pins(const std::vector<Point<2>>                              &points,
@@ -46,8 +73,7 @@ namespace pdfe
         }
     const double length = std::max(lower.distance(upper), std::numeric_limits<double>::min());
     const auto   row    = [&](const Point<2> &x, const unsigned int component) {
-      return component == 0 ? Tensor<1, 3>({1., 0., -x[1] / length}) :
-                                 Tensor<1, 3>({0., 1., x[0] / length});
+      return rigid_row(x, component, length);
     };
     SymmetricTensor<2, 3> gram;
     for (const auto &[x, component] : held)

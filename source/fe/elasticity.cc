@@ -3,6 +3,7 @@
 // and stress fields on a quad mesh.
 #include <pdfe/base/exceptions.h>
 #include <pdfe/base/rigid_pins.h>
+#include <pdfe/base/stop_signal.h>
 #include <pdfe/fe/elasticity.h>
 #include <pdfe/fe/mesh_copy.h>
 
@@ -35,6 +36,20 @@ namespace pdfe::fe
 
   namespace
   {
+    /// A SolverControl that a stop request (SIGINT, SIGTERM) ends with StopRequested.
+    class StoppableControl : public SolverControl
+    {
+    public:
+      using SolverControl::SolverControl;
+
+      State
+      check(const unsigned int step, const double value) override
+      {
+        throw_if_stop_requested();
+        return SolverControl::check(step, value);
+      }
+    };
+
     using Clock    = std::chrono::steady_clock;
     using TriaCell = Triangulation<2>::active_cell_iterator;
 
@@ -450,8 +465,8 @@ namespace pdfe::fe
     // SolverCG would stop at once with a NaN tolerance
     if (!std::isfinite(rhs_norm))
       throw NumericalFailure("FE reference: the load vector is not finite");
-    SolverControl control(max_cg_iterations, parameters.tolerance * rhs_norm,
-                          /*log_history=*/false, /*log_result=*/false);
+    StoppableControl control(max_cg_iterations, parameters.tolerance * rhs_norm,
+                             /*log_history=*/false, /*log_result=*/false);
     SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
     try
       {

@@ -139,44 +139,17 @@ namespace pdfe::pd
         const unsigned int i = owner(b), j = family.neighbours[b];
         const std::size_t  r = reverse[b];
         const double       e = s * bonds.length[b], e0 = critical_stretch * bonds.length[b];
-        const double       k = particles.volume[i] * bonds.stiffness[b] + particles.volume[j] * bonds.stiffness[r];
-        breakage.energy += k * e * e / 4;
-        breakage.fracture_work += k * e0 * e0 / 4;
+        breakage.energy += pair_energy(particles, bonds, i, j, b, r, e);
+        breakage.fracture_work += pair_energy(particles, bonds, i, j, b, r, e0);
+        if (bonds.stiffness[b] > 0 || bonds.stiffness[r] > 0)
+          breakage.carrying.push_back(b);
+        breakage.n_broken = breakage.carrying.size();
         break_bond(bonds, b);
         break_bond(bonds, r);
         broken_entries.push_back(b);
         broken_entries.push_back(r);
-        ++breakage.n_broken;
       }
     return breakage;
-  }
-
-  std::vector<unsigned int>
-  pieces(const Family &family, const Bonds &bonds, unsigned int &n_pieces)
-  {
-    constexpr unsigned int    none = std::numeric_limits<unsigned int>::max();
-    const unsigned int        n    = family.n_particles();
-    std::vector<unsigned int> piece(n, none), stack;
-    n_pieces = 0;
-    for (unsigned int seed = 0; seed < n; ++seed)
-      if (piece[seed] == none)
-        {
-          piece[seed] = n_pieces;
-          stack.assign(1, seed);
-          while (!stack.empty())
-            {
-              const unsigned int i = stack.back();
-              stack.pop_back();
-              for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
-                if (bonds.stiffness[b] > 0 && piece[family.neighbours[b]] == none)
-                  {
-                    piece[family.neighbours[b]] = n_pieces;
-                    stack.push_back(family.neighbours[b]);
-                  }
-            }
-          ++n_pieces;
-        }
-    return piece;
   }
 
   std::pair<double, std::size_t>

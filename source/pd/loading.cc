@@ -5,24 +5,23 @@
 
 namespace pdfe::pd
 {
+  std::pair<dealii::Tensor<1, 2>, double>
+  face_normal(const mesh::BoundaryFace &face)
+  {
+    const auto &[cell, f] = face;
+    const dealii::Tensor<1, 2> edge = cell->face(f)->vertex(1) - cell->face(f)->vertex(0);
+    const double               length = edge.norm();
+    dealii::Tensor<1, 2>       n;
+    n[0] = edge[1] / length;
+    n[1] = -edge[0] / length;
+    // orient away from the cell
+    if (n * (cell->face(f)->center() - cell->center()) < 0)
+      n = -n;
+    return {n, length};
+  }
+
   namespace
   {
-    /// The outward unit normal and length of a straight boundary face.
-    std::pair<dealii::Tensor<1, 2>, double>
-    face_normal(const mesh::BoundaryFace &face)
-    {
-      const auto &[cell, f] = face;
-      const dealii::Tensor<1, 2> edge = cell->face(f)->vertex(1) - cell->face(f)->vertex(0);
-      const double               length = edge.norm();
-      dealii::Tensor<1, 2>       n;
-      n[0] = edge[1] / length;
-      n[1] = -edge[0] / length;
-      // orient away from the cell
-      if (n * (cell->face(f)->center() - cell->center()) < 0)
-        n = -n;
-      return {n, length};
-    }
-
     /// Distance from @p p to the segment [a, b].
     double
     distance_to_segment(const dealii::Point<2> &p,

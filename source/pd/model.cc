@@ -1,5 +1,6 @@
 #include <pdfe/base/exceptions.h>
 #include <pdfe/pd/model.h>
+#include <pdfe/pd/pieces.h>
 
 #include <deal.II/grid/grid_tools.h>
 
@@ -116,6 +117,8 @@ namespace pdfe::pd
           << " J/m^2" << (fracture.paper_critical_stretch ? ", the paper's constant" : "") << ")\n";
 
     body_force  = traction_body_force(tria, particles, loads.tractions);
+    if (n_precut > 0)
+      check_precut_pieces(loads.pure_traction());
     std::size_t force_bonds = 0;
     for (const double k : bonds.stiffness)
       force_bonds += k > 0;
@@ -125,5 +128,36 @@ namespace pdfe::pd
         << static_cast<double>(force_bonds) / particles.size() << std::setprecision(6)
         << " force-carrying family members per particle, " << constraints.dofs().size()
         << " prescribed DOFs\n";
+  }
+
+  void
+  Model::check_precut_pieces(const bool free_body) const
+  {
+    std::vector<std::uint8_t> held(2 * particles.size(), 0);
+    for (const unsigned int d : constraints.dofs())
+      held[d] = 1;
+    std::vector<double> force(body_force.size());
+    double              total = 0;
+    for (std::size_t d = 0; d < force.size(); ++d)
+      {
+        force[d] = body_force[d] * particles.volume[d / 2];
+        total += std::abs(force[d]);
+      }
+    unsigned int n      = 0;
+    auto         of     = connected_pieces(family, bonds.stiffness, n);
+    const Pieces pieces = describe_pieces(particles, std::move(of), n, held, force);
+    for (unsigned int k = 0; k < pieces.size(); ++k)
+      {
+        const Piece &p = pieces.list[k];
+        if (p.held || (free_body && k == pieces.largest) || !(p.driving_force > 1e-6 * total))
+          continue;
+        std::ostringstream message;
+        message << "Fracture/Pre-cracks: the pre-cracks cut the body into " << pieces.size()
+                << " pieces, and the piece of " << p.size << " particles (the first at ("
+                << particles.position[2 * p.first] << ", " << particles.position[2 * p.first + 1]
+                << ")) is " << (p.supported ? "held only partly" : "not held")
+                << " but loaded: it has no equilibrium";
+        throw InputError(message.str());
+      }
   }
 } // namespace pdfe::pd

@@ -95,7 +95,7 @@ namespace pdfe::pd
     for (const auto &cell : tria.active_cell_iterators())
       {
         // the area centroid, not the vertex average cell->center(): the two
-        // differ on distorted quads (SPEC §1)
+        // differ on distorted quads (doc/theory.md §1)
         const dealii::Point<2> c = cell->barycenter();
         centroid[2 * cell->active_cell_index()]     = c[0];
         centroid[2 * cell->active_cell_index() + 1] = c[1];

@@ -93,6 +93,12 @@ namespace pdfe::scene
     prm.declare_entry("Damage maps", "1", Patterns::Anything(),
                       "Load factors 'f1, f2, ...' at whose first reached state a PNG map "
                       "of the damage is drawn (with fracture; the final state always).");
+    prm.declare_entry("Progress interval", "5", Patterns::Double(0),
+                      "Seconds between progress lines inside a load step [s].");
+    prm.declare_entry("Checkpoint every", "0", Patterns::Integer(0),
+                      "Load steps between checkpoints (checkpoint.h5: the whole state, "
+                      "continued by pdfe --restart FOLDER); with N > 0 a SIGINT/SIGTERM "
+                      "also leaves one, of the last completed step. 0 = none.");
     prm.leave_subsection();
   }
 
@@ -127,6 +133,8 @@ namespace pdfe::scene
           entries.fail("Damage maps", "'" + item + "' is not a load factor > 0");
         damage_maps.push_back(f);
       }
+    checkpoint_interval = entries.get_integer("Checkpoint every", 0);
+    progress_interval   = entries.get_double_above("Progress interval", 0, true);
     entries.leave_subsection();
   }
 
@@ -276,6 +284,20 @@ namespace pdfe::scene
       scene.output.directory = scene.name;
     scene.output.directory = io::absolute_path(scene.output.directory);
     io::check_output_directory(scene.output.directory, origin);
+
+    // the effective parameters, to repeat the run (parameters.prm): the
+    // folders resolved, so that the file works from anywhere
+    prm.set("Name", scene.name);
+    prm.enter_subsection("Mesh");
+    prm.set("File", scene.mesh.file);
+    prm.leave_subsection();
+    prm.enter_subsection("Output");
+    prm.set("Directory", scene.output.directory);
+    prm.leave_subsection();
+    std::ostringstream effective;
+    prm.print_parameters(effective, dealii::ParameterHandler::ShortPRM |
+                                      dealii::ParameterHandler::KeepDeclarationOrder);
+    scene.effective_parameters = effective.str();
     return scene;
   }
 } // namespace pdfe::scene

@@ -1,5 +1,6 @@
 #include <pdfe/base/exceptions.h>
 #include <pdfe/base/parallel.h>
+#include <pdfe/base/stop_signal.h>
 #include <pdfe/solvers/adr.h>
 
 #include <chrono>
@@ -59,6 +60,10 @@ namespace pdfe::solvers
         l = largest > 0 ? largest : 1.;
   }
 
+  AdrSolver::AdrSolver(const pd::Model &model, const Parameters &parameters_, const Loading &)
+    : AdrSolver(model.particles, model.family, model.bonds, parameters_, model.peak_micromodulus)
+  {}
+
   Result
   AdrSolver::solve(const std::vector<double> &body_force,
                    const FixedDofs           &fixed,
@@ -114,7 +119,7 @@ namespace pdfe::solvers
     for (std::size_t i = 0; i < n; ++i)
       inverse_lambda[i] = 1 / lambda[i];
     // ||F_ext||^2 over the free degrees of freedom at load factor 1
-    const double body_force_norm_1 = std::sqrt(parallel::sum<1>(n_dofs, [&](const std::size_t d, std::array<double, 1> &acc) {
+    double body_force_norm_1 = std::sqrt(parallel::sum<1>(n_dofs, [&](const std::size_t d, std::array<double, 1> &acc) {
       acc[0] += is_free[d] * body_force_1[d] * body_force_1[d];
     })[0]);
     // under a protocol, b = factor x b_1 and the held values follow the factor
@@ -279,12 +284,21 @@ namespace pdfe::solvers
         if (control && control->after_iteration)
           {
             broken.clear();
-            const bool go_on = control->after_iteration(it, factor, u, broken);
+            const auto next = control->after_iteration(it, factor, result.residual, u, broken);
             bonds_broken(broken);
-            if (!go_on)
+            if (next == IterationControl::Next::stop)
               {
                 result.stopped = true;
                 break;
+              }
+            if (next == IterationControl::Next::reload)
+              {
+                body_force_norm_1 = std::sqrt(parallel::sum<1>(n_dofs, [&](const std::size_t d, std::array<double, 1> &acc) {
+                  acc[0] += is_free[d] * body_force_1[d] * body_force_1[d];
+                })[0]);
+                for (std::size_t d = 0; d < n_dofs; ++d)
+                  scaled_body_force[d] = factor * body_force_1[d];
+                body_force_norm = factor * body_force_norm_1;
               }
           }
       }
@@ -294,3 +308,143 @@ namespace pdfe::solvers
     return result;
   }
 } // namespace pdfe::solvers
+
+namespace pdfe::solvers
+{
+  StageResult
+  AdrSolver::run_stage(const LoadStage &stage, pd::LoadedBody &body, std::vector<double> &u,
+                       StageObserver &observer)
+  {
+    StageResult  r;
+    std::size_t  broken_in_stage = 0;
+    unsigned int last_check      = 0;
+    bool         checked = false, unchecked = false;
+    double       reached = stage.ramp() ? stage.start : stage.factor;
+    // a ramp records about 200 states on its way
+    const unsigned int every =
+      stage.ramp() ? std::max(1u, static_cast<unsigned int>((stage.factor - stage.start) / stage.ramp_rate / 200)) : 0;
+
+    IterationControl control;
+    control.final_factor    = stage.factor;
+    control.reference_floor = reference_floor;
+    control.load_factor     = [&](const unsigned int it) {
+      return stage.ramp() ? stage.start + stage.ramp_rate * (it + 1) : stage.factor;
+    };
+    control.fixed_values    = [&](const double factor) { return body.held_values(factor); };
+    control.after_iteration = [&](const unsigned int it, const double factor, const double residual,
+                                  const std::vector<double> &u_now, std::vector<std::size_t> &broken) {
+      if (stop_requested())
+        {
+          r.stopped = true;
+          return IterationControl::Next::stop;
+        }
+      auto              next = IterationControl::Next::go_on;
+      const std::size_t n    = body.break_bonds(u_now, 0);
+      broken                 = body.last_broken;
+      reached                = factor;
+      if (n > 0)
+        {
+          broken_in_stage += n;
+          unchecked = true;
+        }
+      if (unchecked && (!checked || it - last_check >= 20))
+        {
+          checked    = true;
+          unchecked  = false;
+          last_check = it;
+          bool load_changed = false;
+          if (!body.check_pieces(factor, load_changed))
+            return IterationControl::Next::stop;
+          if (load_changed)
+            next = IterationControl::Next::reload;
+        }
+      if (every > 0 && it % every == 0 && factor < stage.factor)
+        observer.intermediate_state(factor, u_now, it);
+      observer.progress(it, broken_in_stage, factor, residual);
+      return next;
+    };
+    const FixedDofs fixed{body.model.constraints.dofs(), body.held_values(stage.ramp() ? stage.start : stage.factor)};
+    try
+      {
+        if (!stage.ramp() && body.breaking)
+          {
+            // load steps (doc/theory.md §12): equilibrium at the new load first,
+            // without breaking, so that the jump of the load or of the held
+            // values breaks nothing on its way; then the bonds above s0 break
+            // and ADR relaxes on, breaking after every iteration
+            IterationControl elastic = control;
+            elastic.after_iteration  = [&](const unsigned int it, const double factor, const double residual,
+                                           const std::vector<double> &, std::vector<std::size_t> &) {
+              if (stop_requested())
+                {
+                  r.stopped = true;
+                  return IterationControl::Next::stop;
+                }
+              observer.progress(it, 0, factor, residual);
+              return IterationControl::Next::go_on;
+            };
+            const Result first = solve(body.load, fixed, body.free_body, u, nullptr, elastic);
+            accumulate(r, first);
+            reference_floor         = std::max(reference_floor, first.reference);
+            control.reference_floor = reference_floor;
+            if (!first.converged || r.stopped)
+              {
+                r.last = first;
+                return finish(r, stage);
+              }
+            broken_in_stage = body.break_bonds(u, 0);
+            bonds_broken(body.last_broken);
+            if (body.last_broken.empty())
+              {
+                r.last        = first;
+                r.equilibrium = true;
+                r.factor      = stage.factor;
+                return r;
+              }
+            bool load_changed = false;
+            if (!body.check_pieces(stage.factor, load_changed))
+              {
+                r.factor = stage.factor;
+                return r;
+              }
+          }
+        const Result last = solve(body.load, fixed, body.free_body, u, nullptr, control);
+        accumulate(r, last);
+        r.last = last;
+      }
+    catch (const NumericalFailure &e)
+      {
+        // a free piece after fracture shows as divergence: name it if it is one
+        bool load_changed = false;
+        if (body.check_pieces(reached, load_changed))
+          r.failure = e.what();
+        r.factor = reached;
+        return r;
+      }
+    reference_floor = std::max(reference_floor, r.last.reference);
+    return finish(r, stage);
+  }
+
+  void
+  AdrSolver::accumulate(StageResult &r, const Result &solve)
+  {
+    r.iterations += solve.iterations;
+    r.solve_seconds += solve.solve_seconds;
+    r.bond_evaluations += solve.bond_evaluations;
+  }
+
+  StageResult &
+  AdrSolver::finish(StageResult &r, const LoadStage &stage) const
+  {
+    r.factor      = stage.ramp() ? std::min(stage.factor, stage.start + stage.ramp_rate * (r.last.iterations + 1)) :
+                                   stage.factor;
+    r.equilibrium = r.last.converged && !r.last.stopped && !r.stopped;
+    if (!r.last.converged && !r.last.stopped)
+      r.failure = "adr did not converge within " + std::to_string(r.last.iterations) +
+                  " iterations at load factor " + std::to_string(r.factor) + (stage.ramp() ? " (the ramp)" : "");
+    return r;
+  }
+} // namespace pdfe::solvers
+
+PDFE_REGISTER(pdfe::solvers::SolverRegistry, pdfe::solvers::AdrSolver, "adr",
+              "adaptive dynamic relaxation (nonlinear bond stretch, explicit)")

@@ -1,8 +1,10 @@
-// The implicit quasi-static PD solver (SPEC §6): the small-displacement
+// The implicit quasi-static PD solver (doc/theory.md §6): the small-displacement
 // stiffness assembled row by row, solved by CG + AMG or a sparse Cholesky.
 #include <pdfe/base/exceptions.h>
 #include <pdfe/base/parallel.h>
 #include <pdfe/base/rigid_pins.h>
+#include <pdfe/base/stop_signal.h>
+#include <pdfe/pd/pieces.h>
 #include <pdfe/base/timing.h>
 #include <pdfe/pd/fracture.h>
 #include <pdfe/solvers/implicit.h>
@@ -138,6 +140,12 @@ namespace pdfe::solvers
                   << ", tolerance " << tolerance << "): " << singular_hint;
           throw NumericalFailure(message.str());
         }
+      catch (const dealii::ExceptionBase &)
+        {
+          // AztecOO's numerical breakdown (an indefinite or singular system)
+          throw NumericalFailure(std::string("implicit: CG broke down (AztecOO numerical breakdown): ") +
+                                 singular_hint);
+        }
       result.iterations = control.last_step();
       result.du.assign(du.begin(), du.end());
       result.solve_seconds = seconds_since(start);
@@ -218,6 +226,12 @@ namespace pdfe::solvers
     , parameters(parameters_)
     , reverse(pd::reverse_entries(family_))
   {}
+
+  ImplicitSolver::ImplicitSolver(const pd::Model &model, const Parameters &parameters_, const Loading &loading_)
+    : ImplicitSolver(model.particles, model.family, model.bonds, parameters_)
+  {
+    loading = loading_;
+  }
 
   std::vector<double>
   ImplicitSolver::pair_stiffness() const
@@ -398,84 +412,88 @@ namespace pdfe::solvers
     return f;
   }
 
-  std::vector<std::uint8_t>
-  ImplicitSolver::frozen_pieces(const std::vector<double>       &w,
-                                const std::vector<std::uint8_t> &prescribed,
-                                const std::vector<double>       &body_force) const
+  ImplicitSolver::Holds
+  ImplicitSolver::hold_pieces(const std::vector<double>       &w,
+                              const std::vector<std::uint8_t> &prescribed,
+                              const std::vector<double>       &body_force,
+                              const bool                       free_body) const
   {
-    // Groups of particles joined by intact bonds. Without supports the body
-    // is the largest; with supports, every group must hold a prescribed
-    // degree of freedom. Any other group (a piece cut off, a particle with
-    // every bond broken) is frozen where it is if it carries no load, and
-    // has no equilibrium if it does.
-    const unsigned int        n    = particles.size();
-    constexpr unsigned int    none = std::numeric_limits<unsigned int>::max();
-    std::vector<unsigned int> group(n, none), stack;
-    struct Group
-    {
-      unsigned int first, size;
-      bool         held, loaded;
-    };
-    std::vector<Group> groups;
-    for (unsigned int seed = 0; seed < n; ++seed)
-      if (group[seed] == none)
-        {
-          Group g{seed, 0, false, false};
-          group[seed] = groups.size();
-          stack.assign(1, seed);
-          while (!stack.empty())
-            {
-              const unsigned int i = stack.back();
-              stack.pop_back();
-              ++g.size;
-              g.held   = g.held || prescribed[2 * i] || prescribed[2 * i + 1];
-              g.loaded = g.loaded || body_force[2 * i] != 0 || body_force[2 * i + 1] != 0;
-              for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
-                if (w[b] > 0 && group[family.neighbours[b]] == none)
-                  {
-                    group[family.neighbours[b]] = groups.size();
-                    stack.push_back(family.neighbours[b]);
-                  }
-            }
-          groups.push_back(g);
-        }
-    const bool supported = std::find(prescribed.begin(), prescribed.end(), 1) != prescribed.end();
-    const auto body      = std::max_element(groups.begin(), groups.end(), [](const Group &a, const Group &b) {
-      return a.size < b.size;
-    }) - groups.begin();
-    std::vector<std::uint8_t> frozen_group(groups.size(), 0);
-    for (std::size_t k = 0; k < groups.size(); ++k)
+    // Pieces joined by intact bonds (doc/theory.md §13). A piece that its
+    // supports hold needs nothing; the largest piece of a free body gets
+    // three pins (the gauge); a piece the supports hold only partly gets pins
+    // against the rigid motions they leave free (held where it is); an
+    // unsupported piece is frozen where it is. A piece driven along a free
+    // rigid motion by its load has no equilibrium.
+    const unsigned int  n = particles.size();
+    std::vector<double> force(2 * n);
+    for (std::size_t d = 0; d < force.size(); ++d)
+      force[d] = body_force[d] * particles.volume[d / 2];
+    double total = 0;
+    for (const double f : force)
+      total += std::abs(f);
+    unsigned int n_pieces = 0;
+    auto         of       = pd::connected_pieces(family, w, n_pieces);
+    const auto   pieces   = pd::describe_pieces(particles, std::move(of), n_pieces, prescribed, force);
+
+    Holds holds;
+    holds.frozen.assign(n, 0);
+    std::vector<std::vector<unsigned int>> members(pieces.size());
+    for (unsigned int i = 0; i < n; ++i)
+      members[pieces.of[i]].push_back(i);
+    for (unsigned int k = 0; k < pieces.size(); ++k)
       {
-        const Group &g = groups[k];
-        if (supported ? g.held : static_cast<long>(k) == body)
+        const pd::Piece &p     = pieces.list[k];
+        const bool       gauge = free_body && k == pieces.largest;
+        if (p.held)
           continue;
-        if (!g.loaded)
+        if (!gauge && p.driving_force > 1e-6 * total)
           {
-            frozen_group[k] = 1;
+            std::ostringstream message;
+            message << "implicit: " << p.size << " particle" << (p.size > 1 ? "s" : "")
+                    << " (the first: " << particle_text(particles, p.first) << ") "
+                    << (p.size > 1 ? "are" : "is") << (p.supported ? " held only partly" : " detached from the body")
+                    << " and loaded along a free rigid motion, so no equilibrium exists";
+            throw NumericalFailure(message.str());
+          }
+        if (!gauge && !p.supported)
+          {
+            for (const unsigned int i : members[k])
+              holds.frozen[i] = 1;
             continue;
           }
-        std::ostringstream message;
-        message << "implicit: " << g.size << " particle" << (g.size > 1 ? "s" : "")
-                << " (the first: " << particle_text(particles, g.first) << ") "
-                << (g.size > 1 ? "are" : "is") << " detached from the " << (supported ? "supports" : "body")
-                << " and loaded: no intact bond connects them, so no equilibrium exists";
-        throw NumericalFailure(message.str());
+        // pins against the rigid motions left free
+        std::vector<Point<2>>                          points;
+        std::vector<std::uint8_t>                      can_pin;
+        std::vector<std::pair<Point<2>, unsigned int>> held_points;
+        for (const unsigned int i : members[k])
+          {
+            points.emplace_back(particles.position[2 * i], particles.position[2 * i + 1]);
+            for (unsigned int c = 0; c < 2; ++c)
+              {
+                can_pin.push_back(!prescribed[2 * i + c]);
+                if (prescribed[2 * i + c])
+                  held_points.emplace_back(points.back(), c);
+              }
+          }
+        const RigidPins pins = rigid_motion_pins(points, can_pin, held_points);
+        if (!pins.complete)
+          throw NumericalFailure("implicit: no degrees of freedom are left to pin the free rigid motions of " +
+                                 particle_text(particles, p.first) + " and its piece");
+        for (const auto &pin : pins.pins)
+          holds.pins.push_back(2 * members[k][pin.point] + pin.component);
       }
-    std::vector<std::uint8_t> frozen(n, 0);
-    for (unsigned int i = 0; i < n; ++i)
-      frozen[i] = frozen_group[group[i]];
 
     // A particle whose intact bonds lie along one line (hanging by one bond,
     // after fracture) is a mechanism across it: marked 2, for a spring to
     // ground of 1e-6 of its stiffness (holding it would support the body)
     for (unsigned int i = 0; i < n; ++i)
       {
-        if (frozen[i] || prescribed[2 * i] || prescribed[2 * i + 1])
+        if (holds.frozen[i] || prescribed[2 * i] || prescribed[2 * i + 1])
           continue;
         if (pd::bonds_along_one_line(particles, family, bonds, w, i))
-          frozen[i] = 2;
+          holds.frozen[i] = 2;
       }
-    return frozen;
+    return holds;
   }
 
   double
@@ -493,37 +511,6 @@ namespace pdfe::solvers
 
   namespace
   {
-    /**
-     * Adds to @p held the pins against the rigid motions that the @p held
-     * degrees of freedom leave free; returns how many.
-     */
-    unsigned int
-    pin_free_rigid_motions(const pd::Particles             &particles,
-                           const std::vector<std::uint8_t> &frozen,
-                           std::vector<std::uint8_t>       &held)
-    {
-      const unsigned int                               n = particles.size();
-      std::vector<Point<2>>                            points(n);
-      std::vector<std::pair<Point<2>, unsigned int>>   held_points;
-      std::vector<std::uint8_t>                        can_pin(2 * n);
-      for (unsigned int i = 0; i < n; ++i)
-        {
-          points[i] = Point<2>(particles.position[2 * i], particles.position[2 * i + 1]);
-          for (unsigned int c = 0; c < 2; ++c)
-            {
-              can_pin[2 * i + c] = !held[2 * i + c] && frozen[i] == 0;
-              if (held[2 * i + c])
-                held_points.emplace_back(points[i], c);
-            }
-        }
-      const RigidPins pins = rigid_motion_pins(points, can_pin, held_points);
-      if (!pins.complete)
-        throw NumericalFailure("implicit: no degrees of freedom are left to pin the free rigid motions");
-      for (const auto &pin : pins.pins)
-        held[2 * pin.point + pin.component] = 1;
-      return pins.pins.size();
-    }
-
     /**
      * The nodal force f_i = V_i b_i; without supports less the volume-weighted
      * rigid part of b over the particles not frozen (@p frozen != 1), the reaction
@@ -590,10 +577,17 @@ namespace pdfe::solvers
         prescribed[fixed.dofs[k]] = 1;
         values[fixed.dofs[k]]     = fixed.values[k];
       }
-    const std::vector<double>       w      = pair_stiffness();
-    const std::vector<std::uint8_t> frozen = frozen_pieces(w, prescribed, body_force);
-    std::vector<std::uint8_t>       held   = prescribed;
-    const unsigned int n_pinned = pin_free_rigid_motions(particles, frozen, held);
+    const std::vector<double> w     = pair_stiffness();
+    const Holds               holds = hold_pieces(w, prescribed, body_force, remove_rigid_modes);
+    const auto               &frozen = holds.frozen;
+    std::vector<std::uint8_t> held   = prescribed;
+    const unsigned int        n_pinned = holds.pins.size();
+    // pins of a partly held piece keep it where it is; the gauge's are at 0
+    for (const unsigned int d : holds.pins)
+      {
+        held[d]   = 1;
+        values[d] = remove_rigid_modes || u.size() != n_dofs ? 0. : u[d];
+      }
     // frozen pieces stay where they are (the start value of u, else 0)
     for (std::size_t i = 0; i < particles.size(); ++i)
       if (frozen[i] == 1)
@@ -626,9 +620,22 @@ namespace pdfe::solvers
            << " matrix entries, " << n_pinned << " pinned against rigid motion; assembled in "
            << assembly_seconds << " s" << std::endl;
 
-    const LinearSolve linear = parameters.linear_solver == LinearSolver::cg_amg ?
-                                 solve_cg_amg(rows, particles, parameters.tolerance) :
-                                 solve_direct(rows);
+    LinearSolve linear;
+    bool        cg = parameters.linear_solver == LinearSolver::cg_amg;
+    if (cg)
+      try
+        {
+          linear = solve_cg_amg(rows, particles, parameters.tolerance);
+        }
+      catch (const NumericalFailure &e)
+        {
+          // a damaged system can defeat CG + AMG: the direct solver decides
+          if (log)
+            *log << "  (" << e.what() << "; solved directly instead)" << std::endl;
+          cg = false;
+        }
+    if (!cg)
+      linear = solve_direct(rows);
     // the result goes to u only when it is accepted: a failed solve leaves u as it was
     const std::vector<double> start_value = u;
     const auto                reject      = [&](const auto &failure) {
@@ -659,9 +666,7 @@ namespace pdfe::solvers
       excluded[d] = excluded[d] || frozen[d / 2] != 0;
     const double residual = residual_norm(force, excluded, u);
     result.residual       = result.reference > 0 ? residual / result.reference : residual;
-    const double bound    = parameters.linear_solver == LinearSolver::cg_amg ?
-                              10 * parameters.tolerance :
-                              max_direct_residual;
+    const double bound    = cg ? 10 * parameters.tolerance : max_direct_residual;
     if (!(result.residual <= bound))
       {
         std::ostringstream message;
@@ -685,10 +690,119 @@ namespace pdfe::solvers
     result.solve_seconds     = linear.solve_seconds;
     result.seconds           = seconds_since(start);
     if (log)
-      *log << "  implicit: " << solvers::name(parameters.linear_solver) << " set-up "
+      *log << "  implicit: " << (cg ? "cg-amg" : "direct") << " set-up "
            << linear.setup_seconds << " s, solve " << linear.solve_seconds << " s, "
            << linear.iterations << " linear iterations, relative residual " << result.residual
            << std::endl;
     return result;
   }
 } // namespace pdfe::solvers
+
+namespace pdfe::solvers
+{
+  StageResult
+  ImplicitSolver::run_stage(const LoadStage &stage, pd::LoadedBody &body, std::vector<double> &u,
+                            StageObserver &observer)
+  {
+    StageResult        r;
+    const auto        &m      = body.model;
+    const double       factor = stage.factor;
+    const std::size_t  n_dofs = 2 * particles.size();
+    const FixedDofs    fixed{m.constraints.dofs(), body.held_values(factor)};
+    const bool         load_control = std::any_of(body.load.begin(), body.load.end(), [](const double b) { return b != 0; });
+    std::size_t        batch = loading.bonds_per_solve, broken_in_stage = 0;
+    double             start_capacity = -1;  // the capacity at the stage's first solve
+    unsigned int       releases = 0;
+    bool               cascade  = false;
+    r.factor = factor;
+    for (unsigned int resolve = 0;; ++resolve)
+      {
+        std::vector<double> b(n_dofs);
+        for (std::size_t d = 0; d < n_dofs; ++d)
+          b[d] = factor * body.load[d];
+        try
+          {
+            r.last = solve(b, fixed, body.free_body, u, nullptr);
+          }
+        catch (const MechanismFailure &mechanism)
+          {
+            // after fracture: a particle or a small group turning freely;
+            // release the particle where it showed, re-solve
+            const unsigned int i = mechanism.particle;
+            if (body.breaking && body.broken_bonds > 0 && ++releases <= loading.max_resolves &&
+                !body.loaded_or_held(i))
+              {
+                body.release(i, u);
+                continue;
+              }
+            if (body.breaking && body.broken_bonds > 0)
+              {
+                // a loaded or held particle moves freely: the cracked body is a
+                // mechanism under the load, the linear analysis's structural failure
+                std::ostringstream message;
+                message << "the cracked body is a mechanism under the load at load factor " << factor << " ("
+                        << particle_text(particles, i) << ", loaded or held, moves freely): the specimen has failed";
+                body.specimen_failure = message.str();
+                body.specimen_failed  = true;
+              }
+            else
+              r.failure = mechanism.what();
+            return r;
+          }
+        catch (const NumericalFailure &failure)
+          {
+            bool load_changed = false;
+            if (body.check_pieces(factor, load_changed))
+              r.failure = failure.what();
+            return r;
+          }
+        ++r.iterations;
+        r.setup_seconds += r.last.setup_seconds;
+        r.solve_seconds += r.last.solve_seconds;
+        r.linear_iterations += r.last.linear_iterations;
+        if (stop_requested())
+          {
+            r.stopped = true;
+            return r;
+          }
+        const std::size_t broken = body.break_bonds(u, batch);
+        broken_in_stage += broken;
+        observer.progress(r.iterations, broken_in_stage, factor, r.last.residual);
+        if (body.last_broken.empty())
+          {
+            r.equilibrium = true;
+            return r;
+          }
+        body.release_hanging(u);
+        bool load_changed = false;
+        if (!body.check_pieces(factor, load_changed))
+          return r;
+        if (load_control && batch > 0)
+          {
+            // the damaged body's capacity: s / s0 scales with the load
+            const double ratio    = pd::largest_stretch_ratio(particles, family, bonds, u, m.critical_stretch,
+                                                              m.unbreakable).first;
+            const double capacity = ratio > 0 ? factor / ratio : std::numeric_limits<double>::infinity();
+            if (start_capacity < 0)
+              start_capacity = capacity;
+            if (!cascade && capacity < std::min(start_capacity, factor) * (1 - 1e-9) && resolve >= 10)
+              {
+                cascade = true;
+                observer.progress(r.iterations, broken_in_stage, factor, -1);
+              }
+            if (cascade)
+              batch *= 2;
+          }
+        if (resolve + 1 >= loading.max_resolves)
+          {
+            r.failure = "Loading: bonds still break after " + std::to_string(loading.max_resolves) +
+                        " re-solves at load factor " + std::to_string(factor) + " (Loading/Maximum re-solves)";
+            return r;
+          }
+      }
+  }
+} // namespace pdfe::solvers
+
+PDFE_REGISTER(pdfe::solvers::SolverRegistry, pdfe::solvers::ImplicitSolver, "implicit",
+              "one linear solve K u = f of the small-displacement PD stiffness per state, with the symmetric "
+              "pair weight (V_i k_ij + V_j k_ji)/2; fracture by sequentially linear analysis")

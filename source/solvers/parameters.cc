@@ -1,43 +1,18 @@
 #include <pdfe/base/exceptions.h>
+#include <pdfe/solvers/load_protocol.h>
 #include <pdfe/solvers/parameters.h>
+#include <pdfe/solvers/solver.h>
 
 namespace pdfe::solvers
 {
-  std::string
-  method_names()
-  {
-    return "adr|implicit";
-  }
-
-  std::string
-  linear_solver_names()
-  {
-    return "cg-amg|direct";
-  }
-
-  std::string
-  name(const Method method)
-  {
-    return method == Method::adr ? "adr" : "implicit";
-  }
-
-  std::string
-  name(const LinearSolver solver)
-  {
-    return solver == LinearSolver::cg_amg ? "cg-amg" : "direct";
-  }
-
   void
   Parameters::declare_parameters(dealii::ParameterHandler &prm)
   {
     using namespace dealii;
     prm.enter_subsection("Solver");
-    prm.declare_entry("Method", "adr", Patterns::Selection(method_names()),
-                      "Quasi-static solver: adr = adaptive dynamic relaxation (nonlinear "
-                      "bond stretch); implicit = one linear solve K u = f of the "
-                      "small-displacement PD stiffness, with the symmetric pair weight "
-                      "(V_i k_ij + V_j k_ji)/2.");
-    prm.declare_entry("Tolerance", "1e-6", Patterns::Anything(),
+    prm.declare_entry("Method", "adr", Patterns::Selection(SolverRegistry::names()),
+                      "Quasi-static solver: " + SolverRegistry::descriptions() + ".");
+    prm.declare_entry("Tolerance", "1e-6", Patterns::Double(),
                       "Converged when ||F||_2 <= tolerance ||F_ext||_2 (F: total force; "
                       "F_ext: the load, or the reaction under displacement control): ADR "
                       "iterates to it; the implicit solver's CG stops at the same relative "
@@ -45,12 +20,12 @@ namespace pdfe::solvers
     prm.declare_entry("Maximum iterations", "200000", Patterns::Integer(1),
                       "ADR iterations before giving up (exit status 1).");
     prm.declare_entry("Fictitious density", "gershgorin",
-                      Patterns::Selection("gershgorin|paper"),
+                      Patterns::Selection(enum_names<FictitiousDensity>()),
                       "ADR: gershgorin = per particle, safe on irregular meshes; paper = "
                       "the global estimate (19).");
     prm.declare_entry("Progress interval", "2000", Patterns::Integer(0),
                       "ADR iterations between progress lines; 0 = quiet.");
-    prm.declare_entry("Linear solver", "cg-amg", Patterns::Selection(linear_solver_names()),
+    prm.declare_entry("Linear solver", "cg-amg", Patterns::Selection(enum_names<LinearSolver>()),
                       "Implicit: cg-amg = conjugate gradients with smoothed-aggregation "
                       "multigrid (Trilinos ML; memory ~ the matrix; for large meshes); "
                       "direct = supernodal sparse Cholesky (CHOLMOD; exact; memory grows "
@@ -62,17 +37,14 @@ namespace pdfe::solvers
   Parameters::parse_parameters(scene::Entries &entries)
   {
     entries.enter_subsection("Solver");
-    method    = entries.get("Method") == "implicit" ? Method::implicit : Method::adr;
+    method    = entries.get("Method");
     tolerance = entries.get_double_above("Tolerance", 0);
     if (tolerance >= 1)
       entries.fail("Tolerance", "must be < 1");
     max_iterations    = entries.get_integer("Maximum iterations", 1);
-    density           = entries.get("Fictitious density") == "paper" ?
-                          FictitiousDensity::paper :
-                          FictitiousDensity::gershgorin;
+    density           = enum_value<FictitiousDensity>(entries.get("Fictitious density"));
     progress_interval = entries.get_integer("Progress interval", 0);
-    linear_solver     = entries.get("Linear solver") == "direct" ? LinearSolver::direct :
-                                                                   LinearSolver::cg_amg;
+    linear_solver     = enum_value<LinearSolver>(entries.get("Linear solver"));
     entries.leave_subsection();
   }
 
@@ -81,19 +53,14 @@ namespace pdfe::solvers
   {
     using namespace dealii;
     prm.enter_subsection("Loading");
-    prm.declare_entry("Protocol", "once", Patterns::Selection("once|steps|ramp"),
-                      "once = the final load at once (ADR breaks bonds every iteration; "
-                      "implicit: break and re-solve at that load); steps = load steps: "
-                      "equilibrium, break every bond above s0 (implicit: see Bonds per "
-                      "solve), re-equilibrate until none breaks, raise the load; ramp = "
-                      "the paper's protocol (ADR only): the load factor grows by Ramp rate "
-                      "every iteration, bonds break every iteration.");
+    prm.declare_entry("Protocol", "once", Patterns::Selection(LoadProtocolRegistry::names()),
+                      LoadProtocolRegistry::descriptions() + ".");
     prm.declare_entry("Load steps", "10", Patterns::Integer(1),
                       "steps: load factors k / N x Final load factor, k = 1 .. N.");
-    prm.declare_entry("Final load factor", "1", Patterns::Anything(),
+    prm.declare_entry("Final load factor", "1", Patterns::Double(),
                       "The last load factor: tractions and the t of prescribed "
                       "displacements are scaled by it [-], > 0.");
-    prm.declare_entry("Ramp rate", "1e-4", Patterns::Anything(),
+    prm.declare_entry("Ramp rate", "1e-4", Patterns::Double(),
                       "ramp: load factor added per ADR iteration [-], > 0.");
     prm.declare_entry("Bonds per solve", "10", Patterns::Integer(0),
                       "implicit with fracture: bonds broken per re-solve, the most "
@@ -106,18 +73,18 @@ namespace pdfe::solvers
   }
 
   void
-  Loading::parse_parameters(scene::Entries &entries, const Method method)
+  Loading::parse_parameters(scene::Entries &entries, const std::string &method)
   {
     entries.enter_subsection("Loading");
-    const std::string p = entries.get("Protocol");
-    protocol        = p == "steps" ? Protocol::steps : p == "ramp" ? Protocol::ramp : Protocol::once;
+    protocol        = entries.get("Protocol");
     steps           = entries.get_integer("Load steps", 1);
     final_factor    = entries.get_double_above("Final load factor", 0);
     ramp_rate       = entries.get_double_above("Ramp rate", 0);
     bonds_per_solve = entries.get_integer("Bonds per solve", 0);
     max_resolves    = entries.get_integer("Maximum re-solves", 1);
-    if (protocol == Protocol::ramp && method != Method::adr)
-      entries.fail("Protocol", "ramp raises the load every ADR iteration: it needs Solver/Method = adr");
+    for (const auto &stage : LoadProtocolRegistry::create(protocol, *this)->stages())
+      if (stage.ramp() && method != "adr")
+        entries.fail("Protocol", "a ramp raises the load every ADR iteration: it needs Solver/Method = adr");
     entries.leave_subsection();
   }
 } // namespace pdfe::solvers

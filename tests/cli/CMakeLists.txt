@@ -150,3 +150,55 @@ add_test(NAME cli.dissipated_energy_of_a_straight_crack
     "converged==true;fracture_work>8.1e-4;fracture_work<9.9e-4;pieces>1"
     "load_steps.csv summary.json"
     $<TARGET_FILE:pdfe> ${scenes}/straight_crack.prm --output ${work}/out_straight_crack)
+
+# --- every run ends well (doc/theory.md §13) ---------------------------------
+set(check_end ${CMAKE_CURRENT_SOURCE_DIR}/check_end.sh)
+
+# until the distributed version: one line and exit 2 under mpirun -np 2, no
+# two processes racing on the same files
+find_program(MPIRUN_EXECUTABLE NAMES mpirun mpiexec)
+if(MPIRUN_EXECUTABLE)
+  add_test(NAME cli.bad_input.mpirun_np_2
+    COMMAND ${expect} 2 "mpirun -np 2: this pdfe runs on one MPI process" ${work}/out_mpirun
+      ${MPIRUN_EXECUTABLE} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:pdfe> ${small}
+      --output ${work}/out_mpirun)
+endif()
+
+# a pre-crack that cuts a pure-traction body in two is refused at set-up
+pdfe_bad_input(precrack_cuts_free_body "Fracture/Pre-cracks: the pre-cracks cut the body into 2 pieces"
+  ${small} --set "Fracture/Enabled=true" --set "Fracture/Pre-cracks=-0.001, 0.005; 0.011, 0.005")
+
+# SIGTERM in every phase: set-up, FE reference, the elastic solve (B1 coarse
+# with its FE reference), and a fracture protocol (B2 coarse): exit 3 and the
+# complete set of outputs, status "stopped"
+add_test(NAME cli.sigterm_in_any_phase_elastic
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_in_any_phase.sh ${work}/out_stop_elastic 0 "0.3,0.8,1.5,2.5"
+    $<TARGET_FILE:pdfe> ${b1}/b1_locally_refined.prm --set "Mesh/Global refinements=3"
+    --set "Output/Plots=false" --output ${work}/out_stop_elastic)
+add_test(NAME cli.sigterm_in_any_phase_fracture
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_in_any_phase.sh ${work}/out_stop_fracture 1 "0.3,1,2"
+    $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Solver/Method=implicit" --output ${work}/out_stop_fracture)
+
+# a numerical failure inside a fracture protocol (ADR out of iterations)
+# leaves the same complete set, with status "numerical_failure" and exit 1
+add_test(NAME cli.numerical_failure_ends_well
+  COMMAND sh -c "$<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set 'Solver/Maximum iterations=300' --output ${work}/out_nf > ${work}/out_nf.log 2>&1; s=$?; cat ${work}/out_nf.log | tail -3; test $s -eq 1 && grep -q 'numerical failure: adr did not converge' ${work}/out_nf.log && ${check_end} ${work}/out_nf numerical_failure 1")
+
+# progress inside a load step: "step k of N", the step's own counts, time left
+add_test(NAME cli.progress_inside_steps
+  COMMAND sh -c "$<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set 'Output/Progress interval=0' --set 'Output/Plots=false' --output ${work}/out_progress | grep -E '^    step 3 of 20 \\(load factor 0.15\\): [0-9]+ ADR iterations, 0 bonds broken in this step, residual .* s, about .* s left$' | head -2 | grep -q step")
+
+# a rerun into the same folder leaves nothing of the previous run; a second
+# run into a folder in use is refused
+add_test(NAME cli.rerun_replaces_previous_outputs
+  COMMAND sh -c "$<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set 'Output/Damage maps=0.3' --set 'Loading/Load steps=5' --output ${work}/out_rerun > /dev/null && $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set 'Output/Damage maps=0.4' --set 'Loading/Load steps=4' --output ${work}/out_rerun > /dev/null; test ! -e ${work}/out_rerun/damage_map_f0.3.png && test -e ${work}/out_rerun/damage_map_f0.4.png && test ! -e ${work}/out_rerun/frames/fields_00005.vtu && ${check_end} ${work}/out_rerun specimen_failed 1")
+add_test(NAME cli.output_folder_in_use
+  COMMAND sh -c "rm -rf ${work}/out_lock; $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set 'Loading/Load steps=400' --output ${work}/out_lock > /dev/null 2>&1 & p=$!; for i in $(seq 100); do test -e ${work}/out_lock/parameters.prm && break; sleep 0.1; done; $<TARGET_FILE:pdfe> ${small} --output ${work}/out_lock 2> ${work}/out_lock.err; s=$?; kill $p; wait $p; cat ${work}/out_lock.err; test $s -eq 2 && grep -q 'is in use by another pdfe run' ${work}/out_lock.err")
+
+# checkpoint and restart: stopped after step 7 of B2 coarse (20 steps),
+# restarted, the same history, fields, frames and summary as one run
+foreach(method adr implicit)
+  add_test(NAME cli.restart_matches_uninterrupted_${method}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches.sh ${work}/restart_${method} 7
+      $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Solver/Method=${method}" --set "Output/Checkpoint every=2")
+endforeach()

@@ -1,4 +1,4 @@
-// Fields between PD and FE on the shared triangulation (SPEC §8).
+// Fields between PD and FE on the shared triangulation (doc/theory.md §8).
 #include <pdfe/coupling/field_transfer.h>
 #include <pdfe/pd/particles.h>
 

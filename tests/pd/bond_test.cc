@@ -1,5 +1,5 @@
 // Bond-level physics: force of one bond, partial volumes, critical stretch,
-// and the discrete bulk stiffness of SPEC §9.
+// and the discrete bulk stiffness of doc/theory.md §9.
 #include <pdfe/pd/bonds.h>
 #include <pdfe/pd/stiffness_correction.h>
 #include <pdfe/pd/force.h>
@@ -164,7 +164,7 @@ namespace
 
 TEST(Bond, DiscreteBulkStiffnessMatchesSpecTable)
 {
-  // SPEC §9: Huang kernel with partial volumes, isotropic strain, uniform grid
+  // doc/theory.md §9: Huang kernel with partial volumes, isotropic strain, uniform grid
   const std::vector<std::pair<double, double>> table = {
     {2, 0.16}, {3, 0.90}, {4, 0.90}, {5, 0.99}, {8, 0.99}};
   for (const auto &[m, expected] : table)

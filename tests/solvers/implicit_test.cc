@@ -61,7 +61,7 @@ namespace
                    std::vector<double>        &u) const
     {
       solvers::Parameters prm;
-      prm.method           = solvers::Method::implicit;
+      prm.method           = "implicit";
       prm.linear_solver    = linear;
       prm.tolerance        = 1e-12;
       return solvers::ImplicitSolver(particles, family, bonds, prm)
@@ -261,7 +261,7 @@ TEST(Implicit, BarUnderTractionMatchesAnalyticDisplacement)
             sx += x, su += u[2 * i], sxx += x * x, sxu += x * u[2 * i], n += 1;
         }
       const double strain = (n * sxu - sx * su) / (n * sxx - sx * sx);
-      std::cout << solvers::name(linear) << ": " << result.linear_iterations
+      std::cout << enum_name(linear) << ": " << result.linear_iterations
                 << " linear iterations, residual " << result.residual << ", interior strain "
                 << strain / (Bar::sigma / c11) << " x analytic" << std::endl;
       EXPECT_NEAR(strain, Bar::sigma / c11, 0.01 * Bar::sigma / c11);

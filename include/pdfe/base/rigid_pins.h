@@ -1,6 +1,7 @@
 #pragma once
 
 #include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
 
 #include <cstdint>
 #include <utility>
@@ -40,6 +41,18 @@ namespace pdfe
    * @param can_pin  can_pin[2 p + c] != 0: component c at point p is free and may be pinned
    * @param held     where components are held already, and which
    */
+  /**
+   * The small rigid motions u = (a - w (y - c_y), b + w (x - c_x)) that the
+   * @p held components leave free, as an orthonormal basis of the vectors
+   * (a, b, w L) (c: @p centre, L: @p length, so that all three have the
+   * units of a displacement). Empty when the held components rule out every
+   * rigid motion.
+   */
+  std::vector<dealii::Tensor<1, 3>>
+  free_rigid_motions(const std::vector<std::pair<dealii::Point<2>, unsigned int>> &held,
+                     const dealii::Point<2>                                     &centre,
+                     double                                                      length);
+
   RigidPins
   rigid_motion_pins(const std::vector<dealii::Point<2>>                      &points,
                     const std::vector<std::uint8_t>                          &can_pin,

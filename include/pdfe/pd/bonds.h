@@ -10,7 +10,7 @@
 
 namespace pdfe::pd
 {
-  /// How the partial volume of a neighbour enters a bond (SPEC §2, §6).
+  /// How the partial volume of a neighbour enters a bond (doc/theory.md §2, §6).
   enum class PartialVolume
   {
     paper,     ///< beta_ij V_j as in (14): not momentum-conserving where R_i != R_j
@@ -74,7 +74,7 @@ namespace pdfe::pd
              PartialVolume       partial_volume);
 
   /**
-   * PD strain energy density of every particle (SPEC §2)
+   * PD strain energy density of every particle (doc/theory.md §2)
    *   W_i = sum_j 1/4 c s^2 |xi| Vc_j = 1/4 sum_j stiffness_ij (|y| - |xi|)^2
    * for the displacement @p displacement (2 per particle).
    */

@@ -11,7 +11,7 @@ namespace pdfe::pd
    * The families of all particles in compressed rows: the family of particle
    * i is `neighbours[offsets[i]] ... neighbours[offsets[i+1] - 1]`, sorted by
    * index. Particle j is in the family of i when either particle's partial
-   * volume in the other's horizon is non-zero (SPEC §1, (14)):
+   * volume in the other's horizon is non-zero (doc/theory.md §1, (14)):
    * |xi_ij| < delta + max(R_i, R_j). The relation is symmetric, so every bond
    * appears in both rows; a family entry is a directed bond (i, j).
    */

@@ -24,7 +24,7 @@ namespace pdfe::pd
 
   /**
    * Breaks every bond whose reference segment [x_i, x_j] crosses one of the
-   * @p cracks (SPEC §3). Returns the number of bonds (pairs) broken.
+   * @p cracks (doc/theory.md §3). Returns the number of bonds (pairs) broken.
    */
   std::size_t
   cut_bonds(const Particles             &particles,
@@ -77,14 +77,35 @@ namespace pdfe::pd
     return trace > 0 && t[0] * t[2] - t[1] * t[1] < 1e-8 * trace * trace;
   }
 
+  /**
+   * The strain energy of the bond pair (i, j) = entries @p b and its reverse
+   * @p r at the bond elongation @p e = |y| - |xi| [J]:
+   * (V_i k_ij + V_j k_ji) e^2 / 4 (doc/theory.md §12, (40)).
+   */
+  inline double
+  pair_energy(const Particles   &particles,
+              const Bonds       &bonds,
+              const unsigned int i,
+              const unsigned int j,
+              const std::size_t  b,
+              const std::size_t  r,
+              const double       e)
+  {
+    return (particles.volume[i] * bonds.stiffness[b] + particles.volume[j] * bonds.stiffness[r]) * e * e / 4;
+  }
+
   /// What one breaking pass did.
   struct Breakage
   {
-    std::size_t n_broken = 0;  ///< bonds (pairs) broken
+    /// force-carrying bonds (pairs) broken; the bonds beyond the horizon
+    /// that count only in the damage break too, uncounted
+    std::size_t n_broken = 0;
     double      energy   = 0;  ///< their strain energy at breaking [J]
     /// their strain energy at the critical stretch [J]: the fracture energy
     /// they dissipate when they break quasi-statically (G0 per crack area)
     double fracture_work = 0;
+    /// the force-carrying pairs broken, as their entry (i, j) with i < j
+    std::vector<std::size_t> carrying;
   };
 
   /**
@@ -108,14 +129,6 @@ namespace pdfe::pd
                       Bonds                           &bonds,
                       std::vector<std::size_t>        &broken_entries,
                       std::size_t                      max_count = 0);
-
-  /**
-   * The pieces of the body: particles joined by force-carrying bonds, as a
-   * piece number per particle (0 .. @p n_pieces - 1, numbered from the
-   * lowest particle).
-   */
-  std::vector<unsigned int>
-  pieces(const Family &family, const Bonds &bonds, unsigned int &n_pieces);
 
   /**
    * The largest s / s0 over the intact breakable bonds, and the entry where

@@ -15,7 +15,7 @@ namespace pdfe::pd
     double                 depth = 0;  ///< [m]
   };
 
-  /// Brittle failure (subsection "Fracture", SPEC §3).
+  /// Brittle failure (subsection "Fracture", doc/theory.md §3).
   struct FractureParameters
   {
     bool                    enabled                = false;

@@ -10,6 +10,10 @@
 
 namespace pdfe::pd
 {
+  /// The outward unit normal and the length of a straight boundary face.
+  std::pair<dealii::Tensor<1, 2>, double>
+  face_normal(const mesh::BoundaryFace &face);
+
   /**
    * The particles of the layer along @p boundary: those whose cell has a face
    * on it and, for @p depth > 0, every particle closer than @p depth [m] to

@@ -4,7 +4,7 @@
 
 namespace pdfe::pd
 {
-  /// The bond micromodulus c(|xi|) (SPEC §2).
+  /// The bond micromodulus c(|xi|) (doc/theory.md §2).
   enum class MicromodulusKind
   {
     huang,    ///< c0 (1 - (xi/delta)^2)^2, c0 = 315 E / (8 pi t delta^3) (8)

@@ -52,5 +52,10 @@ namespace pdfe::pd
     std::vector<unsigned int> reverse;      ///< the family entry (j, i) of each (i, j)
     std::vector<std::uint8_t> unbreakable;  ///< per particle: in a no-fail zone (empty: none)
     std::size_t               n_precut = 0; ///< bonds (pairs) cut by the pre-cracks
+
+  private:
+    /// InputError when the pre-cracks cut off a loaded piece that nothing holds.
+    void
+    check_precut_pieces(bool free_body) const;
   };
 } // namespace pdfe::pd

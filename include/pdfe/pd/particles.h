@@ -8,7 +8,7 @@ namespace pdfe::pd
 {
   /**
    * PD material particles at the area centroids of the active cells of a quad
-   * mesh (SPEC §1), one per cell, numbered along a Hilbert curve so that
+   * mesh (doc/theory.md §1), one per cell, numbered along a Hilbert curve so that
    * neighbours in space are neighbours in memory: particle i belongs to the
    * active cell `cell[i]`, and cell c carries particle `particle_of_cell[c]`.
    * Flat arrays indexed by particle; positions interleaved (x0, y0, x1, ...).

@@ -15,7 +15,7 @@ namespace pdfe::pd
   enum class StiffnessCorrection
   {
     none,    ///< the paper's model
-    energy,  ///< Madenci & Oterkus (SPEC §2): exact under eps_xx and eps_yy
+    energy,  ///< Madenci & Oterkus (doc/theory.md §2): exact under eps_xx and eps_yy
     tensor   ///< per particle, the whole elastic tensor: exact under any uniform strain
   };
 
@@ -37,7 +37,7 @@ namespace pdfe::pd
   /**
    * Scales every bond's stiffness by its correction factor (none: nothing).
    *
-   * energy (SPEC §2): with the uniform strains eps_xx = 1e-3 and eps_yy = 1e-3
+   * energy (doc/theory.md §2): with the uniform strains eps_xx = 1e-3 and eps_yy = 1e-3
    * applied separately, g_i^a = W_cont / W_i^a, W_cont = E eps^2 / (2 (1 - nu^2)),
    * nu = 1/3; a bond is scaled by [cos^2/G_x^2 + sin^2/G_y^2]^(-1/2),
    * G_a = (g_i^a + g_j^a)/2.

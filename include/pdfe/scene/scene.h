@@ -26,6 +26,8 @@ namespace pdfe::scene
     /// field frames of a load protocol: 0 = the final state only, N = every N-th step
     unsigned int        frame_interval = 0;
     std::vector<double> damage_maps;  ///< load factors of the PNG damage maps
+    unsigned int        checkpoint_interval = 0;  ///< load steps between checkpoints; 0 = none
+    double              progress_interval   = 5;  ///< seconds between progress lines in a load step
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);
@@ -64,6 +66,8 @@ namespace pdfe::scene
     fe::Parameters       fe_reference;
     Output               output;
     Postprocessing       postprocessing;
+    /// every entry's value after the file and the overrides, as a parameter file
+    std::string          effective_parameters;
   };
 
   /// Declares every entry of a scene, with defaults and help.

@@ -14,7 +14,7 @@
 namespace pdfe::solvers
 {
   /**
-   * Adaptive dynamic relaxation (Kilic & Madenci 2010; SPEC §5) with Δt = 1:
+   * Adaptive dynamic relaxation (Kilic & Madenci 2010; doc/theory.md §5) with Δt = 1:
    * per-particle fictitious density, local-stiffness damping (18)-(20) from
    * global reductions in a fixed order (bitwise the same for any number of
    * threads), velocity-Verlet updates (21)-(23). Converged when
@@ -32,6 +32,9 @@ namespace pdfe::solvers
               const pd::Bonds     &bonds,
               const Parameters    &parameters,
               double               peak_micromodulus);
+
+    /// On the PD model @p model (the registry's constructor).
+    AdrSolver(const pd::Model &model, const Parameters &parameters, const Loading &loading);
 
     /**
      * Relaxes @p displacement (2 per particle; the start value, overwritten
@@ -68,11 +71,19 @@ namespace pdfe::solvers
       double reference_floor = 0;
       /// the values of FixedDofs::dofs at a load factor
       std::function<std::vector<double>(double)> fixed_values;
+      /// What after_iteration asks for.
+      enum class Next
+      {
+        go_on,
+        reload,  ///< the body force changed (debris lost its load): read it again
+        stop
+      };
       /**
-       * After iteration n at load factor t with the new u: breaks bonds,
-       * appending the entries to @p broken; returns false to stop.
+       * After iteration n at load factor t with the new u and the relative
+       * residual of the iteration: breaks bonds, appending the entries to
+       * @p broken.
        */
-      std::function<bool(unsigned int n, double t, const std::vector<double> &u,
+      std::function<Next(unsigned int n, double t, double residual, const std::vector<double> &u,
                          std::vector<std::size_t> &broken)>
         after_iteration;
     };
@@ -92,17 +103,33 @@ namespace pdfe::solvers
     void
     bonds_broken(const std::vector<std::size_t> &entries) override;
 
+    /**
+     * ADR breaks bonds after every iteration (the paper's way): under a ramp
+     * the load factor grows every iteration; otherwise it is held while ADR
+     * relaxes and bonds break, until equilibrium with no bond above s0.
+     * The pieces are checked at most every 20 iterations after bonds broke.
+     */
+    StageResult
+    run_stage(const LoadStage &stage, pd::LoadedBody &body, std::vector<double> &u,
+              StageObserver &observer) override;
+
+    /// The convergence reference: the largest reaction met so far.
+    std::vector<double>
+    saved_state() const override
+    {
+      return {reference_floor};
+    }
+
+    void
+    restore_state(const std::vector<double> &state) override
+    {
+      reference_floor = state.at(0);
+    }
+
     std::string
     name() const override
     {
       return "adr";
-    }
-
-    /// The fictitious density lambda_i of every particle.
-    const std::vector<double> &
-    density() const
-    {
-      return lambda;
     }
 
   private:
@@ -112,6 +139,20 @@ namespace pdfe::solvers
     const Parameters     parameters;
     std::vector<double>  lambda;
     pd::ForceKernel      kernel;
+    /**
+     * The smallest reference of the convergence test under a protocol: the
+     * largest met so far, so that a crack that unloads the body does not
+     * make the relative test unreachable.
+     */
+    double reference_floor = 0;
+
+    /// Adds the iterations and times of @p solve to the stage's.
+    static void
+    accumulate(StageResult &r, const Result &solve);
+
+    /// The stage's load factor reached and its end, from its last solve.
+    StageResult &
+    finish(StageResult &r, const LoadStage &stage) const;
 
     Result
     iterate(const std::vector<double> &body_force,

@@ -34,7 +34,7 @@ namespace pdfe::solvers
 
   /**
    * Implicit quasi-static solution of small-displacement bond-based PD
-   * (SPEC §6). Linearised about the reference state, bond (i, j) gives
+   * (doc/theory.md §6). Linearised about the reference state, bond (i, j) gives
    * particle i the force w_ij e e^T (u_j - u_i), e = xi / |xi|, with the
    * pair stiffness w_ij = (V_i k_ij + V_j k_ji) / 2 [N/m] (k: Bonds::stiffness):
    * the momentum-conserving symmetric average where the paper's partial
@@ -59,6 +59,9 @@ namespace pdfe::solvers
                    const pd::Bonds     &bonds,
                    const Parameters    &parameters);
 
+    /// On the PD model @p model (the registry's constructor).
+    ImplicitSolver(const pd::Model &model, const Parameters &parameters, const Loading &loading);
+
     /**
      * Solves K u = f (see QuasiStaticSolver::solve; @p u needs no start
      * value; pieces that come loose without load keep it). Result::residual is ||f - K u|| over the free and pinned
@@ -79,6 +82,21 @@ namespace pdfe::solvers
     void
     bonds_broken(const std::vector<std::size_t> &) override
     {}
+
+    /**
+     * Sequentially linear analysis (doc/theory.md §12.2): solve, break the
+     * Loading/Bonds per solve most over-stretched bonds, re-solve, until no
+     * bond is above s0. A particle that hangs as a mechanism is released; a
+     * loaded piece that is free to move ends the test (specimen failed).
+     * Under load control, once the damaged body cannot carry the load of the
+     * stage's start (its capacity, the load factor times s0 over the largest
+     * stretch, stays below it) the cascade is unstable: the batch doubles at
+     * every re-solve until the body separates or holds again, and a
+     * separation is the specimen's failure at the last equilibrium.
+     */
+    StageResult
+    run_stage(const LoadStage &stage, pd::LoadedBody &body, std::vector<double> &u,
+              StageObserver &observer) override;
 
     std::string
     name() const override
@@ -120,17 +138,25 @@ namespace pdfe::solvers
              const std::vector<double>       &values,
              const std::vector<double>       &force) const;
 
+    /// How the pieces of the body are held in a solve.
+    struct Holds
+    {
+      /// per particle: 1 frozen where it is (an unsupported, unloaded piece),
+      /// 2 a weak spring to ground (its intact bonds lie along one line)
+      std::vector<std::uint8_t> frozen;
+      std::vector<unsigned int> pins;  ///< degrees of freedom pinned against free rigid motions
+    };
+
     /**
-     * The particles to hold where they are: groups that no intact bond joins
-     * to the supports (without supports: to the largest group) and that
-     * carry no load (1); the particles whose intact bonds lie along one line,
-     * a mechanism across it, that get a weak spring to ground (2). Throws
-     * NumericalFailure for a detached group under load.
+     * The holds of every piece (pieces joined by the bonds with @p w > 0):
+     * see the comment in the implementation. Throws NumericalFailure for a
+     * piece driven by its load along a rigid motion that nothing holds.
      */
-    std::vector<std::uint8_t>
-    frozen_pieces(const std::vector<double>       &w,
-                  const std::vector<std::uint8_t> &prescribed,
-                  const std::vector<double>       &body_force) const;
+    Holds
+    hold_pieces(const std::vector<double>       &w,
+                const std::vector<std::uint8_t> &prescribed,
+                const std::vector<double>       &body_force,
+                bool                             free_body) const;
 
     /// The true residual f - K u over the degrees of freedom not in @p prescribed.
     double
@@ -142,6 +168,7 @@ namespace pdfe::solvers
     const pd::Family         &family;
     const pd::Bonds          &bonds;
     const Parameters          parameters;
+    Loading                   loading;  ///< the batch and the re-solve limit of the SLA
     std::vector<unsigned int> reverse;  ///< the family entry (j, i) of entry (i, j)
   };
 } // namespace pdfe::solvers

@@ -1,18 +1,12 @@
 #pragma once
 
+#include <pdfe/base/enum_names.h>
 #include <pdfe/scene/entries.h>
 
 #include <string>
 
 namespace pdfe::solvers
 {
-  /// How the quasi-static equilibrium is found.
-  enum class Method
-  {
-    adr,      ///< adaptive dynamic relaxation (SPEC §5): nonlinear bonds, explicit
-    implicit  ///< one linear solve of the small-displacement stiffness (SPEC §6)
-  };
-
   /// The linear solver of the implicit method.
   enum class LinearSolver
   {
@@ -20,27 +14,17 @@ namespace pdfe::solvers
     direct   ///< supernodal sparse Cholesky (CHOLMOD)
   };
 
-  /// The fictitious diagonal density lambda of ADR (SPEC §5).
+  /// The fictitious diagonal density lambda of ADR (doc/theory.md §5).
   enum class FictitiousDensity
   {
     gershgorin,  ///< per particle, from the Gershgorin bound of the stiffness
     paper        ///< global (19): 1/4 pi delta^2 t c0 / dx_r
   };
 
-  /// "adr|implicit" and "cg-amg|direct", for Patterns::Selection.
-  std::string
-  method_names();
-  std::string
-  linear_solver_names();
-  std::string
-  name(Method method);
-  std::string
-  name(LinearSolver solver);
-
   /// The quasi-static solver (subsection "Solver").
   struct Parameters
   {
-    Method            method             = Method::adr;
+    std::string       method             = "adr";  ///< a registered solver (solvers::SolverRegistry)
     double            tolerance          = 1e-6;    ///< ||F|| / ||F_ext|| (ADR), ||f - K u|| / ||f|| (CG)
     unsigned int      max_iterations     = 200000;  ///< ADR iterations
     FictitiousDensity density            = FictitiousDensity::gershgorin;
@@ -53,18 +37,10 @@ namespace pdfe::solvers
     parse_parameters(scene::Entries &entries);
   };
 
-  /// How the load is applied (SPEC §5 loading protocols).
-  enum class Protocol
-  {
-    once,   ///< the final load at once (ADR: bonds break every iteration)
-    steps,  ///< load steps: converge, break, re-equilibrate until none break, raise
-    ramp    ///< ADR: the load factor grows by a fixed rate every iteration (the paper's)
-  };
-
   /// The load protocol (subsection "Loading").
   struct Loading
   {
-    Protocol     protocol        = Protocol::once;
+    std::string  protocol        = "once";  ///< a registered load protocol (solvers::LoadProtocolRegistry)
     unsigned int steps           = 10;
     double       final_factor    = 1;
     double       ramp_rate       = 1e-4;  ///< load factor per ADR iteration
@@ -73,8 +49,13 @@ namespace pdfe::solvers
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);
-    /// @p method: ramp needs ADR
+    /// @p method: the solver, which must support the protocol's stages
     void
-    parse_parameters(scene::Entries &entries, Method method);
+    parse_parameters(scene::Entries &entries, const std::string &method);
   };
 } // namespace pdfe::solvers
+
+PDFE_ENUM_NAMES(pdfe::solvers::LinearSolver, {pdfe::solvers::LinearSolver::cg_amg, "cg-amg"},
+                {pdfe::solvers::LinearSolver::direct, "direct"})
+PDFE_ENUM_NAMES(pdfe::solvers::FictitiousDensity, {pdfe::solvers::FictitiousDensity::gershgorin, "gershgorin"},
+                {pdfe::solvers::FictitiousDensity::paper, "paper"})

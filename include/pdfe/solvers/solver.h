@@ -1,6 +1,9 @@
 #pragma once
 
+#include <pdfe/base/registry.h>
+#include <pdfe/pd/loaded_body.h>
 #include <pdfe/pd/model.h>
+#include <pdfe/solvers/load_protocol.h>
 #include <pdfe/solvers/parameters.h>
 
 #include <iosfwd>
@@ -28,6 +31,40 @@ namespace pdfe::solvers
     double       solve_seconds = 0;
     /// ADR under a per-iteration protocol: stopped by IterationControl
     bool         stopped = false;
+  };
+
+  /// What one load stage did (QuasiStaticSolver::run_stage()).
+  struct StageResult
+  {
+    double       factor     = 0;  ///< the load factor reached
+    unsigned int iterations = 0;  ///< ADR iterations or linear solves of the stage
+    /// in equilibrium at `factor` with no bond above the critical stretch
+    bool         equilibrium = false;
+    bool         stopped     = false;  ///< by a stop request (SIGINT, SIGTERM)
+    std::string  failure;  ///< a numerical failure, one line; empty when none
+    Result       last;     ///< the last solve
+    // the stage's totals
+    double       setup_seconds = 0, solve_seconds = 0, bond_evaluations = 0;
+    unsigned int linear_iterations = 0;
+  };
+
+  /// The driver's view of a stage while it runs.
+  class StageObserver
+  {
+  public:
+    virtual ~StageObserver() = default;
+
+    /**
+     * Called after every iteration or linear solve (the observer decides
+     * when to print): iterations of the stage so far, bonds broken in it,
+     * the load factor, the residual of the last iteration (< 0: none).
+     */
+    virtual void
+    progress(unsigned int iterations, std::size_t broken, double factor, double residual) = 0;
+
+    /// A ramp's state on its way (every so many iterations), to record.
+    virtual void
+    intermediate_state(double factor, const std::vector<double> &u, unsigned int iterations) = 0;
   };
 
   /// The degrees of freedom 2 i + c held at given values.
@@ -72,16 +109,42 @@ namespace pdfe::solvers
     virtual void
     bonds_broken(const std::vector<std::size_t> &entries) = 0;
 
+    /**
+     * One stage of a load protocol on @p body (doc/theory.md §5.3, §12):
+     * equilibrium at the stage's load factor with the bonds that break on the
+     * way, from the start value @p u (overwritten). Ends early, with the
+     * reason in the result, on a failed specimen, a stop request or a
+     * numerical failure; never throws for these.
+     */
+    virtual StageResult
+    run_stage(const LoadStage &stage, pd::LoadedBody &body, std::vector<double> &u, StageObserver &observer) = 0;
+
+    /// The state a checkpoint must keep between stages (ADR: its convergence reference).
+    virtual std::vector<double>
+    saved_state() const
+    {
+      return {};
+    }
+
+    /// Restores saved_state().
+    virtual void
+    restore_state(const std::vector<double> &)
+    {}
+
     /// The method's name, as in `Solver/Method`.
     virtual std::string
     name() const = 0;
   };
 
   /**
-   * The solver `parameters.method` names, on the PD model @p model (kept by
-   * reference: it must outlive the solver; bonds broken between solves are
-   * seen by the next one).
+   * The quasi-static solvers, each registered in its own file, made from the
+   * PD model (kept by reference: it must outlive the solver; bonds broken
+   * between solves are seen by the next one), the Solver parameters and the
+   * Loading parameters.
    */
+  using SolverRegistry = Registry<QuasiStaticSolver, const pd::Model &, const Parameters &, const Loading &>;
+
+  /// The solver `parameters.method` names, on @p model.
   std::unique_ptr<QuasiStaticSolver>
-  make_solver(const pd::Model &model, const Parameters &parameters);
+  make_solver(const pd::Model &model, const Parameters &parameters, const Loading &loading = Loading());
 } // namespace pdfe::solvers

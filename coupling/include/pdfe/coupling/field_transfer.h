@@ -15,7 +15,7 @@
 namespace pdfe::coupling
 {
   /**
-   * FE -> PD (SPEC §8): the displacement field (2 components) evaluated at
+   * FE -> PD (doc/theory.md §8): the displacement field (2 components) evaluated at
    * every particle, i.e. at the barycentre of its cell. Returns 2 values per
    * particle.
    */
@@ -26,7 +26,7 @@ namespace pdfe::coupling
                   const pd::Particles          &particles);
 
   /**
-   * PD -> FE (SPEC §8, paper (25)): a Q1 field on the particles' own mesh
+   * PD -> FE (doc/theory.md §8, paper (25)): a Q1 field on the particles' own mesh
    * whose value at a vertex is the area-weighted mean of the particle values
    * of the cells around it, D_n = sum S_i D_i / sum S_i; hanging vertices take
    * their constrained values. From the averaged displacement, strain and

@@ -1,0 +1,52 @@
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace pdfe
+{
+  /**
+   * SIGINT and SIGTERM ask a run to stop: from the moment a StopSignalGuard
+   * exists, a signal only sets a flag that the long loops (ADR iterations,
+   * linear solves, load steps, the FE reference's CG) poll, so that every
+   * phase ends with the complete set of outputs.
+   */
+  class StopSignalGuard
+  {
+  public:
+    StopSignalGuard();
+    ~StopSignalGuard();
+    StopSignalGuard(const StopSignalGuard &) = delete;
+    StopSignalGuard &
+    operator=(const StopSignalGuard &) = delete;
+
+  private:
+    void (*old_int)(int);
+    void (*old_term)(int);
+  };
+
+  /// True once SIGINT or SIGTERM arrived under a StopSignalGuard.
+  bool
+  stop_requested();
+
+  /// "SIGINT" or "SIGTERM", the signal that asked to stop; empty when none did.
+  std::string
+  stop_signal_name();
+
+  /// Thrown where a phase cannot finish (set-up, the FE reference) after a stop request.
+  class StopRequested : public std::runtime_error
+  {
+  public:
+    StopRequested()
+      : std::runtime_error("stopped by " + stop_signal_name())
+    {}
+  };
+
+  /// Throws StopRequested when a stop was asked for.
+  inline void
+  throw_if_stop_requested()
+  {
+    if (stop_requested())
+      throw StopRequested();
+  }
+} // namespace pdfe

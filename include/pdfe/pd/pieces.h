@@ -1,0 +1,87 @@
+#pragma once
+
+#include <pdfe/pd/family.h>
+#include <pdfe/pd/particles.h>
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace pdfe::pd
+{
+  /// One piece of the body: particles joined by force-carrying bonds (doc/theory.md §13).
+  struct Piece
+  {
+    unsigned int first = 0;  ///< its lowest particle
+    unsigned int size  = 0;  ///< its particles
+    bool         supported = false;  ///< it has a held degree of freedom
+    bool         held      = false;  ///< its held degrees of freedom rule out every rigid motion
+    /// the largest generalised force of the load along a rigid motion the piece is free to make [N]
+    double driving_force = 0;
+    double load          = 0;  ///< sum of |f_i| over its particles [N]
+  };
+
+  /// The pieces of the body and the piece of every particle.
+  struct Pieces
+  {
+    std::vector<unsigned int> of;  ///< the piece of each particle, numbered from the lowest particle
+    std::vector<Piece>        list;
+    unsigned int              largest = 0;  ///< the piece with the most particles
+
+    std::size_t
+    size() const
+    {
+      return list.size();
+    }
+  };
+
+  /**
+   * The connected components of the particles under the bonds with
+   * @p weight[b] > 0 (a bond stiffness or pair stiffness), as a piece number
+   * per particle; @p n_pieces receives their number.
+   */
+  template <typename Weights>
+  std::vector<unsigned int>
+  connected_pieces(const Family &family, const Weights &weight, unsigned int &n_pieces)
+  {
+    constexpr unsigned int    none = std::numeric_limits<unsigned int>::max();
+    const unsigned int        n    = family.n_particles();
+    std::vector<unsigned int> piece(n, none), stack;
+    n_pieces = 0;
+    for (unsigned int seed = 0; seed < n; ++seed)
+      if (piece[seed] == none)
+        {
+          piece[seed] = n_pieces;
+          stack.assign(1, seed);
+          while (!stack.empty())
+            {
+              const unsigned int i = stack.back();
+              stack.pop_back();
+              for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+                if (weight[b] > 0 && piece[family.neighbours[b]] == none)
+                  {
+                    piece[family.neighbours[b]] = n_pieces;
+                    stack.push_back(family.neighbours[b]);
+                  }
+            }
+          ++n_pieces;
+        }
+    return piece;
+  }
+
+  /**
+   * The pieces of @p of (from connected_pieces()) with what holds and drives
+   * each: a piece is held when its held degrees of freedom (@p held[2 i + c]
+   * != 0) rule out all three rigid motions; its driving force is the largest
+   * component of its load (the nodal force @p force, 2 per particle [N]; may
+   * be empty) along the rigid motions it is still free to make. A piece held
+   * by a roller and pulled along the roller's line is free and driven; one
+   * pulled across it is not driven.
+   */
+  Pieces
+  describe_pieces(const Particles                 &particles,
+                  std::vector<unsigned int>        of,
+                  unsigned int                     n_pieces,
+                  const std::vector<std::uint8_t> &held,
+                  const std::vector<double>       &force);
+} // namespace pdfe::pd

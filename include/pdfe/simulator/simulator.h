@@ -1,0 +1,158 @@
+#pragma once
+
+#include <pdfe/coupling/field_transfer.h>
+#include <pdfe/fe/elasticity.h>
+#include <pdfe/io/json.h>
+#include <pdfe/io/tables.h>
+#include <pdfe/pd/loaded_body.h>
+#include <pdfe/pd/model.h>
+#include <pdfe/postprocess/interface.h>
+#include <pdfe/scene/scene.h>
+#include <pdfe/solvers/solver.h>
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/timer.h>
+#include <deal.II/grid/tria.h>
+
+#include <chrono>
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pdfe::simulator
+{
+  /// How a run ended (summary.json `status`).
+  enum class Status
+  {
+    done,               ///< exit 0
+    specimen_failed,    ///< exit 0: a fracture test that ended with the specimen broken
+    numerical_failure,  ///< exit 1: no convergence, divergence, a singular system
+    internal_error,     ///< exit 1: a bug or a failure of the machine (a full disk)
+    stopped             ///< exit 3: SIGINT or SIGTERM
+  };
+
+  /**
+   * Runs one scene, in the steps of run(): the mesh; the PD model on its
+   * barycentres; the output folder; the FE reference; the load protocol,
+   * one stage after another, each recorded by the postprocessors; the fields
+   * between PD and FE. Only what the scene asks for is built. Every input
+   * check happens before the first file is written, and every end of a run
+   * (done, specimen failed, numerical failure, internal error, a stop
+   * request in any phase) writes the same complete set: summary.json with
+   * its status, the load history so far, the fields and fields.pvd listing
+   * every frame, the final damage map and parameters.prm.
+   */
+  class Simulator
+  {
+  public:
+    /**
+     * @param communicator the processes of the run (one, until the
+     *   distributed version: see doc/theory.md §15)
+     * @param restart a folder with a checkpoint.h5 to continue from (empty: start anew)
+     * @param stop_after stop as a stop request would after this load step (0: never)
+     */
+    Simulator(const scene::Scene &scene, MPI_Comm communicator, std::ostream &log,
+              const std::string &restart = "", unsigned int stop_after = 0);
+
+    /// @return the exit status: 0 done or specimen failed, 1 numerical failure or internal error, 3 stopped.
+    int
+    run();
+
+  private:
+    void
+    make_mesh();
+    void
+    setup_peridynamics();
+    void
+    prepare_output_folder();
+    void
+    solve_fe_reference();
+    void
+    run_load_protocol();
+    /// One row of the load history.
+    void
+    record_state(double factor, unsigned int iterations, bool equilibrium);
+    /// A field frame and the damage maps due at the last recorded state.
+    void
+    write_frame(bool last);
+    void
+    compare_fields();
+    void
+    write_results();
+    void
+    write_fields() const;
+    void
+    write_edge_profiles() const;
+    void
+    write_damage_map(const std::string &tag) const;
+    void
+    write_summary();
+    /// checkpoint.h5: the state after the last completed load stage.
+    void
+    write_checkpoint() const;
+    void
+    read_checkpoint();
+
+    const scene::Scene                         &scene;
+    const MPI_Comm                              communicator;
+    dealii::ConditionalOStream                  pcout;  ///< progress, on rank 0
+    const std::string                           restart_folder;
+    const unsigned int                          stop_after;
+    const std::chrono::steady_clock::time_point start;
+    dealii::TimerOutput                         timer;
+    dealii::Triangulation<2>                    tria;
+
+    // peridynamics and its load protocol
+    std::unique_ptr<pd::Model>                              model;
+    std::unique_ptr<pd::LoadedBody>                         body;
+    std::unique_ptr<solvers::QuasiStaticSolver>             solver;
+    std::vector<std::unique_ptr<postprocess::Interface>>    postprocessors;
+    std::vector<double>                                     displacement;
+    unsigned int                                            next_stage = 0;  ///< the first stage not run
+    solvers::StageResult                                    totals;  ///< of every stage
+    io::Table                                               history;
+    std::vector<std::pair<double, std::string>>             frames;  ///< load factor, file
+    std::vector<double>                                     pending_maps;  ///< damage-map load factors ahead
+    unsigned int                                            last_frame_step = 0;
+    /// frames of the load history are written (fracture, or more than one stage)
+    bool                                                    frame_series = false;
+    /// the state after the last completed stage, for a checkpoint on a stop request
+    struct Snapshot
+    {
+      std::vector<double>      displacement, load, solver_state;
+      std::vector<std::size_t> broken_entries, crack_bonds;
+      std::size_t              broken_bonds = 0;
+      double                   dissipated_energy = 0, fracture_work = 0;
+      unsigned int             n_pieces = 1, next_stage = 0, iterations = 0;
+      io::Table                history;
+      std::vector<std::pair<double, std::string>> frames;
+      std::vector<double>      pending_maps;
+      unsigned int             last_frame_step = 0;
+    };
+    Snapshot snapshot;
+    void
+    take_snapshot();
+
+    // FE reference and comparison
+    std::unique_ptr<fe::ElasticitySolver>     fe_solver;
+    std::vector<double>                       fe_at_particles;  ///< in the PD gauge
+    pd::RigidMotion                           fe_rigid_motion;  ///< removed from the FE field
+    std::unique_ptr<coupling::NodeAveraging>  vector_averaging;
+    std::unique_ptr<coupling::NodeAveraging>  scalar_averaging;
+    dealii::Vector<double>                    pd_nodal_displacement;
+    dealii::Vector<double>                    pd_nodal_damage;
+
+    io::JsonObject summary;
+    Status         status = Status::done;
+    std::string    exit_reason;  ///< one line
+    bool           folder_ready = false;  ///< the output folder exists and is ours
+  };
+} // namespace pdfe::simulator
+
+PDFE_ENUM_NAMES(pdfe::simulator::Status, {pdfe::simulator::Status::done, "done"},
+                {pdfe::simulator::Status::specimen_failed, "specimen_failed"},
+                {pdfe::simulator::Status::numerical_failure, "numerical_failure"},
+                {pdfe::simulator::Status::internal_error, "internal_error"},
+                {pdfe::simulator::Status::stopped, "stopped"})

@@ -1,0 +1,43 @@
+#include <pdfe/base/stop_signal.h>
+
+#include <csignal>
+
+namespace pdfe
+{
+  namespace
+  {
+    volatile std::sig_atomic_t received_signal = 0;
+
+    void
+    on_stop_signal(const int s)
+    {
+      received_signal = s;
+    }
+  } // namespace
+
+  StopSignalGuard::StopSignalGuard()
+    : old_int(std::signal(SIGINT, on_stop_signal))
+    , old_term(std::signal(SIGTERM, on_stop_signal))
+  {
+    received_signal = 0;
+  }
+
+  StopSignalGuard::~StopSignalGuard()
+  {
+    std::signal(SIGINT, old_int);
+    std::signal(SIGTERM, old_term);
+  }
+
+  bool
+  stop_requested()
+  {
+    return received_signal != 0;
+  }
+
+  std::string
+  stop_signal_name()
+  {
+    const int s = received_signal;
+    return s == 0 ? "" : s == SIGINT ? "SIGINT" : s == SIGTERM ? "SIGTERM" : "signal " + std::to_string(s);
+  }
+} // namespace pdfe

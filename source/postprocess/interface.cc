@@ -1,0 +1,33 @@
+#include <pdfe/postprocess/interface.h>
+
+#include <algorithm>
+
+namespace pdfe::postprocess
+{
+  void
+  Interface::write_files(const io::Table &, const State &, const std::string &, std::ostream &) const
+  {}
+
+  std::vector<std::unique_ptr<Interface>>
+  make_postprocessors(const Context &context)
+  {
+    std::vector<std::unique_ptr<Interface>> list;
+    for (const auto &entry : PostprocessorRegistry::entries())
+      if (auto p = entry.create(context); p->needed())
+        list.push_back(std::move(p));
+    return list;
+  }
+
+  std::vector<double>
+  column(const io::Table &history, const std::string &name)
+  {
+    const auto it = std::find(history.columns.begin(), history.columns.end(), name);
+    std::vector<double> values;
+    if (it == history.columns.end())
+      return values;
+    const std::size_t c = it - history.columns.begin();
+    for (const auto &row : history.rows)
+      values.push_back(row[c]);
+    return values;
+  }
+} // namespace pdfe::postprocess

@@ -1,0 +1,154 @@
+// The macroscopic strain and stress (27)-(28) of every state (doc/theory.md §9)
+// on the gauge boundary: Postprocessing/Stress-strain boundary, else the first
+// loaded boundary.
+#include <pdfe/io/tables.h>
+#include <pdfe/pd/loading.h>
+#include <pdfe/postprocess/interface.h>
+
+#include <algorithm>
+#include <cmath>
+#include <ostream>
+
+namespace pdfe::postprocess
+{
+  namespace
+  {
+    class StressStrain : public Interface
+    {
+    public:
+      explicit StressStrain(const Context &context_)
+        : context(context_)
+      {}
+
+      bool
+      needed() const override
+      {
+        return selector() != nullptr;
+      }
+
+      std::vector<std::string>
+      columns() const override
+      {
+        return {"strain", "stress"};
+      }
+
+      std::vector<double>
+      execute(const State &state) override
+      {
+        if (layer.empty() && width == 0)
+          make_gauge();
+        const auto &m = state.body.model;
+        const auto &x = m.particles.position;
+        const auto &u = state.displacement;
+        if (layer.empty())
+          return {0., 0.};
+        double delta = 0, reaction = 0;
+        for (const unsigned int i : layer)
+          {
+            delta += (u[2 * i] * normal[0] + u[2 * i + 1] * normal[1]) / layer.size();
+            // the internal force density on i, along the normal
+            double f = 0;
+            for (std::size_t b = m.family.offsets[i]; b < m.family.offsets[i + 1]; ++b)
+              {
+                const unsigned int j  = m.family.neighbours[b];
+                const double       y0 = x[2 * j] + u[2 * j] - x[2 * i] - u[2 * i];
+                const double       y1 = x[2 * j + 1] + u[2 * j + 1] - x[2 * i + 1] - u[2 * i + 1];
+                const double       y  = std::hypot(y0, y1);
+                f += m.bonds.stiffness[b] * (y - m.bonds.length[b]) / y * (y0 * normal[0] + y1 * normal[1]);
+              }
+            reaction -= f * m.particles.volume[i];
+          }
+        const double stress =
+          traction ? state.load_factor * applied : reaction / (width * m.particles.thickness);
+        return {2 * delta / length, stress};
+      }
+
+      void
+      summarize(const io::Table &history, const State &, io::JsonObject &summary) const override
+      {
+        const auto stress      = column(history, "stress");
+        const auto equilibrium = column(history, "equilibrium");
+        double     peak        = 0;
+        for (std::size_t k = 0; k < stress.size(); ++k)
+          if (equilibrium[k] > 0)
+            peak = std::max(peak, stress[k]);
+        summary.set("peak_stress", peak);
+        summary.set("stress_strain_csv", "load_steps.csv");
+      }
+
+      void
+      write_files(const io::Table &history, const State &, const std::string &folder,
+                  std::ostream &log) const override
+      {
+        if (!context.scene.output.plots || history.rows.size() < 2)
+          return;
+        const auto  &c     = history.columns;
+        const auto   index = [&](const std::string &name) {
+          return static_cast<unsigned int>(std::find(c.begin(), c.end(), name) - c.begin() + 1);
+        };
+        const std::string why =
+          io::plot_csv(folder + "/load_steps.csv", folder + "/stress_strain.png",
+                       "macroscopic stress-strain (27)-(28)", "strain 2 Delta / L [-]", "stress [Pa]",
+                       {{index("strain"), index("stress"), "PD", "linespoints"}});
+        if (!why.empty())
+          log << "  (no stress-strain plot: " << why << ")\n";
+      }
+
+    private:
+      const Context             context;
+      std::vector<unsigned int> layer;        ///< the particles of the gauge layer
+      dealii::Tensor<1, 2>      normal;       ///< outward, the mean over the faces
+      double                    width    = 0;  ///< W: the length of the boundary [m]
+      double                    length   = 0;  ///< L: the body's extent along the normal [m]
+      bool                      traction = false;
+      double                    applied  = 0;  ///< the traction's normal stress at load factor 1 [Pa]
+
+      const mesh::BoundarySelector *
+      selector() const
+      {
+        const auto &scene = context.scene;
+        if (!scene.postprocessing.stress_strain_boundary.empty())
+          return &scene.postprocessing.stress_strain_boundary.front();
+        if (!scene.loads.tractions.empty())
+          return &scene.loads.tractions.front().boundary;
+        if (!scene.loads.displacements.empty())
+          return &scene.loads.displacements.front().boundary;
+        return nullptr;
+      }
+
+      void
+      make_gauge()
+      {
+        const auto *s = selector();
+        for (const auto &face : s->select(context.tria))
+          {
+            const auto [n, face_length] = pd::face_normal(face);
+            normal += n * face_length;
+            width += face_length;
+          }
+        normal /= normal.norm();
+        double low = 1e300, high = -1e300;
+        for (const auto &v : context.tria.get_vertices())
+          {
+            low  = std::min(low, v * normal);
+            high = std::max(high, v * normal);
+          }
+        length = high - low;
+        const auto in_layer =
+          pd::boundary_layer(context.tria, context.model.particles, *s, context.scene.loads.layer_depth);
+        for (unsigned int i = 0; i < in_layer.size(); ++i)
+          if (in_layer[i])
+            layer.push_back(i);
+        for (const auto &t : context.scene.loads.tractions)
+          if (t.boundary.description() == s->description())
+            {
+              traction = true;
+              applied  = t.normal ? t.normal_stress : t.vector * normal;
+            }
+      }
+    };
+  } // namespace
+} // namespace pdfe::postprocess
+
+PDFE_REGISTER(pdfe::postprocess::PostprocessorRegistry, pdfe::postprocess::StressStrain, "stress-strain",
+              "the macroscopic strain 2 Delta / L and stress (27)-(28) on the gauge boundary")

@@ -1,0 +1,165 @@
+// Checkpoint and restart: the state after a completed load stage in
+// checkpoint.h5 (HDF5), continued by `pdfe --restart FOLDER` to the same
+// fields, history and summary as an uninterrupted run. The model itself is
+// not stored: it is rebuilt from parameters.prm, which gives the same
+// particles, bonds and stiffnesses; the checkpoint holds what the load
+// history changed (the broken bonds, the displacement, the load that debris
+// lost, the counters and the history).
+#include <pdfe/base/exceptions.h>
+#include <pdfe/simulator/simulator.h>
+
+#include <deal.II/base/hdf5.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+namespace pdfe::simulator
+{
+  namespace
+  {
+    /// The format of checkpoint.h5; a file of another version is refused.
+    constexpr int checkpoint_version = 1;
+
+    template <typename T>
+    void
+    write_vector(dealii::HDF5::File &file, const std::string &name, const std::vector<T> &v)
+    {
+      file.set_attribute(name + " size", static_cast<unsigned int>(v.size()));
+      if (!v.empty())
+        file.write_dataset(name, v);
+    }
+
+    template <typename T>
+    std::vector<T>
+    read_vector(const dealii::HDF5::File &file, const std::string &name)
+    {
+      if (file.get_attribute<unsigned int>(name + " size") == 0)
+        return {};
+      return file.open_dataset(name).read<std::vector<T>>();
+    }
+
+    std::string
+    join(const std::vector<std::string> &parts)
+    {
+      std::string s;
+      for (const auto &p : parts)
+        s += (s.empty() ? "" : "\n") + p;
+      return s;
+    }
+
+    std::vector<std::string>
+    lines(const std::string &text)
+    {
+      std::vector<std::string> v;
+      std::istringstream       in(text);
+      for (std::string line; std::getline(in, line);)
+        v.push_back(line);
+      return v;
+    }
+  } // namespace
+
+  void
+  Simulator::write_checkpoint() const
+  {
+    const auto       &s    = snapshot;
+    const std::string path = scene.output.directory + "/checkpoint.h5";
+    {
+      dealii::HDF5::File file(path + ".tmp", dealii::HDF5::File::FileAccessMode::create);
+      file.set_attribute("version", checkpoint_version);
+      file.set_attribute("n_particles", model->particles.size());
+      file.set_attribute("n_entries", static_cast<unsigned int>(model->family.n_entries()));
+      file.set_attribute("next_stage", s.next_stage);
+      file.set_attribute("iterations", s.iterations);
+      file.set_attribute("broken_bonds", static_cast<unsigned int>(s.broken_bonds));
+      file.set_attribute("dissipated_energy", s.dissipated_energy);
+      file.set_attribute("fracture_work", s.fracture_work);
+      file.set_attribute("n_pieces", s.n_pieces);
+      file.set_attribute("last_frame_step", s.last_frame_step);
+      write_vector(file, "displacement", s.displacement);
+      write_vector(file, "load", s.load);
+      write_vector(file, "solver_state", s.solver_state);
+      write_vector(file, "broken_entries", std::vector<unsigned int>(s.broken_entries.begin(), s.broken_entries.end()));
+      write_vector(file, "crack_bonds", std::vector<unsigned int>(s.crack_bonds.begin(), s.crack_bonds.end()));
+      file.set_attribute("history columns", join(s.history.columns));
+      std::vector<double> rows;
+      for (const auto &row : s.history.rows)
+        rows.insert(rows.end(), row.begin(), row.end());
+      write_vector(file, "history", rows);
+      std::vector<double>      frame_factors;
+      std::vector<std::string> frame_files;
+      for (const auto &[factor, name] : s.frames)
+        {
+          frame_factors.push_back(factor);
+          frame_files.push_back(name);
+        }
+      write_vector(file, "frame load factors", frame_factors);
+      file.set_attribute("frame files", join(frame_files));
+      write_vector(file, "pending damage maps", s.pending_maps);
+    }
+    if (std::rename((path + ".tmp").c_str(), path.c_str()) != 0)
+      throw std::runtime_error("cannot rename '" + path + ".tmp'");
+    pcout << "  checkpoint after step " << s.next_stage << ": " << path << "\n";
+  }
+
+  void
+  Simulator::read_checkpoint()
+  {
+    const std::string path = restart_folder + "/checkpoint.h5";
+    if (!std::filesystem::is_regular_file(path))
+      throw InputError("--restart " + restart_folder + ": there is no checkpoint.h5 (the run needs "
+                       "Output/Checkpoint every > 0)");
+    if (!model)
+      throw InputError("--restart " + restart_folder + ": the scene has no PD model to continue");
+    try
+      {
+        const dealii::HDF5::File file(path, dealii::HDF5::File::FileAccessMode::open);
+        if (file.get_attribute<int>("version") != checkpoint_version)
+          throw InputError(path + ": a checkpoint of another pdfe version");
+        if (file.get_attribute<unsigned int>("n_particles") != model->particles.size() ||
+            file.get_attribute<unsigned int>("n_entries") != model->family.n_entries())
+          throw InputError(path + ": the checkpoint is of another model than " + restart_folder +
+                           "/parameters.prm builds (a changed mesh or horizon)");
+        next_stage        = file.get_attribute<unsigned int>("next_stage");
+        totals.iterations = file.get_attribute<unsigned int>("iterations");
+        last_frame_step   = file.get_attribute<unsigned int>("last_frame_step");
+        displacement      = read_vector<double>(file, "displacement");
+        body->load        = read_vector<double>(file, "load");
+        for (const unsigned int b : read_vector<unsigned int>(file, "broken_entries"))
+          pd::break_bond(model->bonds, b);
+        const auto crack  = read_vector<unsigned int>(file, "crack_bonds");
+        body->crack_bonds.assign(crack.begin(), crack.end());
+        body->broken_bonds      = file.get_attribute<unsigned int>("broken_bonds");
+        body->dissipated_energy = file.get_attribute<double>("dissipated_energy");
+        body->fracture_work     = file.get_attribute<double>("fracture_work");
+        body->n_pieces          = file.get_attribute<unsigned int>("n_pieces");
+        const auto columns      = lines(file.get_attribute<std::string>("history columns"));
+        if (columns != history.columns)
+          throw InputError(path + ": the checkpoint's load history has other columns than this scene's");
+        const auto rows = read_vector<double>(file, "history");
+        history.rows.clear();
+        for (std::size_t k = 0; k + columns.size() <= rows.size(); k += columns.size())
+          history.rows.emplace_back(rows.begin() + k, rows.begin() + k + columns.size());
+        const auto factors = read_vector<double>(file, "frame load factors");
+        const auto files   = lines(file.get_attribute<std::string>("frame files"));
+        frames.clear();
+        for (std::size_t k = 0; k < factors.size() && k < files.size(); ++k)
+          frames.emplace_back(factors[k], files[k]);
+        pending_maps = read_vector<double>(file, "pending damage maps");
+        // the solver is made anew: ADR's force kernel from the bonds as they are now
+        solver = solvers::make_solver(*model, scene.solver, scene.loading);
+        solver->restore_state(read_vector<double>(file, "solver_state"));
+      }
+    catch (const InputError &)
+      {
+        throw;
+      }
+    catch (const std::exception &e)
+      {
+        throw InputError(path + ": not a readable pdfe checkpoint");
+      }
+    if (displacement.size() != 2 * model->particles.size() || body->load.size() != displacement.size())
+      throw InputError(path + ": the checkpoint's fields do not match the model");
+    pcout << "  restart: " << history.rows.size() << " states, continuing with step " << next_stage + 1 << "\n";
+  }
+} // namespace pdfe::simulator

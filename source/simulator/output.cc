@@ -1,0 +1,376 @@
+// What a run writes: the output folder, fields and frames, damage maps, edge
+// profiles, the load history and the summary; every file whole or not at all.
+#include <pdfe/base/exceptions.h>
+#include <pdfe/fe/stress_postprocessor.h>
+#include <pdfe/io/files.h>
+#include <pdfe/io/tables.h>
+#include <pdfe/simulator/simulator.h>
+
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/numerics/data_out.h>
+
+#include <sys/file.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <fcntl.h>
+#include <filesystem>
+#include <map>
+#include <ostream>
+#include <sstream>
+#include <unistd.h>
+
+namespace pdfe::simulator
+{
+  namespace
+  {
+    /// VTU without a time stamp: the same run gives the same bytes.
+    void
+    set_vtu_flags(dealii::DataOut<2> &out)
+    {
+      dealii::DataOutBase::VtkFlags flags;
+      flags.print_date_and_time = false;
+      out.set_flags(flags);
+    }
+
+    /// Writes @p data_out as `stem.vtu` + `stem.pvd` (@p series: the frames), or `stem.h5` + `stem.xdmf`.
+    void
+    write_field_files(dealii::DataOut<2> &data_out, const std::string &folder, const std::string &stem,
+                      const bool hdf5, const std::vector<std::pair<double, std::string>> &series = {})
+    {
+      const std::string base = folder + "/" + stem;
+      set_vtu_flags(data_out);
+      if (!hdf5)
+        {
+          io::write_atomically(base + ".vtu", [&](std::ostream &out) { data_out.write_vtu(out); });
+          io::write_atomically(base + ".pvd", [&](std::ostream &out) {
+            dealii::DataOutBase::write_pvd_record(
+              out, series.empty() ? std::vector<std::pair<double, std::string>>{{0., stem + ".vtu"}} : series);
+          });
+          return;
+        }
+      dealii::DataOutBase::DataOutFilter filter(dealii::DataOutBase::DataOutFilterFlags(true, true));
+      data_out.write_filtered_data(filter);
+      data_out.write_hdf5_parallel(filter, base + ".h5.tmp", MPI_COMM_SELF);
+      if (std::rename((base + ".h5.tmp").c_str(), (base + ".h5").c_str()) != 0)
+        throw std::runtime_error("cannot rename '" + base + ".h5.tmp'");
+      const auto entry = data_out.create_xdmf_entry(filter, stem + ".h5", 0., MPI_COMM_SELF);
+      data_out.write_xdmf_file({entry}, base + ".xdmf.tmp", MPI_COMM_SELF);
+      if (std::rename((base + ".xdmf.tmp").c_str(), (base + ".xdmf").c_str()) != 0)
+        throw std::runtime_error("cannot rename '" + base + ".xdmf.tmp'");
+    }
+
+    /// Component @p c of a particle field with @p stride values per particle, in cell order.
+    dealii::Vector<double>
+    cell_field(const pd::Particles &particles, const std::vector<double> &values, const unsigned int stride,
+               const unsigned int c)
+    {
+      dealii::Vector<double> v(particles.size());
+      for (unsigned int i = 0; i < particles.size(); ++i)
+        v[particles.cell[i]] = values[stride * i + c];
+      return v;
+    }
+
+    /// The PD particle fields as cell data: u_x, u_y, damage.
+    void
+    add_particle_fields(dealii::DataOut<2> &out, const pd::Model &model, const std::vector<double> &u,
+                        std::vector<dealii::Vector<double>> &storage)
+    {
+      storage.push_back(cell_field(model.particles, u, 2, 0));
+      out.add_data_vector(storage.back(), "pd_u_x", dealii::DataOut<2>::type_cell_data);
+      storage.push_back(cell_field(model.particles, u, 2, 1));
+      out.add_data_vector(storage.back(), "pd_u_y", dealii::DataOut<2>::type_cell_data);
+      storage.push_back(cell_field(model.particles, pd::damage(model.family, model.bonds), 1, 0));
+      out.add_data_vector(storage.back(), "pd_damage", dealii::DataOut<2>::type_cell_data);
+    }
+
+    std::string
+    file_name_of(const mesh::BoundarySelector &selector)
+    {
+      std::string name;
+      for (const char c : selector.description())
+        name += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' ? c : '_';
+      return name;
+    }
+
+    /// The files a run writes, by name or pattern: what a previous run left is removed.
+    bool
+    written_by_pdfe(const std::string &name)
+    {
+      static const char *const fixed[] = {"summary.json", "parameters.prm", "load_steps.csv", "crack_path.csv",
+                                          "fields.vtu", "fields.pvd", "fields.h5", "fields.xdmf",
+                                          "fe_reference.vtu", "fe_reference.pvd", "fe_reference.h5",
+                                          "fe_reference.xdmf", "stress_strain.png", "stress_strain.gp",
+                                          "crack_tip.png", "crack_tip.gp", "checkpoint.h5"};
+      if (std::find(std::begin(fixed), std::end(fixed), name) != std::end(fixed))
+        return true;
+      return name.rfind("damage_map_", 0) == 0 || name.rfind("profile_", 0) == 0;
+    }
+
+    /// An exclusive lock on the output folder for the process's lifetime.
+    void
+    lock_folder(const std::string &folder)
+    {
+      const std::string path = folder + "/.pdfe.lock";
+      const int         fd   = ::open(path.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+      if (fd < 0)
+        throw InputError("output directory '" + folder + "' cannot be written");
+      if (::flock(fd, LOCK_EX | LOCK_NB) != 0)
+        {
+          ::close(fd);
+          throw InputError("output directory '" + folder + "' is in use by another pdfe run");
+        }
+      // kept open: the lock goes with the process
+    }
+  } // namespace
+
+  void
+  Simulator::prepare_output_folder()
+  {
+    const std::string &folder = scene.output.directory;
+    io::create_directory(folder);
+    lock_folder(folder);
+    // a rerun replaces what the previous run left (frames, damage maps of
+    // other load factors); a restart continues it
+    if (restart_folder.empty())
+      {
+        for (const auto &entry : std::filesystem::directory_iterator(folder))
+          if (entry.is_regular_file() && written_by_pdfe(entry.path().filename().string()))
+            std::filesystem::remove(entry.path());
+        std::filesystem::remove_all(folder + "/frames");
+      }
+    io::write_atomically(folder + "/parameters.prm", [&](std::ostream &out) { out << scene.effective_parameters; });
+    folder_ready = true;
+  }
+
+  void
+  Simulator::write_results()
+  {
+    // each part on its own, so that one failure (a full disk) does not cost the others
+    const auto attempt = [&](const char *what, const std::function<void()> &write) {
+      try
+        {
+          write();
+        }
+      catch (const std::exception &e)
+        {
+          if (status != Status::internal_error)
+            {
+              status      = Status::internal_error;
+              exit_reason = std::string("writing ") + what + ": " + e.what();
+            }
+        }
+    };
+    if (model)
+      {
+        attempt("the final frame", [&] {
+          if (history.rows.empty())
+            record_state(0., totals.iterations, false);
+          write_frame(true);
+        });
+        attempt("the load history", [&] { history.write_csv(scene.output.directory + "/load_steps.csv"); });
+        const postprocess::State last{*body, displacement, history.rows.back()[1]};
+        for (const auto &p : postprocessors)
+          attempt("a postprocessor's files",
+                  [&] { p->write_files(history, last, scene.output.directory, pcout.get_stream()); });
+      }
+    if (model && status == Status::stopped && scene.output.checkpoint_interval > 0)
+      attempt("the checkpoint", [&] { write_checkpoint(); });
+    attempt("the fields", [&] { write_fields(); });
+    if (model && vector_averaging)
+      attempt("the edge profiles", [&] { write_edge_profiles(); });
+    attempt("summary.json", [&] { write_summary(); });
+  }
+
+  void
+  Simulator::write_fields() const
+  {
+    const std::string &folder = scene.output.directory;
+    // the PD mesh: PD particle fields as cell data, PD node averages, the FE
+    // field at the particles and at the vertices
+    dealii::DataOut<2> pd_out;
+    pd_out.attach_triangulation(tria);
+    std::vector<dealii::Vector<double>> cell_data;
+    const fe::StressPostprocessor       pd_stress(scene.material, "pd_");
+    dealii::Vector<double>              fe_nodal;
+    if (model)
+      {
+        add_particle_fields(pd_out, *model, displacement, cell_data);
+        if (vector_averaging)
+          {
+            pd_out.add_data_vector(vector_averaging->dof_handler(), pd_nodal_displacement,
+                                   std::vector<std::string>(2, "pd_nodal_displacement"),
+                                   std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
+                                     2, dealii::DataComponentInterpretation::component_is_part_of_vector));
+            pd_out.add_data_vector(vector_averaging->dof_handler(), pd_nodal_displacement, pd_stress);
+            pd_out.add_data_vector(scalar_averaging->dof_handler(), pd_nodal_damage, "pd_nodal_damage");
+          }
+        if (!fe_at_particles.empty())
+          {
+            cell_data.push_back(cell_field(model->particles, fe_at_particles, 2, 0));
+            pd_out.add_data_vector(cell_data.back(), "fe_u_x_at_particles", dealii::DataOut<2>::type_cell_data);
+            cell_data.push_back(cell_field(model->particles, fe_at_particles, 2, 1));
+            pd_out.add_data_vector(cell_data.back(), "fe_u_y_at_particles", dealii::DataOut<2>::type_cell_data);
+
+            // the FE field at the vertices of the PD mesh, in the PD gauge
+            const auto &q1 = vector_averaging->dof_handler();
+            std::map<unsigned int, std::pair<dealii::Point<2>, std::array<dealii::types::global_dof_index, 2>>>
+              vertex_dofs;
+            for (const auto &cell : q1.active_cell_iterators())
+              for (const unsigned int v : cell->vertex_indices())
+                vertex_dofs[cell->vertex_index(v)] = {cell->vertex(v),
+                                                      {cell->vertex_dof_index(v, 0), cell->vertex_dof_index(v, 1)}};
+            std::vector<dealii::Point<2>> points;
+            for (const auto &[index, entry] : vertex_dofs)
+              points.push_back(entry.first);
+            const auto values = fe::displacement_at_points(fe_solver->mapping(), fe_solver->dof_handler(),
+                                                           fe_solver->solution(), points);
+            fe_nodal.reinit(q1.n_dofs());
+            unsigned int k = 0;
+            for (const auto &[index, entry] : vertex_dofs)
+              {
+                for (unsigned int c = 0; c < 2; ++c)
+                  fe_nodal[entry.second[c]] = values[k][c] - fe_rigid_motion(points[k][0], points[k][1], c);
+                ++k;
+              }
+            pd_out.add_data_vector(q1, fe_nodal, std::vector<std::string>(2, "fe_displacement"),
+                                   std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
+                                     2, dealii::DataComponentInterpretation::component_is_part_of_vector));
+          }
+      }
+    pd_out.build_patches();
+    write_field_files(pd_out, folder, "fields", scene.output.hdf5, frames);
+
+    if (fe_solver)
+      {
+        dealii::DataOut<2> fe_out;
+        fe_out.attach_dof_handler(fe_solver->dof_handler());
+        const fe::StressPostprocessor fe_stress(scene.material, "fe_");
+        fe_out.add_data_vector(fe_solver->solution(), std::vector<std::string>(2, "fe_displacement"),
+                               dealii::DataOut<2>::type_dof_data,
+                               std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
+                                 2, dealii::DataComponentInterpretation::component_is_part_of_vector));
+        fe_out.add_data_vector(fe_solver->solution(), fe_stress);
+        fe_out.build_patches(fe_solver->mapping(), scene.fe_reference.degree, dealii::DataOut<2>::curved_inner_cells);
+        write_field_files(fe_out, folder, "fe_reference", scene.output.hdf5);
+      }
+  }
+
+  void
+  Simulator::write_edge_profiles() const
+  {
+    const auto &q1 = vector_averaging->dof_handler();
+    for (const auto &selector : scene.output.edge_profiles)
+      {
+        // the vertices on the edge, ordered along it
+        std::map<unsigned int, std::pair<dealii::Point<2>, std::array<double, 2>>> vertices;
+        for (const auto &[cell, f] : selector.select(tria))
+          for (const unsigned int v : cell->face(f)->vertex_indices())
+            {
+              const dealii::DoFHandler<2>::active_cell_iterator dof_cell(&tria, cell->level(), cell->index(), &q1);
+              std::array<double, 2> u;
+              for (unsigned int c = 0; c < 2; ++c)
+                u[c] = pd_nodal_displacement[dof_cell->face(f)->vertex_dof_index(v, c)];
+              vertices[cell->face(f)->vertex_index(v)] = {cell->face(f)->vertex(v), u};
+            }
+        dealii::Point<2> low(1e300, 1e300), high(-1e300, -1e300);
+        for (const auto &[index, value] : vertices)
+          for (unsigned int d = 0; d < 2; ++d)
+            {
+              low[d]  = std::min(low[d], value.first[d]);
+              high[d] = std::max(high[d], value.first[d]);
+            }
+        const unsigned int along = high[0] - low[0] >= high[1] - low[1] ? 0 : 1;
+
+        std::vector<dealii::Point<2>> points;
+        io::Table                     table;
+        table.columns = {along == 0 ? "x" : "y", "x", "y", "pd_u_x", "pd_u_y"};
+        for (const auto &[index, value] : vertices)
+          {
+            points.push_back(value.first);
+            table.rows.push_back({value.first[along], value.first[0], value.first[1], value.second[0], value.second[1]});
+          }
+        if (fe_solver)
+          {
+            table.columns.insert(table.columns.end(), {"fe_u_x", "fe_u_y"});
+            const auto fe_values =
+              fe::displacement_at_points(fe_solver->mapping(), fe_solver->dof_handler(), fe_solver->solution(), points);
+            for (std::size_t k = 0; k < points.size(); ++k)
+              for (unsigned int c = 0; c < 2; ++c)
+                table.rows[k].push_back(fe_values[k][c] - fe_rigid_motion(points[k][0], points[k][1], c));
+          }
+        std::sort(table.rows.begin(), table.rows.end());
+        const std::string stem = scene.output.directory + "/profile_" + file_name_of(selector);
+        table.write_csv(stem + ".csv");
+        if (!scene.output.plots)
+          continue;
+        std::vector<io::Curve> curves = {{1, 4, "PD u_x", "linespoints"}, {1, 5, "PD u_y", "linespoints"}};
+        if (fe_solver)
+          curves.insert(curves.end(), {{1, 6, "FE u_x", "lines"}, {1, 7, "FE u_y", "lines"}});
+        const std::string why = io::plot_csv(stem + ".csv", stem + ".png", "displacement along " + selector.description(),
+                                             std::string(along == 0 ? "x" : "y") + " [m]", "displacement [m]", curves);
+        if (!why.empty())
+          pcout << "  (no plot: " << why << ")\n";
+      }
+  }
+
+  void
+  Simulator::write_frame(const bool last)
+  {
+    const auto        &row     = history.rows.back();
+    const unsigned int step    = static_cast<unsigned int>(row[0]);
+    const double       factor  = row[1];
+    const auto        &out_dir = scene.output.directory;
+    const bool due = last || (scene.output.frame_interval > 0 && step % scene.output.frame_interval == 0);
+    if (frame_series && due && step != last_frame_step)
+      {
+        // the frames of the time series (over the load factor): PD fields as cell data
+        io::create_directory(out_dir + "/frames");
+        dealii::DataOut<2> out;
+        out.attach_triangulation(tria);
+        std::vector<dealii::Vector<double>> storage;
+        add_particle_fields(out, *model, displacement, storage);
+        out.build_patches();
+        set_vtu_flags(out);
+        char name[32];
+        std::snprintf(name, sizeof(name), "frames/fields_%05u.vtu", step);
+        io::write_atomically(out_dir + "/" + name, [&](std::ostream &o) { out.write_vtu(o); });
+        frames.emplace_back(factor, name);
+        last_frame_step = step;
+        // the series so far, so that it is valid whenever the run ends
+        if (!scene.output.hdf5)
+          io::write_atomically(out_dir + "/fields.pvd",
+                               [&](std::ostream &o) { dealii::DataOutBase::write_pvd_record(o, frames); });
+      }
+
+    // damage maps: the first state at or past each requested load factor, and the last
+    if (!scene.fracture.enabled || !scene.output.plots)
+      return;
+    while (!pending_maps.empty() && factor >= pending_maps.front() * (1 - 1e-12))
+      {
+        write_damage_map("f" + scene::to_text(pending_maps.front()));
+        pending_maps.erase(pending_maps.begin());
+      }
+    if (last)
+      write_damage_map("final");
+  }
+
+  void
+  Simulator::write_damage_map(const std::string &tag) const
+  {
+    const auto &row = history.rows.back();
+    io::Table   table;
+    table.columns     = {"x", "y", "damage"};
+    const auto &x     = model->particles.position;
+    const auto damage = pd::damage(model->family, model->bonds);
+    for (unsigned int i = 0; i < model->particles.size(); ++i)
+      table.rows.push_back({x[2 * i], x[2 * i + 1], damage[i]});
+    const std::string stem = scene.output.directory + "/damage_map_" + tag;
+    table.write_csv(stem + ".csv");
+    std::ostringstream title;
+    title << "damage, load factor " << row[1] << " (" << body->broken_bonds << " bonds broken)";
+    const std::string why = io::plot_map(stem + ".csv", stem + ".png", title.str(), "damage", 1);
+    if (!why.empty())
+      pcout << "  (no damage map: " << why << ")\n";
+  }
+} // namespace pdfe::simulator

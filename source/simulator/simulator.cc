@@ -1,0 +1,449 @@
+// The steps of a run (doc/theory.md §5.3 for the protocol, §13 for its ends).
+#include <pdfe/base/exceptions.h>
+#include <pdfe/base/stop_signal.h>
+#include <pdfe/io/files.h>
+#include <pdfe/mesh/mesh.h>
+#include <pdfe/simulator/simulator.h>
+
+#include <deal.II/base/multithread_info.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <ostream>
+#include <sstream>
+
+namespace pdfe::simulator
+{
+  namespace
+  {
+    double
+    seconds_since(const std::chrono::steady_clock::time_point t)
+    {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+    }
+
+    /// @p text as one line.
+    std::string
+    one_line(const std::string &text)
+    {
+      std::string line;
+      for (const char c : text)
+        line += c == '\n' || c == '\r' ? ' ' : c;
+      return line;
+    }
+
+    /**
+     * Progress inside a load stage, a line every few seconds: the step, the
+     * iterations or solves and the bonds broken in it, the time so far and an
+     * estimate of the time left.
+     */
+    class Progress : public solvers::StageObserver
+    {
+    public:
+      Progress(dealii::ConditionalOStream &out_, const double interval_, const std::string &unit_,
+               std::function<void(double, const std::vector<double> &, unsigned int)> record_)
+        : out(out_)
+        , interval(interval_)
+        , unit(unit_)
+        , record(std::move(record_))
+        , run_start(std::chrono::steady_clock::now())
+      {}
+
+      void
+      begin(const solvers::LoadStage &s, const unsigned int first_stage)
+      {
+        stage       = s;
+        first       = first_stage;
+        stage_start = std::chrono::steady_clock::now();
+        last_line   = stage_start;
+      }
+
+      void
+      progress(const unsigned int iterations, const std::size_t broken, const double factor,
+               const double residual) override
+      {
+        if (residual < 0 && iterations > 0)
+          {
+            out << "    step " << stage.index + 1 << ": the damaged body cannot carry the load it carried "
+                << "at the start of the step; following the cascade with a growing batch" << std::endl;
+            return;
+          }
+        if (seconds_since(last_line) < interval)
+          return;
+        last_line = std::chrono::steady_clock::now();
+        out << "    step " << stage.index + 1 << " of " << stage.count << " (load factor " << std::setprecision(4)
+            << factor << "): " << iterations << " " << unit << ", " << broken << " bonds broken in this step";
+        if (residual >= 0)
+          out << ", residual " << std::setprecision(3) << residual;
+        out << ", " << std::setprecision(3) << seconds_since(run_start) << " s";
+        const unsigned int done = stage.index - first;
+        if (done > 0)
+          out << ", about " << seconds_since(run_start) / done * (stage.count - stage.index) << " s left";
+        out << std::setprecision(6) << std::endl;
+      }
+
+      void
+      intermediate_state(const double factor, const std::vector<double> &u, const unsigned int it) override
+      {
+        record(factor, u, it);
+      }
+
+    private:
+      dealii::ConditionalOStream                                            &out;
+      const double                                                           interval;  ///< [s]
+      const std::string                                                      unit;
+      std::function<void(double, const std::vector<double> &, unsigned int)> record;
+      const std::chrono::steady_clock::time_point                            run_start;
+      std::chrono::steady_clock::time_point                                  stage_start, last_line;
+      solvers::LoadStage                                                     stage;
+      unsigned int                                                           first = 0;
+    };
+  } // namespace
+
+  Simulator::Simulator(const scene::Scene &scene_, const MPI_Comm communicator_, std::ostream &log,
+                       const std::string &restart, const unsigned int stop_after_)
+    : scene(scene_)
+    , communicator(communicator_)
+    , pcout(log, dealii::Utilities::MPI::this_mpi_process(communicator_) == 0)
+    , restart_folder(restart)
+    , stop_after(stop_after_)
+    , start(std::chrono::steady_clock::now())
+    , timer(pcout, dealii::TimerOutput::never, dealii::TimerOutput::wall_times)
+  {}
+
+  int
+  Simulator::run()
+  {
+    const StopSignalGuard stop_guard;
+    pcout << "pdfe: scene '" << scene.name << "'"
+          << (scene.file.empty() ? " (built-in)" : " from " + scene.file)
+          << (restart_folder.empty() ? "" : ", restarted from " + restart_folder) << "\n";
+    // everything that can reject the input comes before the first write
+    make_mesh();
+    if (scene.peridynamics.enabled)
+      setup_peridynamics();
+    if (!restart_folder.empty())
+      read_checkpoint();
+    prepare_output_folder();
+    try
+      {
+        throw_if_stop_requested();
+        if (scene.fe_reference.enabled)
+          solve_fe_reference();
+        if (scene.peridynamics.enabled)
+          run_load_protocol();
+        if (status == Status::done || status == Status::specimen_failed)
+          compare_fields();
+      }
+    catch (const StopRequested &e)
+      {
+        status      = Status::stopped;
+        exit_reason = e.what();
+      }
+    catch (const NumericalFailure &e)
+      {
+        status      = Status::numerical_failure;
+        exit_reason = one_line(e.what());
+      }
+    catch (const std::exception &e)
+      {
+        status      = Status::internal_error;
+        exit_reason = one_line(e.what());
+      }
+    write_results();
+    timer.print_summary();
+    if (status == Status::numerical_failure || status == Status::internal_error)
+      std::cerr << "pdfe: " << (status == Status::internal_error ? "internal error" : "numerical failure") << ": "
+                << exit_reason << std::endl;
+    else if (status == Status::stopped)
+      std::cerr << "pdfe: " << exit_reason << "; the results so far are in " << scene.output.directory << std::endl;
+    pcout << "pdfe: " << enum_name(status) << (exit_reason.empty() ? "" : ": " + exit_reason) << "\n"
+          << "pdfe: results in " << scene.output.directory << "\n";
+    if (scene.fracture.enabled && scene.output.plots && model)
+      pcout << "pdfe: damage map " << scene.output.directory << "/damage_map_final.png\n";
+    switch (status)
+      {
+        case Status::done:
+        case Status::specimen_failed:
+          return 0;
+        case Status::stopped:
+          return 3;
+        default:
+          return 1;
+      }
+  }
+
+  void
+  Simulator::make_mesh()
+  {
+    dealii::TimerOutput::Scope t(timer, "mesh");
+    mesh::build(scene.mesh, tria);
+    double smallest = std::numeric_limits<double>::max(), largest = 0;
+    for (const auto &cell : tria.active_cell_iterators())
+      {
+        smallest = std::min(smallest, cell->measure());
+        largest  = std::max(largest, cell->measure());
+      }
+    pcout << "  mesh: " << tria.n_active_cells() << " cells, areas " << smallest << " .. " << largest
+          << " m^2 (ratio 1:" << std::setprecision(3) << largest / smallest << std::setprecision(6) << ")"
+          << (tria.has_hanging_nodes() ? ", hanging nodes" : "") << "\n";
+    summary.set("scene", scene.name);
+    summary.set("n_cells", tria.n_active_cells());
+  }
+
+  void
+  Simulator::setup_peridynamics()
+  {
+    dealii::TimerOutput::Scope t(timer, "PD set-up");
+    model = std::make_unique<pd::Model>(tria, scene.material, scene.peridynamics, scene.fracture, scene.loads,
+                                        pcout.get_stream());
+    body  = std::make_unique<pd::LoadedBody>(*model, scene.fracture.enabled, scene.loads.pure_traction());
+    solver = solvers::make_solver(*model, scene.solver, scene.loading);
+    postprocessors = postprocess::make_postprocessors({scene, tria, *model});
+    history.columns = {"step", "load_factor", "iterations", "equilibrium"};
+    for (const auto &p : postprocessors)
+      for (const auto &c : p->columns())
+        history.columns.push_back(c);
+    displacement.assign(2 * model->particles.size(), 0.);
+    pending_maps = scene.output.damage_maps;
+    std::sort(pending_maps.begin(), pending_maps.end());
+
+    const auto  &prm  = scene.peridynamics;
+    const double dx_r = model->particles.reference_spacing();
+    summary.set("n_particles", model->particles.size());
+    summary.set("n_bonds", static_cast<unsigned long>(model->family.n_entries() / 2));
+    summary.set("horizon", model->family.horizon);
+    summary.set("horizon_factor", model->family.horizon / dx_r);
+    summary.set("reference_spacing", dx_r);
+    summary.set("micromodulus", pd::name(prm.micromodulus));
+    summary.set("stiffness_correction", pd::name(prm.correction));
+    summary.set("partial_volume", pd::name(prm.partial_volume));
+    summary.set("solver", solver->name());
+    summary.set("load_protocol", scene.loading.protocol);
+  }
+
+  void
+  Simulator::solve_fe_reference()
+  {
+    dealii::TimerOutput::Scope t(timer, "FE reference");
+    fe_solver = std::make_unique<fe::ElasticitySolver>(tria, scene.fe_reference, scene.material, scene.loads);
+    fe_solver->run();
+    const auto &s = fe_solver->statistics();
+    pcout << "  FE reference: Q" << scene.fe_reference.degree << ", " << fe_solver->triangulation().n_active_cells()
+          << " cells, " << s.n_dofs << " DOFs, " << s.cg_iterations << " CG iterations, "
+          << s.setup_seconds + s.assemble_seconds + s.solve_seconds << " s\n";
+    summary.set("fe_dofs", s.n_dofs);
+    summary.set("fe_degree", scene.fe_reference.degree);
+    summary.set("fe_cg_iterations", s.cg_iterations);
+    summary.set("fe_seconds", s.setup_seconds + s.assemble_seconds + s.solve_seconds);
+  }
+
+  void
+  Simulator::run_load_protocol()
+  {
+    dealii::TimerOutput::Scope t(timer, "PD load protocol");
+    const auto stages =
+      solvers::LoadProtocolRegistry::create(scene.loading.protocol, scene.loading)->stages();
+    Progress progress(pcout, scene.output.progress_interval, solver->name() == "adr" ? "ADR iterations" : "linear solves",
+                      [&](const double factor, const std::vector<double> &, const unsigned int it) {
+                        // a ramp's state on its way (the solver relaxes `displacement` in
+                        // place), taken as quasi-static as in the paper's protocol
+                        record_state(factor, totals.iterations + it, true);
+                        write_frame(false);
+                      });
+    frame_series = scene.fracture.enabled || stages.size() > 1;
+    take_snapshot();
+    for (unsigned int k = next_stage; k < stages.size(); ++k)
+      {
+        progress.begin(stages[k], next_stage);
+        const auto r = solver->run_stage(stages[k], *body, displacement, progress);
+        totals.iterations += r.iterations;
+        totals.linear_iterations += r.linear_iterations;
+        totals.setup_seconds += r.setup_seconds;
+        totals.solve_seconds += r.solve_seconds;
+        totals.bond_evaluations += r.bond_evaluations;
+        totals.last = r.last;
+        record_state(r.factor, totals.iterations, r.equilibrium);
+        const auto &row = history.rows.back();
+        pcout << "  step " << k + 1 << " of " << stages.size() << ": load factor " << std::setprecision(4)
+              << r.factor << ", " << r.iterations << (solver->name() == "adr" ? " ADR iterations" : " linear solves");
+        for (std::size_t c = 4; c < row.size(); ++c)
+          if (const auto &name = history.columns[c];
+              name == "broken_bonds" || name == "max_damage" || name == "pieces" || name == "stress")
+            pcout << ", " << name << " " << row[c];
+        pcout << std::setprecision(6) << std::endl;
+        if (r.stopped)
+          throw StopRequested();
+        if (body->specimen_failed)
+          {
+            status      = Status::specimen_failed;
+            exit_reason = body->specimen_failure;
+            return;
+          }
+        if (!r.failure.empty())
+          throw NumericalFailure(r.failure);
+        next_stage = k + 1;
+        write_frame(false);
+        if (scene.output.checkpoint_interval > 0)
+          {
+            take_snapshot();
+            if (next_stage % scene.output.checkpoint_interval == 0 || next_stage == stages.size())
+              write_checkpoint();
+          }
+        if (next_stage == stop_after && next_stage < stages.size())
+          {
+            status      = Status::stopped;
+            exit_reason = "stopped after step " + std::to_string(stop_after) + " of " +
+                          std::to_string(stages.size()) + " (--stop-after)";
+            return;
+          }
+      }
+  }
+
+  void
+  Simulator::record_state(const double factor, const unsigned int iterations, const bool equilibrium)
+  {
+    std::vector<double> row{double(history.rows.size() + 1), factor, double(iterations), double(equilibrium)};
+    const postprocess::State state{*body, displacement, factor};
+    for (const auto &p : postprocessors)
+      for (const double v : p->execute(state))
+        row.push_back(v);
+    history.rows.push_back(row);
+  }
+
+  void
+  Simulator::take_snapshot()
+  {
+    auto &s             = snapshot;
+    s.displacement      = displacement;
+    s.load              = body->load;
+    s.solver_state      = solver->saved_state();
+    s.crack_bonds       = body->crack_bonds;
+    s.broken_bonds      = body->broken_bonds;
+    s.dissipated_energy = body->dissipated_energy;
+    s.fracture_work     = body->fracture_work;
+    s.n_pieces          = body->n_pieces;
+    s.next_stage        = next_stage;
+    s.iterations        = totals.iterations;
+    s.history           = history;
+    s.frames            = frames;
+    s.pending_maps      = pending_maps;
+    s.last_frame_step   = last_frame_step;
+    s.broken_entries.clear();
+    const auto &intact = model->bonds.intact;
+    for (std::size_t b = 0; b < intact.size(); ++b)
+      if (!intact[b])
+        s.broken_entries.push_back(b);
+  }
+
+  void
+  Simulator::compare_fields()
+  {
+    dealii::TimerOutput::Scope t(timer, "field transfer");
+    if (scene.peridynamics.enabled)
+      {
+        vector_averaging      = std::make_unique<coupling::NodeAveraging>(tria, 2);
+        scalar_averaging      = std::make_unique<coupling::NodeAveraging>(tria, 1);
+        pd_nodal_displacement = vector_averaging->average(displacement, model->particles);
+        pd_nodal_damage = scalar_averaging->average(pd::damage(model->family, model->bonds), model->particles);
+      }
+    if (scene.peridynamics.enabled && scene.fe_reference.enabled)
+      {
+        fe_at_particles = coupling::fe_to_particles(fe_solver->mapping(), fe_solver->dof_handler(),
+                                                    fe_solver->solution(), model->particles);
+        // the PD solution of a pure-traction problem has no rigid motion;
+        // give the FE field the same gauge
+        if (scene.loads.pure_traction())
+          {
+            fe_rigid_motion = pd::rigid_motion(model->particles, fe_at_particles);
+            pd::remove_rigid_motion(model->particles, fe_at_particles);
+          }
+        const double error = coupling::relative_l2_difference(model->particles, displacement, fe_at_particles);
+        pcout << "  PD vs FE: relative L2 error of u (rigid motion removed) " << error << "\n";
+        summary.set("error_u_rel_l2", error);
+      }
+
+    const auto &post = scene.postprocessing;
+    if (post.stress_points.empty())
+      return;
+    std::vector<double> fe_ratio, pd_ratio;
+    for (const auto &p : post.stress_points)
+      {
+        if (scene.fe_reference.enabled)
+          fe_ratio.push_back(fe::stress_at_point(fe_solver->mapping(), fe_solver->dof_handler(),
+                                                 fe_solver->solution(), scene.material, p)[1][1] /
+                             post.nominal_stress);
+        if (scene.peridynamics.enabled)
+          pd_ratio.push_back(fe::stress_at_point(vector_averaging->mapping(), vector_averaging->dof_handler(),
+                                                 pd_nodal_displacement, scene.material, p)[1][1] /
+                             post.nominal_stress);
+      }
+    const auto mean = [](const std::vector<double> &v) {
+      double s = 0;
+      for (const double x : v)
+        s += x;
+      return s / v.size();
+    };
+    if (!fe_ratio.empty())
+      {
+        summary.set("stress_concentration_fe", mean(fe_ratio));
+        summary.set("stress_concentration_fe_points", fe_ratio);
+        pcout << "  stress concentration sigma_yy/sigma: FE " << mean(fe_ratio);
+      }
+    if (!pd_ratio.empty())
+      {
+        summary.set("stress_concentration_pd", mean(pd_ratio));
+        summary.set("stress_concentration_pd_points", pd_ratio);
+        pcout << (fe_ratio.empty() ? "  stress concentration sigma_yy/sigma:" : ",") << " PD " << mean(pd_ratio);
+      }
+    pcout << "\n";
+  }
+
+  void
+  Simulator::write_summary()
+  {
+    summary.set("status", enum_name(status));
+    summary.set("exit_reason", exit_reason);
+    if (model)
+      {
+        const auto &r = totals;
+        summary.set("iterations", r.iterations);
+        summary.set("linear_iterations", r.linear_iterations);
+        summary.set("residual", r.last.residual);
+        summary.set("solver_setup_seconds", r.setup_seconds);
+        summary.set("solver_solve_seconds", r.solve_seconds);
+        // a rate of the force kernel: only a solver that evaluates it (ADR) has one
+        if (r.bond_evaluations > 0 && r.solve_seconds > 0)
+          summary.set("bond_evaluations_per_second", r.bond_evaluations / r.solve_seconds);
+        summary.set("load_steps", static_cast<unsigned int>(history.rows.size()));
+        double carried = 0, last_factor = 0;  // the largest load factor in equilibrium
+        for (const auto &row : history.rows)
+          {
+            if (row[3] > 0)
+              carried = std::max(carried, row[1]);
+            last_factor = row[1];
+          }
+        summary.set("final_load_factor", last_factor);
+        summary.set("largest_equilibrium_load_factor", carried);
+        summary.set("specimen_failed", status == Status::specimen_failed);
+        if (status == Status::specimen_failed)
+          summary.set("specimen_failure", exit_reason);
+        if (!history.rows.empty())
+          {
+            const postprocess::State last{*body, displacement, last_factor};
+            for (const auto &p : postprocessors)
+              p->summarize(history, last, summary);
+          }
+      }
+    // converged: the run reached what it was asked for (a failed specimen is a result)
+    summary.set("converged", status == Status::done || status == Status::specimen_failed);
+    if (status == Status::stopped)
+      summary.set("stopped_by", stop_signal_name().empty() ? std::string("--stop-after") : stop_signal_name());
+    if (status == Status::numerical_failure || status == Status::internal_error)
+      summary.set("failure", exit_reason);
+    summary.set("threads", dealii::MultithreadInfo::n_threads());
+    summary.set("wall_seconds", seconds_since(start));
+    io::write_atomically(scene.output.directory + "/summary.json", [&](std::ostream &out) { out << summary.str(); });
+  }
+} // namespace pdfe::simulator
