@@ -10,6 +10,7 @@
 //
 // Exit status: 0 done, 1 numerical failure, 2 bad input, 3 stopped by SIGINT/SIGTERM.
 #include <pdfe/base/exceptions.h>
+#include <pdfe/base/stop_signal.h>
 #include <pdfe/scene/scene.h>
 #include <pdfe/simulator/simulator.h>
 
@@ -24,6 +25,9 @@
 
 namespace
 {
+  /// SIGINT and SIGTERM ask to stop from the program's first line (and again after MPI_Init below)
+  const pdfe::StopSignalGuard early_stop_guard;
+
   struct Arguments
   {
     std::string              scene_file;
@@ -43,7 +47,8 @@ namespace
     CLI::App  app("pdfe: peridynamic fracture on finite-element meshes, with an FE reference.", "pdfe");
     app.add_option("scene", a.scene_file, "the scene file (a deal.II parameter file); none: the built-in B2 scene");
     app.add_option("-s,--set", a.overrides, "override an entry: \"Section/Entry=value\" (repeatable)");
-    app.add_option("-o,--output", a.output_directory, "the output folder (default: named after the scene)");
+    app.add_option("-o,--output", a.output_directory, "the output folder (default: named after the scene)")
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
     app.add_option("--threads", a.threads, "worker threads (default: all cores)")->check(CLI::Range(1u, 4096u));
     app.add_option("--restart", a.restart, "continue the run in FOLDER from its checkpoint.h5")
       ->excludes("scene");
@@ -62,10 +67,12 @@ namespace
         std::cout << app.help();
         std::exit(0);
       }
-    catch (const CLI::ExtrasError &e)
+    catch (const CLI::ExtrasError &)
       {
-        throw pdfe::InputError("command line: unknown option or extra argument: " + std::string(e.what()) +
-                               " (see pdfe --help)");
+        const auto extra = app.remaining().front();
+        throw pdfe::InputError(!extra.empty() && extra[0] == '-' ?
+                                 "command line: unknown option '" + extra + "' (see pdfe --help)" :
+                                 "command line: more than one scene file ('" + a.scene_file + "', '" + extra + "')");
       }
     catch (const CLI::ParseError &e)
       {
@@ -81,6 +88,8 @@ main(int argc, char **argv)
   try
     {
       dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+      // MPI_Init sets handlers of its own: SIGINT and SIGTERM ask to stop again
+      const pdfe::StopSignalGuard stop_guard;
       const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
       try
         {

@@ -18,9 +18,7 @@ namespace pdfe
   StopSignalGuard::StopSignalGuard()
     : old_int(std::signal(SIGINT, on_stop_signal))
     , old_term(std::signal(SIGTERM, on_stop_signal))
-  {
-    received_signal = 0;
-  }
+  {}
 
   StopSignalGuard::~StopSignalGuard()
   {

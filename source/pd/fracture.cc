@@ -91,7 +91,8 @@ namespace pdfe::pd
                       const std::vector<std::uint8_t> &unbreakable,
                       Bonds                           &bonds,
                       std::vector<std::size_t>        &broken_entries,
-                      const std::size_t                max_count)
+                      const std::size_t                max_count,
+                      const Kinematics                 kinematics)
   {
     // The candidates (s > s0, i < j) in parallel, per fixed block of
     // particles; then broken in a fixed order (the largest stretch first,
@@ -111,7 +112,7 @@ namespace pdfe::pd
               if (j < i || !bonds.intact[b] ||
                   (!unbreakable.empty() && (unbreakable[i] || unbreakable[j])))
                 continue;
-              const double s = stretch(particles, family, bonds, u, i, b);
+              const double s = stretch(kinematics, particles, family, bonds, u, i, b);
               if (s > critical_stretch)
                 found[k].emplace_back(s, b);
             }
@@ -158,7 +159,8 @@ namespace pdfe::pd
                         const Bonds                     &bonds,
                         const std::vector<double>       &u,
                         const double                     critical_stretch,
-                        const std::vector<std::uint8_t> &unbreakable)
+                        const std::vector<std::uint8_t> &unbreakable,
+                        const Kinematics                 kinematics)
   {
     // not 0: under compression the largest ratio is negative, and its entry must be valid
     std::pair<double, std::size_t> worst{-std::numeric_limits<double>::infinity(), family.n_entries()};
@@ -169,7 +171,7 @@ namespace pdfe::pd
           if (j < i || !bonds.intact[b] ||
               (!unbreakable.empty() && (unbreakable[i] || unbreakable[j])))
             continue;
-          const double ratio = stretch(particles, family, bonds, u, i, b) / critical_stretch;
+          const double ratio = stretch(kinematics, particles, family, bonds, u, i, b) / critical_stretch;
           if (ratio > worst.first)
             worst = {ratio, b};
         }

@@ -39,17 +39,17 @@ namespace pdfe::pd
   }
 
   std::size_t
-  LoadedBody::break_bonds(const std::vector<double> &u, const std::size_t max_count)
+  LoadedBody::break_bonds(const std::vector<double> &u, const std::size_t max_count, const double energy_scale)
   {
     last_broken.clear();
     if (!breaking)
       return 0;
     auto      &m      = model;
     const auto broken = break_overstretched(m.particles, m.family, m.reverse, u, m.critical_stretch,
-                                            m.unbreakable, m.bonds, last_broken, max_count);
+                                            m.unbreakable, m.bonds, last_broken, max_count, kinematics);
     broken_bonds += broken.n_broken;
     crack_bonds.insert(crack_bonds.end(), broken.carrying.begin(), broken.carrying.end());
-    dissipated_energy += broken.energy;
+    dissipated_energy += energy_scale * broken.energy;
     fracture_work += broken.fracture_work;
     return broken.n_broken;
   }
@@ -120,7 +120,7 @@ namespace pdfe::pd
         {
           const unsigned int j = m.family.neighbours[b];
           const std::size_t  r = m.reverse[b];
-          const double       e = stretch(m.particles, m.family, m.bonds, u, i, b) * m.bonds.length[b];
+          const double       e = stretch(kinematics, m.particles, m.family, m.bonds, u, i, b) * m.bonds.length[b];
           dissipated_energy += pair_energy(m.particles, m.bonds, i, j, b, r, e);
           crack_bonds.push_back(i < j ? b : r);
           break_bond(m.bonds, b);

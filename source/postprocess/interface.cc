@@ -31,3 +31,5 @@ namespace pdfe::postprocess
     return values;
   }
 } // namespace pdfe::postprocess
+
+PDFE_INSTANTIATE_REGISTRY(pdfe::Registry<pdfe::postprocess::Interface, const pdfe::postprocess::Context &>)

@@ -71,6 +71,8 @@ namespace pdfe::simulator
       file.set_attribute("n_entries", static_cast<unsigned int>(model->family.n_entries()));
       file.set_attribute("next_stage", s.next_stage);
       file.set_attribute("iterations", s.iterations);
+      file.set_attribute("linear_iterations", s.linear_iterations);
+      file.set_attribute("bond_evaluations", s.bond_evaluations);
       file.set_attribute("broken_bonds", static_cast<unsigned int>(s.broken_bonds));
       file.set_attribute("dissipated_energy", s.dissipated_energy);
       file.set_attribute("fracture_work", s.fracture_work);
@@ -121,7 +123,9 @@ namespace pdfe::simulator
           throw InputError(path + ": the checkpoint is of another model than " + restart_folder +
                            "/parameters.prm builds (a changed mesh or horizon)");
         next_stage        = file.get_attribute<unsigned int>("next_stage");
-        totals.iterations = file.get_attribute<unsigned int>("iterations");
+        totals.iterations        = file.get_attribute<unsigned int>("iterations");
+        totals.linear_iterations = file.get_attribute<unsigned int>("linear_iterations");
+        totals.bond_evaluations  = file.get_attribute<double>("bond_evaluations");
         last_frame_step   = file.get_attribute<unsigned int>("last_frame_step");
         displacement      = read_vector<double>(file, "displacement");
         body->load        = read_vector<double>(file, "load");

@@ -344,7 +344,7 @@ namespace pdfe::simulator
       }
 
     // damage maps: the first state at or past each requested load factor, and the last
-    if (!scene.fracture.enabled || !scene.output.plots)
+    if (!scene.fracture.enabled)
       return;
     while (!pending_maps.empty() && factor >= pending_maps.front() * (1 - 1e-12))
       {
@@ -367,6 +367,8 @@ namespace pdfe::simulator
       table.rows.push_back({x[2 * i], x[2 * i + 1], damage[i]});
     const std::string stem = scene.output.directory + "/damage_map_" + tag;
     table.write_csv(stem + ".csv");
+    if (!scene.output.plots)
+      return;
     std::ostringstream title;
     title << "damage, load factor " << row[1] << " (" << body->broken_bonds << " bonds broken)";
     const std::string why = io::plot_map(stem + ".csv", stem + ".png", title.str(), "damage", 1);

@@ -63,12 +63,6 @@ namespace pdfe::simulator
       progress(const unsigned int iterations, const std::size_t broken, const double factor,
                const double residual) override
       {
-        if (residual < 0 && iterations > 0)
-          {
-            out << "    step " << stage.index + 1 << ": the damaged body cannot carry the load it carried "
-                << "at the start of the step; following the cascade with a growing batch" << std::endl;
-            return;
-          }
         if (seconds_since(last_line) < interval)
           return;
         last_line = std::chrono::steady_clock::now();
@@ -115,7 +109,6 @@ namespace pdfe::simulator
   int
   Simulator::run()
   {
-    const StopSignalGuard stop_guard;
     pcout << "pdfe: scene '" << scene.name << "'"
           << (scene.file.empty() ? " (built-in)" : " from " + scene.file)
           << (restart_folder.empty() ? "" : ", restarted from " + restart_folder) << "\n";
@@ -160,8 +153,9 @@ namespace pdfe::simulator
       std::cerr << "pdfe: " << exit_reason << "; the results so far are in " << scene.output.directory << std::endl;
     pcout << "pdfe: " << enum_name(status) << (exit_reason.empty() ? "" : ": " + exit_reason) << "\n"
           << "pdfe: results in " << scene.output.directory << "\n";
-    if (scene.fracture.enabled && scene.output.plots && model)
-      pcout << "pdfe: damage map " << scene.output.directory << "/damage_map_final.png\n";
+    if (scene.fracture.enabled && model)
+      pcout << "pdfe: damage map " << scene.output.directory << "/damage_map_final." << (scene.output.plots ? "png" : "csv")
+            << "\n";
     switch (status)
       {
         case Status::done:
@@ -254,9 +248,10 @@ namespace pdfe::simulator
                       });
     frame_series = scene.fracture.enabled || stages.size() > 1;
     take_snapshot();
-    for (unsigned int k = next_stage; k < stages.size(); ++k)
+    const unsigned int first = next_stage;  // after a restart, the first stage of this run
+    for (unsigned int k = first; k < stages.size(); ++k)
       {
-        progress.begin(stages[k], next_stage);
+        progress.begin(stages[k], first);
         const auto r = solver->run_stage(stages[k], *body, displacement, progress);
         totals.iterations += r.iterations;
         totals.linear_iterations += r.linear_iterations;
@@ -326,6 +321,8 @@ namespace pdfe::simulator
     s.n_pieces          = body->n_pieces;
     s.next_stage        = next_stage;
     s.iterations        = totals.iterations;
+    s.linear_iterations = totals.linear_iterations;
+    s.bond_evaluations  = totals.bond_evaluations;
     s.history           = history;
     s.frames            = frames;
     s.pending_maps      = pending_maps;

@@ -451,7 +451,8 @@ namespace pdfe::solvers
             std::ostringstream message;
             message << "implicit: " << p.size << " particle" << (p.size > 1 ? "s" : "")
                     << " (the first: " << particle_text(particles, p.first) << ") "
-                    << (p.size > 1 ? "are" : "is") << (p.supported ? " held only partly" : " detached from the body")
+                    << (p.size > 1 ? "are" : "is")
+                    << (p.supported ? " held only partly" : free_body ? " detached from the body" : " detached from the supports")
                     << " and loaded along a free rigid motion, so no equilibrium exists";
             throw NumericalFailure(message.str());
           }
@@ -706,14 +707,18 @@ namespace pdfe::solvers
   {
     StageResult        r;
     const auto        &m      = body.model;
+    // the linear model's stretch decides (a rotation of a piece stretches no bond)
+    body.kinematics = pd::Kinematics::linearized;
     const double       factor = stage.factor;
     const std::size_t  n_dofs = 2 * particles.size();
     const FixedDofs    fixed{m.constraints.dofs(), body.held_values(factor)};
-    const bool         load_control = std::any_of(body.load.begin(), body.load.end(), [](const double b) { return b != 0; });
+    // under load control with nothing held away from 0, the solution is
+    // linear in the load factor: a state at another load is a scaled one
+    const bool scalable = std::any_of(body.load.begin(), body.load.end(), [](const double b) { return b != 0; }) &&
+                          std::all_of(fixed.values.begin(), fixed.values.end(), [](const double v) { return v == 0; });
     std::size_t        batch = loading.bonds_per_solve, broken_in_stage = 0;
     double             start_capacity = -1;  // the capacity at the stage's first solve
     unsigned int       releases = 0;
-    bool               cascade  = false;
     r.factor = factor;
     for (unsigned int resolve = 0;; ++resolve)
       {
@@ -777,21 +782,26 @@ namespace pdfe::solvers
         bool load_changed = false;
         if (!body.check_pieces(factor, load_changed))
           return r;
-        if (load_control && batch > 0)
+        if (scalable && batch > 0)
           {
             // the damaged body's capacity: s / s0 scales with the load
             const double ratio    = pd::largest_stretch_ratio(particles, family, bonds, u, m.critical_stretch,
-                                                              m.unbreakable).first;
+                                                              m.unbreakable, pd::Kinematics::linearized)
+                                   .first;
             const double capacity = ratio > 0 ? factor / ratio : std::numeric_limits<double>::infinity();
             if (start_capacity < 0)
               start_capacity = capacity;
-            if (!cascade && capacity < std::min(start_capacity, factor) * (1 - 1e-9) && resolve >= 10)
+            if (capacity < std::min(start_capacity, factor) * (1 - 1e-9) && resolve >= 10)
               {
-                cascade = true;
-                observer.progress(r.iterations, broken_in_stage, factor, -1);
+                std::ostringstream message;
+                message << "unstable crack growth under load control at load factor " << factor
+                        << ": after " << resolve + 1 << " re-solves the damaged body can carry only load factor "
+                        << capacity << " (s0 over its largest stretch), less than at the start of the step ("
+                        << start_capacity << "): the specimen has failed";
+                body.specimen_failure = message.str();
+                body.specimen_failed  = true;
+                return r;
               }
-            if (cascade)
-              batch *= 2;
           }
         if (resolve + 1 >= loading.max_resolves)
           {

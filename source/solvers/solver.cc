@@ -8,3 +8,6 @@ namespace pdfe::solvers
     return SolverRegistry::create(parameters.method, model, parameters, loading);
   }
 } // namespace pdfe::solvers
+
+PDFE_INSTANTIATE_REGISTRY(pdfe::Registry<pdfe::solvers::QuasiStaticSolver, const pdfe::pd::Model &,
+                                         const pdfe::solvers::Parameters &, const pdfe::solvers::Loading &>)

@@ -106,24 +106,26 @@ set(b2 ${PROJECT_SOURCE_DIR}/benchmarks/b2_plate_hole_brittle)
 set(hard ${PROJECT_SOURCE_DIR}/benchmarks/hard_cases)
 
 # B2 coarse (868 cells, m = 3, 20 load steps): two cracks from the hole along
-# y = 0 to both side edges, then the plate separates. Bounds: every damaged
-# particle of a straight crack on y = 0 lies within the horizon delta = 3.66 mm
-# of it, so its mean |y| (the indicator (26), over D > 0) is about delta / 2 and
-# below delta unless the crack leaves the line (measured 2.16 mm); the tips
-# reach both edges (|x| > 20 mm of the 25 mm half width) and stay within the
-# horizon of y = 0 (measured: ADR 0.6 mm, implicit 1.9 mm, the second row of
-# particles; a crack that left the line would put its tip farther).
-foreach(method adr implicit)
-  add_test(NAME cli.b2_coarse_crack_on_y0_${method}
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_b2_${method}
-      "converged==true;specimen_failed==true;crack_deviation<0.00366;crack_x_min<-0.02;crack_x_max>0.02;crack_tip_y<0.00366;crack_tip_y>-0.00366;broken_bonds>100"
-      "fields.pvd load_steps.csv crack_path.csv damage_map_final.csv summary.json"
-      $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Solver/Method=${method}"
-      --output ${work}/out_b2_${method})
-endforeach()
-# (implicit: sequentially linear analysis, 10 bonds per solve, the cholesky
-# or CG + AMG; it ends when the cracked body becomes a mechanism under the
-# load: measured at the same load factor as ADR, 0.6, Delta_c 2.14 mm.)
+# y = 0, then the plate separates. Bounds: every damaged particle of a straight
+# crack on y = 0 lies within the horizon delta = 3.66 mm of it, so its mean |y|
+# (the indicator (26), over D > 0) is about delta / 2 and below delta unless
+# the crack leaves the line (measured 2.2 mm); the tip stays within the
+# horizon of y = 0 (a crack that left the line would put its tip farther).
+# ADR follows the cracks to both edges (|x| > 20 mm of the 25 mm half width;
+# measured: the specimen fails at 0.6, last equilibrium 0.55). The implicit
+# solver's sequentially linear analysis stops at the unstable growth under
+# load control (doc/theory.md §12) at the same load: last equilibrium 0.55,
+# its cracks from the hole edge (|x| = 5 mm) outwards on both sides.
+add_test(NAME cli.b2_coarse_crack_on_y0_adr
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_b2_adr
+    "converged==true;specimen_failed==true;crack_deviation<0.00366;crack_x_min<-0.02;crack_x_max>0.02;crack_tip_y<0.00366;crack_tip_y>-0.00366;broken_bonds>100;largest_equilibrium_load_factor>0.54;largest_equilibrium_load_factor<0.56"
+    "fields.pvd load_steps.csv crack_path.csv damage_map_final.csv summary.json"
+    $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Solver/Method=adr" --output ${work}/out_b2_adr)
+add_test(NAME cli.b2_coarse_crack_on_y0_implicit
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_b2_implicit
+    "converged==true;specimen_failed==true;crack_deviation<0.00366;crack_x_min<-0.0055;crack_x_max>0.0055;crack_tip_y<0.00366;crack_tip_y>-0.00366;broken_bonds>20;largest_equilibrium_load_factor>0.54;largest_equilibrium_load_factor<0.56"
+    "fields.pvd load_steps.csv crack_path.csv damage_map_final.csv summary.json"
+    $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Solver/Method=implicit" --output ${work}/out_b2_implicit)
 
 # A clean stop on SIGTERM: exit status 3, a valid summary, the frames so far
 add_test(NAME cli.sigterm_leaves_summary_and_frames
@@ -158,25 +160,26 @@ set(check_end ${CMAKE_CURRENT_SOURCE_DIR}/check_end.sh)
 # two processes racing on the same files
 find_program(MPIRUN_EXECUTABLE NAMES mpirun mpiexec)
 if(MPIRUN_EXECUTABLE)
+  # (mpirun adds its own lines about the exit status: pdfe's are counted)
   add_test(NAME cli.bad_input.mpirun_np_2
-    COMMAND ${expect} 2 "mpirun -np 2: this pdfe runs on one MPI process" ${work}/out_mpirun
-      ${MPIRUN_EXECUTABLE} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:pdfe> ${small}
-      --output ${work}/out_mpirun)
+    COMMAND sh -c "rm -rf ${work}/out_mpirun; ${MPIRUN_EXECUTABLE} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:pdfe> ${small} --output ${work}/out_mpirun > /dev/null 2> ${work}/out_mpirun.err; s=$?; grep pdfe: ${work}/out_mpirun.err; test $s -eq 2 && test $(grep -c pdfe: ${work}/out_mpirun.err) -eq 1 && grep -q 'pdfe: error: mpirun -np 2: this pdfe runs on one MPI process' ${work}/out_mpirun.err && test ! -e ${work}/out_mpirun")
 endif()
 
 # a pre-crack that cuts a pure-traction body in two is refused at set-up
 pdfe_bad_input(precrack_cuts_free_body "Fracture/Pre-cracks: the pre-cracks cut the body into 2 pieces"
-  ${small} --set "Fracture/Enabled=true" --set "Fracture/Pre-cracks=-0.001, 0.005; 0.011, 0.005")
+  ${small} --set "Fracture/Enabled=true" --set "Fracture/Pre-cracks=-0.001, 0.005\; 0.011, 0.005")
 
 # SIGTERM in every phase: set-up, FE reference, the elastic solve (B1 coarse
 # with its FE reference), and a fracture protocol (B2 coarse): exit 3 and the
-# complete set of outputs, status "stopped"
+# complete set of outputs, status "stopped". (The first delay leaves the
+# process the ~0.2 s it needs to load its libraries: before its first line
+# runs a signal ends any program.)
 add_test(NAME cli.sigterm_in_any_phase_elastic
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_in_any_phase.sh ${work}/out_stop_elastic 0 "0.3,0.8,1.5,2.5"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_in_any_phase.sh ${work}/out_stop_elastic 0 "0.6,1.2,2,3"
     $<TARGET_FILE:pdfe> ${b1}/b1_locally_refined.prm --set "Mesh/Global refinements=3"
     --set "Output/Plots=false" --output ${work}/out_stop_elastic)
 add_test(NAME cli.sigterm_in_any_phase_fracture
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_in_any_phase.sh ${work}/out_stop_fracture 1 "0.3,1,2"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_in_any_phase.sh ${work}/out_stop_fracture 1 "0.6,1.5,2.5"
     $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Solver/Method=implicit" --output ${work}/out_stop_fracture)
 
 # a numerical failure inside a fracture protocol (ADR out of iterations)
@@ -202,3 +205,52 @@ foreach(method adr implicit)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches.sh ${work}/restart_${method} 7
       $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Solver/Method=${method}" --set "Output/Checkpoint every=2")
 endforeach()
+
+# Robustness cases a new user tries (tests/data/robustness/README.md): an
+# unstructured L-panel on rollers whose loaded leg breaks off (held in y by
+# the roller, free and pulled in x: the specimen has failed), the same panel
+# under displacement control, an edge-notched plate (SENT) under traction and
+# under displacement, a loaded corner that comes loose; with ADR and with the
+# implicit solver (both linear solvers). Each must end cleanly with the
+# complete set of outputs. Bounds: the fracture work of the bonds that broke
+# (their energy at s0) is G0 x the crack area for a quasi-static crack; the
+# leg's crack runs 50 mm (G0 L t = 5.5 mJ), the SENT ligament is 30 mm
+# (3.3 mJ), and a sound run stays well within 3x of that (before the fixes
+# the implicit solver "dissipated" 84 J on the L-panel and 48 kJ on the SENT
+# plate, and ADR diverged); the load steps stay far from a runaway (the
+# implicit solver made 872 solves in one step before).
+set(robust ${PROJECT_SOURCE_DIR}/tests/data/robustness)
+# pdfe_robustness(CASE STATUS ADR_CHECKS IMPLICIT_CHECKS): ADR, and the
+# implicit solver with both linear solvers
+function(pdfe_robustness case status adr_checks implicit_checks)
+  foreach(solver adr direct cg-amg)
+    if(solver STREQUAL "adr")
+      set(args --set "Solver/Method=adr")
+      set(checks ${adr_checks})
+    else()
+      set(args --set "Solver/Method=implicit" --set "Solver/Linear solver=${solver}")
+      set(checks ${implicit_checks})
+    endif()
+    set(out ${work}/out_robust_${case}_${solver})
+    add_test(NAME cli.robustness.${case}_${solver}
+      COMMAND sh -c "\"$0\" \"$@\" > ${out}.log 2>&1; s=$?; tail -3 ${out}.log; test $s -eq 0 && ${check_end} ${out} ${status} 1 && cmake -DSUMMARY=${out}/summary.json \"-DCHECKS=${checks}\" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.cmake"
+        $<TARGET_FILE:pdfe> ${robust}/${case}.prm ${args} --output ${out})
+  endforeach()
+endfunction()
+# ADR follows each crack to the end: its fracture work is G0 x the crack area
+# within a factor 3; the implicit solver stops at the unstable growth under
+# load control at the same last equilibrium (measured: L-panel 0.45 both,
+# SENT 0.7 both), with the crack so far.
+pdfe_robustness(l_panel_roller specimen_failed
+  "fracture_work<0.0165;fracture_work>0.0018;largest_equilibrium_load_factor>0.4;largest_equilibrium_load_factor<0.5"
+  "fracture_work<0.0165;largest_equilibrium_load_factor>0.4;largest_equilibrium_load_factor<0.5;iterations<500")
+pdfe_robustness(l_panel_clamped_disp done "fracture_work<0.0165;fracture_work>0.0018"
+  "fracture_work<0.0165;fracture_work>0.0018;iterations<500")
+pdfe_robustness(sent_traction specimen_failed
+  "fracture_work<0.01;fracture_work>0.0011;largest_equilibrium_load_factor>0.65;largest_equilibrium_load_factor<0.75"
+  "fracture_work<0.01;largest_equilibrium_load_factor>0.65;largest_equilibrium_load_factor<0.75;iterations<500")
+pdfe_robustness(sent_displacement done "fracture_work<0.01;fracture_work>0.0011"
+  "fracture_work<0.01;fracture_work>0.0011;iterations<500")
+pdfe_robustness(piece_comes_loose specimen_failed "pieces>0" "pieces>0")
+pdfe_bad_input(robustness_precrack_cuts_free_body "Fracture/Pre-cracks: the pre-cracks cut the body into 2 pieces"
+  ${robust}/precrack_cuts_free_body.prm)

@@ -77,6 +77,19 @@ namespace
     return body;
   }
 
+  /// Whether bond (i, j) = family entry @p b carries force (the count of broken bonds counts only those).
+  bool
+  carries_force(const Body &body, const std::size_t b)
+  {
+    const unsigned int i = std::upper_bound(body.family.offsets.begin(), body.family.offsets.end(), b) -
+                           body.family.offsets.begin() - 1;
+    const unsigned int j = body.family.neighbours[b];
+    for (std::size_t r = body.family.offsets[j]; r < body.family.offsets[j + 1]; ++r)
+      if (body.family.neighbours[r] == i)
+        return body.bonds.stiffness[b] > 0 || body.bonds.stiffness[r] > 0;
+    return body.bonds.stiffness[b] > 0;
+  }
+
   /// The stretch of bond (i, j) under the displacement u, from scratch.
   double
   stretch_of(const Body &body, const std::vector<double> &u, const unsigned int i, const unsigned int j)
@@ -225,7 +238,7 @@ TEST(Fracture, BondBreaksExactlyAtCriticalStretchAndNeverHeals)
   const double eps = (1 + 1e-9) * s0;
   pd::Bonds    bonds = base.bonds;
   std::set<std::size_t> expected_entries;
-  std::size_t           expected_pairs = 0, along_x = 0;
+  std::size_t           expected_pairs = 0, along_x = 0, expected_carrying = 0;
   for (unsigned int i = 0; i < base.size(); ++i)
     for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
       {
@@ -237,6 +250,7 @@ TEST(Fracture, BondBreaksExactlyAtCriticalStretchAndNeverHeals)
           {
             expected_entries.insert(b);
             expected_pairs += i < j;
+            expected_carrying += i < j && carries_force(base, b);
           }
         along_x += (i < j && std::abs(base.y(j) - base.y(i)) < 1e-9 * base.h);
       }
@@ -247,7 +261,10 @@ TEST(Fracture, BondBreaksExactlyAtCriticalStretchAndNeverHeals)
 
   const auto first = pd::break_overstretched(base.particles, family, reverse, stretched(eps), s0, no_mask,
                                              bonds, broken);
-  EXPECT_EQ(first.n_broken, expected_pairs);
+  // every over-stretched pair breaks; only the force-carrying ones count
+  ASSERT_LT(expected_carrying, expected_pairs);
+  EXPECT_EQ(first.n_broken, expected_carrying);
+  EXPECT_EQ(first.carrying.size(), expected_carrying);
   EXPECT_EQ(broken.size(), 2 * expected_pairs);
   EXPECT_EQ(std::set<std::size_t>(broken.begin(), broken.end()), expected_entries);
   for (unsigned int i = 0; i < base.size(); ++i)
@@ -332,7 +349,7 @@ TEST(Fracture, BreakingEnergyIsTheStrainEnergyOfTheBrokenPairs)
         asymmetric |= std::abs(base.particles.volume[i] * kij - base.particles.volume[j] * kji) >
                       1e-3 * base.particles.volume[i] * kij;
         expected_energy += (base.particles.volume[i] * kij + base.particles.volume[j] * kji) * e * e / 4;
-        ++expected_pairs;
+        expected_pairs += kij > 0 || kji > 0;
       }
   ASSERT_GT(expected_pairs, 10u);
   ASSERT_LT(expected_pairs, family.n_entries() / 2);
@@ -511,7 +528,7 @@ TEST(Fracture, UnbreakableParticlesKeepTheirBonds)
   pd::Bonds                bonds = base.bonds;
   std::vector<std::size_t> broken;
   const auto breakage = pd::break_overstretched(base.particles, family, reverse, u, s0, unbreakable, bonds, broken);
-  std::size_t expected_pairs = 0, protected_overstretched = 0;
+  std::size_t expected_pairs = 0, expected_all = 0, protected_overstretched = 0;
   for (unsigned int i = 0; i < base.size(); ++i)
     for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
       {
@@ -521,13 +538,14 @@ TEST(Fracture, UnbreakableParticlesKeepTheirBonds)
         ASSERT_GT(std::abs(s - s0), 1e-9 * s0);
         if (guard)
           {
-            protected_overstretched += s > s0 && i < j;
+            protected_overstretched += s > s0 && i < j && carries_force(base, b);
             EXPECT_EQ(bonds.intact[b], 1) << "bond " << i << " - " << j;
             EXPECT_EQ(bonds.stiffness[b], base.bonds.stiffness[b]) << "bond " << i << " - " << j;
           }
         else
           {
-            expected_pairs += s > s0 && i < j;
+            expected_pairs += s > s0 && i < j && carries_force(base, b);
+            expected_all += s > s0 && i < j;
             EXPECT_EQ(bonds.intact[b], s > s0 ? 0 : 1) << "bond " << i << " - " << j;
           }
       }
@@ -535,7 +553,7 @@ TEST(Fracture, UnbreakableParticlesKeepTheirBonds)
   ASSERT_GT(protected_overstretched, 10u);
   ASSERT_GT(expected_pairs, 10u);
   EXPECT_EQ(breakage.n_broken, expected_pairs);
-  EXPECT_EQ(broken.size(), 2 * expected_pairs);
+  EXPECT_EQ(broken.size(), 2 * expected_all);
 
   // without the mask, the protected bonds break as well
   pd::Bonds unmasked = base.bonds;

@@ -93,14 +93,28 @@ namespace pdfe
     }
 
   private:
+    /// The entries; not inline, so that a registry the library instantiates is the library's.
     static std::vector<Entry> &
-    storage()
-    {
-      static std::vector<Entry> e;  // constructed on first use: safe from any static initialiser
-      return e;
-    }
+    storage();
   };
+
+  template <typename Interface, typename... Arguments>
+  std::vector<typename Registry<Interface, Arguments...>::Entry> &
+  Registry<Interface, Arguments...>::storage()
+  {
+    static std::vector<Entry> e;  // constructed on first use: safe from any static initialiser
+    return e;
+  }
 } // namespace pdfe
+
+/**
+ * Declares that the library instantiates the registry type given (with
+ * PDFE_INSTANTIATE_REGISTRY in one .cc): one registry in every program that
+ * links pdfe, which loads the library and with it the models it registers.
+ */
+#define PDFE_DECLARE_REGISTRY(...) extern template class __VA_ARGS__;
+/// Instantiates the registry type given (see PDFE_DECLARE_REGISTRY), at global scope.
+#define PDFE_INSTANTIATE_REGISTRY(...) template class __VA_ARGS__;
 
 #define PDFE_REGISTRY_CONCAT_(a, b) a##b
 #define PDFE_REGISTRY_CONCAT(a, b) PDFE_REGISTRY_CONCAT_(a, b)

@@ -49,6 +49,42 @@ namespace pdfe::pd
   }
 
   /**
+   * The linearised bond stretch e . (u_j - u_i) / |xi|, e = xi / |xi|, of
+   * entry @p b = (i, j): the stretch of the small-displacement model, which
+   * a rotation does not change (doc/theory.md §12).
+   */
+  inline double
+  linearized_stretch(const Particles           &particles,
+                     const Family              &family,
+                     const Bonds               &bonds,
+                     const std::vector<double> &u,
+                     const unsigned int         i,
+                     const std::size_t          b)
+  {
+    const unsigned int j = family.neighbours[b];
+    const auto        &x = particles.position;
+    const double       l = bonds.length[b];
+    return ((x[2 * j] - x[2 * i]) * (u[2 * j] - u[2 * i]) + (x[2 * j + 1] - x[2 * i + 1]) * (u[2 * j + 1] - u[2 * i + 1])) /
+           (l * l);
+  }
+
+  /// Which stretch decides breaking: the bond's (6), or the linearised one of the implicit solver.
+  enum class Kinematics
+  {
+    nonlinear,
+    linearized
+  };
+
+  /// The stretch of entry @p b = (i, j) under @p kinematics.
+  inline double
+  stretch(const Kinematics kinematics, const Particles &particles, const Family &family, const Bonds &bonds,
+          const std::vector<double> &u, const unsigned int i, const std::size_t b)
+  {
+    return kinematics == Kinematics::linearized ? linearized_stretch(particles, family, bonds, u, i, b) :
+                                                  stretch(particles, family, bonds, u, i, b);
+  }
+
+  /**
    * True when the force-carrying bonds of particle @p i (entries with
    * weight[b] > 0) all lie along one line: after fracture a mechanism of the
    * linear stiffness across that line. False for a particle without such bonds.
@@ -116,7 +152,7 @@ namespace pdfe::pd
    * (V_i k_ij + V_j k_ji) (|y| - |xi|)^2 / 4.
    * @p broken_entries receives the family entries broken (both directions).
    * With @p max_count > 0 only the @p max_count most stretched of them break
-   * (sequentially linear analysis). The same bonds break for any number of
+   * (sequentially linear analysis, with the linearised stretch of @p kinematics). The same bonds break for any number of
    * threads.
    */
   Breakage
@@ -128,7 +164,8 @@ namespace pdfe::pd
                       const std::vector<std::uint8_t> &unbreakable,
                       Bonds                           &bonds,
                       std::vector<std::size_t>        &broken_entries,
-                      std::size_t                      max_count = 0);
+                      std::size_t                      max_count  = 0,
+                      Kinematics                       kinematics = Kinematics::nonlinear);
 
   /**
    * The largest s / s0 over the intact breakable bonds, and the entry where
@@ -142,5 +179,6 @@ namespace pdfe::pd
                         const Bonds                     &bonds,
                         const std::vector<double>       &u,
                         double                           critical_stretch,
-                        const std::vector<std::uint8_t> &unbreakable);
+                        const std::vector<std::uint8_t> &unbreakable,
+                        Kinematics                       kinematics = Kinematics::nonlinear);
 } // namespace pdfe::pd

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <pdfe/pd/fracture.h>
 #include <pdfe/pd/model.h>
 #include <pdfe/pd/pieces.h>
 
@@ -29,6 +30,8 @@ namespace pdfe::pd
     Model     &model;
     const bool breaking;
     const bool free_body;
+    /// the stretch that decides breaking: the implicit solver's is the linearised one
+    Kinematics kinematics = Kinematics::nonlinear;
 
     std::vector<double>       load;  ///< body force density at load factor 1 [N/m^3], 2 per particle
     std::vector<std::uint8_t> held;  ///< per degree of freedom: prescribed
@@ -49,10 +52,12 @@ namespace pdfe::pd
     /**
      * Breaks the bonds above the critical stretch under @p u (all, or the
      * @p max_count most stretched); returns how many force-carrying pairs.
+     * Their energy at breaking is counted times @p energy_scale (the
+     * sequentially linear analysis breaks past the peak at a scaled load).
      * Nothing without `breaking`.
      */
     std::size_t
-    break_bonds(const std::vector<double> &u, std::size_t max_count = 0);
+    break_bonds(const std::vector<double> &u, std::size_t max_count = 0, double energy_scale = 1);
 
     /**
      * After bonds broke: the pieces of the body. A piece that its supports

@@ -81,3 +81,5 @@ namespace pdfe::postprocess
   std::vector<double>
   column(const io::Table &history, const std::string &name);
 } // namespace pdfe::postprocess
+
+PDFE_DECLARE_REGISTRY(pdfe::Registry<pdfe::postprocess::Interface, const pdfe::postprocess::Context &>)

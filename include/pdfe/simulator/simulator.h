@@ -40,7 +40,7 @@ namespace pdfe::simulator
    * between PD and FE. Only what the scene asks for is built. Every input
    * check happens before the first file is written, and every end of a run
    * (done, specimen failed, numerical failure, internal error, a stop
-   * request in any phase) writes the same complete set: summary.json with
+   * request in any phase, with a StopSignalGuard alive) writes the same complete set: summary.json with
    * its status, the load history so far, the fields and fields.pvd listing
    * every frame, the final damage map and parameters.prm.
    */
@@ -125,7 +125,8 @@ namespace pdfe::simulator
       std::vector<std::size_t> broken_entries, crack_bonds;
       std::size_t              broken_bonds = 0;
       double                   dissipated_energy = 0, fracture_work = 0;
-      unsigned int             n_pieces = 1, next_stage = 0, iterations = 0;
+      unsigned int             n_pieces = 1, next_stage = 0, iterations = 0, linear_iterations = 0;
+      double                   bond_evaluations = 0;
       io::Table                history;
       std::vector<std::pair<double, std::string>> frames;
       std::vector<double>      pending_maps;

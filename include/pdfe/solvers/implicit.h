@@ -88,11 +88,11 @@ namespace pdfe::solvers
      * Loading/Bonds per solve most over-stretched bonds, re-solve, until no
      * bond is above s0. A particle that hangs as a mechanism is released; a
      * loaded piece that is free to move ends the test (specimen failed).
-     * Under load control, once the damaged body cannot carry the load of the
-     * stage's start (its capacity, the load factor times s0 over the largest
-     * stretch, stays below it) the cascade is unstable: the batch doubles at
-     * every re-solve until the body separates or holds again, and a
-     * separation is the specimen's failure at the last equilibrium.
+     * Under load control, once the damaged body cannot carry what it carried
+     * when the step began (its capacity, the load factor times s0 over the
+     * largest linearised stretch, falls below that of the step's first
+     * re-solve, after 10 re-solves) the crack grows unstably: the specimen
+     * has failed, at the last equilibrium.
      */
     StageResult
     run_stage(const LoadStage &stage, pd::LoadedBody &body, std::vector<double> &u,

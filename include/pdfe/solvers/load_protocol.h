@@ -43,3 +43,5 @@ namespace pdfe::solvers
 
   using LoadProtocolRegistry = Registry<LoadProtocol, const Loading &>;
 } // namespace pdfe::solvers
+
+PDFE_DECLARE_REGISTRY(pdfe::Registry<pdfe::solvers::LoadProtocol, const pdfe::solvers::Loading &>)

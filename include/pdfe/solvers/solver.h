@@ -57,7 +57,7 @@ namespace pdfe::solvers
     /**
      * Called after every iteration or linear solve (the observer decides
      * when to print): iterations of the stage so far, bonds broken in it,
-     * the load factor, the residual of the last iteration (< 0: none).
+     * the load factor, the relative residual of the last iteration or solve.
      */
     virtual void
     progress(unsigned int iterations, std::size_t broken, double factor, double residual) = 0;
@@ -148,3 +148,6 @@ namespace pdfe::solvers
   std::unique_ptr<QuasiStaticSolver>
   make_solver(const pd::Model &model, const Parameters &parameters, const Loading &loading = Loading());
 } // namespace pdfe::solvers
+
+PDFE_DECLARE_REGISTRY(pdfe::Registry<pdfe::solvers::QuasiStaticSolver, const pdfe::pd::Model &,
+                                     const pdfe::solvers::Parameters &, const pdfe::solvers::Loading &>)

@@ -28,3 +28,5 @@ namespace pdfe::solvers
 
 PDFE_REGISTER(pdfe::solvers::LoadProtocolRegistry, pdfe::solvers::Once, "once",
               "the final load at once (ADR breaks bonds every iteration; implicit: break and re-solve at that load)")
+
+PDFE_INSTANTIATE_REGISTRY(pdfe::Registry<pdfe::solvers::LoadProtocol, const pdfe::solvers::Loading &>)
