@@ -55,10 +55,14 @@ file(GLOB_RECURSE PDFE_SOURCES CONFIGURE_DEPENDS
 list(REMOVE_ITEM PDFE_SOURCES ${CMAKE_SOURCE_DIR}/source/main.cc)
 # shared: the models that register themselves (base/registry.h) are all kept
 add_library(pdfe_core SHARED ${PDFE_SOURCES})
+# no pdfe_core_EXPORTS macro: a precompiled header is reused only under the same macros
+set_target_properties(pdfe_core PROPERTIES DEFINE_SYMBOL "")
 target_include_directories(pdfe_core PUBLIC
   ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/coupling/include)
 target_link_libraries(pdfe_core PUBLIC pdfe_dependencies)
-target_compile_options(pdfe_core PUBLIC ${PDFE_WARNINGS}
+# -fPIC for every consumer too: they reuse pdfe_core's precompiled header, which
+# GCC rejects in a (default) -fPIE compilation
+target_compile_options(pdfe_core PUBLIC ${PDFE_WARNINGS} -fPIC
   -fopenmp-simd -fno-math-errno $<$<CONFIG:Release>:-O3> $<$<BOOL:${PDFE_NATIVE}>:-march=native>)
 target_compile_definitions(pdfe_core PUBLIC
   PDFE_GNUPLOT="${GNUPLOT_EXECUTABLE}"
