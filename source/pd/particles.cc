@@ -1,10 +1,14 @@
 #include <pdfe/base/parallel.h>
 #include <pdfe/pd/particles.h>
 
+#include <deal.II/base/utilities.h>
+
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
-#include <cmath>
+#include <numeric>
 
 namespace pdfe::pd
 {
@@ -55,35 +59,27 @@ namespace pdfe::pd
           low[d]  = std::min(low[d], points[2 * i + d]);
           high[d] = std::max(high[d], points[2 * i + d]);
         }
-    const double side = std::max({high[0] - low[0], high[1] - low[1], 1e-300});
-    constexpr std::uint32_t cells = 1u << 16;  // a 65536 x 65536 grid
-    std::vector<std::pair<std::uint64_t, unsigned int>> keys(n);
+    // deal.II's curve on a square 2^16 x 2^16 grid over the bounding box: the
+    // order of pdfe's former hand-written curve, particle for particle. Not
+    // deal.II's floating-point overload: it scales each axis to its own extent,
+    // which loses locality on elongated domains (an 8:1 strip, 80,000
+    // particles, m = 3: 17.2 instead of 14.2 cache lines of positions per
+    // family, median |i - j| 40 instead of 13; equal on square domains), and
+    // its other order breaks other ones of the bonds that reach the critical
+    // stretch at once (cli.b2_coarse_crack_on_y0_implicit and
+    // cli.dissipated_energy_of_a_straight_crack then fail).
+    constexpr int           bits  = 16;
+    constexpr std::uint32_t cells = 1u << bits;
+    const double            side  = std::max({high[0] - low[0], high[1] - low[1], 1e-300});
+    std::vector<std::array<std::uint64_t, 2>> grid(n);
     for (std::size_t i = 0; i < n; ++i)
-      {
-        std::uint32_t x = std::min<std::uint32_t>(cells - 1, (points[2 * i] - low[0]) / side * cells);
-        std::uint32_t y = std::min<std::uint32_t>(cells - 1, (points[2 * i + 1] - low[1]) / side * cells);
-        // the classic xy -> distance along the curve (Hilbert 1891; "xy2d")
-        std::uint64_t d = 0;
-        for (std::uint32_t s = cells / 2; s > 0; s /= 2)
-          {
-            const std::uint32_t rx = (x & s) > 0, ry = (y & s) > 0;
-            d += static_cast<std::uint64_t>(s) * s * ((3 * rx) ^ ry);
-            if (ry == 0)
-              {
-                if (rx == 1)
-                  {
-                    x = cells - 1 - x;
-                    y = cells - 1 - y;
-                  }
-                std::swap(x, y);
-              }
-          }
-        keys[i] = {d, static_cast<unsigned int>(i)};
-      }
-    std::sort(keys.begin(), keys.end());
+      for (unsigned int d = 0; d < 2; ++d)
+        grid[i][d] = std::min<std::uint32_t>(cells - 1, (points[2 * i + d] - low[d]) / side * cells);
+    const auto index = dealii::Utilities::inverse_Hilbert_space_filling_curve<2>(grid, bits);
     std::vector<unsigned int> order(n);
-    for (std::size_t k = 0; k < n; ++k)
-      order[k] = keys[k].second;
+    std::iota(order.begin(), order.end(), 0u);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](const unsigned int a, const unsigned int b) { return index[a] < index[b]; });
     return order;
   }
 
