@@ -2,6 +2,10 @@
 #include <pdfe/base/parallel.h>
 #include <pdfe/pd/stiffness_correction.h>
 
+// 5x5 matrices gain nothing from SIMD, and Eigen's AVX-512 code trips GCC 12's
+// false -Wmaybe-uninitialized (GCC bug 105593) under -march=native
+#define EIGEN_DONT_VECTORIZE
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <array>
@@ -53,72 +57,24 @@ namespace pdfe::pd
       return factor;
     }
 
-    using Matrix5 = std::array<std::array<double, 5>, 5>;
-    using Vector5 = std::array<double, 5>;
+    using Matrix5 = Eigen::Matrix<double, 5, 5>;
+    using Vector5 = Eigen::Matrix<double, 5, 1>;
 
     /**
      * The minimum-norm least-squares solution of the symmetric positive
-     * semi-definite system A x = b: cyclic Jacobi eigen-decomposition, then
+     * semi-definite system A x = b: the eigen-decomposition of A, with the
      * eigenvalues below 1e-10 of the largest treated as zero.
      */
     Vector5
-    pseudo_inverse_solve(Matrix5 a, const Vector5 &b)
+    pseudo_inverse_solve(const Matrix5 &a, const Vector5 &b)
     {
-      Matrix5 v{};
-      for (unsigned int p = 0; p < 5; ++p)
-        v[p][p] = 1;
-      for (unsigned int sweep = 0; sweep < 50; ++sweep)
-        {
-          double off = 0, diagonal = 0;
-          for (unsigned int p = 0; p < 5; ++p)
-            {
-              diagonal += a[p][p] * a[p][p];
-              for (unsigned int q = p + 1; q < 5; ++q)
-                off += a[p][q] * a[p][q];
-            }
-          if (off <= 1e-30 * diagonal)
-            break;
-          for (unsigned int p = 0; p < 5; ++p)
-            for (unsigned int q = p + 1; q < 5; ++q)
-              {
-                if (a[p][q] == 0)
-                  continue;
-                const double theta = (a[q][q] - a[p][p]) / (2 * a[p][q]);
-                const double t = (theta >= 0 ? 1. : -1.) / (std::abs(theta) + std::sqrt(theta * theta + 1));
-                const double c = 1 / std::sqrt(t * t + 1), s = t * c;
-                for (unsigned int k = 0; k < 5; ++k)
-                  {
-                    const double akp = a[k][p], akq = a[k][q];
-                    a[k][p] = c * akp - s * akq;
-                    a[k][q] = s * akp + c * akq;
-                  }
-                for (unsigned int k = 0; k < 5; ++k)
-                  {
-                    const double apk = a[p][k], aqk = a[q][k];
-                    a[p][k] = c * apk - s * aqk;
-                    a[q][k] = s * apk + c * aqk;
-                  }
-                for (unsigned int k = 0; k < 5; ++k)
-                  {
-                    const double vkp = v[k][p], vkq = v[k][q];
-                    v[k][p] = c * vkp - s * vkq;
-                    v[k][q] = s * vkp + c * vkq;
-                  }
-              }
-        }
-      double largest = 0;
-      for (unsigned int p = 0; p < 5; ++p)
-        largest = std::max(largest, std::abs(a[p][p]));
-      Vector5 x{};
-      for (unsigned int p = 0; p < 5; ++p)
-        if (a[p][p] > 1e-10 * largest)
-          {
-            double projection = 0;
-            for (unsigned int k = 0; k < 5; ++k)
-              projection += v[k][p] * b[k];
-            for (unsigned int k = 0; k < 5; ++k)
-              x[k] += v[k][p] * projection / a[p][p];
-          }
+      const Eigen::SelfAdjointEigenSolver<Matrix5> eigen(a);
+      const Vector5 &lambda  = eigen.eigenvalues();
+      const double   largest = lambda.cwiseAbs().maxCoeff();
+      Vector5        x       = Vector5::Zero();
+      for (int p = 0; p < 5; ++p)
+        if (lambda[p] > 1e-10 * largest)
+          x += eigen.eigenvectors().col(p) * (eigen.eigenvectors().col(p).dot(b) / lambda[p]);
       return x;
     }
 
@@ -149,7 +105,7 @@ namespace pdfe::pd
       parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
         for (std::size_t i = begin; i < end; ++i)
           {
-            Matrix5 gram{};
+            Matrix5 gram = Matrix5::Zero();
             for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
               {
                 const unsigned int j = family.neighbours[b];
@@ -158,19 +114,19 @@ namespace pdfe::pd
                 const double w = bonds.stiffness[b] * l * l;
                 for (unsigned int p = 0; p < 5; ++p)
                   for (unsigned int q = 0; q < 5; ++q)
-                    gram[p][q] += w * h[p] * h[q];
+                    gram(p, q) += w * h[p] * h[q];
               }
             auto &a = coefficients[i];
             a.fill(0.);
-            if (!(gram[0][0] > 0))
+            if (!(gram(0, 0) > 0))
               {
                 a[0] = 1;  // no force-carrying bond: nothing to correct
                 continue;
               }
-            const double scalar = target / gram[0][0];
+            const double scalar = target / gram(0, 0);
             // least squares, so that a family that cannot resolve the
             // harmonics (four bonds at right angles) gets what it can
-            const Vector5 fit = pseudo_inverse_solve(gram, {target, 0, 0, 0, 0});
+            const Vector5 fit = pseudo_inverse_solve(gram, Vector5(target, 0, 0, 0, 0));
             // the softest and stiffest bond of the fit; blend toward the
             // scalar factor where they leave [floor, cap] x scalar
             double softest = scalar, stiffest = scalar;
