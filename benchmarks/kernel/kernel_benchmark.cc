@@ -129,7 +129,7 @@ main(int argc, char **argv)
           const auto       start = Clock::now();
           const pd::Family family = pd::build_family(particles, delta);
           const double     family_seconds = seconds_since(start);
-          const pd::Micromodulus c(pd::MicromodulusKind::huang, 30e9, 1e-3, delta);
+          const pd::Micromodulus c("huang", 30e9, 1e-3, delta);
           const pd::Bonds  bonds = pd::make_bonds(particles, family, c, pd::PartialVolume::paper);
           const double     entries = static_cast<double>(family.n_entries());
           // what the force kernel reads per family entry: neighbour, length, stiffness

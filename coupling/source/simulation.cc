@@ -108,8 +108,8 @@ namespace pdfe::coupling
     summary.set("horizon", model->family.horizon);
     summary.set("horizon_factor", model->family.horizon / dx_r);
     summary.set("reference_spacing", dx_r);
-    summary.set("micromodulus", pd::name(prm.micromodulus));
-    summary.set("stiffness_correction", pd::name(prm.correction));
+    summary.set("micromodulus", prm.micromodulus);
+    summary.set("stiffness_correction", prm.correction);
     summary.set("partial_volume", pd::name(prm.partial_volume));
   }
 

@@ -88,8 +88,8 @@ namespace pdfe::pd
 
     correction = apply_stiffness_correction(parameters.correction, particles, family,
                                                            material.youngs_modulus, bonds);
-    if (parameters.correction != StiffnessCorrection::none)
-      log << "  stiffness correction '" << name(parameters.correction) << "': bond factors "
+    if (correction.applied)
+      log << "  stiffness correction '" << parameters.correction << "': bond factors "
           << correction.min_factor << " .. " << correction.max_factor
           << (correction.n_limited > 0 ? ", limited at " + std::to_string(correction.n_limited) + " particles" : "")
           << "\n";

@@ -14,18 +14,16 @@ namespace pdfe::pd
                       "largest cell area (paper: 2..5).");
     prm.declare_entry("Horizon", "0", Patterns::Anything(),
                       "Absolute horizon delta [m]; 0 = use the horizon factor.");
-    prm.declare_entry("Micromodulus", "huang", Patterns::Selection(micromodulus_names()),
-                      "huang: c0 (1 - (xi/delta)^2)^2 (paper (8)); constant: "
-                      "9 E / (pi t delta^3).");
+    prm.declare_entry("Micromodulus", "huang", Patterns::Selection(MicromodulusRegistry::names()),
+                      "The bond micromodulus c(|xi|): " + MicromodulusRegistry::descriptions() + ".");
     prm.declare_entry("Partial volume", "paper", Patterns::Selection(partial_volume_names()),
                       "paper: beta_ij V_j as in (14); symmetric: (beta_ij + beta_ji)/2 V_j "
                       "(momentum-conserving on irregular meshes).");
     prm.declare_entry("Stiffness correction", "none",
-                      Patterns::Selection(stiffness_correction_names()),
+                      Patterns::Selection(StiffnessCorrectionRegistry::names()),
                       "Scale the bonds so that particles have the continuum energy under "
-                      "uniform strain (beyond the paper): none; energy = Madenci & Oterkus, "
-                      "exact under eps_xx and eps_yy; tensor = per particle, the whole "
-                      "elastic tensor (also nu = 1/3 on structured meshes).");
+                      "uniform strain (beyond the paper): " +
+                        StiffnessCorrectionRegistry::descriptions() + ".");
     prm.leave_subsection();
   }
 
@@ -37,9 +35,9 @@ namespace pdfe::pd
     horizon_factor = entries.get_double_above("Horizon factor", 0);
     horizon        = entries.get_double_above("Horizon", 0, true);
     horizon_origin = entries.where(horizon > 0 ? "Horizon" : "Horizon factor");
-    micromodulus   = micromodulus_kind(entries.get("Micromodulus"));
+    micromodulus   = entries.get("Micromodulus");
     partial_volume = partial_volume_kind(entries.get("Partial volume"));
-    correction     = stiffness_correction_kind(entries.get("Stiffness correction"));
+    correction     = entries.get("Stiffness correction");
     entries.leave_subsection();
   }
 } // namespace pdfe::pd

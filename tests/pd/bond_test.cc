@@ -29,7 +29,7 @@ TEST(Bond, TwoParticleForceMatchesHandFormula)
   const double       delta = 0.008, E = 70e9;
   const pd::Family   family = pd::build_family(p, delta);
   ASSERT_EQ(family.n_entries(), 2u);
-  const pd::Micromodulus c(pd::MicromodulusKind::huang, E, p.thickness, delta);
+  const pd::Micromodulus c("huang", E, p.thickness, delta);
   const pd::Bonds        bonds = pd::make_bonds(p, family, c, pd::PartialVolume::paper);
 
   const double u[4]  = {1e-6, -2e-6, 4e-6, 3e-6};
@@ -63,7 +63,7 @@ TEST(Bond, ReferenceStateIsForceFree)
   const pd::Particles    p     = pd::make_particles(tria, 1e-3);
   const double           delta = 4 * p.reference_spacing();
   const pd::Family       family = pd::build_family(p, delta);
-  const pd::Micromodulus c(pd::MicromodulusKind::huang, 30e9, 1e-3, delta);
+  const pd::Micromodulus c("huang", 30e9, 1e-3, delta);
   const pd::Bonds        bonds = pd::make_bonds(p, family, c, pd::PartialVolume::paper);
   std::vector<double>    f(2 * p.size());
   pd::ForceKernel(family, bonds).compute(p.position, std::vector<double>(2 * p.size(), 0.), f);
@@ -114,15 +114,15 @@ namespace
 TEST(Bond, CriticalStretchClosedFormsMatchIntegral)
 {
   const double E = 30e9, t = 2e-3, delta = 1.5e-3, G0 = 110;
-  for (const auto kind : {pd::MicromodulusKind::huang, pd::MicromodulusKind::constant})
+  for (const auto &kernel : pd::MicromodulusRegistry::entries())
     {
-      const pd::Micromodulus c(kind, E, t, delta);
+      const pd::Micromodulus c(kernel.name, E, t, delta);
       const double           s0 = c.critical_stretch(G0);
       EXPECT_NEAR(integrated_fracture_energy(c, delta, s0, t), G0, 1e-6 * G0)
-        << pd::micromodulus_names() << " kind " << static_cast<int>(kind);
+        << kernel.name;
     }
   // the paper's rounded constant gives a 1.3 % larger s0 for the Huang kernel
-  const pd::Micromodulus huang(pd::MicromodulusKind::huang, E, t, delta);
+  const pd::Micromodulus huang("huang", E, t, delta);
   EXPECT_NEAR(huang.critical_stretch(G0, true) / huang.critical_stretch(G0),
               std::sqrt((105. / 64) / (8. / 5)), 1e-12);
   EXPECT_NEAR(huang.critical_stretch(G0, true) / huang.critical_stretch(G0), 1.0127, 1e-4);
@@ -133,11 +133,11 @@ namespace
   /// W_PD / W_continuum of the centre particle of a uniform grid under the
   /// uniform strain (exx, eyy, exy).
   double
-  energy_ratio(const double                  m,
-               const pd::StiffnessCorrection correction,
-               const double                  exx,
-               const double                  eyy,
-               const double                  exy = 0)
+  energy_ratio(const double       m,
+               const std::string &correction,
+               const double       exx,
+               const double       eyy,
+               const double       exy = 0)
   {
     const double             h = 1e-3, E = 30e9, t = 1e-3, nu = 1. / 3.;
     dealii::Triangulation<2> tria;
@@ -145,7 +145,7 @@ namespace
     const pd::Particles p      = pd::make_particles(tria, t);
     const double        delta  = m * p.reference_spacing();
     const pd::Family    family = pd::build_family(p, delta);
-    const pd::Micromodulus c(pd::MicromodulusKind::huang, E, t, delta);
+    const pd::Micromodulus c("huang", E, t, delta);
     pd::Bonds bonds = pd::make_bonds(p, family, c, pd::PartialVolume::paper);
     pd::apply_stiffness_correction(correction, p, family, E, bonds);
     std::vector<double> u(2 * p.size());
@@ -169,7 +169,7 @@ TEST(Bond, DiscreteBulkStiffnessMatchesSpecTable)
     {2, 0.16}, {3, 0.90}, {4, 0.90}, {5, 0.99}, {8, 0.99}};
   for (const auto &[m, expected] : table)
     {
-      const double ratio = energy_ratio(m, pd::StiffnessCorrection::none, 1e-6, 1e-6);
+      const double ratio = energy_ratio(m, "none", 1e-6, 1e-6);
       std::cout << "m = " << m << ": W_PD/W = " << ratio << std::endl;
       EXPECT_NEAR(ratio, expected, 0.005) << "m = " << m;
     }
@@ -177,7 +177,7 @@ TEST(Bond, DiscreteBulkStiffnessMatchesSpecTable)
 
 TEST(Bond, EnergyCorrectionGivesContinuumEnergy)
 {
-  const auto energy = pd::StiffnessCorrection::energy;
+  const std::string energy = "energy";
   for (const double m : {2., 3., 5.})
     {
       // exact under the calibration strains, on an interior particle, up to
@@ -193,7 +193,7 @@ TEST(Bond, EnergyCorrectionGivesContinuumEnergy)
 
 TEST(Bond, TensorCorrectionGivesContinuumEnergyUnderAnyStrain)
 {
-  const auto tensor = pd::StiffnessCorrection::tensor;
+  const std::string tensor = "tensor";
   // small strains: the fit is on the linearised energy
   const double e = 1e-7;
   for (const double m : {3., 4., 5.})

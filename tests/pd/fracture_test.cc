@@ -71,7 +71,7 @@ namespace
     body.particles         = pd::make_particles(tria, thickness);
     const double delta     = m * body.particles.reference_spacing();
     body.family            = pd::build_family(body.particles, delta);
-    const pd::Micromodulus c(pd::MicromodulusKind::huang, E, thickness, delta);
+    const pd::Micromodulus c("huang", E, thickness, delta);
     body.bonds = pd::make_bonds(body.particles, body.family, c, pd::PartialVolume::paper);
     body.s0    = c.critical_stretch(G0);
     return body;
@@ -622,11 +622,11 @@ TEST(Fracture, LargestStretchRatioIsTheWorstIntactBreakableBond)
 TEST(Fracture, CriticalStretchScalesWithFractureEnergyAndHorizon)
 {
   // (10)-(12): G0 = g E delta s0^2 for a kernel-dependent g
-  for (const auto kind : {pd::MicromodulusKind::huang, pd::MicromodulusKind::constant})
+  for (const auto &kernel : pd::MicromodulusRegistry::entries())
     {
       const double           delta = 1.5e-3;
-      const pd::Micromodulus c(kind, E, thickness, delta), c2(kind, E, 2 * thickness, 4 * delta),
-        stiff(kind, 9 * E, thickness, delta);
+      const pd::Micromodulus c(kernel.name, E, thickness, delta),
+        c2(kernel.name, E, 2 * thickness, 4 * delta), stiff(kernel.name, 9 * E, thickness, delta);
       const double s0 = c.critical_stretch(G0);
       ASSERT_GT(s0, 0);
       EXPECT_NEAR(c.critical_stretch(4 * G0), 2 * s0, 1e-14 * s0);

@@ -33,11 +33,11 @@ namespace
       particles    = pd::make_particles(tria, t);
       const double delta = 3 * particles.reference_spacing();
       family       = pd::build_family(particles, delta);
-      const pd::Micromodulus c(pd::MicromodulusKind::huang, E, t, delta);
+      const pd::Micromodulus c("huang", E, t, delta);
       c0    = c.peak();
       bonds = pd::make_bonds(particles, family, c, pd::PartialVolume::paper);
       if (corrected)
-        pd::apply_stiffness_correction(pd::StiffnessCorrection::energy, particles, family, E, bonds);
+        pd::apply_stiffness_correction("energy", particles, family, E, bonds);
       std::vector<scene::TractionLoad> tractions(2);
       tractions[0].boundary      = mesh::BoundarySelector::parse("x=max", "test");
       tractions[1].boundary      = mesh::BoundarySelector::parse("x=min", "test");

@@ -40,14 +40,14 @@ namespace
     void
     build(const double                            m,
           const pd::PartialVolume                 partial_volume,
-          const pd::StiffnessCorrection           correction,
+          const std::string                      &correction,
           const std::vector<scene::TractionLoad> &tractions,
           const double                            youngs_modulus = E)
     {
       particles          = pd::make_particles(tria, t);
       const double delta = m * particles.reference_spacing();
       family             = pd::build_family(particles, delta);
-      const pd::Micromodulus c(pd::MicromodulusKind::huang, youngs_modulus, t, delta);
+      const pd::Micromodulus c("huang", youngs_modulus, t, delta);
       c0    = c.peak();
       bonds = pd::make_bonds(particles, family, c, partial_volume);
       pd::apply_stiffness_correction(correction, particles, family, youngs_modulus, bonds);
@@ -143,7 +143,7 @@ TEST(Implicit, StiffnessIsSymmetricForPaperPartialVolumes)
   Model model;
   distorted_refined_plate(model.tria);
   ASSERT_TRUE(model.tria.has_hanging_nodes());
-  model.build(3, pd::PartialVolume::paper, pd::StiffnessCorrection::none, {});
+  model.build(3, pd::PartialVolume::paper, "none", {});
   const solvers::ImplicitSolver solver(model.particles, model.family, model.bonds, {});
 
   // the paper's bonds are not symmetric here: V_i k_ij != V_j k_ji
@@ -218,7 +218,7 @@ namespace
     Bar()
     {
       test::uniform_grid(tria, 50, 10, h);
-      build(3, pd::PartialVolume::paper, pd::StiffnessCorrection::energy,
+      build(3, pd::PartialVolume::paper, "energy",
             normal_tractions({"x=max", "x=min"}, sigma));
     }
   };
@@ -275,7 +275,7 @@ TEST(Implicit, PureTractionPlateHasNoRigidMotionAndBothSolversAgree)
   // paper partial volumes: no supports
   Model model;
   distorted_refined_plate(model.tria);
-  model.build(3, pd::PartialVolume::paper, pd::StiffnessCorrection::tensor,
+  model.build(3, pd::PartialVolume::paper, "tensor",
               normal_tractions({"x=max", "x=min"}, 1e6));
   std::vector<double> u_cg, u_lu;
   const auto cg = model.solve_implicit(solvers::LinearSolver::cg_amg, {}, true, u_cg);
@@ -313,7 +313,7 @@ TEST(Implicit, AgreesWithAdrOnCoarseB1)
   Model model;
   mesh::build(scene.mesh, model.tria);
   ASSERT_EQ(model.tria.n_active_cells(), 868u);
-  model.build(3, pd::PartialVolume::symmetric, pd::StiffnessCorrection::tensor, scene.loads.tractions,
+  model.build(3, pd::PartialVolume::symmetric, "tensor", scene.loads.tractions,
               scene.material.youngs_modulus);
 
   std::vector<double> u_implicit, u_adr(2 * model.particles.size(), 0.);

@@ -1,50 +1,61 @@
 #pragma once
 
+#include <pdfe/base/registry.h>
+
+#include <memory>
 #include <string>
 
 namespace pdfe::pd
 {
-  /// The bond micromodulus c(|xi|) (SPEC §2).
-  enum class MicromodulusKind
+  /**
+   * A bond micromodulus kernel (SPEC §2): c(|xi|) = c0 shape(|xi| / delta),
+   * with the two constants that fix it for given E, t and delta. Every
+   * kernel's c0 gives the continuum plane-stress energy E/(1-nu) eps^2 with
+   * nu = 1/3 under isotropic strain. Each kernel is one file under
+   * source/pd/micromodulus/ that registers itself in MicromodulusRegistry; it
+   * is evaluated while the bonds are set up, never in the force kernel.
+   */
+  class MicromodulusKernel
   {
-    huang,    ///< c0 (1 - (xi/delta)^2)^2, c0 = 315 E / (8 pi t delta^3) (8)
-    constant  ///< c = 9 E / (pi t delta^3) (Madenci & Oterkus, Ha & Bobaru)
+  public:
+    virtual ~MicromodulusKernel() = default;
+
+    /// c(xi) / c0 at r = |xi| / delta, at most 1; r may exceed 1, since the
+    /// partial volume (14) reaches delta + R_j.
+    virtual double
+    shape(double r) const = 0;
+
+    /// c0 / (E / (t delta^3)).
+    virtual double
+    c0_coefficient() const = 0;
+
+    /**
+     * G0 / (E delta s0^2), the fracture energy (10)-(12) in plane stress of
+     * the critical stretch s0. @p paper_rounding asks for the paper's rounded
+     * constant where the kernel has one.
+     */
+    virtual double
+    g0_coefficient(bool paper_rounding) const = 0;
   };
 
-  /// "huang|constant", for Patterns::Selection.
-  std::string
-  micromodulus_names();
+  /// The micromodulus kernels by name (Peridynamics/Micromodulus).
+  using MicromodulusRegistry = Registry<MicromodulusKernel>;
 
-  /// The kind named @p name (one of micromodulus_names()).
-  MicromodulusKind
-  micromodulus_kind(const std::string &name);
-
-  /// The name of @p kind.
-  std::string
-  name(MicromodulusKind kind);
-
-  /**
-   * c(|xi|) of one kind for given E, t and horizon, and its critical stretch.
-   * Both kernels give the continuum plane-stress energy E/(1-nu) eps^2 with
-   * nu = 1/3 under isotropic strain.
-   */
+  /// c(|xi|) of one kernel for given E, t and horizon, and its critical stretch.
   class Micromodulus
   {
   public:
-    Micromodulus(MicromodulusKind kind,
-                 double           youngs_modulus,
-                 double           thickness,
-                 double           horizon);
+    /// @p kernel: a name in MicromodulusRegistry
+    Micromodulus(const std::string &kernel,
+                 double             youngs_modulus,
+                 double             thickness,
+                 double             horizon);
 
-    /// c(|xi|) [N/m^6]; the constant kernel is not cut at delta: the partial
-    /// volume (14) cuts it at delta + R_j.
+    /// c(|xi|) [N/m^6].
     double
     operator()(const double xi) const
     {
-      if (kind == MicromodulusKind::constant)
-        return c0;
-      const double r = xi / horizon;
-      return r < 1 ? c0 * (1 - r * r) * (1 - r * r) : 0.;
+      return c0 * kernel->shape(xi / horizon);
     }
 
     /// c0, the largest value of c.
@@ -54,19 +65,15 @@ namespace pdfe::pd
       return c0;
     }
 
-    /**
-     * s0 from the fracture energy G0 (10)-(12), plane stress, for this kernel:
-     * Huang G0 = 105 E delta s0^2 / (64 pi), constant G0 = 9 E delta s0^2 / (4 pi).
-     * With @p paper_rounding the Huang kernel uses the paper's
-     * G0 = 8 E delta s0^2 / (5 pi) instead (1.3 % larger s0).
-     */
+    /// s0 from the fracture energy G0 (10)-(12), plane stress; @p paper_rounding:
+    /// the paper's rounded constant where the kernel has one (huang).
     double
     critical_stretch(double fracture_energy, bool paper_rounding = false) const;
 
   private:
-    MicromodulusKind kind;
-    double           youngs_modulus;
-    double           horizon;
-    double           c0;
+    std::shared_ptr<const MicromodulusKernel> kernel;
+    double                                    youngs_modulus;
+    double                                    horizon;
+    double                                    c0;
   };
 } // namespace pdfe::pd

@@ -13,9 +13,9 @@ namespace pdfe::pd
     bool             enabled        = true;
     double           horizon_factor = 3;  ///< m in delta = m dx_r
     double           horizon        = 0;  ///< absolute delta [m]; 0 = from the factor
-    MicromodulusKind micromodulus   = MicromodulusKind::huang;
+    std::string      micromodulus   = "huang";  ///< a name in MicromodulusRegistry
     PartialVolume    partial_volume = PartialVolume::paper;
-    StiffnessCorrection correction  = StiffnessCorrection::none;
+    std::string      correction     = "none";   ///< a name in StiffnessCorrectionRegistry
     std::string      horizon_origin;      ///< where the horizon came from, for messages
 
     /// delta for reference spacing @p dx_r.
