@@ -110,7 +110,7 @@ namespace pdfe::coupling
     summary.set("reference_spacing", dx_r);
     summary.set("micromodulus", prm.micromodulus);
     summary.set("stiffness_correction", prm.correction);
-    summary.set("partial_volume", pd::name(prm.partial_volume));
+    summary.set("partial_volume", enum_name(prm.partial_volume));
   }
 
   void

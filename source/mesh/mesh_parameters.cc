@@ -13,11 +13,6 @@ namespace pdfe::mesh
   {
     using Source = Parameters::Source;
 
-    const std::array<std::pair<const char *, Source>, 3> source_table = {
-      {{"plate with hole", Source::plate_with_hole},
-       {"rectangle", Source::rectangle},
-       {"file", Source::file}}};
-
     /// The plate with hole's default refinement: the B1 mesh schemes.
     constexpr unsigned int plate_refinements = 4;
 
@@ -145,22 +140,13 @@ namespace pdfe::mesh
     }
   } // namespace
 
-  std::string
-  source_names()
-  {
-    std::string names;
-    for (const auto &s : source_table)
-      names += (names.empty() ? "" : "|") + std::string(s.first);
-    return names;
-  }
-
   void
   Parameters::declare_parameters(dealii::ParameterHandler &prm)
   {
     using dealii::Patterns::Anything;
     using dealii::Patterns::Selection;
     prm.enter_subsection("Mesh");
-    prm.declare_entry("Source", "plate with hole", Selection(source_names()),
+    prm.declare_entry("Source", "plate with hole", Selection(enum_names<Source>()),
                       "Where the quadrilateral mesh comes from: deal.II's plate with a "
                       "central hole, a rectangle, or a mesh file.");
     prm.declare_entry("File", "", Anything(),
@@ -234,12 +220,7 @@ namespace pdfe::mesh
   Parameters::parse_parameters(scene::Entries &entries, const std::string &scene_folder)
   {
     entries.enter_subsection("Mesh");
-    const std::string source_name = entries.get("Source");
-    const auto        it          = std::find_if(source_table.begin(), source_table.end(),
-                                                 [&](const auto &s) { return source_name == s.first; });
-    if (it == source_table.end())
-      entries.fail("Source", "must be one of " + source_names());
-    source = it->second;
+    source = enum_value<Source>(entries.get("Source"));
 
     parse_file(*this, entries, scene_folder);
     circular_boundaries.clear();

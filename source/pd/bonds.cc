@@ -6,29 +6,6 @@
 
 namespace pdfe::pd
 {
-  std::string
-  partial_volume_names()
-  {
-    return "paper|symmetric";
-  }
-
-  std::string
-  name(const PartialVolume kind)
-  {
-    return kind == PartialVolume::paper ? "paper" : "symmetric";
-  }
-
-  PartialVolume
-  partial_volume_kind(const std::string &name)
-  {
-    if (name == "paper")
-      return PartialVolume::paper;
-    if (name == "symmetric")
-      return PartialVolume::symmetric;
-    throw InputError("unknown partial volume '" + name + "' (known: " +
-                     partial_volume_names() + ")");
-  }
-
   Bonds
   make_bonds(const Particles     &particles,
              const Family        &family,

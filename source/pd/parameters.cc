@@ -16,7 +16,7 @@ namespace pdfe::pd
                       "Absolute horizon delta [m]; 0 = use the horizon factor.");
     prm.declare_entry("Micromodulus", "huang", Patterns::Selection(MicromodulusRegistry::names()),
                       "The bond micromodulus c(|xi|): " + MicromodulusRegistry::descriptions() + ".");
-    prm.declare_entry("Partial volume", "paper", Patterns::Selection(partial_volume_names()),
+    prm.declare_entry("Partial volume", "paper", Patterns::Selection(enum_names<PartialVolume>()),
                       "paper: beta_ij V_j as in (14); symmetric: (beta_ij + beta_ji)/2 V_j "
                       "(momentum-conserving on irregular meshes).");
     prm.declare_entry("Stiffness correction", "none",
@@ -36,7 +36,7 @@ namespace pdfe::pd
     horizon        = entries.get_double_above("Horizon", 0, true);
     horizon_origin = entries.where(horizon > 0 ? "Horizon" : "Horizon factor");
     micromodulus   = entries.get("Micromodulus");
-    partial_volume = partial_volume_kind(entries.get("Partial volume"));
+    partial_volume = enum_value<PartialVolume>(entries.get("Partial volume"));
     correction     = entries.get("Stiffness correction");
     entries.leave_subsection();
   }

@@ -124,6 +124,6 @@ TEST(MeshParameters, RangeErrorsNameEntryValueAndLine)
 
 TEST(MeshParameters, SourceAndFormatNamesFeedTheSelections)
 {
-  EXPECT_EQ(mesh::source_names(), "plate with hole|rectangle|file");
+  EXPECT_EQ(enum_names<mesh::Parameters::Source>(), "plate with hole|rectangle|file");
   EXPECT_EQ(mesh::file_format_names(), "auto|msh|abaqus|ucd|vtk");
 }

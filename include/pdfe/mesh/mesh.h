@@ -1,5 +1,6 @@
 #pragma once
 
+#include <pdfe/base/enum_names.h>
 #include <pdfe/scene/entries.h>
 
 #include <deal.II/grid/tria.h>
@@ -83,10 +84,6 @@ namespace pdfe::mesh
   void
   build(const Parameters &parameters, dealii::Triangulation<2> &tria);
 
-  /// Names of the mesh sources, for Patterns::Selection.
-  std::string
-  source_names();
-
   /// Names of the mesh file formats ("auto|msh|abaqus|ucd|vtk"), for Patterns::Selection.
   std::string
   file_format_names();
@@ -117,3 +114,8 @@ namespace pdfe::mesh
   double
   min_vertex_jacobian(const dealii::Triangulation<2>::cell_iterator &cell);
 } // namespace pdfe::mesh
+
+PDFE_ENUM_NAMES(pdfe::mesh::Parameters::Source,
+                {pdfe::mesh::Parameters::Source::plate_with_hole, "plate with hole"},
+                {pdfe::mesh::Parameters::Source::rectangle, "rectangle"},
+                {pdfe::mesh::Parameters::Source::file, "file"})

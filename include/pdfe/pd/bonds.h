@@ -1,5 +1,6 @@
 #pragma once
 
+#include <pdfe/base/enum_names.h>
 #include <pdfe/pd/family.h>
 #include <pdfe/pd/micromodulus.h>
 #include <pdfe/pd/particles.h>
@@ -16,14 +17,6 @@ namespace pdfe::pd
     paper,     ///< beta_ij V_j as in (14): not momentum-conserving where R_i != R_j
     symmetric  ///< (beta_ij + beta_ji) / 2 V_j: a symmetric stiffness
   };
-
-  /// "paper|symmetric", for Patterns::Selection.
-  std::string
-  partial_volume_names();
-  PartialVolume
-  partial_volume_kind(const std::string &name);
-  std::string
-  name(PartialVolume kind);
 
   /**
    * The partial-volume factor beta of (14), on the reference length |xi|:
@@ -103,3 +96,7 @@ namespace pdfe::pd
   std::vector<unsigned int>
   particles_without_bonds(const Family &family, const Bonds &bonds);
 } // namespace pdfe::pd
+
+PDFE_ENUM_NAMES(pdfe::pd::PartialVolume,
+                {pdfe::pd::PartialVolume::paper, "paper"},
+                {pdfe::pd::PartialVolume::symmetric, "symmetric"})
