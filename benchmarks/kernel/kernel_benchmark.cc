@@ -25,12 +25,13 @@
 
 #include <tbb/task_arena.h>
 
+#include <CLI/CLI.hpp>
+
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -55,17 +56,6 @@ namespace
     return seconds_since(start) / n;
   }
 
-  std::vector<double>
-  parse_list(const std::string &text)
-  {
-    std::vector<double> values;
-    std::stringstream   in(text);
-    std::string         item;
-    while (std::getline(in, item, ','))
-      values.push_back(std::stod(item));
-    return values;
-  }
-
   struct Row
   {
     double       n_particles, m, family_seconds, bonds_per_particle, bytes_per_bond, peak_mib;
@@ -81,24 +71,22 @@ main(int argc, char **argv)
   std::vector<double> sizes = {1e4, 1e5, 1e6}, horizons = {3, 5};
   double              min_seconds = 0.5;
   std::string         csv_file, markdown_file;
-  for (int k = 1; k + 1 < argc; k += 2)
+  CLI::App app("Speed of the PD bond kernel and of an ADR iteration", "pdfe_kernel_benchmark");
+  app.add_option("--sizes", sizes, "numbers of particles N, 'a,b,...'")->delimiter(',');
+  app.add_option("--horizons", horizons, "horizon factors m, 'a,b,...'")->delimiter(',');
+  app.add_option("--seconds", min_seconds, "least time per measurement [s]")->capture_default_str();
+  app.add_option("--csv", csv_file, "write the results as CSV to this file");
+  app.add_option("--markdown", markdown_file, "write the results as a Markdown table to this file");
+  try
     {
-      const std::string arg = argv[k], value = argv[k + 1];
-      if (arg == "--sizes")
-        sizes = parse_list(value);
-      else if (arg == "--horizons")
-        horizons = parse_list(value);
-      else if (arg == "--seconds")
-        min_seconds = std::stod(value);
-      else if (arg == "--csv")
-        csv_file = value;
-      else if (arg == "--markdown")
-        markdown_file = value;
-      else
-        {
-          std::cerr << "unknown option " << arg << "\n";
-          return 2;
-        }
+      app.parse(argc, argv);
+    }
+  catch (const CLI::ParseError &e)
+    {
+      if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success))
+        return app.exit(e);  // --help
+      std::cerr << app.get_name() << ": " << e.what() << "\n";
+      return 2;
     }
 
   std::vector<Row> rows;

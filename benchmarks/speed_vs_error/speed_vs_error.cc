@@ -25,6 +25,8 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/multithread_info.h>
 
+#include <CLI/CLI.hpp>
+
 #include <chrono>
 #include <malloc.h>
 #include <cstdio>
@@ -45,17 +47,6 @@ namespace
   {
     malloc_trim(0);
     reset_peak_memory();
-  }
-
-  std::vector<std::string>
-  split_list(const std::string &text)
-  {
-    std::vector<std::string> items;
-    std::stringstream        in(text);
-    std::string              item;
-    while (std::getline(in, item, ','))
-      items.push_back(item);
-    return items;
   }
 
   /// CPU model, cores, memory and threads, from /proc.
@@ -101,28 +92,25 @@ main(int argc, char **argv)
   // symmetric partial volumes: ADR and the implicit solver then solve the same
   // discrete model (with the paper's, the implicit stiffness averages V_i k_ij and V_j k_ji)
   std::string reference_level = "6", output = "results", partial_volume = "symmetric";
-  for (int k = 1; k + 1 < argc; k += 2)
+  CLI::App app("Wall time and peak memory against error for B1", "pdfe_speed_vs_error");
+  app.add_option("--scene", scene_file, "the B1 scene file")->capture_default_str();
+  app.add_option("--levels", levels, "global refinement levels of the ladder, 'a,b,...'")->delimiter(',');
+  app.add_option("--reference-level", reference_level, "refinement level of the FE reference")
+    ->capture_default_str();
+  app.add_option("--horizons", horizons, "PD horizon factors m, 'a,b,...'")->delimiter(',');
+  app.add_option("--methods", methods, "PD solvers, 'adr,implicit'")->delimiter(',');
+  app.add_option("--partial-volume", partial_volume, "paper or symmetric")->capture_default_str();
+  app.add_option("--output", output, "folder of the results")->capture_default_str();
+  try
     {
-      const std::string arg = argv[k], value = argv[k + 1];
-      if (arg == "--scene")
-        scene_file = value;
-      else if (arg == "--levels")
-        levels = split_list(value);
-      else if (arg == "--reference-level")
-        reference_level = value;
-      else if (arg == "--horizons")
-        horizons = split_list(value);
-      else if (arg == "--methods")
-        methods = split_list(value);
-      else if (arg == "--partial-volume")
-        partial_volume = value;
-      else if (arg == "--output")
-        output = value;
-      else
-        {
-          std::cerr << "unknown option " << arg << "\n";
-          return 2;
-        }
+      app.parse(argc, argv);
+    }
+  catch (const CLI::ParseError &e)
+    {
+      if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success))
+        return app.exit(e);  // --help
+      std::cerr << app.get_name() << ": " << e.what() << "\n";
+      return 2;
     }
   io::create_directory(output);
   const std::string machine = machine_description();
