@@ -210,9 +210,9 @@ namespace pdfe::simulator
     summary.set("horizon", model->family.horizon);
     summary.set("horizon_factor", model->family.horizon / dx_r);
     summary.set("reference_spacing", dx_r);
-    summary.set("micromodulus", pd::name(prm.micromodulus));
-    summary.set("stiffness_correction", pd::name(prm.correction));
-    summary.set("partial_volume", pd::name(prm.partial_volume));
+    summary.set("micromodulus", prm.micromodulus);
+    summary.set("stiffness_correction", prm.correction);
+    summary.set("partial_volume", enum_name(prm.partial_volume));
     summary.set("solver", solver->name());
     summary.set("load_protocol", scene.loading.protocol);
   }

@@ -33,7 +33,7 @@ namespace
       particles          = pd::make_particles(tria, 1e-3);
       const double delta = 3 * particles.reference_spacing();
       family             = pd::build_family(particles, delta);
-      bonds = pd::make_bonds(particles, family, pd::Micromodulus(pd::MicromodulusKind::huang, 30e9, 1e-3, delta),
+      bonds = pd::make_bonds(particles, family, pd::Micromodulus("huang", 30e9, 1e-3, delta),
                              pd::PartialVolume::paper);
       pd::cut_bonds(particles, family, {{dealii::Point<2>(6 * h, -h), dealii::Point<2>(6 * h, 5 * h)}}, bonds);
       held.assign(2 * particles.size(), 0);
