@@ -20,7 +20,9 @@
 #include <CLI/CLI.hpp>
 #include <tbb/global_control.h>
 
+#include <csignal>
 #include <iostream>
+#include <pthread.h>
 #include <memory>
 
 namespace
@@ -87,9 +89,16 @@ main(int argc, char **argv)
 {
   try
     {
+      // MPI_Init sets handlers of its own: SIGINT and SIGTERM wait (blocked)
+      // until ours are back, then ask to stop
+      sigset_t stop_signals;
+      sigemptyset(&stop_signals);
+      sigaddset(&stop_signals, SIGINT);
+      sigaddset(&stop_signals, SIGTERM);
+      pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
       dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-      // MPI_Init sets handlers of its own: SIGINT and SIGTERM ask to stop again
-      const pdfe::StopSignalGuard stop_guard;
+      const pdfe::StopSignalGuard              stop_guard;
+      pthread_sigmask(SIG_UNBLOCK, &stop_signals, nullptr);
       const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
       try
         {

@@ -85,7 +85,6 @@ subsection Material
   set Young's modulus = 30e9
   set Poisson's ratio = 0.3333333333333333
   set Thickness       = 1e-3
-  set Density         = 2700
   set Fracture energy = 30
 end
 subsection Peridynamics

@@ -150,7 +150,6 @@ main(int argc, char **argv)
                 solvers::Parameters prm;
                 prm.tolerance         = 1e-300;
                 prm.max_iterations    = std::max(5u, static_cast<unsigned int>(2e7 / entries));
-                prm.progress_interval = 0;
                 solvers::AdrSolver adr(particles, family, bonds, prm, c.peak());
                 std::vector<double>      u(2 * n, 0.);
                 const auto               result = adr.solve(body_force, {}, true, u, nullptr);

@@ -15,7 +15,6 @@ namespace pdfe::scene
                       "nu [-]. The bond-based PD model in plane stress has "
                       "nu = 1/3; the FE model takes any nu in (-1, 0.5).");
     prm.declare_entry("Thickness", "1e-3", Anything(), "Plate thickness t [m].");
-    prm.declare_entry("Density", "2700", Anything(), "Mass density rho [kg/m^3].");
     prm.declare_entry("Fracture energy", "110", Anything(),
                       "Critical energy release rate G0 [J/m^2].");
     prm.leave_subsection();
@@ -30,7 +29,6 @@ namespace pdfe::scene
     if (!(poissons_ratio > -1 && poissons_ratio < 0.5))
       entries.fail("Poisson's ratio", "must lie in (-1, 0.5)");
     thickness       = entries.get_double_above("Thickness", 0);
-    density         = entries.get_double_above("Density", 0);
     fracture_energy = entries.get_double_above("Fracture energy", 0);
     entries.leave_subsection();
   }

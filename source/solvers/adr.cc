@@ -69,9 +69,9 @@ namespace pdfe::solvers
                    const FixedDofs           &fixed,
                    const bool                 remove_rigid_modes,
                    std::vector<double>       &u,
-                   std::ostream              *log)
+                   std::ostream *)
   {
-    return iterate(body_force, fixed, remove_rigid_modes, u, log, nullptr);
+    return iterate(body_force, fixed, remove_rigid_modes, u, nullptr);
   }
 
   Result
@@ -79,10 +79,10 @@ namespace pdfe::solvers
                    const FixedDofs           &fixed,
                    const bool                 remove_rigid_modes,
                    std::vector<double>       &u,
-                   std::ostream              *log,
+                   std::ostream *,
                    const IterationControl    &control)
   {
-    return iterate(body_force, fixed, remove_rigid_modes, u, log, &control);
+    return iterate(body_force, fixed, remove_rigid_modes, u, &control);
   }
 
   void
@@ -97,7 +97,6 @@ namespace pdfe::solvers
                      const FixedDofs           &fixed,
                      const bool                 remove_rigid_modes,
                      std::vector<double>       &u,
-                     std::ostream              *log,
                      const IterationControl    *control)
   {
     const auto        start  = std::chrono::steady_clock::now();
@@ -234,17 +233,6 @@ namespace pdfe::solvers
           }
         if (it >= parameters.max_iterations)
           break;
-        if (log && parameters.progress_interval > 0 && it > 0 &&
-            it % parameters.progress_interval == 0)
-          {
-            const double seconds =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            *log << "  ADR iteration " << std::setw(7) << it << "  residual "
-                 << std::scientific << std::setprecision(3) << result.residual
-                 << " (target " << target << ")  " << std::defaultfloat
-                 << std::setprecision(4) << it / seconds << " it/s" << std::endl;
-          }
-
         // damping (18): c = 2 sqrt(U^T K U / U^T U), 0 when not positive, below critical
         double c = 0;
         if (it > 0 && s[2] > 0 && s[3] > 0)

@@ -23,8 +23,6 @@ namespace pdfe::solvers
                       Patterns::Selection(enum_names<FictitiousDensity>()),
                       "ADR: gershgorin = per particle, safe on irregular meshes; paper = "
                       "the global estimate (19).");
-    prm.declare_entry("Progress interval", "2000", Patterns::Integer(0),
-                      "ADR iterations between progress lines; 0 = quiet.");
     prm.declare_entry("Linear solver", "cg-amg", Patterns::Selection(enum_names<LinearSolver>()),
                       "Implicit: cg-amg = conjugate gradients with smoothed-aggregation "
                       "multigrid (Trilinos ML; memory ~ the matrix; for large meshes); "
@@ -43,7 +41,6 @@ namespace pdfe::solvers
       entries.fail("Tolerance", "must be < 1");
     max_iterations    = entries.get_integer("Maximum iterations", 1);
     density           = enum_value<FictitiousDensity>(entries.get("Fictitious density"));
-    progress_interval = entries.get_integer("Progress interval", 0);
     linear_solver     = enum_value<LinearSolver>(entries.get("Linear solver"));
     entries.leave_subsection();
   }

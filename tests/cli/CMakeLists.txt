@@ -172,14 +172,14 @@ pdfe_bad_input(precrack_cuts_free_body "Fracture/Pre-cracks: the pre-cracks cut 
 # SIGTERM in every phase: set-up, FE reference, the elastic solve (B1 coarse
 # with its FE reference), and a fracture protocol (B2 coarse): exit 3 and the
 # complete set of outputs, status "stopped". (The first delay leaves the
-# process the ~0.2 s it needs to load its libraries: before its first line
+# process the 0.2-0.5 s it needs to load its libraries: before its first line
 # runs a signal ends any program.)
 add_test(NAME cli.sigterm_in_any_phase_elastic
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_in_any_phase.sh ${work}/out_stop_elastic 0 "0.6,1.2,2,3"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_in_any_phase.sh ${work}/out_stop_elastic 0 "1,1.5,2.5,4"
     $<TARGET_FILE:pdfe> ${b1}/b1_locally_refined.prm --set "Mesh/Global refinements=3"
     --set "Output/Plots=false" --output ${work}/out_stop_elastic)
 add_test(NAME cli.sigterm_in_any_phase_fracture
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_in_any_phase.sh ${work}/out_stop_fracture 1 "0.6,1.5,2.5"
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_in_any_phase.sh ${work}/out_stop_fracture 1 "1,2,3"
     $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Solver/Method=implicit" --output ${work}/out_stop_fracture)
 
 # a numerical failure inside a fracture protocol (ADR out of iterations)

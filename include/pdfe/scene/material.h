@@ -10,7 +10,6 @@ namespace pdfe::scene
     double youngs_modulus  = 30e9;      ///< E [Pa]
     double poissons_ratio  = 1. / 3.;   ///< nu [-]
     double thickness       = 1e-3;      ///< t [m]
-    double density         = 2700;      ///< rho [kg/m^3]
     double fracture_energy = 110;       ///< G0 [J/m^2]
 
     /// Plane-stress Lame constant lambda* = E nu / (1 - nu^2).

@@ -44,7 +44,7 @@ namespace pdfe::solvers
      * u and v, and out of F, every iteration: the rigid part of F is the
      * reaction of that gauge (a small load imbalance of the discrete
      * traction, or the net force of non-symmetric bonds).
-     * @p log receives progress lines (may be null).
+     * (ADR writes no log: the driver reports progress through its StageObserver.)
      * Throws NumericalFailure on non-finite values, naming particle and iteration.
      */
     Result
@@ -159,7 +159,6 @@ namespace pdfe::solvers
             const FixedDofs           &fixed,
             bool                       remove_rigid_modes,
             std::vector<double>       &displacement,
-            std::ostream              *log,
             const IterationControl    *control);
   };
 

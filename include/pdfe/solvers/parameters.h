@@ -28,7 +28,6 @@ namespace pdfe::solvers
     double            tolerance          = 1e-6;    ///< ||F|| / ||F_ext|| (ADR), ||f - K u|| / ||f|| (CG)
     unsigned int      max_iterations     = 200000;  ///< ADR iterations
     FictitiousDensity density            = FictitiousDensity::gershgorin;
-    unsigned int      progress_interval  = 2000;  ///< iterations between progress lines; 0 = none
     LinearSolver      linear_solver      = LinearSolver::cg_amg;
 
     static void
