@@ -123,16 +123,20 @@ namespace pdfe::simulator
       {
         throw_if_stop_requested();
         if (scene.fe_reference.enabled)
-          solve_fe_reference();
+          {
+            phase = "the FE reference";
+            solve_fe_reference();
+          }
         if (scene.peridynamics.enabled)
           run_load_protocol();
+        phase = "the field transfer";
         if (status == Status::done || status == Status::specimen_failed)
           compare_fields();
       }
     catch (const StopRequested &e)
       {
         status      = Status::stopped;
-        exit_reason = e.what();
+        exit_reason = std::string(e.what()) + " in " + phase;
       }
     catch (const NumericalFailure &e)
       {
@@ -252,6 +256,7 @@ namespace pdfe::simulator
     for (unsigned int k = first; k < stages.size(); ++k)
       {
         progress.begin(stages[k], first);
+        phase = "load step " + std::to_string(k + 1) + " of " + std::to_string(stages.size());
         const auto r = solver->run_stage(stages[k], *body, displacement, progress);
         totals.iterations += r.iterations;
         totals.linear_iterations += r.linear_iterations;

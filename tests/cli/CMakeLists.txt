@@ -178,9 +178,16 @@ add_test(NAME cli.sigterm_in_any_phase_elastic
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_in_any_phase.sh ${work}/out_stop_elastic 0 "1,1.5,2.5,4"
     $<TARGET_FILE:pdfe> ${b1}/b1_locally_refined.prm --set "Mesh/Global refinements=3"
     --set "Output/Plots=false" --output ${work}/out_stop_elastic)
+add_test(NAME cli.sigterm_in_any_phase_setup_and_solve
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_in_any_phase.sh ${work}/out_stop_setup 0 "1,3"
+    $<TARGET_FILE:pdfe> ${b1}/b1_locally_refined.prm --set "Mesh/Global refinements=5"
+    --set "FE reference/Enabled=false" --set "Output/Plots=false" --output ${work}/out_stop_setup)
 add_test(NAME cli.sigterm_in_any_phase_fracture
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_in_any_phase.sh ${work}/out_stop_fracture 1 "1,2,3"
-    $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Solver/Method=implicit" --output ${work}/out_stop_fracture)
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_in_any_phase.sh ${work}/out_stop_fracture 1 "1,1.5,2.5"
+    $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --output ${work}/out_stop_fracture)
+add_test(NAME cli.sigterm_in_any_phase_fracture_implicit
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stop_in_any_phase.sh ${work}/out_stop_fracture_implicit 1 "1,1.3"
+    $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Solver/Method=implicit" --output ${work}/out_stop_fracture_implicit)
 
 # a numerical failure inside a fracture protocol (ADR out of iterations)
 # leaves the same complete set, with status "numerical_failure" and exit 1

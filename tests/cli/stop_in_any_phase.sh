@@ -15,7 +15,7 @@ for delay in ${delays//,/ }; do
   kill -TERM $pid 2>/dev/null
   wait $pid
   got=$?
-  echo "SIGTERM after $delay s: exit $got; $(grep -m1 -E 'mesh:|FE reference|step [0-9]' "$outdir.log" | head -1)"
+  echo "SIGTERM after $delay s: exit $got; $(grep -h '"exit_reason"' "$outdir/summary.json" 2>/dev/null)"
   tail -2 "$outdir.log"
   case $got in
     3) "$(dirname "$0")/check_end.sh" "$outdir" stopped "$fracture" || exit 1

@@ -148,6 +148,7 @@ namespace pdfe::simulator
     io::JsonObject summary;
     Status         status = Status::done;
     std::string    exit_reason;  ///< one line
+    std::string    phase = "the set-up";  ///< what the run is doing, for a stop's exit_reason
     bool           folder_ready = false;  ///< the output folder exists and is ours
   };
 } // namespace pdfe::simulator
