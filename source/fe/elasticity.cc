@@ -183,6 +183,7 @@ namespace pdfe::fe
   Parameters::declare_parameters(ParameterHandler &prm)
   {
     using Patterns::Anything;
+    using Patterns::Double;
     prm.enter_subsection("FE reference");
     prm.declare_entry("Enabled", "true", Anything(),
                       "Solve the plane-stress FE reference problem (true or false).");
@@ -197,7 +198,7 @@ namespace pdfe::fe
                         "; each halves the cell size [m] and quadruples the "
                         "number of unknowns. The PD particles stay on the "
                         "unrefined mesh.");
-    prm.declare_entry("Solver tolerance", "1e-10", Anything(),
+    prm.declare_entry("Solver tolerance", "1e-10", Double(),
                       "Relative residual |r|/|b| [-] at which the CG iteration "
                       "stops, in (0, 1).");
     prm.leave_subsection();

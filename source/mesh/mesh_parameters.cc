@@ -144,6 +144,7 @@ namespace pdfe::mesh
   Parameters::declare_parameters(dealii::ParameterHandler &prm)
   {
     using dealii::Patterns::Anything;
+    using dealii::Patterns::Double;
     using dealii::Patterns::Selection;
     prm.enter_subsection("Mesh");
     prm.declare_entry("Source", "plate with hole", Selection(enum_names<Source>()),
@@ -157,7 +158,7 @@ namespace pdfe::mesh
     prm.declare_entry("File format", "auto", Selection(file_format_names()),
                       "Format of the mesh file; auto = from its extension "
                       "(.msh, .inp = Abaqus, .ucd, .vtk).");
-    prm.declare_entry("Length unit", "1", Anything(),
+    prm.declare_entry("Length unit", "1", Double(),
                       "Metres per length unit of the mesh file [m], e.g. 1e-3 for a "
                       "mesh drawn in millimetres. The generators take metres.");
     prm.declare_entry("Circular boundaries", "", Anything(),
@@ -169,7 +170,7 @@ namespace pdfe::mesh
                       "Uniform refinements of the mesh [-]; auto = 4 for the plate with "
                       "hole (10,240 cells for the B1 plate, 14,032 with the default "
                       "fine band), 0 otherwise.");
-    prm.declare_entry("Random distortion", "0", Anything(),
+    prm.declare_entry("Random distortion", "0", Double(),
                       "After global refinement, every interior vertex moves this fraction "
                       "of its shortest adjacent edge in a random direction "
                       "(GridTools::distort_random) [-], in [0, 1). A cell that inverts or "
@@ -181,8 +182,8 @@ namespace pdfe::mesh
     prm.enter_subsection("Plate with hole");
     prm.declare_entry("Centre", "0, 0", Anything(),
                       "Centre of the plate and of the hole [m].");
-    prm.declare_entry("Hole radius", "0.005", Anything(), "Radius of the hole [m].");
-    prm.declare_entry("Half width", "0.025", Anything(),
+    prm.declare_entry("Hole radius", "0.005", Double(), "Radius of the hole [m].");
+    prm.declare_entry("Half width", "0.025", Double(),
                       "Half side of the square plate [m].");
     prm.declare_entry(
       "Hole block half width", "auto", Anything(),

@@ -9,10 +9,10 @@ namespace pdfe::pd
     prm.enter_subsection("Peridynamics");
     prm.declare_entry("Enabled", "true", Patterns::Bool(),
                       "Build and solve the PD model.");
-    prm.declare_entry("Horizon factor", "3", Patterns::Anything(),
+    prm.declare_entry("Horizon factor", "3", Patterns::Double(),
                       "m in delta = m dx_r, dx_r = sqrt(S_max / pi) with S_max the "
                       "largest cell area (paper: 2..5).");
-    prm.declare_entry("Horizon", "0", Patterns::Anything(),
+    prm.declare_entry("Horizon", "0", Patterns::Double(),
                       "Absolute horizon delta [m]; 0 = use the horizon factor.");
     prm.declare_entry("Micromodulus", "huang", Patterns::Selection(MicromodulusRegistry::names()),
                       "The bond micromodulus c(|xi|): " + MicromodulusRegistry::descriptions() + ".");

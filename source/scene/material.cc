@@ -8,14 +8,14 @@ namespace pdfe::scene
   void
   Material::declare_parameters(dealii::ParameterHandler &prm)
   {
-    using dealii::Patterns::Anything;
+    using dealii::Patterns::Double;
     prm.enter_subsection("Material");
-    prm.declare_entry("Young's modulus", "30e9", Anything(), "E [Pa].");
-    prm.declare_entry("Poisson's ratio", "0.3333333333333333", Anything(),
+    prm.declare_entry("Young's modulus", "30e9", Double(), "E [Pa].");
+    prm.declare_entry("Poisson's ratio", "0.3333333333333333", Double(),
                       "nu [-]. The bond-based PD model in plane stress has "
                       "nu = 1/3; the FE model takes any nu in (-1, 0.5).");
-    prm.declare_entry("Thickness", "1e-3", Anything(), "Plate thickness t [m].");
-    prm.declare_entry("Fracture energy", "110", Anything(),
+    prm.declare_entry("Thickness", "1e-3", Double(), "Plate thickness t [m].");
+    prm.declare_entry("Fracture energy", "110", Double(),
                       "Critical energy release rate G0 [J/m^2].");
     prm.leave_subsection();
   }

@@ -146,7 +146,7 @@ namespace pdfe::scene
     prm.declare_entry("Stress concentration points", "", Patterns::Anything(),
                       "Points 'x, y; x, y' [m] where sigma_yy / nominal stress is "
                       "reported from FE and from PD (paper Fig. 25).");
-    prm.declare_entry("Nominal stress", "0", Patterns::Anything(),
+    prm.declare_entry("Nominal stress", "0", Patterns::Double(),
                       "The nominal stress sigma [Pa] of the stress concentration; "
                       "0 = report none.");
     prm.declare_entry("Expected crack line", "", Patterns::Anything(),
