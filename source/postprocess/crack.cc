@@ -91,13 +91,9 @@ namespace pdfe::postprocess
         table.write_csv(folder + "/crack_path.csv");
         if (!context.scene.output.plots || history.rows.empty())
           return;
-        const auto  &c     = history.columns;
-        const auto   index = [&](const std::string &name) {
-          return static_cast<unsigned int>(std::find(c.begin(), c.end(), name) - c.begin() + 1);
-        };
         const std::string why = io::plot_csv(folder + "/load_steps.csv", folder + "/crack_tip.png",
                                              "crack-tip trajectory", "x [m]", "y [m]",
-                                             {{index("tip_x"), index("tip_y"), "tip", "linespoints"}});
+                                             {{column_number(history, "tip_x"), column_number(history, "tip_y"), "tip", "linespoints"}});
         if (!why.empty())
           log << "  (no crack-tip plot: " << why << ")\n";
       }

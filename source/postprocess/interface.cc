@@ -18,6 +18,13 @@ namespace pdfe::postprocess
     return list;
   }
 
+  unsigned int
+  column_number(const io::Table &history, const std::string &name)
+  {
+    const auto &c = history.columns;
+    return static_cast<unsigned int>(std::find(c.begin(), c.end(), name) - c.begin() + 1);
+  }
+
   std::vector<double>
   column(const io::Table &history, const std::string &name)
   {

@@ -82,14 +82,10 @@ namespace pdfe::postprocess
       {
         if (!context.scene.output.plots || history.rows.size() < 2)
           return;
-        const auto  &c     = history.columns;
-        const auto   index = [&](const std::string &name) {
-          return static_cast<unsigned int>(std::find(c.begin(), c.end(), name) - c.begin() + 1);
-        };
         const std::string why =
           io::plot_csv(folder + "/load_steps.csv", folder + "/stress_strain.png",
                        "macroscopic stress-strain (27)-(28)", "strain 2 Delta / L [-]", "stress [Pa]",
-                       {{index("strain"), index("stress"), "PD", "linespoints"}});
+                       {{column_number(history, "strain"), column_number(history, "stress"), "PD", "linespoints"}});
         if (!why.empty())
           log << "  (no stress-strain plot: " << why << ")\n";
       }

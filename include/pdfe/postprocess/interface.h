@@ -77,6 +77,10 @@ namespace pdfe::postprocess
   std::vector<std::unique_ptr<Interface>>
   make_postprocessors(const Context &context);
 
+  /// The 1-based number of column @p name of @p history, as gnuplot counts.
+  unsigned int
+  column_number(const io::Table &history, const std::string &name);
+
   /// The values of column @p name of @p history (empty when it has none).
   std::vector<double>
   column(const io::Table &history, const std::string &name);
