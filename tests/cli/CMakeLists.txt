@@ -146,10 +146,13 @@ endforeach()
 # 0.03 m x 1e-3 m = 9.0e-4 J (the derivation of s0): fracture_work (their
 # energy at s0) within 10 %. dissipated_energy, their energy at the moment
 # they broke, is larger where the crack runs unstably (measured 1.13e-3 J,
-# +26 %): the released elastic energy overshoots the bonds ahead.
+# +26 %): the released elastic energy overshoots the bonds ahead. The strip
+# (a square grid) separates with max damage 0.72, yet its crack path (the
+# broken short bonds, doc/theory.md §13) runs from the notch tip at x = 10 mm
+# to the edge at 40 mm on y = 0, and so does its tip.
 add_test(NAME cli.dissipated_energy_of_a_straight_crack
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_straight_crack
-    "converged==true;fracture_work>8.1e-4;fracture_work<9.9e-4;pieces>1"
+    "converged==true;fracture_work>8.1e-4;fracture_work<9.9e-4;pieces>1;crack_x_min<0.011;crack_x_max>0.039;crack_tip_x>0.039;crack_tip_y<0.001;crack_tip_y>-0.001"
     "load_steps.csv summary.json"
     $<TARGET_FILE:pdfe> ${scenes}/straight_crack.prm --output ${work}/out_straight_crack)
 
