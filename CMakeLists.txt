@@ -5,7 +5,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type (Release or Debug)" FORCE)
 endif()
 
-project(pdfe CXX)
+project(pdfe VERSION 0.9.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -65,6 +65,7 @@ target_compile_options(pdfe_core PUBLIC ${PDFE_WARNINGS} -fPIC
   -fopenmp-simd -fno-math-errno $<$<CONFIG:Release>:-O3> $<$<BOOL:${PDFE_NATIVE}>:-march=native>)
 target_compile_definitions(pdfe_core PUBLIC
   PDFE_GNUPLOT="${GNUPLOT_EXECUTABLE}"
+  PDFE_VERSION="${PROJECT_VERSION}"
   PDFE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_precompile_headers(pdfe_core PUBLIC ${CMAKE_SOURCE_DIR}/include/pdfe/base/precompiled.h)
 

@@ -57,7 +57,9 @@ namespace
     app.add_option("--stop-after", a.stop_after,
                    "stop after N load steps as SIGTERM would (with a checkpoint when Output/Checkpoint every > 0)")
       ->check(CLI::PositiveNumber);
-    app.add_flag("--print-parameters", a.print_parameters, "print every entry with its default and help");
+    app.add_flag("--print-parameters", a.print_parameters,
+                 "print every entry with its default and help; with a scene, its effective values");
+    app.set_version_flag("--version", std::string("pdfe ") + PDFE_VERSION + " (deal.II " + DEAL_II_PACKAGE_VERSION + ")");
     app.footer("Exit status: 0 done (a fracture test whose specimen failed included), 1 numerical failure, "
                "2 bad input, 3 stopped by SIGINT/SIGTERM.");
     try
@@ -67,6 +69,11 @@ namespace
     catch (const CLI::CallForHelp &)
       {
         std::cout << app.help();
+        std::exit(0);
+      }
+    catch (const CLI::CallForVersion &e)
+      {
+        std::cout << e.what() << std::endl;
         std::exit(0);
       }
     catch (const CLI::ExtrasError &)
@@ -109,6 +116,12 @@ main(int argc, char **argv)
                                    std::to_string(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)) +
                                    ": this pdfe runs on one MPI process; start it without mpirun "
                                    "(threads: --threads N)");
+          if (args.print_parameters && !args.scene_file.empty())
+            {
+              std::cout << pdfe::scene::read_scene(args.scene_file, args.overrides, args.output_directory)
+                             .effective_parameters;
+              return 0;
+            }
           if (args.print_parameters)
             {
               dealii::ParameterHandler prm;

@@ -5,9 +5,11 @@
 #include <deal.II/base/exceptions.h>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <system_error>
 
 namespace pdfe::scene
 {
@@ -26,16 +28,72 @@ namespace pdfe::scene
       return line;
     }
 
+    /// The largest scene file pdfe reads [bytes]: a scene is a short text.
+    constexpr std::uintmax_t max_scene_bytes = 16 << 20;
+
+    /// The text of scene file @p file: a regular file of sane size, without a UTF-8 byte-order mark.
     std::string
     read_text(const std::string &file)
     {
+      std::error_code error;
+      if (!std::filesystem::exists(file, error))
+        throw InputError("cannot read scene file '" + file + "': no such file");
+      if (!std::filesystem::is_regular_file(file, error))
+        throw InputError("cannot read scene file '" + file + "': not a regular file (a folder, a device or a pipe)");
+      if (const auto size = std::filesystem::file_size(file, error); !error && size > max_scene_bytes)
+        throw InputError("scene file '" + file + "' has " + std::to_string(size) + " bytes: more than a scene (at most " +
+                         std::to_string(max_scene_bytes) + ")");
       std::ifstream in(file);
-      if (!in || std::filesystem::is_directory(file))
-        throw InputError("cannot read scene file '" + file + "'" +
-                         (std::filesystem::exists(file) ? "" : ": no such file"));
+      if (!in)
+        throw InputError("cannot read scene file '" + file + "'");
       std::ostringstream text;
       text << in.rdbuf();
-      return text.str();
+      std::string t = text.str();
+      // a byte-order mark (Notepad writes one) is not part of the first line
+      if (t.rfind("\xEF\xBB\xBF", 0) == 0)
+        t.erase(0, 3);
+      return t;
+    }
+
+    /**
+     * Checks the `include` lines of @p text (read from @p label) and of the
+     * files they include, resolved as ParameterHandler does (relative to the
+     * working folder): each a readable scene file, and none including itself.
+     * @p chain: the files including this one.
+     */
+    void
+    check_includes(const std::string &text, const std::string &label, std::vector<std::string> chain)
+    {
+      chain.push_back(label);
+      std::istringstream lines(text);
+      unsigned int       number = 0;
+      for (std::string line; std::getline(lines, line);)
+        {
+          ++number;
+          std::istringstream words(line);
+          std::string        keyword, name;
+          if (!(words >> keyword) || (keyword != "include" && keyword != "INCLUDE") || !(words >> name))
+            continue;
+          const std::string where = label + ":" + std::to_string(number) + ": include " + name;
+          std::error_code   error;
+          const std::string path = std::filesystem::weakly_canonical(name, error).string();
+          for (const auto &outer : chain)
+            if (std::filesystem::weakly_canonical(outer, error).string() == path)
+              throw InputError(where + ": the file includes itself (through " + std::to_string(chain.size()) +
+                               " file" + (chain.size() > 1 ? "s" : "") + ")");
+          if (chain.size() > 20)
+            throw InputError(where + ": includes nested deeper than 20 files");
+          std::string included;
+          try
+            {
+              included = read_text(name);
+            }
+          catch (const InputError &e)
+            {
+              throw InputError(where + ": " + e.what());
+            }
+          check_includes(included, name, chain);
+        }
     }
 
     /// Applies "Section/Sub/Entry=value" to @p prm.
@@ -217,6 +275,7 @@ namespace pdfe::scene
     scene.file              = file;
     const std::string text  = file.empty() ? std::string(default_scene) : read_text(file);
     const std::string label = file.empty() ? "built-in scene" : file;
+    check_includes(text, label, {});
 
     dealii::ParameterHandler prm;
     declare_parameters(prm);

@@ -264,3 +264,19 @@ pdfe_robustness(sent_displacement done "fracture_work<0.01;fracture_work>0.0011"
 pdfe_robustness(piece_comes_loose specimen_failed "pieces>0" "pieces>0")
 pdfe_bad_input(robustness_precrack_cuts_free_body "Fracture/Pre-cracks: the pre-cracks cut the body into 2 pieces"
   ${robust}/precrack_cuts_free_body.prm)
+
+# --- scene files that are not scenes (issue "bad input") ---------------------
+pdfe_bad_input(device_as_scene "cannot read scene file '/dev/zero': not a regular file" /dev/zero)
+add_test(NAME cli.bad_input.pipe_as_scene
+  COMMAND sh -c "rm -f ${work}/pipe.prm && mkfifo ${work}/pipe.prm && timeout 20 ${expect} 2 \"cannot read scene file '${work}/pipe.prm': not a regular file\" ${work}/out_pipe $<TARGET_FILE:pdfe> --output ${work}/out_pipe ${work}/pipe.prm")
+add_test(NAME cli.bad_input.scene_includes_itself
+  COMMAND sh -c "printf 'include ${work}/selfinc.prm\\n' > ${work}/selfinc.prm && ${expect} 2 \"selfinc.prm:1: include .*selfinc.prm: the file includes itself\" ${work}/out_selfinc $<TARGET_FILE:pdfe> --output ${work}/out_selfinc ${work}/selfinc.prm")
+# a UTF-8 byte-order mark (Notepad) is accepted
+add_test(NAME cli.scene_with_byte_order_mark
+  COMMAND sh -c "printf '\\357\\273\\277' > ${work}/bom.prm && cat ${small} >> ${work}/bom.prm && $<TARGET_FILE:pdfe> ${work}/bom.prm --output ${work}/out_bom > /dev/null && ${check_end} ${work}/out_bom done 0")
+add_test(NAME cli.version
+  COMMAND sh -c "$<TARGET_FILE:pdfe> --version | grep -Eq '^pdfe [0-9]+\\.[0-9]+\\.[0-9]+ \\(deal.II 9'")
+# --print-parameters with a scene: its effective values, overrides included
+add_test(NAME cli.print_parameters_of_a_scene
+  COMMAND sh -c "$<TARGET_FILE:pdfe> ${small} --set 'Material/Thickness=2e-3' --print-parameters | grep -q 'set Thickness *= 2e-3'")
+set_tests_properties(cli.bad_input.device_as_scene PROPERTIES TIMEOUT 30)
