@@ -57,6 +57,16 @@ namespace pdfe::io
       throw InputError(origin + ": output directory '" + p.string() +
                        "' cannot be written ('" + existing.string() +
                        "' is not a writable folder)");
+    if (existing == p)
+      return;
+    // a writable ancestor does not promise a folder (/proc): try, and leave nothing
+    fs::path first = p;
+    while (first.parent_path() != existing)
+      first = first.parent_path();
+    if (!fs::create_directory(first, ec))
+      throw InputError(origin + ": output directory '" + p.string() + "' cannot be created (" + ec.message() +
+                       ")");
+    fs::remove(first, ec);
   }
 
   void

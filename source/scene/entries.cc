@@ -84,7 +84,11 @@ namespace pdfe::scene
             path += trim(line.substr(4, equal == std::string::npos ?
                                           std::string::npos :
                                           equal - 4));
-            origins[path] = source_name + ":" + std::to_string(line_number);
+            const std::string here = source_name + ":" + std::to_string(line_number);
+            if (const auto earlier = origins.find(path); earlier != origins.end())
+              throw InputError(here + ": " + path + " is set twice (first at " + earlier->second +
+                               "): remove one of the two");
+            origins[path] = here;
           }
       }
   }

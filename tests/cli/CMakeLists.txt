@@ -280,3 +280,7 @@ add_test(NAME cli.version
 add_test(NAME cli.print_parameters_of_a_scene
   COMMAND sh -c "$<TARGET_FILE:pdfe> ${small} --set 'Material/Thickness=2e-3' --print-parameters | grep -q 'set Thickness *= 2e-3'")
 set_tests_properties(cli.bad_input.device_as_scene PROPERTIES TIMEOUT 30)
+pdfe_bad_input(duplicate_set "duplicate_set.prm:12: Material/Thickness is set twice \\(first at .*duplicate_set.prm:11\\)"
+  ${scenes}/duplicate_set.prm)
+# a folder under /proc looks writable but cannot be made: refused before any work
+pdfe_bad_input(output_under_proc "output directory '/proc/pdfe_x' cannot be created" ${small} --output /proc/pdfe_x)
