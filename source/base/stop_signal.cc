@@ -1,12 +1,15 @@
 #include <pdfe/base/stop_signal.h>
 
+#include <atomic>
 #include <csignal>
 
 namespace pdfe
 {
   namespace
   {
-    volatile std::sig_atomic_t received_signal = 0;
+    // lock-free, so both a signal handler and another thread may set it
+    std::atomic<int> received_signal{0};
+    static_assert(std::atomic<int>::is_always_lock_free);
 
     void
     on_stop_signal(const int s)
@@ -30,6 +33,18 @@ namespace pdfe
   stop_requested()
   {
     return received_signal != 0;
+  }
+
+  void
+  request_stop(const int signal)
+  {
+    received_signal = signal;
+  }
+
+  void
+  clear_stop_request()
+  {
+    received_signal = 0;
   }
 
   std::string

@@ -29,6 +29,14 @@ namespace pdfe
   bool
   stop_requested();
 
+  /// Asks to stop as the signal @p signal would (a watchdog in a test, for one).
+  void
+  request_stop(int signal);
+
+  /// Forgets a stop request, for a program that runs several simulations.
+  void
+  clear_stop_request();
+
   /// "SIGINT" or "SIGTERM", the signal that asked to stop; empty when none did.
   std::string
   stop_signal_name();

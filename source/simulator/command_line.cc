@@ -1,0 +1,151 @@
+#include <pdfe/base/exceptions.h>
+#include <pdfe/scene/scene.h>
+#include <pdfe/simulator/command_line.h>
+#include <pdfe/simulator/simulator.h>
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
+
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+
+#include <memory>
+#include <optional>
+
+namespace pdfe::simulator
+{
+  namespace
+  {
+    struct Arguments
+    {
+      std::string              scene_file;
+      std::vector<std::string> overrides;
+      std::string              output_directory;
+      std::string              restart;
+      unsigned int             threads          = 0;
+      unsigned int             stop_after       = 0;
+      bool                     print_parameters = false;
+    };
+
+    constexpr const char *footer =
+      "Exit status: 0 done (a fracture test whose specimen failed included), 1 numerical failure or internal "
+      "error, 2 bad input (one line on stderr naming the value and where it came from; nothing written), "
+      "3 stopped by SIGINT/SIGTERM (with complete outputs, and a checkpoint when Output/Checkpoint every > 0).\n\n"
+      "Examples:\n"
+      "  pdfe                                   run the built-in scene (B2, locally refined, m = 3)\n"
+      "  pdfe scene.prm --set \"Peridynamics/Horizon factor=4\" --output /tmp/run4\n"
+      "  pdfe --restart /tmp/run4               continue a stopped run from its checkpoint\n"
+      "  pdfe scene.prm --print-parameters      the scene's effective values, every entry";
+
+    /// The command line; nullopt after --help or --version (printed to @p out), InputError on a bad one.
+    std::optional<Arguments>
+    parse_arguments(const std::vector<std::string> &arguments, std::ostream &out)
+    {
+      Arguments a;
+      CLI::App  app("pdfe: peridynamic fracture on finite-element meshes, with an FE reference.", "pdfe");
+      app.add_option("scene", a.scene_file, "the scene file (a deal.II parameter file); none: the built-in B2 scene");
+      app.add_option("-s,--set", a.overrides, "override an entry: \"Section/Entry=value\" (repeatable)");
+      app.add_option("-o,--output", a.output_directory, "the output folder (default: named after the scene)")
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+      app.add_option("--threads", a.threads, "worker threads (default: all cores)")->check(CLI::Range(1u, 4096u));
+      app.add_option("--restart", a.restart, "continue the run in FOLDER from its checkpoint.h5")->excludes("scene");
+      app.add_option("--stop-after", a.stop_after,
+                     "stop after N load steps as SIGTERM would (with a checkpoint when Output/Checkpoint every > 0)")
+        ->check(CLI::PositiveNumber);
+      app.add_flag("--print-parameters", a.print_parameters,
+                   "print every entry with its default and help; with a scene, its effective values");
+      app.set_version_flag("--version",
+                           std::string("pdfe ") + PDFE_VERSION + " (deal.II " + DEAL_II_PACKAGE_VERSION + ")");
+      app.footer(footer);
+      try
+        {
+          // CLI11 takes the arguments in reverse order
+          std::vector<std::string> reversed(arguments.rbegin(), arguments.rend());
+          app.parse(reversed);
+        }
+      catch (const CLI::CallForHelp &)
+        {
+          out << app.help();
+          return std::nullopt;
+        }
+      catch (const CLI::CallForVersion &e)
+        {
+          out << e.what() << std::endl;
+          return std::nullopt;
+        }
+      catch (const CLI::ExtrasError &)
+        {
+          const auto extra = app.remaining().front();
+          throw InputError(!extra.empty() && extra[0] == '-' ?
+                             "command line: unknown option '" + extra + "' (see pdfe --help)" :
+                             "command line: more than one scene file ('" + a.scene_file + "', '" + extra + "')");
+        }
+      catch (const CLI::ParseError &e)
+        {
+          throw InputError("command line: " + std::string(e.what()) + " (see pdfe --help)");
+        }
+      return a;
+    }
+
+    int
+    run(const Arguments &args, const MPI_Comm communicator, std::ostream &out)
+    {
+      // one process until the distributed version
+      if (dealii::Utilities::MPI::n_mpi_processes(communicator) > 1)
+        throw InputError("mpirun -np " + std::to_string(dealii::Utilities::MPI::n_mpi_processes(communicator)) +
+                         ": this pdfe runs on one MPI process; start it without mpirun (threads: --threads N)");
+      if (args.print_parameters && !args.scene_file.empty())
+        {
+          out << scene::read_scene(args.scene_file, args.overrides, args.output_directory).effective_parameters;
+          return 0;
+        }
+      if (args.print_parameters)
+        {
+          dealii::ParameterHandler prm;
+          scene::declare_parameters(prm);
+          prm.print_parameters(out, dealii::ParameterHandler::PRM | dealii::ParameterHandler::KeepDeclarationOrder);
+          return 0;
+        }
+      std::unique_ptr<tbb::global_control> thread_limit;
+      if (args.threads > 0)
+        {
+          dealii::MultithreadInfo::set_thread_limit(args.threads);
+          thread_limit =
+            std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, args.threads);
+        }
+
+      // the scene, checked whole before anything is computed; a restart reads
+      // the effective parameters its run left
+      const scene::Scene scene = args.restart.empty() ?
+                                   scene::read_scene(args.scene_file, args.overrides, args.output_directory) :
+                                   scene::read_scene(args.restart + "/parameters.prm", args.overrides, args.restart);
+
+      // build, solve, compare, write
+      Simulator simulator(scene, communicator, out, args.restart, args.stop_after);
+      return simulator.run();
+    }
+  } // namespace
+
+  int
+  run_command_line(const std::vector<std::string> &arguments, const MPI_Comm communicator, std::ostream &out,
+                   std::ostream &err)
+  {
+    const bool root = dealii::Utilities::MPI::this_mpi_process(communicator) == 0;
+    try
+      {
+        const auto args = parse_arguments(arguments, out);
+        return args ? run(*args, communicator, out) : 0;
+      }
+    catch (const InputError &e)
+      {
+        if (root)
+          err << "pdfe: error: " << e.what() << std::endl;
+        return 2;
+      }
+    catch (const std::exception &e)
+      {
+        err << "pdfe: internal error: " << e.what() << std::endl;
+        return 1;
+      }
+  }
+} // namespace pdfe::simulator
