@@ -32,6 +32,8 @@ main(int argc, char **argv)
       dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
       const pdfe::StopSignalGuard              stop_guard;
       pthread_sigmask(SIG_UNBLOCK, &stop_signals, nullptr);
+      // the log reaches a file or a pipe as it is written (tail -f, tee)
+      std::cout << std::unitbuf;
       return pdfe::simulator::run_command_line(std::vector<std::string>(argv + 1, argv + argc), MPI_COMM_WORLD,
                                                std::cout, std::cerr);
     }

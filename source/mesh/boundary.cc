@@ -54,6 +54,7 @@ namespace pdfe::mesh
           bad();
         s.kind = Kind::boundary_id;
         s.id   = static_cast<dealii::types::boundary_id>(id);
+        s.text = "id " + std::to_string(id);
         return s;
       }
     if (t.size() < 3 || (t[0] != 'x' && t[0] != 'y') || t[1] != '=')

@@ -1,6 +1,7 @@
 // Builds the quad mesh of a scene: generator or file, global refinement,
 // random distortion, local refinement in a box, and the checks on the result.
 #include <pdfe/base/exceptions.h>
+#include <pdfe/base/memory.h>
 #include <pdfe/mesh/mesh.h>
 
 #include <deal.II/base/exceptions.h>
@@ -14,6 +15,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <limits>
 #include <sstream>
 
 namespace pdfe::mesh
@@ -352,6 +355,22 @@ namespace pdfe::mesh
       {cross(bottom, left), cross(bottom, right), cross(top, left), cross(top, right)});
   }
 
+  std::string
+  cell_count_problem(const double n_cells)
+  {
+    std::ostringstream why;
+    why << std::setprecision(3);
+    const double needed    = n_cells * mesh_bytes_per_cell;
+    const double available = available_memory_bytes();
+    if (n_cells > std::numeric_limits<int>::max())
+      why << n_cells << " cells are more than the " << std::numeric_limits<int>::max()
+          << " that deal.II's cell indices hold";
+    else if (needed > available)
+      why << n_cells << " cells would need at least " << memory_text(needed) << " of memory (about "
+          << static_cast<int>(mesh_bytes_per_cell) << " bytes per cell), more than the " << memory_text(available) << " available";
+    return why.str();
+  }
+
   namespace
   {
     /// Puts the faces of each circular boundary on a polar manifold.
@@ -373,6 +392,23 @@ namespace pdfe::mesh
           if (n_faces == 0)
             throw InputError(mesh_label(p) + ": Circular boundaries names boundary id " +
                              std::to_string(id) + ", which the mesh does not have");
+          // the faces must lie on a circle about the centre, or refinement would bend them onto one
+          double nearest = std::numeric_limits<double>::max(), farthest = 0;
+          for (const auto &cell : tria.active_cell_iterators())
+            for (const auto f : cell->face_indices())
+              if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == id)
+                for (const auto v : cell->face(f)->vertex_indices())
+                  {
+                    nearest  = std::min(nearest, cell->face(f)->vertex(v).distance(centre));
+                    farthest = std::max(farthest, cell->face(f)->vertex(v).distance(centre));
+                  }
+          if (!(farthest - nearest <= 0.01 * farthest))
+            throw InputError(mesh_label(p) + ": Circular boundaries = " + std::to_string(id) + ": " +
+                             scene::to_text(centre[0]) + ", " + scene::to_text(centre[1]) +
+                             ": the faces of boundary id " + std::to_string(id) +
+                             " are not on a circle about that centre (their vertices lie " +
+                             scene::to_text(nearest) + " .. " + scene::to_text(farthest) +
+                             " m from it); give the curved edge a boundary id of its own");
           tria.set_manifold(manifold, dealii::SphericalManifold<2>(centre));
         }
     }
@@ -396,6 +432,10 @@ namespace pdfe::mesh
           check_quadrilaterals(p, tria);
           dealii::GridTools::scale(p.length_unit, tria);
           attach_circles(p, tria);
+          if (const auto why = cell_count_problem(tria.n_active_cells() * std::pow(4., p.global_refinements));
+              !why.empty())
+            throw InputError(mesh_label(p) + ", refined " + std::to_string(p.global_refinements) +
+                             " times (Mesh/Global refinements): " + why);
           break;
       }
     check_convex(tria, mesh_label(p), "");

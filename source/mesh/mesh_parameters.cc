@@ -89,6 +89,14 @@ namespace pdfe::mesh
             entries.fail("Subdivisions", "'" + piece + "' is not a whole number >= 1");
           p.subdivisions.push_back(static_cast<unsigned int>(std::stoul(piece)));
         }
+      if (p.source == Source::rectangle)
+        if (const auto why = cell_count_problem(static_cast<double>(p.subdivisions[0]) * p.subdivisions[1] *
+                                                std::pow(4., p.global_refinements));
+            !why.empty())
+          entries.fail("Subdivisions",
+                       why + (p.global_refinements > 0 ?
+                                " (with Mesh/Global refinements = " + std::to_string(p.global_refinements) + ")" :
+                                ""));
       entries.leave_subsection();
     }
 
@@ -240,11 +248,18 @@ namespace pdfe::mesh
         circular_boundaries.emplace_back(static_cast<dealii::types::boundary_id>(std::stoi(id)),
                                          dealii::Point<2>(x, y));
       }
+    if (!circular_boundaries.empty() && source != Source::file)
+      entries.fail("Circular boundaries", "applies to a mesh file (Source = file); the generated meshes bring "
+                                          "their own curves");
     if (source == Source::file)
       check_mesh_file(*this); // a missing file fails before any work
     global_refinements = entries.get("Global refinements") == "auto" ?
                            (source == Source::plate_with_hole ? plate_refinements : 0) :
                            get_count(entries, "Global refinements", 0, 10);
+    // the plate with hole has about 20 coarse cells
+    if (source == Source::plate_with_hole)
+      if (const auto why = cell_count_problem(20 * std::pow(4., global_refinements)); !why.empty())
+        entries.fail("Global refinements", why);
     random_distortion  = entries.get_double_above("Random distortion", 0, true);
     if (!(random_distortion < 1))
       entries.fail("Random distortion", "must lie in [0, 1)");

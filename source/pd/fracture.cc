@@ -20,10 +20,17 @@ namespace pdfe::pd
     segments_cross(const double px, const double py, const double qx, const double qy,
                    const dealii::Point<2> &a, const dealii::Point<2> &b)
     {
-      const double d1 = cross(qx - px, qy - py, a[0] - px, a[1] - py);
-      const double d2 = cross(qx - px, qy - py, b[0] - px, b[1] - py);
-      const double d3 = cross(b[0] - a[0], b[1] - a[1], px - a[0], py - a[1]);
-      const double d4 = cross(b[0] - a[0], b[1] - a[1], qx - a[0], qy - a[1]);
+      // the orientation of w relative to u, zero when they are collinear to
+      // round-off (a crack on the line of a row of particles, far from them,
+      // would otherwise "cross" by the sign of the round-off)
+      const auto side = [](const double ux, const double uy, const double wx, const double wy) {
+        const double c = cross(ux, uy, wx, wy);
+        return std::abs(c) <= 1e-12 * std::hypot(ux, uy) * std::hypot(wx, wy) ? 0. : c;
+      };
+      const double d1 = side(qx - px, qy - py, a[0] - px, a[1] - py);
+      const double d2 = side(qx - px, qy - py, b[0] - px, b[1] - py);
+      const double d3 = side(b[0] - a[0], b[1] - a[1], px - a[0], py - a[1]);
+      const double d4 = side(b[0] - a[0], b[1] - a[1], qx - a[0], qy - a[1]);
       if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
         return true;
       // collinear or touching: an end point on the other segment

@@ -1,3 +1,4 @@
+#include <pdfe/base/exceptions.h>
 #include <pdfe/pd/loading.h>
 
 #include <cmath>
@@ -110,6 +111,13 @@ namespace pdfe::pd
         const unsigned int     i = constrained[k] / 2;
         const dealii::Point<2> x(particles.position[2 * i], particles.position[2 * i + 1]);
         v[k] = loads[load_of[k]].value(x, constrained[k] % 2, t);
+        if (!std::isfinite(v[k]))
+          {
+            const auto &load = loads[load_of[k]];
+            throw NumericalFailure(load.where + ": '" + load.expression[constrained[k] % 2] + "' is " +
+                                   scene::to_text(v[k]) + " at " + scene::point_text(x) +
+                                   ", t = " + scene::to_text(t));
+          }
       }
     return v;
   }

@@ -1,4 +1,6 @@
 #include <pdfe/base/exceptions.h>
+#include <pdfe/base/memory.h>
+#include <pdfe/mesh/mesh.h>
 #include <pdfe/pd/model.h>
 #include <pdfe/pd/pieces.h>
 
@@ -37,6 +39,50 @@ namespace pdfe::pd
         }
       return largest_gap / particles.reference_spacing();
     }
+
+    /// The memory bonds take [bytes per family entry]: the family, the bond arrays, the force kernel's copy.
+    constexpr double bytes_per_entry = 64;
+
+    /**
+     * Refuses a horizon that bonds every particle with every other or whose
+     * bonds do not fit in memory, before the family is built: the entries of
+     * particle i are about the particles in its horizon disc, pi delta^2 / A_i.
+     */
+    void
+    check_horizon(const Particles &particles, const double delta, const std::string &origin)
+    {
+      double low[2] = {1e300, 1e300}, high[2] = {-1e300, -1e300};
+      double entries = 0;
+      const auto n   = static_cast<double>(particles.size());
+      for (unsigned int i = 0; i < particles.size(); ++i)
+        {
+          for (unsigned int d = 0; d < 2; ++d)
+            {
+              low[d]  = std::min(low[d], particles.position[2 * i + d]);
+              high[d] = std::max(high[d], particles.position[2 * i + d]);
+            }
+          entries += std::min(n - 1, M_PI * delta * delta * particles.thickness / particles.volume[i]);
+        }
+      const double       diagonal = std::hypot(high[0] - low[0], high[1] - low[1]);
+      const double       dx_r     = particles.reference_spacing();
+      std::ostringstream message;
+      message << origin << ": the horizon " << delta << " m (m = " << delta / dx_r << ")";
+      if (particles.size() > 1 && delta > diagonal)
+        {
+          message << " is larger than the body (the particles span a diagonal of " << diagonal
+                  << " m): every particle would bond with every other; the paper's default is m = 3";
+          throw InputError(message.str());
+        }
+      const double needed    = entries * bytes_per_entry + n * mesh::mesh_bytes_per_cell;
+      const double available = available_memory_bytes();
+      if (needed > available)
+        {
+          message << std::setprecision(3) << " gives about " << entries / 2 << " bonds for " << n
+                  << " particles, which need at least " << memory_text(needed) << " of memory, more than the "
+                  << memory_text(available) << " available";
+          throw InputError(message.str());
+        }
+    }
   } // namespace
 
   Model::Model(const dealii::Triangulation<2> &tria,
@@ -50,10 +96,26 @@ namespace pdfe::pd
   {
     const double dx_r              = particles.reference_spacing();
     const double delta             = parameters.horizon_for(dx_r);
-    family                         = build_family(particles, delta);
+    if (particles.size() < 2)
+      throw InputError("the mesh has a single cell, so a single particle: PD needs particles to bond; refine "
+                       "it (Mesh/Global refinements) or give it more cells");
+    if (constraints.dofs().size() == 2 * particles.size())
+      throw InputError(loads.displacements.front().where + ": the prescribed displacements hold every particle (" +
+                       std::to_string(particles.size()) + " of " + std::to_string(particles.size()) +
+                       "), so nothing is left to solve; use a smaller Loads/Layer depth or a finer mesh");
+    check_horizon(particles, delta, parameters.horizon_origin);
+    family = build_family(particles, delta);
     const Micromodulus micromodulus(parameters.micromodulus, material.youngs_modulus,
                                         material.thickness, delta);
     peak_micromodulus = micromodulus.peak();
+    if (!(std::isnormal(peak_micromodulus) && peak_micromodulus > 0 && std::isnormal(1 / peak_micromodulus)))
+      {
+        std::ostringstream message;
+        message << parameters.horizon_origin << ": the micromodulus peak c0 = " << peak_micromodulus
+                << " (E = " << material.youngs_modulus << " Pa, t = " << material.thickness << " m, horizon "
+                << delta << " m) is outside the range of floating-point numbers";
+        throw InputError(message.str());
+      }
     bonds             = make_bonds(particles, family, micromodulus, parameters.partial_volume);
 
     const auto lonely = particles_without_bonds(family, bonds);
@@ -61,12 +123,15 @@ namespace pdfe::pd
       {
         std::ostringstream message;
         const unsigned int i = lonely.front();
+        const double       enough = horizon_factor_for_bonds(tria, particles);
         message << parameters.horizon_origin << ": the horizon " << delta << " m (m = " << delta / dx_r
                 << ") leaves " << lonely.size() << " of " << particles.size()
                 << " particles without a bond (the first: particle " << i << " at ("
-                << particles.position[2 * i] << ", " << particles.position[2 * i + 1]
-                << ")); m >= " << (std::floor(horizon_factor_for_bonds(tria, particles) * 100) + 1) / 100
-                << " would do";
+                << particles.position[2 * i] << ", " << particles.position[2 * i + 1] << "))";
+        if (std::isfinite(enough))
+          message << "; m >= " << (std::floor(enough * 100) + 1) / 100 << " would do";
+        else
+          message << "; a cell of the mesh shares no vertex with any other: the mesh is not connected there";
         throw InputError(message.str());
       }
     // a region of particles without shear stiffness is a mechanism (a square
@@ -109,7 +174,15 @@ namespace pdfe::pd
       }
     if (!fracture.pre_cracks.empty())
       {
-        n_precut = cut_bonds(particles, family, fracture.pre_cracks, bonds);
+        for (const auto &crack : fracture.pre_cracks)
+          {
+            const std::size_t cut = cut_bonds(particles, family, {crack}, bonds);
+            if (cut == 0)
+              throw InputError("Fracture/Pre-cracks: the pre-crack from " + scene::point_text(crack.front()) +
+                               " to " + scene::point_text(crack.back()) +
+                               " cuts no intact bond: it lies outside the body, in a hole, or on an earlier pre-crack");
+            n_precut += cut;
+          }
         log << "  pre-cracks: " << fracture.pre_cracks.size() << " polylines cut " << n_precut << " bonds\n";
       }
     if (fracture.enabled)

@@ -208,6 +208,15 @@ namespace pdfe::scene
     return value;
   }
 
+  void
+  Entries::check_magnitude(const std::string &name, const double value, const double lower, const double upper,
+                           const std::string &unit) const
+  {
+    if (!(value >= lower && value <= upper))
+      fail(name, "must lie in [" + to_text(lower) + ", " + to_text(upper) + "] " + unit +
+                   " (pdfe works in SI units: concrete has E = 3e10 Pa, t = 0.01 m, G0 = 100 J/m^2)");
+  }
+
   std::vector<double>
   Entries::get_doubles(const std::string &name, const unsigned int n) const
   {

@@ -25,11 +25,14 @@ namespace pdfe::scene
   {
     entries.enter_subsection("Material");
     youngs_modulus = entries.get_double_above("Young's modulus", 0);
+    entries.check_magnitude("Young's modulus", youngs_modulus, 1e-3, 1e15, "Pa");
     poissons_ratio = entries.get_double("Poisson's ratio");
     if (!(poissons_ratio > -1 && poissons_ratio < 0.5))
       entries.fail("Poisson's ratio", "must lie in (-1, 0.5)");
-    thickness       = entries.get_double_above("Thickness", 0);
+    thickness = entries.get_double_above("Thickness", 0);
+    entries.check_magnitude("Thickness", thickness, 1e-9, 1e3, "m");
     fracture_energy = entries.get_double_above("Fracture energy", 0);
+    entries.check_magnitude("Fracture energy", fracture_energy, 1e-9, 1e9, "J/m^2");
     entries.leave_subsection();
   }
 } // namespace pdfe::scene

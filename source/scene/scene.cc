@@ -298,6 +298,9 @@ namespace pdfe::scene
 
     Entries entries(prm, origins);
     scene.name = entries.get("Name");
+    if (scene.name.find('/') != std::string::npos || scene.name == "." || scene.name == "..")
+      entries.fail("Name", "a scene name is a plain folder name, without '/' (to write elsewhere, set "
+                           "Output/Directory or --output)");
     if (scene.name.empty())
       scene.name = file.empty() ? "pdfe_default" : std::filesystem::path(file).stem().string();
     const std::string folder =

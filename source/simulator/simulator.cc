@@ -114,6 +114,7 @@ namespace pdfe::simulator
           << (restart_folder.empty() ? "" : ", restarted from " + restart_folder) << "\n";
     // everything that can reject the input comes before the first write
     make_mesh();
+    check_scene_on_mesh();
     if (scene.peridynamics.enabled)
       setup_peridynamics();
     if (!restart_folder.empty())

@@ -3,6 +3,7 @@
 #include <pdfe/base/stop_signal.h>
 #include <pdfe/solvers/adr.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -130,7 +131,19 @@ namespace pdfe::solvers
     // the divergence guard: no displacement may exceed the body's size
     const double body_size = particles.diameter();
 
-    Result       result;
+    Result result;
+    // no load at all: the equilibrium is u = 0 exactly (the forces of u = 0
+    // are round-off, which no relative tolerance can tell from a residual)
+    const auto all_zero = [](const std::vector<double> &values) {
+      return std::all_of(values.begin(), values.end(), [](const double value) { return value == 0; });
+    };
+    if (body_force_norm_1 == 0 && all_zero(control ? control->fixed_values(control->final_factor) : fixed.values))
+      {
+        std::fill(u.begin(), u.end(), 0.);
+        result.converged = true;
+        result.seconds   = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        return result;
+      }
     const double target            = parameters.tolerance;
     double       largest_reference = control ? control->reference_floor : 0.;
     for (unsigned int it = 0;; ++it)
@@ -205,9 +218,20 @@ namespace pdfe::solvers
             while (bad < n_dofs && std::isfinite(u[bad]) && std::isfinite(f[bad]))
               ++bad;
             std::ostringstream message;
-            message << "ADR: non-finite " << (bad < n_dofs && !std::isfinite(u[bad]) ? "displacement" : "force")
-                    << " at particle " << bad / 2 << " (x = " << x[2 * (bad / 2)]
-                    << ", y = " << x[2 * (bad / 2) + 1] << ") in iteration " << it;
+            if (bad < n_dofs)
+              message << "ADR: non-finite " << (!std::isfinite(u[bad]) ? "displacement" : "force") << " at particle "
+                      << bad / 2 << " (x = " << x[2 * (bad / 2)] << ", y = " << x[2 * (bad / 2) + 1]
+                      << ") in iteration " << it;
+            else
+              {
+                // every entry finite, their sum of squares not
+                std::size_t largest = 0;
+                for (std::size_t d = 1; d < n_dofs; ++d)
+                  if (std::abs(f[d]) > std::abs(f[largest]))
+                    largest = d;
+                message << "ADR: the residual norm overflows in iteration " << it << " (the largest force density, "
+                        << f[largest] << " N/m^3, at particle " << largest / 2 << ")";
+              }
             throw NumericalFailure(message.str());
           }
         if (it % 100 == 0)

@@ -284,3 +284,73 @@ pdfe_bad_input(duplicate_set "duplicate_set.prm:12: Material/Thickness is set tw
   ${scenes}/duplicate_set.prm)
 # a folder under /proc looks writable but cannot be made: refused before any work
 pdfe_bad_input(output_under_proc "output directory '/proc/pdfe_x' cannot be created" ${small} --output /proc/pdfe_x)
+
+# --- values that are out of reach, checked before anything is allocated -----
+pdfe_bad_input(subdivisions_beyond_cell_indices
+  "Mesh/Rectangle/Subdivisions = 100000, 100000: 1e\\+10 cells are more than the 2147483647 that deal.II's cell indices hold"
+  ${small} --set "Mesh/Rectangle/Subdivisions=100000, 100000")
+pdfe_bad_input(subdivisions_beyond_memory
+  "Mesh/Rectangle/Subdivisions = 40000, 40000: 1.6e\\+09 cells would need at least 2.4 TB of memory .* available"
+  ${small} --set "Mesh/Rectangle/Subdivisions=40000, 40000")
+pdfe_bad_input(horizon_larger_than_body
+  "Peridynamics/Horizon factor: the horizon 705237 m \\(m = 1e\\+09\\) is larger than the body"
+  ${small} --set "Peridynamics/Horizon factor=1e9")
+pdfe_bad_input(bonds_beyond_memory
+  "Peridynamics/Horizon factor: the horizon .* \\(m = 300\\) gives about .* bonds for 6.4e\\+05 particles, which need at least .* of memory, more than the .* available"
+  ${small} --set "Mesh/Rectangle/Subdivisions=800, 800" --set "Peridynamics/Horizon factor=300")
+pdfe_bad_input(traction_1e300 "Loads/Traction: the traction on 'y=max' \\(1e\\+300 Pa\\) is more than 1000 times Young's modulus"
+  ${small} --set "Loads/Traction=y=max: normal 1e300\; y=min: normal 1e300")
+pdfe_bad_input(displacement_sqrt_of_minus_one
+  "Loads/Prescribed displacement: 'sqrt\\(-1\\)\\*t' is -?nan at \\(0, 0.01\\), t = 0$"
+  ${small} --set "Loads/Prescribed displacement=y=max: 0, sqrt(-1)*t")
+pdfe_bad_input(displacement_division_by_zero "Loads/Prescribed displacement: '1/\\(x-x\\)' is inf at"
+  ${small} --set "Loads/Prescribed displacement=y=max: 0, 1/(x-x)")
+pdfe_bad_input(displacement_far_too_large
+  "Loads/Prescribed displacement: '1/\\(t-0.55\\)' is 20 m at \\(0, 0\\), t = 0.6, more than 1000 times the body's size"
+  ${small} --set "Loads/Prescribed displacement=y=min: 0, 1/(t-0.55)")
+pdfe_bad_input(edge_profile_off_the_mesh "Output/Edge profiles: no boundary face of the mesh lies on x=0.5"
+  ${small} --set "Output/Edge profiles=x=0.5")
+pdfe_bad_input(duplicate_traction "Loads/Traction: 'y=max' and 'y=max' both load the boundary face at"
+  ${small} --set "Loads/Traction=y=max: normal 1e6\; y=max: normal 1e6\; y=min: normal 2e6")
+pdfe_bad_input(overlapping_tractions "Loads/Traction: 'id 2' and 'y=min' both load the boundary face at"
+  ${small} --set "Loads/Traction=y=max: normal 1e6\; id 2: normal 1e6\; y=min: normal 2e6")
+pdfe_bad_input(overlapping_displacements
+  "Loads/Prescribed displacement: 'y=min' and 'id 2' both prescribe u_y on the boundary face at"
+  ${small} --set "Loads/Prescribed displacement=y=min: free, 0\; id 2: 0, 0")
+pdfe_bad_input(unbalanced_traction_without_support
+  "Loads/Traction: the tractions do not balance \\(net force \\(0, 10000\\) N/m, net moment 0 N .* nothing holds the body"
+  ${small} --set "Loads/Traction=y=max: normal 1e6")
+pdfe_bad_input(shear_couple_without_support "Loads/Traction: the tractions do not balance .* net moment -100 N"
+  ${small} --set "Loads/Traction=y=max: 1e6, 0\; y=min: -1e6, 0")
+pdfe_bad_input(precrack_outside_body
+  "Fracture/Pre-cracks: the pre-crack from \\(0.5, 0.5\\) to \\(0.6, 0.6\\) cuts no intact bond: it lies outside the body"
+  ${small} --set "Fracture/Enabled=true" --set "Fracture/Pre-cracks=0.5, 0.5\; 0.6, 0.6")
+pdfe_bad_input(stress_point_outside_body
+  "Postprocessing/Stress concentration points: the point \\(0.5, 0.5\\) lies outside the body"
+  ${small} --set "Postprocessing/Stress concentration points=0.5, 0.5" --set "Postprocessing/Nominal stress=1e6")
+pdfe_bad_input(every_dof_prescribed
+  "Loads/Prescribed displacement: the prescribed displacements hold every particle \\(64 of 64\\), so nothing is left to solve"
+  ${small} --set "Loads/Prescribed displacement=y=min: 0, 0" --set "Loads/Layer depth=1")
+pdfe_bad_input(name_with_a_path "Name = ../../x: a scene name is a plain folder name, without '/'"
+  ${small} --set "Name=../../x")
+pdfe_bad_input(circular_boundary_on_a_generated_mesh
+  "Mesh/Circular boundaries = 0: 0, 0: applies to a mesh file" ${small} --set "Mesh/Circular boundaries=0: 0, 0")
+pdfe_bad_input(circular_boundary_that_is_not_a_circle
+  "Circular boundaries = 5: 0, 0: the faces of boundary id 5 are not on a circle about that centre \\(their vertices lie 0 .. 20 m"
+  ${small} --set "Mesh/Source=file" --set "Mesh/File=${PROJECT_SOURCE_DIR}/tests/data/rectangle_3x2_mm.msh"
+  --set "Mesh/Circular boundaries=5: 0, 0" --set "Loads/Traction=x=min: normal 1e6$<SEMICOLON> x=max: normal 1e6")
+pdfe_bad_input(youngs_modulus_1e308 "Material/Young's modulus = 1e308: must lie in \\[0.001, 1e\\+15\\] Pa \\(pdfe works in SI units"
+  ${small} --set "Material/Young's modulus=1e308")
+pdfe_bad_input(youngs_modulus_1e-300 "Material/Young's modulus = 1e-300: must lie in \\[0.001, 1e\\+15\\] Pa"
+  ${small} --set "Material/Young's modulus=1e-300")
+pdfe_bad_input(one_cell_mesh "the mesh has a single cell, so a single particle: PD needs particles to bond"
+  ${small} --set "Mesh/Rectangle/Subdivisions=1, 1")
+# a scene with no load at all is at rest: u = 0 at once (the forces of u = 0
+# are round-off, which once kept ADR iterating to its limit)
+add_test(NAME cli.no_load_is_rest
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_no_load "converged==true;iterations==0"
+    "summary.json" $<TARGET_FILE:pdfe> ${small} --set "Loads/Traction="
+    --set "Loads/Prescribed displacement=y=min: 0, 0$<SEMICOLON> y=max: 0, 0" --output ${work}/out_no_load)
+pdfe_bad_input(expression_error_is_one_line
+  "Loads/Prescribed displacement: '2\\*\\*t' is not a valid expression in x, y, t \\(Unexpected operator \"\\*\" found at position 2\\)"
+  ${small} --set "Loads/Prescribed displacement=y=min: 0, 2**t")

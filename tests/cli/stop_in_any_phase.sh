@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # stop_in_any_phase.sh OUTDIR FRACTURE DELAYS COMMAND [ARGS...]
-# Sends SIGTERM after each of the DELAYS (seconds, comma-separated: set-up,
+# Sends SIGTERM after each of the DELAYS (seconds after pdfe's first line, comma-separated: set-up,
 # FE reference, a solve, a protocol, whichever phase the run is in then) and
 # expects exit status 3 with the complete set of outputs (check_end.sh), or
 # 0 if the run ended before the signal.
@@ -11,6 +11,9 @@ for delay in ${delays//,/ }; do
   rm -rf "$outdir"
   "$@" > "$outdir.log" 2>&1 &
   pid=$!
+  # the delays count from pdfe's first line: before it, the shared libraries
+  # are still loading (seconds on a busy machine) and no handler is installed
+  for _ in $(seq 300); do [ -s "$outdir.log" ] && break; sleep 0.1; done
   sleep "$delay"
   kill -TERM $pid 2>/dev/null
   wait $pid

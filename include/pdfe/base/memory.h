@@ -1,7 +1,11 @@
 #pragma once
 
+#include <cmath>
+#include <cstdio>
 #include <fstream>
+#include <sstream>
 #include <string>
+#include <unistd.h>
 
 namespace pdfe
 {
@@ -22,5 +26,33 @@ namespace pdfe
   reset_peak_memory()
   {
     std::ofstream("/proc/self/clear_refs") << "5";
+  }
+
+  /// The memory a new allocation can get [bytes]: MemAvailable of /proc/meminfo, else the physical memory.
+  inline double
+  available_memory_bytes()
+  {
+    std::ifstream in("/proc/meminfo");
+    std::string   line;
+    while (std::getline(in, line))
+      if (line.rfind("MemAvailable:", 0) == 0)
+        return std::stod(line.substr(13)) * 1024;
+    return static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
+  }
+
+  /// @p bytes for a message: "3.2 GB", "41 MB", "7.0e+04 TB".
+  inline std::string
+  memory_text(const double bytes)
+  {
+    char text[32];
+    if (bytes >= 1e15)
+      std::snprintf(text, sizeof text, "%.1e TB", bytes / 1e12);
+    else if (bytes >= 1e12)
+      std::snprintf(text, sizeof text, "%.1f TB", bytes / 1e12);
+    else if (bytes >= 1e9)
+      std::snprintf(text, sizeof text, "%.1f GB", bytes / 1e9);
+    else
+      std::snprintf(text, sizeof text, "%.0f MB", std::ceil(bytes / 1e6));
+    return text;
   }
 } // namespace pdfe

@@ -113,6 +113,18 @@ namespace pdfe::mesh
    */
   double
   min_vertex_jacobian(const dealii::Triangulation<2>::cell_iterator &cell);
+
+  /**
+   * Why a mesh of @p n_cells cells cannot be built here, empty when it can:
+   * more cells than deal.II's 32-bit indices hold, or more memory than is
+   * available (at least mesh_bytes_per_cell per cell for the mesh, the
+   * particles and the solver state). Checked before the cells are made.
+   */
+  std::string
+  cell_count_problem(double n_cells);
+
+  /// The least memory per cell of a run [bytes]: the triangulation, a particle and its ADR state.
+  constexpr double mesh_bytes_per_cell = 1500;
 } // namespace pdfe::mesh
 
 PDFE_ENUM_NAMES(pdfe::mesh::Parameters::Source,

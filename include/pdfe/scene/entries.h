@@ -60,6 +60,15 @@ namespace pdfe::scene
     get_double_above(const std::string &name,
                      double             lower,
                      bool               inclusive = false) const;
+    /**
+     * Fails unless @p value of entry @p name lies in [@p lower, @p upper] @p unit:
+     * the sanity range of a material constant in SI units, inside which every
+     * derived quantity (micromodulus, forces, energies) is a normal double, and
+     * outside which a value is almost surely in the wrong unit.
+     */
+    void
+    check_magnitude(const std::string &name, double value, double lower, double upper, const std::string &unit) const;
+
     /// A comma-separated list of finite doubles with exactly @p n entries.
     std::vector<double>
     get_doubles(const std::string &name, unsigned int n) const;

@@ -63,6 +63,9 @@ namespace pdfe::simulator
   private:
     void
     make_mesh();
+    /// The checks of the scene that need the mesh (source/simulator/checks.cc).
+    void
+    check_scene_on_mesh() const;
     void
     setup_peridynamics();
     void
