@@ -2,6 +2,7 @@
 // random distortion, local refinement in a box, and the checks on the result.
 #include <pdfe/base/exceptions.h>
 #include <pdfe/base/memory.h>
+#include <pdfe/base/messages.h>
 #include <pdfe/mesh/mesh.h>
 
 #include <deal.II/base/exceptions.h>
@@ -52,25 +53,6 @@ namespace pdfe::mesh
       return origin.empty() ? "" : " (from " + origin + ")";
     }
 
-    /// @p text with every run of white space replaced by one blank.
-    std::string
-    one_line(const std::string &text)
-    {
-      std::istringstream in(text);
-      std::string        word, line;
-      while (in >> word)
-        line += (line.empty() ? "" : " ") + word;
-      return line;
-    }
-
-    std::string
-    exception_text(const dealii::ExceptionBase &e)
-    {
-      std::ostringstream s;
-      e.print_info(s);
-      return one_line(s.str());
-    }
-
     /// "the mesh in '/abs/plate.msh' (from scene.prm:7: Mesh/File)", or "the generated mesh"
     std::string
     mesh_label(const Parameters &p)
@@ -118,13 +100,21 @@ namespace pdfe::mesh
       const std::string invalid = "mesh file '" + p.file + "'" + from(p.file_origin) +
                                   " is not a valid " + format.label + " file: ";
       dealii::GridIn<2> grid_in(tria);
+      // GridIn prints its diagnosis of some broken files on std::cerr, and
+      // throws an exception that points to it
+      const CerrCapture diagnosis;
       try
         {
           format.read(grid_in, in);
         }
       catch (const dealii::ExceptionBase &e)
         {
-          throw InputError(invalid + exception_text(e));
+          const std::string printed = diagnosis.text(), tag = "Additional information:";
+          const auto        at      = printed.find(tag);
+          throw InputError(invalid + (at == std::string::npos ?
+                                        library_message(e) :
+                                        one_line(printed.substr(at + tag.size(),
+                                                                printed.find("\n\n", at) - at - tag.size()))));
         }
       catch (const std::exception &e)
         {
@@ -137,6 +127,11 @@ namespace pdfe::mesh
     {
       if (tria.n_active_cells() == 0)
         throw InputError(mesh_label(p) + " has no cells");
+      const auto &vertices = tria.get_vertices();
+      for (std::size_t v = 0; v < vertices.size(); ++v)
+        if (!std::isfinite(vertices[v][0]) || !std::isfinite(vertices[v][1]))
+          throw InputError(mesh_label(p) + ": vertex " + std::to_string(v) + " (in the order of the file) is at " +
+                           scene::point_text(vertices[v]) + ", not a finite point");
       unsigned int n_triangles = 0, n_other = 0;
       for (const auto &cell : tria.active_cell_iterators())
         if (cell->reference_cell() == dealii::ReferenceCells::Triangle)
@@ -172,7 +167,7 @@ namespace pdfe::mesh
                        " cells are inverted or not convex (Jacobian determinant <= 0 "
                        "at a vertex), the first is cell " +
                        std::to_string(first->active_cell_index()) + " at " +
-                       scene::point_text(first->barycenter()) + advice);
+                       scene::point_text(first->center()) + advice);
     }
 
     std::string
@@ -213,7 +208,7 @@ namespace pdfe::mesh
         }
       catch (const dealii::ExceptionBase &e)
         {
-          throw InputError(distortion_label(p) + ": " + exception_text(e));
+          throw InputError(distortion_label(p) + ": " + library_message(e));
         }
       straighten_interior(tria);
       check_convex(tria, distortion_label(p),

@@ -1,8 +1,6 @@
 #include <pdfe/base/exceptions.h>
+#include <pdfe/base/messages.h>
 #include <pdfe/scene/loads.h>
-
-#include <iostream>
-#include <sstream>
 
 namespace pdfe::scene
 {
@@ -53,25 +51,23 @@ namespace pdfe::scene
         if (expression[c].empty())
           continue;
         functions[c] = std::make_shared<dealii::FunctionParser<2>>(1);
-        // deal.II's parser prints muParser's diagnosis to std::cerr (five
-        // lines); it goes into pdfe's one line instead
-        std::ostringstream diagnosis;
-        std::streambuf    *cerr_buffer = std::cerr.rdbuf(diagnosis.rdbuf());
+        // deal.II's parser prints muParser's diagnosis (five lines) on std::cerr
+        const CerrCapture capture;
         try
           {
             functions[c]->initialize("x,y,t", expression[c], {}, true);
             functions[c]->value(dealii::Point<2>());
-            std::cerr.rdbuf(cerr_buffer);
           }
         catch (const std::exception &)
           {
-            std::cerr.rdbuf(cerr_buffer);
-            const std::string text = diagnosis.str(), tag = "Message:  <";
-            const auto        begin = text.find(tag);
-            const auto        end   = begin == std::string::npos ? begin : text.find(">\n", begin);
+            const std::string diagnosis = capture.text();
+            const std::string tag   = "Message:  <";
+            const auto        begin = diagnosis.find(tag);
+            const auto        end   = begin == std::string::npos ? begin : diagnosis.find(">\n", begin);
             throw InputError(where + ": '" + expression[c] + "' is not a valid expression in x, y, t" +
-                             (end == std::string::npos ? "" :
-                                                         " (" + text.substr(begin + tag.size(), end - begin - tag.size()) + ")"));
+                             (end == std::string::npos ?
+                                "" :
+                                " (" + diagnosis.substr(begin + tag.size(), end - begin - tag.size()) + ")"));
           }
       }
   }

@@ -1,4 +1,5 @@
 #include <pdfe/base/exceptions.h>
+#include <pdfe/base/messages.h>
 #include <pdfe/io/files.h>
 #include <pdfe/scene/scene.h>
 
@@ -15,19 +16,6 @@ namespace pdfe::scene
 {
   namespace
   {
-    /// The text of a deal.II exception as one line.
-    std::string
-    one_line(const dealii::ExceptionBase &e)
-    {
-      std::ostringstream info;
-      e.print_info(info);
-      std::string line, word;
-      std::istringstream words(info.str());
-      while (words >> word)
-        line += (line.empty() ? "" : " ") + word;
-      return line;
-    }
-
     /// The largest scene file pdfe reads [bytes]: a scene is a short text.
     constexpr std::uintmax_t max_scene_bytes = 16 << 20;
 
@@ -123,7 +111,7 @@ namespace pdfe::scene
         {
           for (; depth > 0; --depth)
             prm.leave_subsection();
-          throw InputError("command line (--set " + path + "): " + one_line(e));
+          throw InputError("command line (--set " + path + "): " + library_message(e));
         }
       for (; depth > 0; --depth)
         prm.leave_subsection();
@@ -275,6 +263,9 @@ namespace pdfe::scene
     scene.file              = file;
     const std::string text  = file.empty() ? std::string(default_scene) : read_text(file);
     const std::string label = file.empty() ? "built-in scene" : file;
+    if (const auto nul = text.find('\0'); nul != std::string::npos)
+      throw InputError(label + ":" + std::to_string(1 + std::count(text.begin(), text.begin() + nul, '\n')) +
+                       ": a NUL byte: a scene is a text file");
     check_includes(text, label, {});
 
     dealii::ParameterHandler prm;
@@ -288,7 +279,7 @@ namespace pdfe::scene
       }
     catch (const dealii::ExceptionBase &e)
       {
-        throw InputError(one_line(e));
+        throw InputError(library_message(e));
       }
     for (const auto &assignment : overrides)
       {

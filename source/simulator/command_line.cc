@@ -1,4 +1,5 @@
 #include <pdfe/base/exceptions.h>
+#include <pdfe/base/messages.h>
 #include <pdfe/scene/scene.h>
 #include <pdfe/simulator/command_line.h>
 #include <pdfe/simulator/simulator.h>
@@ -139,12 +140,12 @@ namespace pdfe::simulator
     catch (const InputError &e)
       {
         if (root)
-          err << "pdfe: error: " << e.what() << std::endl;
+          err << "pdfe: error: " << one_line(e.what()) << std::endl;
         return 2;
       }
     catch (const std::exception &e)
       {
-        err << "pdfe: internal error: " << e.what() << std::endl;
+        err << "pdfe: internal error: " << one_line(e.what()) << std::endl;
         return 1;
       }
   }

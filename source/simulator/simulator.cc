@@ -1,5 +1,6 @@
 // The steps of a run (doc/theory.md §5.3 for the protocol, §13 for its ends).
 #include <pdfe/base/exceptions.h>
+#include <pdfe/base/messages.h>
 #include <pdfe/base/stop_signal.h>
 #include <pdfe/io/files.h>
 #include <pdfe/mesh/mesh.h>
@@ -21,16 +22,6 @@ namespace pdfe::simulator
     seconds_since(const std::chrono::steady_clock::time_point t)
     {
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-    }
-
-    /// @p text as one line.
-    std::string
-    one_line(const std::string &text)
-    {
-      std::string line;
-      for (const char c : text)
-        line += c == '\n' || c == '\r' ? ' ' : c;
-      return line;
     }
 
     /**

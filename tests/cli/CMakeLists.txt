@@ -354,3 +354,22 @@ add_test(NAME cli.no_load_is_rest
 pdfe_bad_input(expression_error_is_one_line
   "Loads/Prescribed displacement: '2\\*\\*t' is not a valid expression in x, y, t \\(Unexpected operator \"\\*\" found at position 2\\)"
   ${small} --set "Loads/Prescribed displacement=y=min: 0, 2**t")
+# a NUL byte, a 10 MB value, a truncated Abaqus file, a collapsed quad: one
+# line each (it was: a message cut at the NUL, the value echoed whole, 20
+# lines of deal.II's diagnosis, a cell "at (-nan, -nan)")
+# pdfe_bad_file(KIND FILE REGEX ARGS...): with_bad_file.sh writes FILE, pdfe ARGS must fail as in pdfe_bad_input
+function(pdfe_bad_file kind file regex)
+  add_test(NAME cli.bad_input.${kind}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/with_bad_file.sh ${kind} ${work}/${file}
+      ${expect} 2 "${regex}" ${work}/out_${kind} $<TARGET_FILE:pdfe> --output ${work}/out_${kind} ${ARGN})
+endfunction()
+pdfe_bad_file(nul nul.prm "nul.prm:2: a NUL byte: a scene is a text file$" ${work}/nul.prm)
+pdfe_bad_file(ten_megabytes big.prm
+  "big.prm>: The entry value x{60}\\.\\.\\.\\(10000000 characters\\) for the entry named Thickness does not match"
+  ${work}/big.prm)
+pdfe_bad_file(truncated_inp truncated.inp "truncated.inp' .* is not a valid Abaqus file: No vertices given$"
+  ${small} --set Mesh/Source=file --set Mesh/File=${work}/truncated.inp)
+pdfe_bad_file(collapsed_quad collapsed.msh
+  "collapsed.msh.*: 1 of 6 cells are inverted or not convex .* the first is cell 0 at \\(2.5, 5\\)$"
+  ${small} --set Mesh/Source=file --set Mesh/File=${work}/collapsed.msh
+  --set "Loads/Traction=x=min: normal 1e6\\; x=max: normal 1e6")

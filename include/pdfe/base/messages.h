@@ -1,0 +1,55 @@
+#pragma once
+
+#include <deal.II/base/exceptions.h>
+
+#include <sstream>
+#include <streambuf>
+#include <string>
+
+namespace pdfe
+{
+  /// The longest message pdfe prints for one error [characters]; a longer one is cut.
+  constexpr std::size_t max_message_length = 1000;
+
+  /// The longest word of a message [characters]: a longer one (a value echoed) is cut.
+  constexpr std::size_t max_word_length = 120;
+
+  /**
+   * @p text as one line: each run of white space (newlines too) one blank,
+   * other control characters (a NUL byte) '?', a word longer than
+   * max_word_length cut with its length said (a 10 MB value is not echoed),
+   * and the whole at most max_message_length characters.
+   */
+  std::string
+  one_line(const std::string &text);
+
+  /// What a deal.II exception says (its "additional information", not the stack), as one line.
+  std::string
+  library_message(const dealii::ExceptionBase &e);
+
+  /**
+   * Takes what is printed on std::cerr while it exists: deal.II's parsers
+   * print their diagnosis there before they throw, and pdfe's message is one
+   * line that may quote it.
+   */
+  class CerrCapture
+  {
+  public:
+    CerrCapture();
+    ~CerrCapture();
+    CerrCapture(const CerrCapture &) = delete;
+    CerrCapture &
+    operator=(const CerrCapture &) = delete;
+
+    /// What was printed so far.
+    std::string
+    text() const
+    {
+      return captured.str();
+    }
+
+  private:
+    std::ostringstream captured;
+    std::streambuf    *original;
+  };
+} // namespace pdfe

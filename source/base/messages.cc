@@ -1,0 +1,51 @@
+#include <pdfe/base/messages.h>
+
+#include <iostream>
+#include <vector>
+
+namespace pdfe
+{
+  std::string
+  one_line(const std::string &text)
+  {
+    std::vector<std::string> words(1);
+    for (const char c : text)
+      {
+        const auto u = static_cast<unsigned char>(c);
+        if (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f')
+          {
+            if (!words.back().empty())
+              words.emplace_back();
+            continue;
+          }
+        words.back() += u < 32 || u == 127 ? '?' : c;
+      }
+    std::string line;
+    for (const auto &word : words)
+      if (!word.empty())
+        line += (line.empty() ? "" : " ") +
+                (word.size() <= max_word_length ?
+                   word :
+                   word.substr(0, max_word_length / 2) + "...(" + std::to_string(word.size()) + " characters)");
+    if (line.size() > max_message_length)
+      line = line.substr(0, max_message_length) + "... (cut: " + std::to_string(line.size()) + " characters)";
+    return line;
+  }
+
+  std::string
+  library_message(const dealii::ExceptionBase &e)
+  {
+    std::ostringstream info;
+    e.print_info(info);
+    return one_line(info.str());
+  }
+
+  CerrCapture::CerrCapture()
+    : original(std::cerr.rdbuf(captured.rdbuf()))
+  {}
+
+  CerrCapture::~CerrCapture()
+  {
+    std::cerr.rdbuf(original);
+  }
+} // namespace pdfe

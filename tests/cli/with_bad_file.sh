@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# with_bad_file.sh KIND FILE COMMAND [ARGS...]
+# Writes a broken input of KIND to FILE, then runs COMMAND:
+#   nul             a scene with a NUL byte in an entry name
+#   ten_megabytes   a scene whose Material/Thickness is 10 MB long
+#   truncated_inp   the first 2000 bytes of the L-panel's Abaqus file
+#   collapsed_quad  the 3 x 2 mm Gmsh rectangle with vertex 2 moved onto vertex 1
+set -eu
+kind=$1 file=$2
+shift 2
+data=$(dirname "$0")/../data
+case $kind in
+  nul) printf 'subsection Material\n  set Young\000s modulus = 1\nend\n' > "$file" ;;
+  ten_megabytes) { printf 'subsection Material\n  set Thickness = '; head -c 10000000 /dev/zero | tr '\000' x; printf '\nend\n'; } > "$file" ;;
+  truncated_inp) head -c 2000 "$data/robustness/l_panel.inp" > "$file" ;;
+  collapsed_quad) sed '/^\$Nodes/,/^\$EndNodes/s/^2 10 0 0$/2 0 0 0/' "$data/rectangle_3x2_mm.msh" > "$file" ;;
+  *) echo "with_bad_file.sh: unknown kind '$kind'"; exit 1 ;;
+esac
+set +e
+"$@"
