@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -20,7 +21,16 @@ namespace pdfe::io
       std::ofstream out(temporary, std::ios::binary);
       if (!out)
         throw std::runtime_error("cannot write '" + temporary + "'");
-      write(out);
+      try
+        {
+          write(out);
+        }
+      catch (...)
+        {
+          out.close();
+          std::remove(temporary.c_str());
+          throw;
+        }
       out.flush();
       if (!out)
         {
@@ -33,6 +43,20 @@ namespace pdfe::io
         std::remove(temporary.c_str());
         throw std::runtime_error("cannot rename '" + temporary + "' to '" + path + "'");
       }
+  }
+
+  bool
+  is_complete_png(const std::string &path)
+  {
+    // the signature at the start and the IEND chunk (empty, fixed CRC) at the end
+    static constexpr unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+    static constexpr unsigned char end[12]      = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xae, 0x42, 0x60, 0x82};
+    std::ifstream in(path, std::ios::binary);
+    char          head[8], tail[12];
+    if (!in.read(head, 8) || !in.seekg(-12, std::ios::end) || !in.read(tail, 12))
+      return false;
+    return std::equal(head, head + 8, signature, [](char a, unsigned char b) { return static_cast<unsigned char>(a) == b; }) &&
+           std::equal(tail, tail + 12, end, [](char a, unsigned char b) { return static_cast<unsigned char>(a) == b; });
   }
 
   std::string

@@ -44,21 +44,29 @@ namespace pdfe::io
       const fs::path    folder  = fs::path(png).parent_path();
       const std::string script  = png.substr(0, png.size() - 4) + ".gp";
       const std::string partial = png + ".tmp";
+      // rerun by hand the script writes the PNG; pdfe has it write a
+      // temporary file, renamed when it is whole
       write_atomically(script, [&](std::ostream &out) {
-        out << "set terminal pngcairo size 900,600 enhanced font 'Sans,11'\n"
-            << "set output '" << fs::path(partial).filename().string() << "'\n"
+        out << "if (!exists('out')) out = '" << fs::path(png).filename().string() << "'\n"
+            << "set terminal pngcairo size 900,600 enhanced font 'Sans,11'\n"
+            << "set output out\n"
             << "set datafile separator ','\n";
         body(out, folder.string());
       });
-      const std::string command = "cd '" + folder.string() + "' && '" + gnuplot + "' '" +
+      const std::string command = "cd '" + folder.string() + "' && '" + gnuplot + "' -e \"out='" +
+                                  fs::path(partial).filename().string() + "'\" '" +
                                   fs::path(script).filename().string() + "' > /dev/null 2>&1";
-      if (std::system(command.c_str()) != 0)
+      const bool ran = std::system(command.c_str()) == 0;
+      if (!ran || !is_complete_png(partial))
         {
           std::remove(partial.c_str());
-          return "gnuplot failed on '" + script + "'";
+          return ran ? "gnuplot wrote an incomplete PNG (is the disk full?)" : "gnuplot failed on '" + script + "'";
         }
       if (std::rename(partial.c_str(), png.c_str()) != 0)
-        return "cannot rename '" + partial + "'";
+        {
+          std::remove(partial.c_str());
+          return "cannot rename '" + partial + "'";
+        }
       return "";
     }
 

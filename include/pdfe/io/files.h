@@ -9,7 +9,8 @@ namespace pdfe::io
   /**
    * Writes @p path whole or not at all: `write` fills a stream that goes to
    * "path.tmp", which is renamed to @p path only when complete. Throws
-   * std::runtime_error naming the file on failure.
+   * std::runtime_error naming the file on failure, or passes on what `write`
+   * throws; either way no "path.tmp" is left.
    */
   void
   write_atomically(const std::string &path, const std::function<void(std::ostream &)> &write);
@@ -25,6 +26,10 @@ namespace pdfe::io
   /// Creates @p directory and its parents.
   void
   create_directory(const std::string &directory);
+
+  /// Whether @p path is a whole PNG file: its signature first and its IEND chunk last (a full disk cuts it short).
+  bool
+  is_complete_png(const std::string &path);
 
   /// The absolute, normalised form of @p path (relative to the working folder).
   std::string
