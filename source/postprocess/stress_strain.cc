@@ -58,9 +58,13 @@ namespace pdfe::postprocess
               }
             reaction -= f * m.particles.volume[i];
           }
+        // (27): the elongation between the gauge layer and the opposite one over L
+        double opposite_delta = 0;
+        for (const unsigned int i : opposite)
+          opposite_delta += (u[2 * i] * normal[0] + u[2 * i + 1] * normal[1]) / opposite.size();
         const double stress =
           traction ? state.load_factor * applied : reaction / (width * m.particles.thickness);
-        return {2 * delta / length, stress};
+        return {(delta - opposite_delta) / length, stress};
       }
 
       void
@@ -84,7 +88,7 @@ namespace pdfe::postprocess
           return;
         const std::string why =
           io::plot_csv(folder + "/load_steps.csv", folder + "/stress_strain.png",
-                       "macroscopic stress-strain (27)-(28)", "strain 2 Delta / L [-]", "stress [Pa]",
+                       "macroscopic stress-strain (27)-(28)", "strain (Delta - Delta_opposite) / L [-]", "stress [Pa]",
                        {{column_number(history, "strain"), column_number(history, "stress"), "PD", "linespoints"}});
         if (!why.empty())
           log << "  (no stress-strain plot: " << why << ")\n";
@@ -93,6 +97,7 @@ namespace pdfe::postprocess
     private:
       const Context             context;
       std::vector<unsigned int> layer;        ///< the particles of the gauge layer
+      std::vector<unsigned int> opposite;     ///< the particles of the layer along the opposite edge
       dealii::Tensor<1, 2>      normal;       ///< outward, the mean over the faces
       double                    width    = 0;  ///< W: the length of the boundary [m]
       double                    length   = 0;  ///< L: the body's extent along the normal [m]
@@ -130,11 +135,27 @@ namespace pdfe::postprocess
             high = std::max(high, v * normal);
           }
         length = high - low;
-        const auto in_layer =
-          pd::boundary_layer(context.tria, context.model.particles, *s, context.scene.loads.layer_depth);
+        const auto &particles = context.model.particles;
+        const auto  in_layer  = pd::boundary_layer(context.tria, particles, *s, context.scene.loads.layer_depth);
+        const auto  along     = [&](const unsigned int i) {
+          return particles.position[2 * i] * normal[0] + particles.position[2 * i + 1] * normal[1];
+        };
+        double depth = 0;  // of the gauge layer, from the gauge edge inwards
         for (unsigned int i = 0; i < in_layer.size(); ++i)
           if (in_layer[i])
-            layer.push_back(i);
+            {
+              layer.push_back(i);
+              depth = std::max(depth, high - along(i));
+            }
+        // the opposite layer: the particles as deep inside the far edge (at
+        // least the nearest to it): a symmetric test (B4) gives the paper's 2 Delta / L,
+        // a test with the far edge held Delta / L
+        double nearest = 1e300;
+        for (unsigned int i = 0; i < particles.size(); ++i)
+          nearest = std::min(nearest, along(i) - low);
+        for (unsigned int i = 0; i < particles.size(); ++i)
+          if (along(i) - low <= std::max(depth, nearest) * (1 + 1e-9))
+            opposite.push_back(i);
         for (const auto &t : context.scene.loads.tractions)
           if (t.boundary.description() == s->description())
             {
@@ -147,4 +168,4 @@ namespace pdfe::postprocess
 } // namespace pdfe::postprocess
 
 PDFE_REGISTER(pdfe::postprocess::PostprocessorRegistry, pdfe::postprocess::StressStrain, "stress-strain",
-              "the macroscopic strain 2 Delta / L and stress (27)-(28) on the gauge boundary")
+              "the macroscopic strain (Delta - Delta_opposite) / L and stress (27)-(28) on the gauge boundary")

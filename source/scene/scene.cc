@@ -201,7 +201,7 @@ namespace pdfe::scene
                       "empty = not computed.");
     prm.declare_entry("Stress-strain boundary", "", Patterns::Anything(),
                       "A loaded boundary (x=max, y=max, ...) whose layer gives the "
-                      "macroscopic strain 2 Delta / L and stress (27)-(28) of every load "
+                      "macroscopic strain (Delta - Delta_opposite) / L and stress (27)-(28) of every load "
                       "step; empty = the first loaded boundary.");
     prm.leave_subsection();
   }

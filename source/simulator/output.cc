@@ -146,6 +146,7 @@ namespace pdfe::simulator
   void
   Simulator::write_results()
   {
+    dealii::TimerOutput::Scope t(timer, "output");
     // each part on its own, so that one failure (a full disk) does not cost the others
     const auto attempt = [&](const char *what, const std::function<void()> &write) {
       try

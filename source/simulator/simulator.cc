@@ -7,6 +7,7 @@
 #include <pdfe/simulator/simulator.h>
 
 #include <deal.II/base/multithread_info.h>
+#include <deal.II/grid/grid_tools.h>
 
 #include <algorithm>
 #include <cmath>
@@ -141,7 +142,7 @@ namespace pdfe::simulator
         exit_reason = one_line(e.what());
       }
     write_results();
-    timer.print_summary();
+    print_timing();
     if (status == Status::numerical_failure || status == Status::internal_error)
       std::cerr << "pdfe: " << (status == Status::internal_error ? "internal error" : "numerical failure") << ": "
                 << exit_reason << std::endl;
@@ -165,6 +166,26 @@ namespace pdfe::simulator
   }
 
   void
+  Simulator::print_timing()
+  {
+    const auto   seconds = timer.get_summary_data(dealii::TimerOutput::total_wall_time);
+    const auto   calls   = timer.get_summary_data(dealii::TimerOutput::n_calls);
+    const double total   = seconds_since(start);
+    std::vector<std::pair<double, std::string>> sections;
+    for (const auto &[name, t] : seconds)
+      sections.emplace_back(t, name);
+    std::sort(sections.rbegin(), sections.rend());
+    std::ostringstream table;
+    table << std::fixed << "  time: " << std::setprecision(3) << total << " s wall, of which\n";
+    for (const auto &[t, name] : sections)
+      table << "    " << std::left << std::setw(18) << name << std::right << std::setw(10) << std::setprecision(3) << t
+            << " s " << std::setw(5) << std::setprecision(1) << (total > 0 ? 100 * t / total : 0.) << " %"
+            << (calls.at(name) > 1 ? "  (" + std::to_string(static_cast<int>(calls.at(name))) + " calls)" : "")
+            << "\n";
+    pcout << table.str();
+  }
+
+  void
   Simulator::make_mesh()
   {
     dealii::TimerOutput::Scope t(timer, "mesh");
@@ -175,7 +196,9 @@ namespace pdfe::simulator
         smallest = std::min(smallest, cell->measure());
         largest  = std::max(largest, cell->measure());
       }
-    pcout << "  mesh: " << tria.n_active_cells() << " cells, areas " << smallest << " .. " << largest
+    const auto box = dealii::GridTools::compute_bounding_box(tria).get_boundary_points();
+    pcout << "  mesh: " << tria.n_active_cells() << " cells in x = [" << box.first[0] << ", " << box.second[0]
+          << "], y = [" << box.first[1] << ", " << box.second[1] << "] m, areas " << smallest << " .. " << largest
           << " m^2 (ratio 1:" << std::setprecision(3) << largest / smallest << std::setprecision(6) << ")"
           << (tria.has_hanging_nodes() ? ", hanging nodes" : "") << "\n";
     summary.set("scene", scene.name);
@@ -383,15 +406,23 @@ namespace pdfe::simulator
       {
         summary.set("stress_concentration_fe", mean(fe_ratio));
         summary.set("stress_concentration_fe_points", fe_ratio);
-        pcout << "  stress concentration sigma_yy/sigma: FE " << mean(fe_ratio);
       }
     if (!pd_ratio.empty())
       {
         summary.set("stress_concentration_pd", mean(pd_ratio));
         summary.set("stress_concentration_pd_points", pd_ratio);
-        pcout << (fe_ratio.empty() ? "  stress concentration sigma_yy/sigma:" : ",") << " PD " << mean(pd_ratio);
       }
-    pcout << "\n";
+    // each point on its own line: the mean of two points on either side of a hole hides an asymmetry
+    for (std::size_t k = 0; k < post.stress_points.size(); ++k)
+      pcout << "  stress concentration sigma_yy/sigma at " << scene::point_text(post.stress_points[k]) << ":"
+            << (fe_ratio.empty() ? "" : " FE " + scene::to_text(fe_ratio[k]))
+            << (pd_ratio.empty() ? "" : std::string(fe_ratio.empty() ? "" : ",") + " PD " + scene::to_text(pd_ratio[k]))
+            << "\n";
+    if (post.stress_points.size() > 1)
+      pcout << "  stress concentration sigma_yy/sigma, mean of the points:"
+            << (fe_ratio.empty() ? "" : " FE " + scene::to_text(mean(fe_ratio)))
+            << (pd_ratio.empty() ? "" : std::string(fe_ratio.empty() ? "" : ",") + " PD " + scene::to_text(mean(pd_ratio)))
+            << "\n";
   }
 
   void

@@ -373,3 +373,14 @@ pdfe_bad_file(collapsed_quad collapsed.msh
   "collapsed.msh.*: 1 of 6 cells are inverted or not convex .* the first is cell 0 at \\(2.5, 5\\)$"
   ${small} --set Mesh/Source=file --set Mesh/File=${work}/collapsed.msh
   --set "Loads/Traction=x=min: normal 1e6\\; x=max: normal 1e6")
+
+# the macroscopic strain (27) of a bar held at y = min and pulled at y = max by
+# 1e-5 m over L = 0.01 m is 1e-3 exactly (the held and pulled layers follow the
+# prescribed values); the paper's 2 Delta / L read 0 here (gauge: the held edge)
+# and 2e-3 from the pulled one
+foreach(gauge y=min y=max)
+  add_test(NAME cli.strain_of_a_one_sided_test_${gauge}
+    COMMAND sh -c "$0 \"$@\" > /dev/null && awk -F, 'NR == 2 { d = $6 - 1e-3; if (d < 0) d = -d; print \"strain\", $6; exit !(d < 1e-12) }' ${work}/out_one_sided_${gauge}/load_steps.csv"
+      $<TARGET_FILE:pdfe> ${small} --set "Loads/Traction=" --set "Postprocessing/Stress-strain boundary=${gauge}"
+      --set "Loads/Prescribed displacement=y=min: 0, 0$<SEMICOLON> y=max: free, 1e-5*t" --output ${work}/out_one_sided_${gauge})
+endforeach()

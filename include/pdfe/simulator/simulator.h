@@ -84,6 +84,9 @@ namespace pdfe::simulator
     compare_fields();
     void
     write_results();
+    /// The time of each part of the run, the largest first, with its share of the wall time.
+    void
+    print_timing();
     void
     write_fields() const;
     void
