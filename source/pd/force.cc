@@ -147,4 +147,25 @@ namespace pdfe::pd
       },
       64);
   }
+
+  std::array<double, 2>
+  internal_force_density(const std::vector<double> &x,
+                         const Family              &family,
+                         const Bonds               &bonds,
+                         const std::vector<double> &u,
+                         const unsigned int         i)
+  {
+    std::array<double, 2> f{0., 0.};
+    for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+      {
+        const unsigned int j  = family.neighbours[b];
+        const double       y0 = x[2 * j] + u[2 * j] - x[2 * i] - u[2 * i];
+        const double       y1 = x[2 * j + 1] + u[2 * j + 1] - x[2 * i + 1] - u[2 * i + 1];
+        const double       y  = std::hypot(y0, y1);
+        const double       k  = bonds.stiffness[b] * (y - bonds.length[b]) / y;
+        f[0] += k * y0;
+        f[1] += k * y1;
+      }
+    return f;
+  }
 } // namespace pdfe::pd

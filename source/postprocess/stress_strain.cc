@@ -2,6 +2,7 @@
 // on the gauge boundary: Postprocessing/Stress-strain boundary, else the first
 // loaded boundary.
 #include <pdfe/io/tables.h>
+#include <pdfe/pd/force.h>
 #include <pdfe/pd/loading.h>
 #include <pdfe/postprocess/interface.h>
 
@@ -46,17 +47,8 @@ namespace pdfe::postprocess
         for (const unsigned int i : layer)
           {
             delta += (u[2 * i] * normal[0] + u[2 * i + 1] * normal[1]) / layer.size();
-            // the internal force density on i, along the normal
-            double f = 0;
-            for (std::size_t b = m.family.offsets[i]; b < m.family.offsets[i + 1]; ++b)
-              {
-                const unsigned int j  = m.family.neighbours[b];
-                const double       y0 = x[2 * j] + u[2 * j] - x[2 * i] - u[2 * i];
-                const double       y1 = x[2 * j + 1] + u[2 * j + 1] - x[2 * i + 1] - u[2 * i + 1];
-                const double       y  = std::hypot(y0, y1);
-                f += m.bonds.stiffness[b] * (y - m.bonds.length[b]) / y * (y0 * normal[0] + y1 * normal[1]);
-              }
-            reaction -= f * m.particles.volume[i];
+            const auto f = pd::internal_force_density(x, m.family, m.bonds, u, i);
+            reaction -= (f[0] * normal[0] + f[1] * normal[1]) * m.particles.volume[i];
           }
         // (27): the elongation between the gauge layer and the opposite one over L
         double opposite_delta = 0;

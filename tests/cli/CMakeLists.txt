@@ -384,3 +384,10 @@ foreach(gauge y=min y=max)
       $<TARGET_FILE:pdfe> ${small} --set "Loads/Traction=" --set "Postprocessing/Stress-strain boundary=${gauge}"
       --set "Loads/Prescribed displacement=y=min: 0, 0$<SEMICOLON> y=max: free, 1e-5*t" --output ${work}/out_one_sided_${gauge})
 endforeach()
+# the reaction of every support: the bar above, held at y = min and pulled at
+# y = max, is in equilibrium (R(y=min) + R(y=max) = 0 to the solver
+# tolerance), pulled back at the held edge (R_y < 0) and without shear
+add_test(NAME cli.reactions_balance
+  COMMAND sh -c "$0 \"$@\" > /dev/null && awk -F, 'NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c } NR == 2 { xl = $col[\"reaction_x(y=min)\"]; yl = $col[\"reaction_y(y=min)\"]; yh = $col[\"reaction_y(y=max)\"]; s = (yl + yh) / yh; if (s < 0) s = -s; if (xl < 0) xl = -xl; print \"R_y(y=min)\", yl, \"R_y(y=max)\", yh, \"relative sum\", s; exit !(yl < -100 && yh > 100 && s < 1e-4 && xl < 1e-6) }' ${work}/out_reactions/load_steps.csv && grep -q '\"reaction(y=min)\": \\[' ${work}/out_reactions/summary.json"
+    $<TARGET_FILE:pdfe> ${small} --set "Loads/Traction="
+    --set "Loads/Prescribed displacement=y=min: 0, 0$<SEMICOLON> y=max: free, 1e-5*t" --output ${work}/out_reactions)

@@ -3,6 +3,7 @@
 #include <pdfe/pd/bonds.h>
 #include <pdfe/pd/family.h>
 
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -85,4 +86,17 @@ namespace pdfe::pd
     std::vector<float>        stiffness;
     std::vector<unsigned int> position;  ///< stored place of each family entry
   };
+
+  /**
+   * The internal force density (13) on particle @p i alone [N/m^3], its
+   * bonds summed in family order, at the displacement @p u (2 per particle).
+   * For postprocessing (reactions, the stress of (28)); the solvers use
+   * ForceKernel.
+   */
+  std::array<double, 2>
+  internal_force_density(const std::vector<double> &position,
+                         const Family              &family,
+                         const Bonds               &bonds,
+                         const std::vector<double> &u,
+                         unsigned int               i);
 } // namespace pdfe::pd
