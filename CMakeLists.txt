@@ -14,6 +14,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(PDFE_NATIVE "Compile for the host CPU (-march=native)" ON)
 option(PDFE_WERROR "Treat warnings as errors" ON)
+option(PDFE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (make sanitize)" OFF)
 
 find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} /usr/share/cmake/deal.II)
 include(${DEAL_II_TARGET_CONFIG})  # the imported targets deal.ii and deal.ii.g
@@ -42,6 +43,14 @@ target_link_libraries(pdfe_dependencies INTERFACE
   $<IF:$<CONFIG:Debug>,${DEAL_II_TARGET_DEBUG},${DEAL_II_TARGET_RELEASE}>
   MPI::MPI_CXX Eigen3::Eigen ${CHOLMOD_LIBRARY})
 target_link_options(pdfe_dependencies INTERFACE -fuse-ld=gold)
+# Through pdfe_dependencies every target of pdfe gets them: pdfe_core, the
+# executables, the tests and benchmarks (one set of flags, so that they share
+# the precompiled header). The third-party libraries stay uninstrumented.
+if(PDFE_SANITIZE)
+  set(PDFE_SANITIZE_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_compile_options(pdfe_dependencies INTERFACE ${PDFE_SANITIZE_FLAGS})
+  target_link_options(pdfe_dependencies INTERFACE ${PDFE_SANITIZE_FLAGS})
+endif()
 
 set(PDFE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow=local -Wnon-virtual-dtor -Wold-style-cast
                   -Woverloaded-virtual -Wnull-dereference)

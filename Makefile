@@ -4,7 +4,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 SCENE ?=
 
-.PHONY: run test build deps clean
+.PHONY: run test build deps clean sanitize
 
 run: build
 	$(BUILD)/pdfe $(SCENE)
@@ -16,8 +16,21 @@ build: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
 	cmake --build $(BUILD) -j $(JOBS)
 
+# The unit tests (GoogleTest) and the fuzz test under AddressSanitizer and
+# UndefinedBehaviorSanitizer, in their own build folder. Leak detection is off:
+# OpenMPI, hwloc and Trilinos keep their allocations until exit (noise, not
+# pdfe's). allocator_may_return_null: an enormous allocation throws
+# std::bad_alloc as without ASan (pdfe reports it) instead of aborting.
+SANITIZE_BUILD ?= build-sanitize
+SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=0:halt_on_error=1:abort_on_error=1:allocator_may_return_null=1:max_allocation_size_mb=8192:detect_stack_use_after_return=0 \
+  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:suppressions=$(CURDIR)/scripts/ubsan.supp
+sanitize: deps
+	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" -DPDFE_SANITIZE=ON
+	$(SANITIZE_ENV) cmake --build $(SANITIZE_BUILD) -j $(JOBS)
+	cd $(SANITIZE_BUILD) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS) -E '^cli\.'
+
 deps:
 	scripts/install-dependencies
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) $(SANITIZE_BUILD)
