@@ -18,12 +18,14 @@ build: deps
 
 # The unit tests (GoogleTest) and the fuzz test under AddressSanitizer and
 # UndefinedBehaviorSanitizer, in their own build folder. Leak detection is off:
-# OpenMPI, hwloc and Trilinos keep their allocations until exit (noise, not
-# pdfe's). allocator_may_return_null: an enormous allocation throws
-# std::bad_alloc as without ASan (pdfe reports it) instead of aborting.
+# MPI_Init alone leaves 122 kB in 3,357 allocations of OpenMPI (libmpi and the
+# components it loads) at exit, none of pdfe's. allocator_may_return_null: an enormous allocation throws
+# std::bad_alloc as without ASan (pdfe reports it) instead of aborting. No
+# suppressions: the unit tests are clean (OpenMPI replaces ASan's SIGSEGV
+# handler, so a crash in uninstrumented deal.II shows as "Process received signal").
 SANITIZE_BUILD ?= build-sanitize
 SANITIZE_ENV = ASAN_OPTIONS=detect_leaks=0:halt_on_error=1:abort_on_error=1:allocator_may_return_null=1:max_allocation_size_mb=8192:detect_stack_use_after_return=0 \
-  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:suppressions=$(CURDIR)/scripts/ubsan.supp
+  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" -DPDFE_SANITIZE=ON
 	$(SANITIZE_ENV) cmake --build $(SANITIZE_BUILD) -j $(JOBS)
