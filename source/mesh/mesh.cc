@@ -3,6 +3,7 @@
 #include <pdfe/base/exceptions.h>
 #include <pdfe/base/memory.h>
 #include <pdfe/base/messages.h>
+#include <pdfe/base/stop_signal.h>
 #include <pdfe/mesh/mesh.h>
 
 #include <deal.II/base/exceptions.h>
@@ -11,7 +12,15 @@
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/manifold_lib.h>
 
+#include <poll.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
+#include <cstring>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -91,35 +100,121 @@ namespace pdfe::mesh
                        "' (one of: " + file_format_names() + ")");
     }
 
-    void
-    read_mesh_file(const Parameters &p, dealii::Triangulation<2> &tria)
+    /**
+     * Reads @p file into @p tria; what is wrong with it as one line, empty
+     * when it was read. GridIn prints its diagnosis of some broken files on
+     * std::cerr and throws an exception that points to it.
+     */
+    std::string
+    read_with_grid_in(const FileFormat &format, const std::string &file, dealii::Triangulation<2> &tria)
     {
-      check_mesh_file(p);
-      const FileFormat &format = file_format(resolved_file_format(p));
-      std::ifstream     in(p.file);
-      const std::string invalid = "mesh file '" + p.file + "'" + from(p.file_origin) +
-                                  " is not a valid " + format.label + " file: ";
+      std::ifstream     in(file);
       dealii::GridIn<2> grid_in(tria);
-      // GridIn prints its diagnosis of some broken files on std::cerr, and
-      // throws an exception that points to it
       const CerrCapture diagnosis;
       try
         {
           format.read(grid_in, in);
+          return "";
         }
       catch (const dealii::ExceptionBase &e)
         {
           const std::string printed = diagnosis.text(), tag = "Additional information:";
           const auto        at      = printed.find(tag);
-          throw InputError(invalid + (at == std::string::npos ?
-                                        library_message(e) :
-                                        one_line(printed.substr(at + tag.size(),
-                                                                printed.find("\n\n", at) - at - tag.size()))));
+          return at == std::string::npos ?
+                   library_message(e) :
+                   one_line(printed.substr(at + tag.size(), printed.find("\n\n", at) - at - tag.size()));
+        }
+      catch (const std::bad_alloc &)
+        {
+          return "reading it needs more memory than there is (a count in the file out of all proportion?)";
         }
       catch (const std::exception &e)
         {
-          throw InputError(invalid + one_line(e.what()));
+          return one_line(e.what());
         }
+    }
+
+    /**
+     * deal.II's readers loop forever, exhaust the memory or crash on some
+     * corrupt files (tests/data/fuzz/findings/): a child process reads the
+     * file first, with half the available memory and a time limit, and only
+     * a file that it read is read here. Empty when the child read it, else why not.
+     */
+    std::string
+    trial_read(const FileFormat &format, const std::string &file)
+    {
+      int channel[2];
+      if (pipe(channel) != 0)
+        return "";  // no trial: read it here
+      const pid_t child = fork();
+      if (child < 0)
+        {
+          close(channel[0]);
+          close(channel[1]);
+          return "";
+        }
+      if (child == 0)
+        {
+          close(channel[0]);
+#ifndef __SANITIZE_ADDRESS__  // AddressSanitizer reserves terabytes of address space
+          // a valid file needs a few hundred bytes of memory per byte of file
+          std::error_code size_error;
+          const double    bytes = static_cast<double>(std::filesystem::file_size(file, size_error));
+          const auto      cap   = static_cast<rlim_t>(std::min(available_memory_bytes() / 2, 1e9 + 300 * bytes));
+          const rlimit limit{cap, cap};
+          setrlimit(RLIMIT_AS, &limit);
+#endif
+          dealii::Triangulation<2> trial;
+          const std::string        why = read_with_grid_in(format, file, trial);
+          if (!why.empty() && write(channel[1], why.data(), why.size()) < 0)
+            _exit(3);
+          _exit(why.empty() ? 0 : 2);
+        }
+      close(channel[1]);
+      // 20 s, and 2 s more per MB: a valid file reads at tens of MB/s
+      std::error_code error;
+      const double    megabytes = static_cast<double>(std::filesystem::file_size(file, error)) / 1e6;
+      const auto      deadline  = std::chrono::steady_clock::now() + std::chrono::duration<double>(20 + 2 * megabytes);
+      std::string     why;
+      bool            finished = false;
+      while (!finished && std::chrono::steady_clock::now() < deadline && !stop_requested())
+        {
+          pollfd ready{channel[0], POLLIN, 0};
+          if (poll(&ready, 1, 100) <= 0)
+            continue;
+          char       buffer[4096];
+          const auto n = read(channel[0], buffer, sizeof buffer);
+          if (n > 0)
+            why.append(buffer, static_cast<std::size_t>(n));
+          else
+            finished = true;  // end of file: the child has ended
+        }
+      close(channel[0]);
+      if (!finished)
+        kill(child, SIGKILL);
+      int status = 0;
+      waitpid(child, &status, 0);
+      throw_if_stop_requested();
+      if (!finished)
+        return "deal.II's reader did not finish within " + std::to_string(static_cast<int>(20 + 2 * megabytes)) +
+               " s (a corrupt file it loops on)";
+      if (WIFSIGNALED(status))
+        return std::string("deal.II's reader crashed on it (") + strsignal(WTERMSIG(status)) + ")";
+      return WIFEXITED(status) && WEXITSTATUS(status) == 2 ? why : "";
+    }
+
+    void
+    read_mesh_file(const Parameters &p, dealii::Triangulation<2> &tria)
+    {
+      check_mesh_file(p);
+      const FileFormat &format  = file_format(resolved_file_format(p));
+      const std::string invalid = "mesh file '" + p.file + "'" + from(p.file_origin) +
+                                  " is not a valid " + format.label + " file: ";
+      std::string why = trial_read(format, p.file);
+      if (why.empty())
+        why = read_with_grid_in(format, p.file, tria);
+      if (!why.empty())
+        throw InputError(invalid + why);
     }
 
     void
@@ -281,6 +376,9 @@ namespace pdfe::mesh
             }
           if (n_marked == 0)
             break;
+          if (const auto why = cell_count_problem(tria.n_active_cells() + 3. * n_marked); !why.empty())
+            throw InputError(box_label(p) + ", refinement level " + std::to_string(level + 1) + " of " +
+                             std::to_string(p.refinement_levels) + ": " + why);
           tria.execute_coarsening_and_refinement();
         }
       check_convex(tria,

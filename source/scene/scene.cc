@@ -156,6 +156,7 @@ namespace pdfe::scene
     hdf5      = entries.get("Format") == "hdf5";
     plots     = entries.get_bool("Plots");
     edge_profiles.clear();
+    edge_profiles_origin = entries.where("Edge profiles");
     for (const auto &item : split(entries.get("Edge profiles"), ';'))
       if (!item.empty())
         edge_profiles.push_back(mesh::BoundarySelector::parse(item, entries.where("Edge profiles")));

@@ -2,6 +2,7 @@
 // after the mesh is built and before the first file is written, so that bad
 // input ends with one line and nothing on disk.
 #include <pdfe/base/exceptions.h>
+#include <pdfe/base/memory.h>
 #include <pdfe/pd/loading.h>
 #include <pdfe/simulator/simulator.h>
 #include <pdfe/solvers/load_protocol.h>
@@ -154,14 +155,40 @@ namespace pdfe::simulator
   } // namespace
 
   void
-  Simulator::check_scene_on_mesh() const
+  Simulator::check_scene_on_mesh()
   {
+    // the FE reference refines a copy of the mesh: its cells, at about 4 kB
+    // each at the least (Q1; Q2 measured 38 kB), must fit
+    if (scene.fe_reference.enabled)
+      {
+        const double cells     = tria.n_active_cells() * std::pow(4., scene.fe_reference.refinements);
+        const double needed    = cells * 4e3 * scene.fe_reference.degree * scene.fe_reference.degree;
+        const double available = available_memory_bytes();
+        if (needed > available)
+          throw InputError("FE reference/Refinements = " + std::to_string(scene.fe_reference.refinements) + ": " +
+                           scene::to_text(cells) + " cells of degree " + std::to_string(scene.fe_reference.degree) +
+                           " would need at least " + memory_text(needed) + " of memory, more than the " +
+                           memory_text(available) + " available");
+      }
     check_overlaps(tria, scene.loads);
     check_balance(tria, scene.loads);
     check_magnitudes(tria, scene);
     check_points(tria, scene.postprocessing);
+    // the default profiles (y=max, x=min) where the mesh has those edges
+    const bool default_profiles = scene.output.edge_profiles_origin.rfind("default", 0) == 0;
+    edge_profiles.clear();
     for (const auto &selector : scene.output.edge_profiles)
-      selector.select(tria);
+      try
+        {
+          selector.select(tria);
+          edge_profiles.push_back(selector);
+        }
+      catch (const InputError &e)
+        {
+          if (!default_profiles)
+            throw;
+          pcout << "  (no edge profile on " << selector.description() << ": no boundary face of the mesh lies there)\n";
+        }
     for (const auto &selector : scene.postprocessing.stress_strain_boundary)
       selector.select(tria);
   }

@@ -89,7 +89,7 @@ namespace pdfe::simulator
     }
 
     int
-    run(const Arguments &args, const MPI_Comm communicator, std::ostream &out)
+    run(const Arguments &args, const MPI_Comm communicator, std::ostream &out, std::ostream &err)
     {
       // one process until the distributed version
       if (dealii::Utilities::MPI::n_mpi_processes(communicator) > 1)
@@ -122,7 +122,7 @@ namespace pdfe::simulator
                                    scene::read_scene(args.restart + "/parameters.prm", args.overrides, args.restart);
 
       // build, solve, compare, write
-      Simulator simulator(scene, communicator, out, args.restart, args.stop_after);
+      Simulator simulator(scene, communicator, out, err, args.restart, args.stop_after);
       return simulator.run();
     }
   } // namespace
@@ -135,7 +135,7 @@ namespace pdfe::simulator
     try
       {
         const auto args = parse_arguments(arguments, out);
-        return args ? run(*args, communicator, out) : 0;
+        return args ? run(*args, communicator, out, err) : 0;
       }
     catch (const InputError &e)
       {

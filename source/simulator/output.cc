@@ -107,8 +107,8 @@ namespace pdfe::simulator
       return name.rfind("damage_map_", 0) == 0 || name.rfind("profile_", 0) == 0;
     }
 
-    /// An exclusive lock on the output folder for the process's lifetime.
-    void
+    /// An exclusive lock on the output folder: the open descriptor that holds it.
+    int
     lock_folder(const std::string &folder)
     {
       const std::string path = folder + "/.pdfe.lock";
@@ -120,7 +120,7 @@ namespace pdfe::simulator
           ::close(fd);
           throw InputError("output directory '" + folder + "' is in use by another pdfe run");
         }
-      // kept open: the lock goes with the process
+      return fd;
     }
   } // namespace
 
@@ -129,7 +129,7 @@ namespace pdfe::simulator
   {
     const std::string &folder = scene.output.directory;
     io::create_directory(folder);
-    lock_folder(folder);
+    folder_lock = lock_folder(folder);
     // a rerun replaces what the previous run left (frames, damage maps of
     // other load factors); a restart continues it
     if (restart_folder.empty())
@@ -261,7 +261,7 @@ namespace pdfe::simulator
   Simulator::write_edge_profiles() const
   {
     const auto &q1 = vector_averaging->dof_handler();
-    for (const auto &selector : scene.output.edge_profiles)
+    for (const auto &selector : edge_profiles)
       {
         // the vertices on the edge, ordered along it
         std::map<unsigned int, std::pair<dealii::Point<2>, std::array<double, 2>>> vertices;

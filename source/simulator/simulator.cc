@@ -9,6 +9,8 @@
 #include <deal.II/base/multithread_info.h>
 #include <deal.II/grid/grid_tools.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -88,15 +90,22 @@ namespace pdfe::simulator
   } // namespace
 
   Simulator::Simulator(const scene::Scene &scene_, const MPI_Comm communicator_, std::ostream &log,
-                       const std::string &restart, const unsigned int stop_after_)
+                       std::ostream &err_, const std::string &restart, const unsigned int stop_after_)
     : scene(scene_)
     , communicator(communicator_)
     , pcout(log, dealii::Utilities::MPI::this_mpi_process(communicator_) == 0)
+    , err(err_)
     , restart_folder(restart)
     , stop_after(stop_after_)
     , start(std::chrono::steady_clock::now())
     , timer(pcout, dealii::TimerOutput::never, dealii::TimerOutput::wall_times)
   {}
+
+  Simulator::~Simulator()
+  {
+    if (folder_lock >= 0)
+      ::close(folder_lock);
+  }
 
   int
   Simulator::run()
@@ -105,12 +114,21 @@ namespace pdfe::simulator
           << (scene.file.empty() ? " (built-in)" : " from " + scene.file)
           << (restart_folder.empty() ? "" : ", restarted from " + restart_folder) << "\n";
     // everything that can reject the input comes before the first write
-    make_mesh();
-    check_scene_on_mesh();
-    if (scene.peridynamics.enabled)
-      setup_peridynamics();
-    if (!restart_folder.empty())
-      read_checkpoint();
+    try
+      {
+        make_mesh();
+        check_scene_on_mesh();
+        if (scene.peridynamics.enabled)
+          setup_peridynamics();
+        if (!restart_folder.empty())
+          read_checkpoint();
+        throw_if_stop_requested();
+      }
+    catch (const StopRequested &e)
+      {
+        err << "pdfe: " << e.what() << " during set-up; nothing was written" << std::endl;
+        return 3;
+      }
     prepare_output_folder();
     try
       {
@@ -144,10 +162,10 @@ namespace pdfe::simulator
     write_results();
     print_timing();
     if (status == Status::numerical_failure || status == Status::internal_error)
-      std::cerr << "pdfe: " << (status == Status::internal_error ? "internal error" : "numerical failure") << ": "
+      err << "pdfe: " << (status == Status::internal_error ? "internal error" : "numerical failure") << ": "
                 << exit_reason << std::endl;
     else if (status == Status::stopped)
-      std::cerr << "pdfe: " << exit_reason << "; the results so far are in " << scene.output.directory << std::endl;
+      err << "pdfe: " << exit_reason << "; the results so far are in " << scene.output.directory << std::endl;
     pcout << "pdfe: " << enum_name(status) << (exit_reason.empty() ? "" : ": " + exit_reason) << "\n"
           << "pdfe: results in " << scene.output.directory << "\n";
     if (scene.fracture.enabled && model)

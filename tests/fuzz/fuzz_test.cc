@@ -936,6 +936,14 @@ end
         else if (fs::exists(output))
           problem = "status 2 but the output folder was written: " + error_text;
       }
+    else if (status == 3 && !fs::exists(output))
+      {
+        // stopped before the output folder: one line, and nothing written
+        if (!stopped_by_watchdog)
+          problem = "status 3 before any output without a stop request";
+        else if (count_lines(error_text) != 1 || error_text.find("nothing was written") == std::string::npos)
+          problem = "status 3 before any output with error output '" + error_text + "'";
+      }
     else if (status == 0 && informational)
       {
         if (fs::exists(output))

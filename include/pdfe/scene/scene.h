@@ -23,6 +23,7 @@ namespace pdfe::scene
     bool        hdf5  = false;  ///< HDF5 + XDMF instead of VTU + PVD
     bool        plots = true;
     std::vector<mesh::BoundarySelector> edge_profiles;  ///< edges for the Fig. 6 profiles
+    std::string                         edge_profiles_origin;  ///< where they came from ("default: ..." if not set)
     /// field frames of a load protocol: 0 = the final state only, N = every N-th step
     unsigned int        frame_interval = 0;
     std::vector<double> damage_maps;  ///< load factors of the PNG damage maps

@@ -50,11 +50,16 @@ namespace pdfe::simulator
     /**
      * @param communicator the processes of the run (one, until the
      *   distributed version: see doc/theory.md §15)
+     * @param log progress and results; @p err the line that says how a run that did not end well ended
      * @param restart a folder with a checkpoint.h5 to continue from (empty: start anew)
      * @param stop_after stop as a stop request would after this load step (0: never)
      */
-    Simulator(const scene::Scene &scene, MPI_Comm communicator, std::ostream &log,
+    Simulator(const scene::Scene &scene, MPI_Comm communicator, std::ostream &log, std::ostream &err,
               const std::string &restart = "", unsigned int stop_after = 0);
+    ~Simulator();
+    Simulator(const Simulator &) = delete;
+    Simulator &
+    operator=(const Simulator &) = delete;
 
     /// @return the exit status: 0 done or specimen failed, 1 numerical failure or internal error, 3 stopped.
     int
@@ -63,9 +68,9 @@ namespace pdfe::simulator
   private:
     void
     make_mesh();
-    /// The checks of the scene that need the mesh (source/simulator/checks.cc).
+    /// The checks of the scene that need the mesh (source/simulator/checks.cc); sets edge_profiles.
     void
-    check_scene_on_mesh() const;
+    check_scene_on_mesh();
     void
     setup_peridynamics();
     void
@@ -104,6 +109,9 @@ namespace pdfe::simulator
     const scene::Scene                         &scene;
     const MPI_Comm                              communicator;
     dealii::ConditionalOStream                  pcout;  ///< progress, on rank 0
+    std::ostream                               &err;
+    int                                         folder_lock = -1;  ///< the locked .pdfe.lock, open while the run lasts
+    std::vector<mesh::BoundarySelector>         edge_profiles;  ///< of Output/Edge profiles, those on this mesh
     const std::string                           restart_folder;
     const unsigned int                          stop_after;
     const std::chrono::steady_clock::time_point start;
