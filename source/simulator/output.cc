@@ -178,7 +178,7 @@ namespace pdfe::simulator
     if (model && status == Status::stopped && scene.output.checkpoint_interval > 0)
       attempt("the checkpoint", [&] { write_checkpoint(); });
     attempt("the fields", [&] { write_fields(); });
-    if (model && vector_averaging)
+    if (model && pd_nodal_displacement.size() > 0)
       attempt("the edge profiles", [&] { write_edge_profiles(); });
     attempt("summary.json", [&] { write_summary(); });
   }
@@ -197,7 +197,7 @@ namespace pdfe::simulator
     if (model)
       {
         add_particle_fields(pd_out, *model, displacement, cell_data);
-        if (vector_averaging)
+        if (pd_nodal_displacement.size() > 0)
           {
             pd_out.add_data_vector(vector_averaging->dof_handler(), pd_nodal_displacement,
                                    std::vector<std::string>(2, "pd_nodal_displacement"),
@@ -331,6 +331,12 @@ namespace pdfe::simulator
         out.attach_triangulation(tria);
         std::vector<dealii::Vector<double>> storage;
         add_particle_fields(out, *model, displacement, storage);
+        // the displacement as a vector at the vertices, for ParaView's Warp By Vector
+        const auto nodal = vector_averaging->average(displacement, model->particles);
+        out.add_data_vector(vector_averaging->dof_handler(), nodal,
+                            std::vector<std::string>(2, "pd_nodal_displacement"),
+                            std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
+                              2, dealii::DataComponentInterpretation::component_is_part_of_vector));
         out.build_patches();
         set_vtu_flags(out);
         char name[32];

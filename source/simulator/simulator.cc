@@ -122,11 +122,12 @@ namespace pdfe::simulator
           setup_peridynamics();
         if (!restart_folder.empty())
           read_checkpoint();
-        throw_if_stop_requested();
       }
     catch (const StopRequested &e)
       {
-        err << "pdfe: " << e.what() << " during set-up; nothing was written" << std::endl;
+        // (reading a mesh file is the one step of the set-up that a stop
+        // interrupts; after the others the run writes its outputs, status stopped)
+        err << "pdfe: " << e.what() << " while reading the mesh; nothing was written" << std::endl;
         return 3;
       }
     prepare_output_folder();
@@ -237,6 +238,9 @@ namespace pdfe::simulator
       for (const auto &c : p->columns())
         history.columns.push_back(c);
     displacement.assign(2 * model->particles.size(), 0.);
+    // PD fields to the vertices (doc/theory.md §8), for the fields and the frames
+    vector_averaging = std::make_unique<coupling::NodeAveraging>(tria, 2);
+    scalar_averaging = std::make_unique<coupling::NodeAveraging>(tria, 1);
     pending_maps = scene.output.damage_maps;
     std::sort(pending_maps.begin(), pending_maps.end());
 
@@ -378,8 +382,6 @@ namespace pdfe::simulator
     dealii::TimerOutput::Scope t(timer, "field transfer");
     if (scene.peridynamics.enabled)
       {
-        vector_averaging      = std::make_unique<coupling::NodeAveraging>(tria, 2);
-        scalar_averaging      = std::make_unique<coupling::NodeAveraging>(tria, 1);
         pd_nodal_displacement = vector_averaging->average(displacement, model->particles);
         pd_nodal_damage = scalar_averaging->average(pd::damage(model->family, model->bonds), model->particles);
       }

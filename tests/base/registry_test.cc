@@ -76,7 +76,7 @@ TEST(Registry, PdfeModelsAreRegistered)
 {
   EXPECT_EQ(solvers::SolverRegistry::names(), "adr|implicit");
   EXPECT_EQ(solvers::LoadProtocolRegistry::names(), "once|ramp|steps");
-  EXPECT_EQ(postprocess::PostprocessorRegistry::names(), "crack|damage|fracture energy|stress-strain");
+  EXPECT_EQ(postprocess::PostprocessorRegistry::names(), "crack|damage|fracture energy|reactions|stress-strain");
 
   solvers::Loading loading;
   loading.steps        = 4;

@@ -380,7 +380,7 @@ pdfe_bad_file(collapsed_quad collapsed.msh
 # and 2e-3 from the pulled one
 foreach(gauge y=min y=max)
   add_test(NAME cli.strain_of_a_one_sided_test_${gauge}
-    COMMAND sh -c "$0 \"$@\" > /dev/null && awk -F, 'NR == 2 { d = $6 - 1e-3; if (d < 0) d = -d; print \"strain\", $6; exit !(d < 1e-12) }' ${work}/out_one_sided_${gauge}/load_steps.csv"
+    COMMAND sh -c "$0 \"$@\" > /dev/null && awk -F, 'NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c } NR == 2 { e = $col[\"strain\"]; d = e - 1e-3; if (d < 0) d = -d; print \"strain\", e; exit !(d < 1e-12) }' ${work}/out_one_sided_${gauge}/load_steps.csv"
       $<TARGET_FILE:pdfe> ${small} --set "Loads/Traction=" --set "Postprocessing/Stress-strain boundary=${gauge}"
       --set "Loads/Prescribed displacement=y=min: 0, 0$<SEMICOLON> y=max: free, 1e-5*t" --output ${work}/out_one_sided_${gauge})
 endforeach()
