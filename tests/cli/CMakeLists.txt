@@ -391,3 +391,9 @@ add_test(NAME cli.reactions_balance
   COMMAND sh -c "$0 \"$@\" > /dev/null && awk -F, 'NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c } NR == 2 { xl = $col[\"reaction_x(y=min)\"]; yl = $col[\"reaction_y(y=min)\"]; yh = $col[\"reaction_y(y=max)\"]; s = (yl + yh) / yh; if (s < 0) s = -s; if (xl < 0) xl = -xl; print \"R_y(y=min)\", yl, \"R_y(y=max)\", yh, \"relative sum\", s; exit !(yl < -100 && yh > 100 && s < 1e-4 && xl < 1e-6) }' ${work}/out_reactions/load_steps.csv && grep -q '\"reaction(y=min)\": \\[' ${work}/out_reactions/summary.json"
     $<TARGET_FILE:pdfe> ${small} --set "Loads/Traction="
     --set "Loads/Prescribed displacement=y=min: 0, 0$<SEMICOLON> y=max: free, 1e-5*t" --output ${work}/out_reactions)
+# every frame carries the displacement as a vector at the vertices (ParaView's
+# Warp By Vector) and the damage of each particle
+add_test(NAME cli.frames_have_a_displacement_vector
+  COMMAND sh -c "$0 \"$@\" > /dev/null && grep -q '<DataArray[^>]* Name=\"pd_nodal_displacement\" NumberOfComponents=\"3\"' ${work}/out_frames/frames/fields_00002.vtu && grep -q 'Name=\"pd_damage\"' ${work}/out_frames/frames/fields_00002.vtu && grep -q 'frames/fields_00002.vtu' ${work}/out_frames/fields.pvd"
+    $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Loading/Load steps=3" --set "Output/Frames=every step"
+    --set "Output/Plots=false" --output ${work}/out_frames)
