@@ -53,7 +53,7 @@ namespace
 {
   constexpr std::uint32_t default_seed       = 20240917;
   constexpr unsigned int  default_scene_runs = 2000;
-  constexpr unsigned int  default_mesh_runs  = 1500;
+  constexpr unsigned int  default_mesh_runs  = 1000;  // each forks a reader (source/mesh/mesh.cc): ~40 ms
 
   /// A run longer than this is asked to stop (status 3): mutated load steps and iteration limits.
   constexpr auto time_budget = std::chrono::milliseconds(500);
