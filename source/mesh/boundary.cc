@@ -22,10 +22,19 @@ namespace pdfe::mesh
   }
 
   BoundarySelector
-  BoundarySelector::parse(const std::string &text_in, const std::string &where)
+  BoundarySelector::parse(const std::string &text_in, const std::string &where, const BoundaryNames &names)
   {
     BoundarySelector s;
     s.where = where;
+    const auto first = text_in.find_first_not_of(" \t"), last = text_in.find_last_not_of(" \t");
+    if (const auto named = names.find(first == std::string::npos ? "" : text_in.substr(first, last - first + 1));
+        named != names.end())
+      {
+        s.kind = Kind::boundary_id;
+        s.id   = named->second;
+        s.text = named->first;
+        return s;
+      }
     std::string t;
     for (const char c : text_in)
       if (c != ' ' && c != '\t')
@@ -33,9 +42,13 @@ namespace pdfe::mesh
     s.text = t;
 
     const auto bad = [&]() {
+      std::string known;
+      for (const auto &[name, id] : names)
+        known += (known.empty() ? "" : ", ") + name;
       throw InputError(where + ": boundary '" + text_in +
                        "' is not 'id N', 'x=min', 'x=max', 'y=min', 'y=max', "
-                       "'x=VALUE' or 'y=VALUE'");
+                       "'x=VALUE' or 'y=VALUE'" +
+                       (names.empty() ? std::string() : " or a boundary name of the mesh file (" + known + ")"));
     };
     if (t.empty())
       bad();

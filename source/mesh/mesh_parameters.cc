@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 namespace pdfe::mesh
@@ -116,6 +117,31 @@ namespace pdfe::mesh
       if (path.is_relative())
         path = fs::path(scene_folder) / path;
       p.file = fs::absolute(path).lexically_normal().string();
+    }
+
+    /// The names of the physical groups of dimension 1 in the $PhysicalNames section of a Gmsh file.
+    BoundaryNames
+    gmsh_boundary_names(const std::string &file)
+    {
+      BoundaryNames names;
+      std::ifstream in(file);
+      std::string   line;
+      while (std::getline(in, line) && line.rfind("$PhysicalNames", 0) != 0)
+        if (line.rfind("$Nodes", 0) == 0)
+          return names;  // the section comes before the nodes
+      unsigned int n = 0;
+      if (!(in >> n))
+        return names;
+      std::getline(in, line);
+      for (unsigned int k = 0; k < n && std::getline(in, line); ++k)
+        {
+          std::istringstream entry(line);
+          unsigned int       dimension = 0, tag = 0;
+          const auto         open = line.find('"'), close = line.rfind('"');
+          if (entry >> dimension >> tag && dimension == 1 && open != std::string::npos && close > open)
+            names[line.substr(open + 1, close - open - 1)] = static_cast<dealii::types::boundary_id>(tag);
+        }
+      return names;
     }
 
     void
@@ -251,8 +277,13 @@ namespace pdfe::mesh
     if (!circular_boundaries.empty() && source != Source::file)
       entries.fail("Circular boundaries", "applies to a mesh file (Source = file); the generated meshes bring "
                                           "their own curves");
+    boundary_names.clear();
     if (source == Source::file)
-      check_mesh_file(*this); // a missing file fails before any work
+      {
+        check_mesh_file(*this); // a missing file fails before any work
+        if (resolved_file_format(*this) == "msh")
+          boundary_names = gmsh_boundary_names(file);
+      }
     global_refinements = entries.get("Global refinements") == "auto" ?
                            (source == Source::plate_with_hole ? plate_refinements : 0) :
                            get_count(entries, "Global refinements", 0, 10);

@@ -105,7 +105,7 @@ namespace pdfe::scene
   }
 
   void
-  Loads::parse_parameters(Entries &entries)
+  Loads::parse_parameters(Entries &entries, const mesh::BoundaryNames &names)
   {
     entries.enter_subsection("Loads");
     tractions.clear();
@@ -115,7 +115,7 @@ namespace pdfe::scene
       {
         TractionLoad load;
         load.where    = where_traction;
-        load.boundary = mesh::BoundarySelector::parse(boundary, where_traction);
+        load.boundary = mesh::BoundarySelector::parse(boundary, where_traction, names);
         if (value.rfind("normal", 0) == 0)
           {
             load.normal = true;
@@ -140,7 +140,7 @@ namespace pdfe::scene
       {
         DisplacementLoad load;
         load.where    = where_displacement;
-        load.boundary = mesh::BoundarySelector::parse(boundary, where_displacement);
+        load.boundary = mesh::BoundarySelector::parse(boundary, where_displacement, names);
         const auto pieces = split_top_level(value);
         if (pieces.size() != 2)
           entries.fail("Prescribed displacement",

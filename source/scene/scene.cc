@@ -149,7 +149,7 @@ namespace pdfe::scene
   }
 
   void
-  Output::parse_parameters(Entries &entries)
+  Output::parse_parameters(Entries &entries, const mesh::BoundaryNames &names)
   {
     entries.enter_subsection("Output");
     directory = entries.get("Directory");
@@ -159,7 +159,7 @@ namespace pdfe::scene
     edge_profiles_origin = entries.where("Edge profiles");
     for (const auto &item : split(entries.get("Edge profiles"), ';'))
       if (!item.empty())
-        edge_profiles.push_back(mesh::BoundarySelector::parse(item, entries.where("Edge profiles")));
+        edge_profiles.push_back(mesh::BoundarySelector::parse(item, entries.where("Edge profiles"), names));
     const std::string frames = trim(entries.get("Frames"));
     long              every  = 0;
     if (frames == "final")
@@ -208,7 +208,7 @@ namespace pdfe::scene
   }
 
   void
-  Postprocessing::parse_parameters(Entries &entries)
+  Postprocessing::parse_parameters(Entries &entries, const mesh::BoundaryNames &names)
   {
     entries.enter_subsection("Postprocessing");
     stress_points.clear();
@@ -233,7 +233,7 @@ namespace pdfe::scene
     const std::string boundary = trim(entries.get("Stress-strain boundary"));
     if (!boundary.empty())
       stress_strain_boundary.push_back(
-        mesh::BoundarySelector::parse(boundary, entries.where("Stress-strain boundary")));
+        mesh::BoundarySelector::parse(boundary, entries.where("Stress-strain boundary"), names));
     entries.leave_subsection();
   }
 
@@ -302,12 +302,12 @@ namespace pdfe::scene
     scene.material.parse_parameters(entries);
     scene.peridynamics.parse_parameters(entries);
     scene.fracture.parse_parameters(entries);
-    scene.loads.parse_parameters(entries);
+    scene.loads.parse_parameters(entries, scene.mesh.boundary_names);
     scene.solver.parse_parameters(entries);
     scene.loading.parse_parameters(entries, scene.solver.method);
     scene.fe_reference.parse_parameters(entries);
-    scene.output.parse_parameters(entries);
-    scene.postprocessing.parse_parameters(entries);
+    scene.output.parse_parameters(entries, scene.mesh.boundary_names);
+    scene.postprocessing.parse_parameters(entries, scene.mesh.boundary_names);
 
     if (scene.peridynamics.enabled &&
         std::abs(scene.material.poissons_ratio - 1. / 3.) > 1e-6)

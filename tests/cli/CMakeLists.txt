@@ -397,3 +397,13 @@ add_test(NAME cli.frames_have_a_displacement_vector
   COMMAND sh -c "$0 \"$@\" > /dev/null && grep -q '<DataArray[^>]* Name=\"pd_nodal_displacement\" NumberOfComponents=\"3\"' ${work}/out_frames/frames/fields_00002.vtu && grep -q 'Name=\"pd_damage\"' ${work}/out_frames/frames/fields_00002.vtu && grep -q 'frames/fields_00002.vtu' ${work}/out_frames/fields.pvd"
     $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Loading/Load steps=3" --set "Output/Frames=every step"
     --set "Output/Plots=false" --output ${work}/out_frames)
+# Gmsh physical groups by name, for supports and loads (names with blanks too)
+add_test(NAME cli.gmsh_physical_names_as_boundaries
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_named "converged==true;status==done" "summary.json profile_left.csv"
+    $<TARGET_FILE:pdfe> ${small} --set Mesh/Source=file --set Mesh/File=${PROJECT_SOURCE_DIR}/tests/data/rectangle_3x2_mm_named.msh
+    --set "Loads/Traction=top edge: normal 1e6" --set "Loads/Prescribed displacement=bottom: 0, 0"
+    --set "Output/Edge profiles=left" --set "Output/Plots=false" --output ${work}/out_named)
+pdfe_bad_input(unknown_boundary_name
+  "Loads/Traction: boundary 'lft' is not .* or a boundary name of the mesh file \\(bottom, left, right, top edge\\)"
+  ${small} --set Mesh/Source=file --set Mesh/File=${PROJECT_SOURCE_DIR}/tests/data/rectangle_3x2_mm_named.msh
+  --set "Loads/Traction=lft: normal 1e6")

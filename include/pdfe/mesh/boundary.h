@@ -2,6 +2,7 @@
 
 #include <deal.II/grid/tria.h>
 
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -13,9 +14,13 @@ namespace pdfe::mesh
   /// A boundary face of the mesh: its cell and local face number.
   using BoundaryFace = std::pair<ActiveCell, unsigned int>;
 
+  /// The names of boundary ids in a mesh file (Gmsh physical groups of dimension 1).
+  using BoundaryNames = std::map<std::string, dealii::types::boundary_id>;
+
   /**
-   * Picks boundary faces of a mesh, by boundary id (`id 3`, or just `3`) or by
-   * a geometric rule: `x=min`, `x=max`, `y=min`, `y=max` (the extreme edge of
+   * Picks boundary faces of a mesh, by boundary id (`id 3`, or just `3`), by
+   * the name of a boundary id in the mesh file (a Gmsh physical group:
+   * `top`), or by a geometric rule: `x=min`, `x=max`, `y=min`, `y=max` (the extreme edge of
    * the mesh's bounding box) or `x=VALUE`, `y=VALUE` (in metres). A face is
    * selected when both its vertices lie on the line, so an imported mesh
    * without boundary sets can still be loaded.
@@ -26,9 +31,10 @@ namespace pdfe::mesh
     /**
      * @param text the selector, as written in the scene
      * @param where the origin for error messages (e.g. "scene.prm:12: Loads/Traction")
+     * @param names the boundary names of the mesh file
      */
     static BoundarySelector
-    parse(const std::string &text, const std::string &where);
+    parse(const std::string &text, const std::string &where, const BoundaryNames &names = {});
 
     /**
      * The active boundary faces of @p tria that this selector picks, in cell

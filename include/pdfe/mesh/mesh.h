@@ -1,6 +1,7 @@
 #pragma once
 
 #include <pdfe/base/enum_names.h>
+#include <pdfe/mesh/boundary.h>
 #include <pdfe/scene/entries.h>
 
 #include <deal.II/grid/tria.h>
@@ -50,6 +51,7 @@ namespace pdfe::mesh
     std::string file_format = "auto"; ///< auto | msh | abaqus | ucd | vtk
     double      length_unit = 1;      ///< metres per mesh-file unit
     std::string file_origin;          ///< where the file entry came from, for messages
+    BoundaryNames boundary_names;     ///< of a Gmsh file's physical groups of dimension 1
     /// file: boundary ids whose faces lie on a circle of the given centre [m];
     /// refinement (e.g. of the FE reference) then follows the circle
     std::vector<std::pair<dealii::types::boundary_id, dealii::Point<2>>> circular_boundaries;

@@ -86,7 +86,8 @@ namespace pdfe::scene
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);
+    /// @p names: the boundary names of the mesh file, usable as selectors
     void
-    parse_parameters(Entries &entries);
+    parse_parameters(Entries &entries, const mesh::BoundaryNames &names = {});
   };
 } // namespace pdfe::scene

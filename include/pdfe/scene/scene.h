@@ -32,8 +32,9 @@ namespace pdfe::scene
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);
+    /// @p names: the boundary names of the mesh file, usable as selectors
     void
-    parse_parameters(Entries &entries);
+    parse_parameters(Entries &entries, const mesh::BoundaryNames &names = {});
   };
 
   /// Derived figures (subsection "Postprocessing").
@@ -49,7 +50,7 @@ namespace pdfe::scene
     static void
     declare_parameters(dealii::ParameterHandler &prm);
     void
-    parse_parameters(Entries &entries);
+    parse_parameters(Entries &entries, const mesh::BoundaryNames &names = {});
   };
 
   /// Everything a scene file says: what to build and what to compute.
