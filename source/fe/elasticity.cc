@@ -313,6 +313,30 @@ namespace pdfe::fe
     // interpolate_boundary_values by id, so that a geometric selector such
     // as y=max works on any mesh. MappingQ(p) puts the support points of a
     // curved face on the manifold.
+    if (load.at_point)
+      {
+        // the vertex nearest the point: a pin or a roller
+        types::global_dof_index vertex_dofs[2] = {0, 0};
+        Point<2>                vertex;
+        double                  best = std::numeric_limits<double>::max();
+        for (const auto &cell : dofs.active_cell_iterators())
+          for (const unsigned int v : cell->vertex_indices())
+            if (const double d = cell->vertex(v).distance(load.point); d < best)
+              {
+                best   = d;
+                vertex = cell->vertex(v);
+                for (unsigned int c = 0; c < 2; ++c)
+                  vertex_dofs[c] = cell->vertex_dof_index(v, c);
+              }
+        for (unsigned int c = 0; c < 2; ++c)
+          if (load.constrains(c) && !constraints.is_constrained(vertex_dofs[c]))
+            {
+              constraints.add_line(vertex_dofs[c]);
+              constraints.set_inhomogeneity(vertex_dofs[c], load.value(vertex, c, 1.));
+              prescribed.emplace_back(vertex, c);
+            }
+        return;
+      }
     const auto &unit_support_points = fe.get_unit_support_points();
     FEValues<2> support_points(*mapping_q, fe, Quadrature<2>(unit_support_points),
                                update_quadrature_points);

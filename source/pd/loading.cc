@@ -2,6 +2,7 @@
 #include <pdfe/pd/loading.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
 
 namespace pdfe::pd
@@ -88,7 +89,25 @@ namespace pdfe::pd
     std::map<unsigned int, unsigned int> owner;  // dof -> load
     for (unsigned int l = 0; l < loads.size(); ++l)
       {
-        const auto in_layer = boundary_layer(tria, particles, loads[l].boundary, layer_depth);
+        std::vector<std::uint8_t> in_layer;
+        if (loads[l].at_point)
+          {
+            // the particle nearest the point
+            in_layer.assign(particles.size(), 0);
+            unsigned int nearest = 0;
+            double       best    = std::numeric_limits<double>::max();
+            for (unsigned int i = 0; i < particles.size(); ++i)
+              if (const double d = std::hypot(particles.position[2 * i] - loads[l].point[0],
+                                              particles.position[2 * i + 1] - loads[l].point[1]);
+                  d < best)
+                {
+                  best    = d;
+                  nearest = i;
+                }
+            in_layer[nearest] = 1;
+          }
+        else
+          in_layer = boundary_layer(tria, particles, loads[l].boundary, layer_depth);
         for (unsigned int i = 0; i < particles.size(); ++i)
           if (in_layer[i])
             for (unsigned int c = 0; c < 2; ++c)

@@ -27,7 +27,7 @@ namespace pdfe::postprocess
         std::vector<std::string> names;
         for (const auto &load : context.scene.loads.displacements)
           for (const char *c : {"x", "y"})
-            names.push_back(std::string("reaction_") + c + "(" + load.boundary.description() + ")");
+            names.push_back(std::string("reaction_") + c + "(" + load.description() + ")");
         return names;
       }
 

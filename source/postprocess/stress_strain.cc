@@ -104,8 +104,9 @@ namespace pdfe::postprocess
           return &scene.postprocessing.stress_strain_boundary.front();
         if (!scene.loads.tractions.empty())
           return &scene.loads.tractions.front().boundary;
-        if (!scene.loads.displacements.empty())
-          return &scene.loads.displacements.front().boundary;
+        for (const auto &load : scene.loads.displacements)
+          if (!load.at_point)
+            return &load.boundary;
         return nullptr;
       }
 

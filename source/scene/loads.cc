@@ -96,7 +96,9 @@ namespace pdfe::scene
       "Prescribed displacement", "", Anything(),
       "Prescribed displacements, separated by ';', each 'BOUNDARY: UX, UY' with "
       "UX, UY expressions [m] in x, y [m] and the load factor t, or 'free' for "
-      "an unconstrained component. Example: 'y=min: free, 0; y=max: free, 1e-5*t'.");
+      "an unconstrained component. BOUNDARY as for Traction, or 'point X, Y' "
+      "[m] for a support on the particle (PD) and the vertex (FE) nearest the "
+      "point. Example: 'y=min: free, 0; y=max: free, 1e-5*t; point 0, 0: 0, 0'.");
     prm.declare_entry(
       "Layer depth", "0", Anything(),
       "Depth [m] of the PD boundary layer that follows a prescribed displacement; "
@@ -139,8 +141,16 @@ namespace pdfe::scene
     for (const auto &[boundary, value] : load_items(entries, "Prescribed displacement"))
       {
         DisplacementLoad load;
-        load.where    = where_displacement;
-        load.boundary = mesh::BoundarySelector::parse(boundary, where_displacement, names);
+        load.where = where_displacement;
+        if (boundary.rfind("point", 0) == 0)
+          {
+            const auto xy = split_top_level(boundary.substr(5));
+            load.at_point = true;
+            if (xy.size() != 2 || !parse_double(xy[0], load.point[0]) || !parse_double(xy[1], load.point[1]))
+              entries.fail("Prescribed displacement", "'" + boundary + "' is not 'point X, Y' [m]");
+          }
+        else
+          load.boundary = mesh::BoundarySelector::parse(boundary, where_displacement, names);
         const auto pieces = split_top_level(value);
         if (pieces.size() != 2)
           entries.fail("Prescribed displacement",

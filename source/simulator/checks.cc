@@ -38,15 +38,16 @@ namespace pdfe::simulator
                              ": a face takes one traction (two would add up)");
       std::map<std::pair<unsigned int, unsigned int>, std::size_t> displacement_of;
       for (std::size_t k = 0; k < loads.displacements.size(); ++k)
-        for (const auto &face : loads.displacements[k].boundary.select(tria))
+        for (const auto &face :
+             loads.displacements[k].at_point ? std::vector<mesh::BoundaryFace>() : loads.displacements[k].boundary.select(tria))
           for (unsigned int c = 0; c < 2; ++c)
             if (loads.displacements[k].constrains(c))
               if (const auto [it, fresh] =
                     displacement_of.emplace(std::make_pair(face.first->face_index(face.second), c), k);
                   !fresh)
                 throw InputError(loads.displacements[k].where + ": '" +
-                                 loads.displacements[it->second].boundary.description() + "' and '" +
-                                 loads.displacements[k].boundary.description() + "' both prescribe u_" +
+                                 loads.displacements[it->second].description() + "' and '" +
+                                 loads.displacements[k].description() + "' both prescribe u_" +
                                  (c == 0 ? "x" : "y") + " on the boundary face at " + face_text(face) +
                                  ": give each face one value per component");
     }
@@ -113,12 +114,19 @@ namespace pdfe::simulator
       const auto   box  = dealii::GridTools::compute_bounding_box(tria);
       const double size = box.side_length(0) + box.side_length(1);
       for (const auto &load : scene.loads.displacements)
-        for (const auto &face : load.boundary.select(tria))
-          for (const unsigned int v : face.first->face(face.second)->vertex_indices())
+        {
+          // where the expressions are used: the point, or the vertices of the faces
+          std::vector<dealii::Point<2>> points;
+          if (load.at_point)
+            points.push_back(load.point);
+          else
+            for (const auto &face : load.boundary.select(tria))
+              for (const unsigned int v : face.first->face(face.second)->vertex_indices())
+                points.push_back(face.first->face(face.second)->vertex(v));
+          for (const auto &x : points)
             for (unsigned int c = 0; c < 2; ++c)
               for (unsigned int k = 0; k <= 10 && load.constrains(c); ++k)
                 {
-                  const auto   x     = face.first->face(face.second)->vertex(v);
                   const double t     = largest_factor * k / 10;
                   const double value = load.value(x, c, t);
                   if (std::isfinite(value) && std::abs(value) <= 1e3 * size)
@@ -130,24 +138,35 @@ namespace pdfe::simulator
                     message << ", more than 1000 times the body's size (" << size << " m)";
                   throw InputError(message.str());
                 }
+        }
     }
 
-    /// The points of the stress concentration lie in the body.
-    void
-    check_points(const dealii::Triangulation<2> &tria, const scene::Postprocessing &post)
+    /// Whether @p p lies in a cell of @p tria (on its boundary included).
+    bool
+    in_body(const dealii::Triangulation<2> &tria, const dealii::Point<2> &p)
     {
       const dealii::MappingQ<2> mapping(1);
-      for (const auto &p : post.stress_points)
+      try
         {
-          bool inside = false;
-          try
-            {
-              inside = dealii::GridTools::find_active_cell_around_point(mapping, tria, p).first.state() ==
-                       dealii::IteratorState::valid;
-            }
-          catch (const std::exception &)
-            {}
-          if (!inside)
+          return dealii::GridTools::find_active_cell_around_point(mapping, tria, p).first.state() ==
+                 dealii::IteratorState::valid;
+        }
+      catch (const std::exception &)
+        {
+          return false;
+        }
+    }
+
+    /// The points of the stress concentration and of point supports lie in the body.
+    void
+    check_points(const dealii::Triangulation<2> &tria, const scene::Scene &scene)
+    {
+      for (const auto &load : scene.loads.displacements)
+        if (load.at_point && !in_body(tria, load.point))
+          throw InputError(load.where + ": the point " + scene::point_text(load.point) + " lies outside the body");
+      for (const auto &p : scene.postprocessing.stress_points)
+        {
+          if (!in_body(tria, p))
             throw InputError("Postprocessing/Stress concentration points: the point " + scene::point_text(p) +
                              " lies outside the body");
         }
@@ -173,7 +192,7 @@ namespace pdfe::simulator
     check_overlaps(tria, scene.loads);
     check_balance(tria, scene.loads);
     check_magnitudes(tria, scene);
-    check_points(tria, scene.postprocessing);
+    check_points(tria, scene);
     // the default profiles (y=max, x=min) where the mesh has those edges
     const bool default_profiles = scene.output.edge_profiles_origin.rfind("default", 0) == 0;
     edge_profiles.clear();

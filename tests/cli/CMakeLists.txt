@@ -407,3 +407,16 @@ pdfe_bad_input(unknown_boundary_name
   "Loads/Traction: boundary 'lft' is not .* or a boundary name of the mesh file \\(bottom, left, right, top edge\\)"
   ${small} --set Mesh/Source=file --set Mesh/File=${PROJECT_SOURCE_DIR}/tests/data/rectangle_3x2_mm_named.msh
   --set "Loads/Traction=lft: normal 1e6")
+# supports on points, as a user of Abaqus sets a pin and a roller: a block on
+# a pin at (0, 0) and a roller at (0.01, 0) under 1 MPa on its top (10 N) is in
+# equilibrium, each support taking half the load by symmetry (to the solver
+# tolerance), the roller no horizontal force; the FE reference solves with
+# the same supports at the nearest vertices
+add_test(NAME cli.point_supports
+  COMMAND sh -c "$0 \"$@\" > /dev/null && awk -F, 'NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c } NR == 2 { a = $col[\"reaction_y(point 0 0)\"]; b = $col[\"reaction_y(point 0.01 0)\"]; print \"R_y\", a, b; d = a + 5; if (d < 0) d = -d; e = b + 5; if (e < 0) e = -e; exit !(d < 1e-4 && e < 1e-4) }' ${work}/out_points/load_steps.csv && grep -q '\"status\": \"done\"' ${work}/out_points/summary.json"
+    $<TARGET_FILE:pdfe> ${small} --set "Loads/Traction=y=max: normal 1e6" --set "FE reference/Enabled=true"
+    --set "Loads/Prescribed displacement=point 0, 0: 0, 0$<SEMICOLON> point 0.01, 0: free, 0" --output ${work}/out_points)
+pdfe_bad_input(point_support_outside_body "Loads/Prescribed displacement: the point \\(0.5, 0\\) lies outside the body"
+  ${small} --set "Loads/Prescribed displacement=point 0.5, 0: 0, 0")
+pdfe_bad_input(point_support_syntax "'point 0.5' is not 'point X, Y' \\[m\\]"
+  ${small} --set "Loads/Prescribed displacement=point 0.5: 0, 0")

@@ -38,12 +38,23 @@ namespace pdfe::scene
    * A prescribed displacement on a boundary: per component a muParser
    * expression in x, y (reference position, m) and t (load factor), or free.
    * PD applies it to a boundary layer of particles, FE as a Dirichlet condition.
+   * On a point ('point X, Y: UX, UY', a pin or a roller as in Abaqus) PD
+   * holds the particle nearest the point and FE the vertex nearest it.
    */
   struct DisplacementLoad
   {
     mesh::BoundarySelector    boundary;
+    bool                      at_point = false;  ///< a support on a point ('point X, Y: ...'), not a boundary
+    dealii::Point<2>          point;             ///< [m], when at_point
     std::array<std::string, 2> expression;  ///< empty = component free
     std::string               where;
+
+    /// "y=min", "id 3", "point 0.03 0": what it holds, for messages and column names (no comma: CSV).
+    std::string
+    description() const
+    {
+      return at_point ? "point " + to_text(point[0]) + " " + to_text(point[1]) : boundary.description();
+    }
 
     bool
     constrains(const unsigned int component) const
