@@ -21,7 +21,9 @@ foreach(area_dir ${test_areas})
       target_precompile_headers(test_${area} REUSE_FROM pdfe_core)
       # the fuzz test runs thousands of scenes: under a minute, with room for a slow machine
       set(properties)
-      if(area STREQUAL "fuzz")
+      if(area STREQUAL "fuzz" AND PDFE_SANITIZE)
+        set(properties PROPERTIES TIMEOUT 1200)  # AddressSanitizer: 3-10 times slower, forks slower still
+      elseif(area STREQUAL "fuzz")
         set(properties PROPERTIES TIMEOUT 180)
       endif()
       gtest_discover_tests(test_${area} TEST_PREFIX "${area}." DISCOVERY_TIMEOUT 120

@@ -426,3 +426,6 @@ pdfe_bad_input(point_support_syntax "'point 0.5' is not 'point X, Y' \\[m\\]"
 add_test(NAME cli.solver_figures_over_the_whole_protocol
   COMMAND sh -c "$0 \"$@\" > /dev/null && awk -F, 'NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c } NR > 1 { if (NR == 2) first = $col[\"iterations\"]; last = $col[\"iterations\"] } END { print first, last; exit !(last > first) }' ${work}/out_totals/load_steps.csv && total=$(grep -o '\"iterations\": [0-9]*' ${work}/out_totals/summary.json | grep -o '[0-9]*$') && last=$(tail -1 ${work}/out_totals/load_steps.csv | awk -F, '{ print $3 }') && echo \"summary $total, last row $last\" && test \"$total\" = \"$last\""
     $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Loading/Load steps=4" --set "Output/Plots=false" --output ${work}/out_totals)
+# the inputs the fuzz test found (tests/data/fuzz/findings/README.md), kept as a regression test
+add_test(NAME cli.fuzz_findings COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_findings.sh $<TARGET_FILE:pdfe> ${work})
+set_tests_properties(cli.fuzz_findings PROPERTIES TIMEOUT 600)
