@@ -9,8 +9,10 @@ SCENE ?=
 run: build
 	$(BUILD)/pdfe $(SCENE)
 
+# the whole suite, then the unit and fuzz tests again under the sanitizers
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	$(MAKE) sanitize
 
 build: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
