@@ -34,8 +34,12 @@ main(int argc, char **argv)
       pthread_sigmask(SIG_UNBLOCK, &stop_signals, nullptr);
       // the log reaches a file or a pipe as it is written (tail -f, tee)
       std::cout << std::unitbuf;
-      return pdfe::simulator::run_command_line(std::vector<std::string>(argv + 1, argv + argc), MPI_COMM_WORLD,
-                                               std::cout, std::cerr);
+      const int status = pdfe::simulator::run_command_line(std::vector<std::string>(argv + 1, argv + argc),
+                                                           MPI_COMM_WORLD, std::cout, std::cerr);
+      // the run has ended well: a signal from now on (while MPI finalises)
+      // stays pending, so that it cannot turn the status into a kill
+      pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+      return status;
     }
   catch (const std::exception &e)
     {
