@@ -40,12 +40,13 @@ namespace pdfe
     return one_line(info.str());
   }
 
-  CerrCapture::CerrCapture()
-    : original(std::cerr.rdbuf(captured.rdbuf()))
+  StreamCapture::StreamCapture(std::ostream &stream_)
+    : stream(stream_)
+    , original(stream_.rdbuf(captured.rdbuf()))
   {}
 
-  CerrCapture::~CerrCapture()
+  StreamCapture::~StreamCapture()
   {
-    std::cerr.rdbuf(original);
+    stream.rdbuf(original);
   }
 } // namespace pdfe

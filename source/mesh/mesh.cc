@@ -110,7 +110,7 @@ namespace pdfe::mesh
     {
       std::ifstream     in(file);
       dealii::GridIn<2> grid_in(tria);
-      const CerrCapture diagnosis;
+      const StreamCapture diagnosis;
       try
         {
           format.read(grid_in, in);

@@ -52,7 +52,7 @@ namespace pdfe::scene
           continue;
         functions[c] = std::make_shared<dealii::FunctionParser<2>>(1);
         // deal.II's parser prints muParser's diagnosis (five lines) on std::cerr
-        const CerrCapture capture;
+        const StreamCapture capture;
         try
           {
             functions[c]->initialize("x,y,t", expression[c], {}, true);

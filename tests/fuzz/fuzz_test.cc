@@ -15,6 +15,7 @@
 // PDFE_FUZZ_CASE=N runs only case N (the same input as in the full sequence);
 // by hand, PDFE_FUZZ_SEED and PDFE_FUZZ_RUNS explore other sequences, and
 // PDFE_FUZZ_SKIP=N,M,... passes over cases that crash or hang, to look further.
+#include <pdfe/base/messages.h>
 #include <pdfe/base/stop_signal.h>
 #include <pdfe/scene/scene.h>
 #include <pdfe/simulator/command_line.h>
@@ -743,27 +744,6 @@ end
     }
   };
 
-  /// Sends what @p stream gets to @p to while it lives: the simulator's lines to std::cerr, for one.
-  class Capture
-  {
-  public:
-    Capture(std::ostream &stream_, std::ostream &to)
-      : stream(stream_)
-      , old(stream_.rdbuf(to.rdbuf()))
-    {}
-    ~Capture()
-    {
-      stream.rdbuf(old);
-    }
-    Capture(const Capture &) = delete;
-    Capture &
-    operator=(const Capture &) = delete;
-
-  private:
-    std::ostream   &stream;
-    std::streambuf *old;
-  };
-
   /// Limits the address space of the test process while it lives (not under AddressSanitizer, which reserves terabytes).
   class AddressSpaceLimit
   {
@@ -809,8 +789,7 @@ end
     pdfe::scene::Scene scene;
     try
       {
-        std::ostringstream ignored;
-        Capture            quiet(std::cerr, ignored);
+        const pdfe::StreamCapture quiet(std::cerr);
         scene = pdfe::scene::read_scene(scene_file.string(), overrides, output.string());
       }
     catch (...)
@@ -886,12 +865,13 @@ end
       }
 
     pdfe::clear_stop_request();
-    std::ostringstream out, err, captured;
+    std::ostringstream out, err;
+    std::string        captured;  // what the run printed on std::cerr and std::cout
     int                status = -1;
     bool               stopped_by_watchdog;
     std::string        escaped;
     {
-      Capture  cerr_capture(std::cerr, captured), cout_capture(std::cout, captured);
+      const pdfe::StreamCapture cerr_capture(std::cerr), cout_capture(std::cout);
       Watchdog watchdog(label);
       try
         {
@@ -906,6 +886,7 @@ end
           escaped = "an exception not derived from std::exception";
         }
       stopped_by_watchdog = watchdog.fired();
+      captured            = cerr_capture.text() + cout_capture.text();
     }
     pdfe::clear_stop_request();
     ++tally.runs;
@@ -925,14 +906,14 @@ end
     else if (status < 0 || status > 3)
       problem = "exit status " + std::to_string(status);
     else if (error_text.find("internal error") != std::string::npos ||
-             captured.str().find("internal error") != std::string::npos)
-      problem = "internal error: " + error_text + captured.str();
+             captured.find("internal error") != std::string::npos)
+      problem = "internal error: " + error_text + captured;
     else if (status == 2)
       {
         if (count_lines(error_text) != 1 || error_text.back() != '\n' || error_text.rfind("pdfe: error: ", 0) != 0)
           problem = "status 2 with error output '" + error_text + "'";
-        else if (!captured.str().empty())
-          problem = "status 2 with more output on std::cerr: '" + captured.str() + "'";
+        else if (!captured.empty())
+          problem = "status 2 with more output on std::cerr: '" + captured + "'";
         else if (fs::exists(output))
           problem = "status 2 but the output folder was written: " + error_text;
       }

@@ -2,6 +2,7 @@
 
 #include <deal.II/base/exceptions.h>
 
+#include <iostream>
 #include <sstream>
 #include <streambuf>
 #include <string>
@@ -28,18 +29,19 @@ namespace pdfe
   library_message(const dealii::ExceptionBase &e);
 
   /**
-   * Takes what is printed on std::cerr while it exists: deal.II's parsers
-   * print their diagnosis there before they throw, and pdfe's message is one
-   * line that may quote it.
+   * Takes what is printed on @p stream (std::cerr by default) while it
+   * exists: deal.II's parsers print their diagnosis there before they throw,
+   * and pdfe's message is one line that may quote it; tests take a run's
+   * output this way.
    */
-  class CerrCapture
+  class StreamCapture
   {
   public:
-    CerrCapture();
-    ~CerrCapture();
-    CerrCapture(const CerrCapture &) = delete;
-    CerrCapture &
-    operator=(const CerrCapture &) = delete;
+    explicit StreamCapture(std::ostream &stream = std::cerr);
+    ~StreamCapture();
+    StreamCapture(const StreamCapture &) = delete;
+    StreamCapture &
+    operator=(const StreamCapture &) = delete;
 
     /// What was printed so far.
     std::string
@@ -49,6 +51,7 @@ namespace pdfe
     }
 
   private:
+    std::ostream      &stream;
     std::ostringstream captured;
     std::streambuf    *original;
   };
