@@ -4,6 +4,8 @@
 
 #include <deal.II/grid/grid_tools.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -26,13 +28,21 @@ namespace pdfe::mesh
   {
     BoundarySelector s;
     s.where = where;
-    const auto first = text_in.find_first_not_of(" \t"), last = text_in.find_last_not_of(" \t");
-    if (const auto named = names.find(first == std::string::npos ? "" : text_in.substr(first, last - first + 1));
-        named != names.end())
+    const std::string trimmed = scene::trim(text_in);
+    auto              named   = names.find(trimmed);
+    const auto        lower   = [](std::string n) {
+      std::transform(n.begin(), n.end(), n.begin(), [](unsigned char c) { return std::tolower(c); });
+      return n;
+    };
+    if (named == names.end())
+      named = std::find_if(names.begin(), names.end(),
+                           [&](const auto &name) { return lower(name.first) == lower(trimmed); });
+    if (named != names.end())
       {
-        s.kind = Kind::boundary_id;
-        s.id   = named->second;
-        s.text = named->first;
+        s.kind  = named->second.edges ? Kind::named_edges : Kind::boundary_id;
+        s.id    = named->second.id;
+        s.named = named->second;
+        s.text  = named->first;
         return s;
       }
     std::string t;
@@ -103,6 +113,29 @@ namespace pdfe::mesh
                              std::to_string(id) + " (it has: " + ids.str() +
                              ")");
           }
+        return faces;
+      }
+
+    if (kind == Kind::named_edges)
+      {
+        // a face refined from a coarse boundary face f of a coarse cell is
+        // face f of its cell too; the coarse vertices on the boundary never
+        // move (the random distortion keeps the boundary)
+        for (const auto &cell : tria.active_cell_iterators())
+          for (const auto f : cell->face_indices())
+            if (cell->face(f)->at_boundary())
+              {
+                auto coarse = static_cast<dealii::Triangulation<2>::cell_iterator>(cell);
+                while (coarse->level() > 0)
+                  coarse = coarse->parent();
+                if (named.edges->count(edge_key(coarse->face(f)->vertex(0), coarse->face(f)->vertex(1),
+                                                named.step)) > 0)
+                  faces.emplace_back(cell, f);
+              }
+        if (faces.empty())
+          throw InputError(where + ": no boundary face of the mesh is an edge of the mesh file's set '" + text +
+                           "' (a node set picks the element edges whose two nodes it holds, an element "
+                           "set the edges of its elements, a surface its element faces)");
         return faces;
       }
 

@@ -119,31 +119,6 @@ namespace pdfe::mesh
       p.file = fs::absolute(path).lexically_normal().string();
     }
 
-    /// The names of the physical groups of dimension 1 in the $PhysicalNames section of a Gmsh file.
-    BoundaryNames
-    gmsh_boundary_names(const std::string &file)
-    {
-      BoundaryNames names;
-      std::ifstream in(file);
-      std::string   line;
-      while (std::getline(in, line) && line.rfind("$PhysicalNames", 0) != 0)
-        if (line.rfind("$Nodes", 0) == 0)
-          return names;  // the section comes before the nodes
-      unsigned int n = 0;
-      if (!(in >> n))
-        return names;
-      std::getline(in, line);
-      for (unsigned int k = 0; k < n && std::getline(in, line); ++k)
-        {
-          std::istringstream entry(line);
-          unsigned int       dimension = 0, tag = 0;
-          const auto         open = line.find('"'), close = line.rfind('"');
-          if (entry >> dimension >> tag && dimension == 1 && open != std::string::npos && close > open)
-            names[line.substr(open + 1, close - open - 1)] = static_cast<dealii::types::boundary_id>(tag);
-        }
-      return names;
-    }
-
     void
     parse_local_refinement(Parameters &p, scene::Entries &entries)
     {
@@ -187,7 +162,8 @@ namespace pdfe::mesh
     prm.declare_entry("File", "", Anything(),
                       "Mesh file for Source = file, relative to the scene file's folder: "
                       "Gmsh .msh (ASCII 2.2 or 4.1; physical line tags become boundary "
-                      "ids), Abaqus .inp (*SURFACE NAME=SURF-<id> become boundary ids), "
+                      "ids, their names select boundaries), Abaqus .inp (*NSET, *ELSET and "
+                      "*SURFACE names select boundaries), "
                       "UCD .ucd or VTK .vtk. Every cell must be a quadrilateral.");
     prm.declare_entry("File format", "auto", Selection(file_format_names()),
                       "Format of the mesh file; auto = from its extension "
@@ -281,8 +257,10 @@ namespace pdfe::mesh
     if (source == Source::file)
       {
         check_mesh_file(*this); // a missing file fails before any work
-        if (resolved_file_format(*this) == "msh")
+        if (const auto format = resolved_file_format(*this); format == "msh")
           boundary_names = gmsh_boundary_names(file);
+        else if (format == "abaqus")
+          boundary_names = abaqus_boundary_names(file, length_unit);
       }
     global_refinements = entries.get("Global refinements") == "auto" ?
                            (source == Source::plate_with_hole ? plate_refinements : 0) :

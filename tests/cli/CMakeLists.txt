@@ -403,6 +403,17 @@ add_test(NAME cli.gmsh_physical_names_as_boundaries
     $<TARGET_FILE:pdfe> ${small} --set Mesh/Source=file --set Mesh/File=${PROJECT_SOURCE_DIR}/tests/data/rectangle_3x2_mm_named.msh
     --set "Loads/Traction=top edge: normal 1e6" --set "Loads/Prescribed displacement=bottom: 0, 0"
     --set "Output/Edge profiles=left" --set "Output/Plots=false" --output ${work}/out_named)
+# Abaqus *NSET / *SURFACE names (any case) select the same boundaries as the
+# Gmsh physical groups of the same rectangle: the two runs agree to the last digit
+add_test(NAME cli.abaqus_set_names_as_boundaries
+  COMMAND sh -c "$0 \"$@\" > /dev/null && $0 ${small} --set Mesh/Source=file --set Mesh/File=${PROJECT_SOURCE_DIR}/tests/data/rectangle_3x2_mm_named.msh --set \"Loads/Traction=top edge: normal 1e6\" --set \"Loads/Prescribed displacement=bottom: 0, 0\" --set \"Output/Edge profiles=left\" --set Output/Plots=false --output ${work}/out_gmsh_names > /dev/null && tail -n +2 ${work}/out_abaqus_names/load_steps.csv | grep -q . && for f in load_steps.csv:load_steps.csv profile_Left.csv:profile_left.csv; do a=${work}/out_abaqus_names/\${f%%:*} b=${work}/out_gmsh_names/\${f#*:} && test -s \$a && test -s \$b || exit 1; diff \$a \$b | grep '^[<>]' | grep -v '^[<>] step,\\|^[<>] y,x,y' && exit 1; done; echo same results"
+    $<TARGET_FILE:pdfe> ${small} --set Mesh/Source=file --set Mesh/File=${PROJECT_SOURCE_DIR}/tests/data/rectangle_3x2_mm_sets.inp
+    --set "Loads/Traction=topedge: normal 1e6" --set "Loads/Prescribed displacement=BOTTOM: 0, 0"
+    --set "Output/Edge profiles=Left" --set "Output/Plots=false" --output ${work}/out_abaqus_names)
+pdfe_bad_input(abaqus_set_without_a_boundary_face
+  "Loads/Prescribed displacement: no boundary face of the mesh is an edge of the mesh file's set 'Corner'"
+  ${small} --set Mesh/Source=file --set Mesh/File=${PROJECT_SOURCE_DIR}/tests/data/rectangle_3x2_mm_sets.inp
+  --set "Loads/Prescribed displacement=corner: 0, 0")
 pdfe_bad_input(unknown_boundary_name
   "Loads/Traction: boundary 'lft' is not .* or a boundary name of the mesh file \\(bottom, left, right, top edge\\)"
   ${small} --set Mesh/Source=file --set Mesh/File=${PROJECT_SOURCE_DIR}/tests/data/rectangle_3x2_mm_named.msh

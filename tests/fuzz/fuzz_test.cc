@@ -258,7 +258,7 @@ end
   /// Small valid mesh files (tests/data), each run with mesh_scene.
   const std::vector<std::string> mesh_corpus = {"rectangle_3x2_mm.msh", "rectangle_3x2_mm.inp",
                                                 "rectangle_3x2_mm.ucd", "rectangle_3x2_mm.vtk",
-                                                "rectangle_4x2_mm_v41.msh"};
+                                                "rectangle_4x2_mm_v41.msh", "rectangle_3x2_mm_sets.inp"};
 
   /// The scene of a mutated mesh file @MESH@ (in mm): boundaries by position, which every format has.
   const std::string mesh_scene = R"(subsection Mesh

@@ -156,3 +156,45 @@ TEST(MeshImport, UnknownExtensionNamesPath)
             std::string::npos)
     << message;
 }
+
+// Abaqus node sets, element sets and surfaces select boundary faces by name,
+// after global refinement and distortion too: each count and line below is
+// that of the 30 x 20 mm rectangle of tests/data/rectangle_3x2_mm_sets.inp
+TEST(MeshImport, AbaqusSetNamesSelectBoundaries)
+{
+  const auto p = test::parse_mesh("subsection Mesh\n set Source = file\n set File = rectangle_3x2_mm_sets.inp\n"
+                                  " set Length unit = 1e-3\n set Global refinements = 1\n"
+                                  " set Random distortion = 0.2\nend\n");
+  dealii::Triangulation<2> tria;
+  mesh::build(p, tria);
+  const auto faces_on = [&](const std::string &name, const int axis, const double line) {
+    const auto   faces = mesh::BoundarySelector::parse(name, "test", p.boundary_names).select(tria);
+    unsigned int on    = 0;
+    for (const auto &[cell, f] : faces)
+      on += std::abs(cell->face(f)->center()[axis] - line) < 1e-12;
+    EXPECT_EQ(on, faces.size()) << name;
+    return faces.size();
+  };
+  EXPECT_EQ(faces_on("Bottom", 1, 0), 6u);          // *NSET, listed
+  EXPECT_EQ(faces_on("left", 0, 0), 4u);            // *NSET, GENERATE; any case
+  EXPECT_EQ(faces_on("RIGHT", 0, 0.030), 4u);
+  EXPECT_EQ(faces_on(" TopEdge ", 1, 0.020), 6u);   // *SURFACE on an element set's S3
+  const auto count = [&](const std::string &name) {
+    return mesh::BoundarySelector::parse(name, "test", p.boundary_names).select(tria).size();
+  };
+  EXPECT_EQ(count("top_row"), 6u + 2u + 2u);        // *ELSET, GENERATE: its elements' boundary edges
+  EXPECT_EQ(count("right_column_nodes"), 2u + 4u + 2u); // *NSET, ELSET=: edges with both nodes in it
+  EXPECT_EQ(count("allnodes"), 20u);                // *NODE, NSET=
+  try
+    {
+      count("Corner");
+      ADD_FAILURE() << "a single node selects no face";
+    }
+  catch (const InputError &e)
+    {
+      EXPECT_NE(std::string(e.what()).find("test: no boundary face of the mesh is an edge of the mesh file's "
+                                           "set 'Corner'"),
+                std::string::npos)
+        << e.what();
+    }
+}
