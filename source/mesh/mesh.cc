@@ -453,14 +453,12 @@ namespace pdfe::mesh
   {
     std::ostringstream why;
     why << std::setprecision(3);
-    const double needed    = n_cells * mesh_bytes_per_cell;
-    const double available = available_memory_bytes();
     if (n_cells > std::numeric_limits<int>::max())
       why << n_cells << " cells are more than the " << std::numeric_limits<int>::max()
           << " that deal.II's cell indices hold";
-    else if (needed > available)
-      why << n_cells << " cells would need at least " << memory_text(needed) << " of memory (about "
-          << static_cast<int>(mesh_bytes_per_cell) << " bytes per cell), more than the " << memory_text(available) << " available";
+    else if (const auto memory = memory_shortfall(n_cells * mesh_bytes_per_cell); !memory.empty())
+      why << n_cells << " cells (about " << static_cast<int>(mesh_bytes_per_cell) << " bytes each) would need "
+          << memory;
     return why.str();
   }
 

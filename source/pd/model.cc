@@ -73,13 +73,11 @@ namespace pdfe::pd
                   << " m): every particle would bond with every other; the paper's default is m = 3";
           throw InputError(message.str());
         }
-      const double needed    = entries * bytes_per_entry + n * mesh::mesh_bytes_per_cell;
-      const double available = available_memory_bytes();
-      if (needed > available)
+      if (const auto memory = memory_shortfall(entries * bytes_per_entry + n * mesh::mesh_bytes_per_cell);
+          !memory.empty())
         {
           message << std::setprecision(3) << " gives about " << entries / 2 << " bonds for " << n
-                  << " particles, which need at least " << memory_text(needed) << " of memory, more than the "
-                  << memory_text(available) << " available";
+                  << " particles, which need " << memory;
           throw InputError(message.str());
         }
     }

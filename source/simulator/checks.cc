@@ -181,13 +181,11 @@ namespace pdfe::simulator
     if (scene.fe_reference.enabled)
       {
         const double cells     = tria.n_active_cells() * std::pow(4., scene.fe_reference.refinements);
-        const double needed    = cells * 4e3 * scene.fe_reference.degree * scene.fe_reference.degree;
-        const double available = available_memory_bytes();
-        if (needed > available)
+        if (const auto memory = memory_shortfall(cells * 4e3 * scene.fe_reference.degree * scene.fe_reference.degree);
+            !memory.empty())
           throw InputError("FE reference/Refinements = " + std::to_string(scene.fe_reference.refinements) + ": " +
                            scene::to_text(cells) + " cells of degree " + std::to_string(scene.fe_reference.degree) +
-                           " would need at least " + memory_text(needed) + " of memory, more than the " +
-                           memory_text(available) + " available");
+                           " would need " + memory);
       }
     check_overlaps(tria, scene.loads);
     check_balance(tria, scene.loads);

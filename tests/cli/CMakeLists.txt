@@ -290,7 +290,7 @@ pdfe_bad_input(subdivisions_beyond_cell_indices
   "Mesh/Rectangle/Subdivisions = 100000, 100000: 1e\\+10 cells are more than the 2147483647 that deal.II's cell indices hold"
   ${small} --set "Mesh/Rectangle/Subdivisions=100000, 100000")
 pdfe_bad_input(subdivisions_beyond_memory
-  "Mesh/Rectangle/Subdivisions = 40000, 40000: 1.6e\\+09 cells would need at least 2.4 TB of memory .* available"
+  "Mesh/Rectangle/Subdivisions = 40000, 40000: 1.6e\\+09 cells \\(about 1500 bytes each\\) would need at least 2.4 TB of memory, more than the .* available"
   ${small} --set "Mesh/Rectangle/Subdivisions=40000, 40000")
 pdfe_bad_input(horizon_larger_than_body
   "Peridynamics/Horizon factor: the horizon 705237 m \\(m = 1e\\+09\\) is larger than the body"
@@ -380,7 +380,7 @@ pdfe_bad_file(collapsed_quad collapsed.msh
 # and 2e-3 from the pulled one
 foreach(gauge y=min y=max)
   add_test(NAME cli.strain_of_a_one_sided_test_${gauge}
-    COMMAND sh -c "$0 \"$@\" > /dev/null && awk -F, 'NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c } NR == 2 { e = $col[\"strain\"]; d = e - 1e-3; if (d < 0) d = -d; print \"strain\", e; exit !(d < 1e-12) }' ${work}/out_one_sided_${gauge}/load_steps.csv"
+    COMMAND sh -c "$0 \"$@\" > /dev/null && ${CMAKE_CURRENT_SOURCE_DIR}/check_csv.sh 'NR == 2 { e = $col[\"strain\"]; d = e - 1e-3; if (d < 0) d = -d; print \"strain\", e; exit !(d < 1e-12) }' ${work}/out_one_sided_${gauge}/load_steps.csv"
       $<TARGET_FILE:pdfe> ${small} --set "Loads/Traction=" --set "Postprocessing/Stress-strain boundary=${gauge}"
       --set "Loads/Prescribed displacement=y=min: 0, 0$<SEMICOLON> y=max: free, 1e-5*t" --output ${work}/out_one_sided_${gauge})
 endforeach()
@@ -388,7 +388,7 @@ endforeach()
 # y = max, is in equilibrium (R(y=min) + R(y=max) = 0 to the solver
 # tolerance), pulled back at the held edge (R_y < 0) and without shear
 add_test(NAME cli.reactions_balance
-  COMMAND sh -c "$0 \"$@\" > /dev/null && awk -F, 'NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c } NR == 2 { xl = $col[\"reaction_x(y=min)\"]; yl = $col[\"reaction_y(y=min)\"]; yh = $col[\"reaction_y(y=max)\"]; s = (yl + yh) / yh; if (s < 0) s = -s; if (xl < 0) xl = -xl; print \"R_y(y=min)\", yl, \"R_y(y=max)\", yh, \"relative sum\", s; exit !(yl < -100 && yh > 100 && s < 1e-4 && xl < 1e-6) }' ${work}/out_reactions/load_steps.csv && grep -q '\"reaction(y=min)\": \\[' ${work}/out_reactions/summary.json"
+  COMMAND sh -c "$0 \"$@\" > /dev/null && ${CMAKE_CURRENT_SOURCE_DIR}/check_csv.sh 'NR == 2 { xl = $col[\"reaction_x(y=min)\"]; yl = $col[\"reaction_y(y=min)\"]; yh = $col[\"reaction_y(y=max)\"]; s = (yl + yh) / yh; if (s < 0) s = -s; if (xl < 0) xl = -xl; print \"R_y(y=min)\", yl, \"R_y(y=max)\", yh, \"relative sum\", s; exit !(yl < -100 && yh > 100 && s < 1e-4 && xl < 1e-6) }' ${work}/out_reactions/load_steps.csv && grep -q '\"reaction(y=min)\": \\[' ${work}/out_reactions/summary.json"
     $<TARGET_FILE:pdfe> ${small} --set "Loads/Traction="
     --set "Loads/Prescribed displacement=y=min: 0, 0$<SEMICOLON> y=max: free, 1e-5*t" --output ${work}/out_reactions)
 # every frame carries the displacement as a vector at the vertices (ParaView's
@@ -424,7 +424,7 @@ pdfe_bad_input(unknown_boundary_name
 # tolerance), the roller no horizontal force; the FE reference solves with
 # the same supports at the nearest vertices
 add_test(NAME cli.point_supports
-  COMMAND sh -c "$0 \"$@\" > /dev/null && awk -F, 'NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c } NR == 2 { a = $col[\"reaction_y(point 0 0)\"]; b = $col[\"reaction_y(point 0.01 0)\"]; print \"R_y\", a, b; d = a + 5; if (d < 0) d = -d; e = b + 5; if (e < 0) e = -e; exit !(d < 1e-4 && e < 1e-4) }' ${work}/out_points/load_steps.csv && grep -q '\"status\": \"done\"' ${work}/out_points/summary.json"
+  COMMAND sh -c "$0 \"$@\" > /dev/null && ${CMAKE_CURRENT_SOURCE_DIR}/check_csv.sh 'NR == 2 { a = $col[\"reaction_y(point 0 0)\"]; b = $col[\"reaction_y(point 0.01 0)\"]; print \"R_y\", a, b; d = a + 5; if (d < 0) d = -d; e = b + 5; if (e < 0) e = -e; exit !(d < 1e-4 && e < 1e-4) }' ${work}/out_points/load_steps.csv && grep -q '\"status\": \"done\"' ${work}/out_points/summary.json"
     $<TARGET_FILE:pdfe> ${small} --set "Loads/Traction=y=max: normal 1e6" --set "FE reference/Enabled=true"
     --set "Loads/Prescribed displacement=point 0, 0: 0, 0$<SEMICOLON> point 0.01, 0: free, 0" --output ${work}/out_points)
 pdfe_bad_input(point_support_outside_body "Loads/Prescribed displacement: the point \\(0.5, 0\\) lies outside the body"
@@ -435,7 +435,7 @@ pdfe_bad_input(point_support_syntax "'point 0.5' is not 'point X, Y' \\[m\\]"
 # iterations are those of every step (the load history counts them so far),
 # not of the last relaxation
 add_test(NAME cli.solver_figures_over_the_whole_protocol
-  COMMAND sh -c "$0 \"$@\" > /dev/null && awk -F, 'NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c } NR > 1 { if (NR == 2) first = $col[\"iterations\"]; last = $col[\"iterations\"] } END { print first, last; exit !(last > first) }' ${work}/out_totals/load_steps.csv && total=$(grep -o '\"iterations\": [0-9]*' ${work}/out_totals/summary.json | grep -o '[0-9]*$') && last=$(tail -1 ${work}/out_totals/load_steps.csv | awk -F, '{ print $3 }') && echo \"summary $total, last row $last\" && test \"$total\" = \"$last\""
+  COMMAND sh -c "$0 \"$@\" > /dev/null && ${CMAKE_CURRENT_SOURCE_DIR}/check_csv.sh 'NR > 1 { if (NR == 2) first = $col[\"iterations\"]; last = $col[\"iterations\"] } END { print first, last; exit !(last > first) }' ${work}/out_totals/load_steps.csv && total=$(grep -o '\"iterations\": [0-9]*' ${work}/out_totals/summary.json | grep -o '[0-9]*$') && last=$(tail -1 ${work}/out_totals/load_steps.csv | awk -F, '{ print $3 }') && echo \"summary $total, last row $last\" && test \"$total\" = \"$last\""
     $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Loading/Load steps=4" --set "Output/Plots=false" --output ${work}/out_totals)
 # the inputs the fuzz test found (tests/data/fuzz/findings/README.md), kept as a regression test
 add_test(NAME cli.fuzz_findings COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_findings.sh $<TARGET_FILE:pdfe> ${work})

@@ -55,4 +55,15 @@ namespace pdfe
       std::snprintf(text, sizeof text, "%.0f MB", std::ceil(bytes / 1e6));
     return text;
   }
+
+  /// Why @p needed bytes cannot be had: "at least 2.4 TB of memory, more than
+  /// the 24 GB available"; empty when they fit in the available memory.
+  inline std::string
+  memory_shortfall(const double needed)
+  {
+    const double available = available_memory_bytes();
+    return needed > available ?
+             "at least " + memory_text(needed) + " of memory, more than the " + memory_text(available) + " available" :
+             std::string();
+  }
 } // namespace pdfe
