@@ -418,30 +418,44 @@ end
   private:
     std::mt19937 random;
 
+    /// The line mutations of scenes and meshes: line @p l deleted (@p kind 0),
+    /// duplicated (1) or swapped with a random line (2).
+    void
+    edit_line(std::vector<std::string> &lines, const std::size_t l, const unsigned int kind, std::string &description)
+    {
+      if (kind == 0)
+        {
+          description += ", line " + std::to_string(l + 1) + " deleted";
+          lines.erase(lines.begin() + l);
+        }
+      else if (kind == 1)
+        {
+          description += ", line " + std::to_string(l + 1) + " duplicated";
+          lines.insert(lines.begin() + l, lines[l]);
+        }
+      else
+        {
+          const std::size_t m = below(lines.size());
+          description += ", lines " + std::to_string(l + 1) + " and " + std::to_string(m + 1) + " swapped";
+          std::swap(lines[l], lines[m]);
+        }
+    }
+
     void
     mutate_scene(Case &c)
     {
       auto lines = split_lines(c.scene);
       if (lines.empty())
         lines.emplace_back();
-      const std::size_t l = below(lines.size());
-      switch (below(12))
+      const std::size_t  l    = below(lines.size());
+      const unsigned int kind = below(12);
+      switch (kind)
         {
           case 0:
-            c.description += ", line " + std::to_string(l + 1) + " deleted";
-            lines.erase(lines.begin() + l);
-            break;
           case 1:
-            c.description += ", line " + std::to_string(l + 1) + " duplicated";
-            lines.insert(lines.begin() + l, lines[l]);
-            break;
           case 2:
-            {
-              const std::size_t m = below(lines.size());
-              c.description += ", lines " + std::to_string(l + 1) + " and " + std::to_string(m + 1) + " swapped";
-              std::swap(lines[l], lines[m]);
-              break;
-            }
+            edit_line(lines, l, kind, c.description);
+            break;
           case 3:
           case 4:
             {
@@ -515,24 +529,15 @@ end
       auto lines = split_lines(c.mesh);
       if (lines.empty())
         return mutate_bytes(c.mesh, c.description);
-      const std::size_t l = below(lines.size());
-      switch (below(10))
+      const std::size_t  l    = below(lines.size());
+      const unsigned int kind = below(10);
+      switch (kind)
         {
           case 0:
-            c.description += ", line " + std::to_string(l + 1) + " deleted";
-            lines.erase(lines.begin() + l);
-            break;
           case 1:
-            c.description += ", line " + std::to_string(l + 1) + " duplicated";
-            lines.insert(lines.begin() + l, lines[l]);
-            break;
           case 2:
-            {
-              const std::size_t m = below(lines.size());
-              c.description += ", lines " + std::to_string(l + 1) + " and " + std::to_string(m + 1) + " swapped";
-              std::swap(lines[l], lines[m]);
-              break;
-            }
+            edit_line(lines, l, kind, c.description);
+            break;
           case 3:
           case 4:
           case 5:
