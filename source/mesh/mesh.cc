@@ -4,6 +4,7 @@
 #include <pdfe/base/memory.h>
 #include <pdfe/base/messages.h>
 #include <pdfe/base/stop_signal.h>
+#include <pdfe/mesh/abaqus.h>
 #include <pdfe/mesh/mesh.h>
 
 #include <deal.II/base/exceptions.h>
@@ -213,6 +214,9 @@ namespace pdfe::mesh
       std::string why = trial_read(format, p.file);
       if (why.empty())
         why = read_with_grid_in(format, p.file, tria);
+      if (!why.empty() && format.name == std::string("abaqus"))
+        if (const auto own = abaqus_problem(p.file); !own.empty())
+          why = own; // with the line number, which deal.II's reader does not give
       if (!why.empty())
         throw InputError(invalid + why);
     }

@@ -1,5 +1,6 @@
 // The "Mesh" subsection of a scene: declaration, parsing and range checks.
 #include <pdfe/base/exceptions.h>
+#include <pdfe/mesh/abaqus.h>
 #include <pdfe/mesh/mesh.h>
 
 #include <algorithm>

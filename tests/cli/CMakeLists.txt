@@ -367,8 +367,16 @@ pdfe_bad_file(nul nul.prm "nul.prm:2: a NUL byte: a scene is a text file$" ${wor
 pdfe_bad_file(ten_megabytes big.prm
   "big.prm>: The entry value x{60}\\.\\.\\.\\(10000000 characters\\) for the entry named Thickness does not match"
   ${work}/big.prm)
-pdfe_bad_file(truncated_inp truncated.inp "truncated.inp' .* is not a valid Abaqus file: No vertices given$"
+# a broken Abaqus file is named by its line (pdfe reads it where deal.II's reader fails)
+pdfe_bad_file(truncated_inp truncated.inp
+  "truncated.inp' .* is not a valid Abaqus file: line 84: '81, 100,' is not a node 'label, x, y'$"
   ${small} --set Mesh/Source=file --set Mesh/File=${work}/truncated.inp)
+pdfe_bad_file(truncated_inp_element truncated_element.inp
+  "is not a valid Abaqus file: element 1462 \\(line 5407\\) has 1 node$<SEMICOLON> pdfe reads quadrilaterals of 4 nodes$"
+  ${small} --set Mesh/Source=file --set Mesh/File=${work}/truncated_element.inp)
+pdfe_bad_file(inp_undefined_node undefined_node.inp
+  "is not a valid Abaqus file: element 6 \\(line 22\\) refers to node 12, which no \\*NODE line defines$"
+  ${small} --set Mesh/Source=file --set Mesh/File=${work}/undefined_node.inp)
 pdfe_bad_file(collapsed_quad collapsed.msh
   "collapsed.msh.*: 1 of 6 cells are inverted or not convex .* the first is cell 0 at \\(2.5, 5\\)$"
   ${small} --set Mesh/Source=file --set Mesh/File=${work}/collapsed.msh

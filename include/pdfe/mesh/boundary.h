@@ -46,15 +46,6 @@ namespace pdfe::mesh
   BoundaryNames
   gmsh_boundary_names(const std::string &file);
 
-  /**
-   * The node sets (*NSET, *NODE NSET=), element sets (*ELSET, *ELEMENT
-   * ELSET=, with GENERATE or by set names) and element surfaces (*SURFACE,
-   * "element or set, S<face>") of the Abaqus file @p file, its coordinates
-   * scaled by @p length_unit [m per file unit]. Lines it cannot read are left
-   * to the mesh reader, which reports them.
-   */
-  BoundaryNames
-  abaqus_boundary_names(const std::string &file, double length_unit);
 
   /**
    * Picks boundary faces of a mesh, by boundary id (`id 3`, or just `3`), by

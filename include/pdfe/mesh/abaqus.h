@@ -1,0 +1,27 @@
+#pragma once
+
+#include <pdfe/mesh/boundary.h>
+
+#include <string>
+
+namespace pdfe::mesh
+{
+  /**
+   * The node sets (*NSET, *NODE NSET=), element sets (*ELSET, *ELEMENT
+   * ELSET=, with GENERATE or by set names) and element surfaces (*SURFACE,
+   * "element or set, S<face>") of the Abaqus file @p file, its coordinates
+   * scaled by @p length_unit [m per file unit]. Lines it cannot read are left
+   * to the mesh reader, which reports them.
+   */
+  BoundaryNames
+  abaqus_boundary_names(const std::string &file, double length_unit);
+
+  /**
+   * What is wrong with the Abaqus file @p file, with its line number, as far
+   * as pdfe reads it: no *NODE, no *ELEMENT, a node line that is not "label,
+   * x, y", an element without 4 nodes or with a node no *NODE line defines.
+   * Empty when pdfe finds nothing (then deal.II's reader's message stands).
+   */
+  std::string
+  abaqus_problem(const std::string &file);
+} // namespace pdfe::mesh
