@@ -1,0 +1,157 @@
+#pragma once
+
+#include <pdfe/pd/family.h>
+#include <pdfe/pd/particles.h>
+
+#include <deal.II/base/point.h>
+#include <deal.II/grid/tria.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/sparsity_pattern.h>
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace pdfe::coupling
+{
+  /// One unknown's dependence on others: (unknown index, weight) pairs.
+  using Expansion = std::vector<std::pair<unsigned int, double>>;
+
+  /**
+   * The PD/FE hybrid on one triangulation (doc/theory.md §15): every active
+   * cell is FE or PD. The unknowns are the FE degrees of freedom of the FE
+   * cells (hanging ones eliminated) and the two displacement components of
+   * every real particle (the particles of PD cells). Each unknown gets the
+   * equation of its own model:
+   *
+   * - splice (the method): a real particle the PD equation over its whole
+   *   family, where a family member in an FE cell (a ghost) takes the FE
+   *   displacement at its barycentre, u_g = N U; an FE degree of freedom the
+   *   FE equation over the FE cells and one layer of PD cells (those sharing
+   *   a vertex with an FE cell), whose other degrees of freedom are fitted to
+   *   the nearby real particles by least squares, U_d = R u. The matrix is
+   *   not symmetric.
+   * - energy (a negative control only): the symmetric coupling of the energy
+   *   FE over the FE cells + PD over every bond with a real end, the ghosts'
+   *   forces returned to the FE rows by N^T. It has ghost forces: it fails
+   *   the patch test, which shows that the test can fail.
+   *
+   * Linear (small-displacement) operators of the current bonds: the PD rows
+   * are those of the implicit solver, sum_j w_ij e_ij e_ij^T (u_j - u_i).
+   */
+  class SpliceSystem
+  {
+  public:
+    enum class Variant
+    {
+      splice,
+      energy
+    };
+
+    /// Plane-stress linear elasticity of the FE cells.
+    struct Elasticity
+    {
+      double youngs_modulus = 0; ///< [Pa]
+      double poissons_ratio = 1. / 3;
+      double thickness      = 0; ///< [m]
+    };
+
+    /**
+     * @param pair_stiffness w_ij of each family entry (ImplicitSolver::pair_stiffness), 0 for a broken bond
+     * @param is_pd per active cell index: 1 for a PD cell
+     * @param fe_degree 1 or 2
+     */
+    SpliceSystem(const dealii::Triangulation<2> &tria,
+                 const pd::Particles            &particles,
+                 const pd::Family               &family,
+                 const std::vector<double>      &pair_stiffness,
+                 const std::vector<std::uint8_t> &is_pd,
+                 unsigned int                    fe_degree,
+                 const Elasticity               &elasticity,
+                 Variant                         variant = Variant::splice);
+
+    /// All unknowns: the FE ones first, then 2 per real particle.
+    unsigned int
+    n_unknowns() const
+    {
+      return static_cast<unsigned int>(point.size());
+    }
+    unsigned int
+    n_fe_unknowns() const
+    {
+      return n_fe;
+    }
+    /// Particles of FE cells in a real particle's family.
+    unsigned int
+    n_ghosts() const
+    {
+      return n_ghost;
+    }
+    /// PD cells that share a vertex with an FE cell.
+    unsigned int
+    n_layer_cells() const
+    {
+      return n_layer;
+    }
+
+    /// Where unknown r lives (the support point of an FE unknown, the particle of a PD one) [m].
+    const dealii::Point<2> &
+    unknown_point(const unsigned int r) const
+    {
+      return point[r];
+    }
+    /// The displacement component (0, 1) of unknown r.
+    unsigned int
+    unknown_component(const unsigned int r) const
+    {
+      return component[r];
+    }
+    /// Whether unknown r is an FE unknown whose support point lies on the boundary of the mesh.
+    bool
+    on_boundary(const unsigned int r) const
+    {
+      return at_boundary[r] != 0;
+    }
+    /// The unknown of component @p k of particle @p i, or n_unknowns() if i is not real.
+    unsigned int
+    particle_unknown(const unsigned int i, const unsigned int k) const
+    {
+      return real_position[i] == invalid ? n_unknowns() : n_fe + 2 * real_position[i] + k;
+    }
+
+    /// The stiffness K of the coupled equations (force [N] per displacement [m]), rows in unknown order.
+    const dealii::SparseMatrix<double> &
+    matrix() const
+    {
+      return stiffness;
+    }
+
+    /**
+     * Solves K q = f with the unknowns marked in @p held set to their values
+     * in @p values (their rows replaced by q_r = values_r), by UMFPACK.
+     */
+    std::vector<double>
+    solve(const std::vector<double>       &f,
+          const std::vector<std::uint8_t> &held,
+          const std::vector<double>       &values) const;
+
+    /// The displacement of every particle (2 per particle): q for a real one, N U for one in an FE cell.
+    std::vector<double>
+    particle_displacement(const std::vector<double> &q) const;
+
+  private:
+    static constexpr unsigned int invalid = static_cast<unsigned int>(-1);
+
+    unsigned int                  n_fe    = 0;
+    unsigned int                  n_ghost = 0;
+    unsigned int                  n_layer = 0;
+    std::vector<dealii::Point<2>> point;
+    std::vector<unsigned int>     component;
+    std::vector<std::uint8_t>     at_boundary;
+    std::vector<unsigned int>     real_position; ///< per particle: its index among the real ones
+    /// per particle of an FE cell: the expansion of its 2 components over the unknowns
+    std::vector<std::array<Expansion, 2>> interpolation;
+    dealii::SparsityPattern       pattern;
+    dealii::SparseMatrix<double>  stiffness;
+  };
+} // namespace pdfe::coupling

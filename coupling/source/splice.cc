@@ -1,0 +1,381 @@
+// The PD/FE splice hybrid on one triangulation (doc/theory.md §15): unknowns,
+// ghost interpolation N, layer reconstruction R, and the monolithic matrix
+// with each unknown's own equation.
+#include <pdfe/base/exceptions.h>
+#include <pdfe/coupling/splice.h>
+
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_nothing.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q1.h>
+#include <deal.II/hp/fe_collection.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/lapack_full_matrix.h>
+#include <deal.II/lac/sparse_direct.h>
+
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+namespace pdfe::coupling
+{
+  namespace
+  {
+    /// Adds @p weight times @p e to @p sum, merging equal unknowns.
+    void
+    add_scaled(Expansion &sum, const Expansion &e, const double weight)
+    {
+      for (const auto &[unknown, w] : e)
+        {
+          const auto at = std::find_if(sum.begin(), sum.end(), [u = unknown](const auto &p) { return p.first == u; });
+          if (at == sum.end())
+            sum.emplace_back(unknown, weight * w);
+          else
+            at->second += weight * w;
+        }
+    }
+
+    /**
+     * The least-squares reconstruction (doc/theory.md §15.2) at @p y of the
+     * nearest real particles: weights R_i with sum_i R_i p(x_i) = p(y) for
+     * every polynomial p of degree <= @p degree. It takes 6 (degree 1) or 12
+     * (degree 2) particles, more while the fit is ill-conditioned.
+     */
+    std::vector<std::pair<unsigned int, double>>
+    reconstruction(const dealii::Point<2>        &y,
+                   const std::vector<unsigned int> &real,
+                   const pd::Particles           &particles,
+                   const unsigned int             degree)
+    {
+      const unsigned int n_basis = degree == 1 ? 3 : 6;
+      std::vector<std::pair<double, unsigned int>> by_distance(real.size());
+      for (std::size_t k = 0; k < real.size(); ++k)
+        {
+          const unsigned int i = real[k];
+          by_distance[k]       = {std::hypot(particles.position[2 * i] - y[0], particles.position[2 * i + 1] - y[1]), i};
+        }
+      std::sort(by_distance.begin(), by_distance.end());
+      for (std::size_t n = 2 * n_basis; n <= std::min<std::size_t>(8 * n_basis, by_distance.size()); n += 2)
+        {
+          const double                      scale = std::max(by_distance[n - 1].first, 1e-300);
+          dealii::LAPACKFullMatrix<double> A(n, n_basis);
+          for (std::size_t k = 0; k < n; ++k)
+            {
+              const unsigned int i  = by_distance[k].second;
+              const double       dx = (particles.position[2 * i] - y[0]) / scale;
+              const double       dy = (particles.position[2 * i + 1] - y[1]) / scale;
+              const double       basis[6] = {1, dx, dy, dx * dx, dx * dy, dy * dy};
+              for (unsigned int m = 0; m < n_basis; ++m)
+                A(k, m) = basis[m];
+            }
+          dealii::LAPACKFullMatrix<double> svd = A;
+          svd.compute_svd();
+          if (!(svd.singular_value(n_basis - 1) > 1e-8 * svd.singular_value(0)))
+            continue;
+          // R = e_1^T A^+: the first row of the pseudo-inverse
+          A.compute_inverse_svd();
+          dealii::Vector<double> first(n_basis), row(n);
+          first[0] = 1;
+          A.Tvmult(row, first);
+          std::vector<std::pair<unsigned int, double>> weights(n);
+          for (std::size_t k = 0; k < n; ++k)
+            weights[k] = {by_distance[k].second, row[k]};
+          return weights;
+        }
+      throw InputError("PD/FE coupling: the real particles near the FE degree of freedom at (" +
+                       std::to_string(y[0]) + ", " + std::to_string(y[1]) +
+                       ") do not determine a polynomial fit of degree " + std::to_string(degree) +
+                       " (too few or collinear); make the PD region larger");
+    }
+  } // namespace
+
+  SpliceSystem::SpliceSystem(const dealii::Triangulation<2>  &tria,
+                             const pd::Particles             &particles,
+                             const pd::Family                &family,
+                             const std::vector<double>       &w,
+                             const std::vector<std::uint8_t> &is_pd,
+                             const unsigned int               fe_degree,
+                             const Elasticity                &elasticity,
+                             const Variant                    variant)
+  {
+    AssertThrow(fe_degree == 1 || fe_degree == 2, dealii::ExcMessage("SpliceSystem: FE degree 1 or 2"));
+    AssertThrow(is_pd.size() == tria.n_active_cells(), dealii::ExcMessage("SpliceSystem: one flag per cell"));
+    const unsigned int n_particles = particles.size();
+
+    // real particles, in particle order
+    real_position.assign(n_particles, invalid);
+    std::vector<unsigned int> real;
+    for (unsigned int i = 0; i < n_particles; ++i)
+      if (is_pd[particles.cell[i]])
+        {
+          real_position[i] = static_cast<unsigned int>(real.size());
+          real.push_back(i);
+        }
+
+    // the layer: PD cells sharing a vertex with an FE cell (none for the energy variant)
+    std::vector<std::uint8_t> fe_vertex(tria.n_vertices(), 0), has_fe(tria.n_active_cells(), 0);
+    for (const auto &cell : tria.active_cell_iterators())
+      if (!is_pd[cell->active_cell_index()])
+        for (const auto v : cell->vertex_indices())
+          fe_vertex[cell->vertex_index(v)] = 1;
+    for (const auto &cell : tria.active_cell_iterators())
+      {
+        const auto c = cell->active_cell_index();
+        has_fe[c]    = !is_pd[c];
+        if (is_pd[c] && variant == Variant::splice)
+          for (const auto v : cell->vertex_indices())
+            if (fe_vertex[cell->vertex_index(v)])
+              {
+                has_fe[c] = 1;
+                ++n_layer;
+                break;
+              }
+      }
+
+    // V_h: Q_p^2 on the FE and layer cells, nothing elsewhere
+    dealii::hp::FECollection<2> fe_collection;
+    fe_collection.push_back(dealii::FESystem<2>(dealii::FE_Q<2>(fe_degree), 2));
+    fe_collection.push_back(dealii::FESystem<2>(dealii::FE_Nothing<2>(), 2));
+    const auto           &fe = fe_collection[0];
+    dealii::DoFHandler<2> dofs(tria);
+    for (const auto &cell : dofs.active_cell_iterators())
+      cell->set_active_fe_index(has_fe[cell->active_cell_index()] ? 0 : 1);
+    dofs.distribute_dofs(fe_collection);
+    dealii::AffineConstraints<double> hanging;
+    dealii::DoFTools::make_hanging_node_constraints(dofs, hanging);
+    hanging.close();
+
+    // DoF classes, support points, components, boundary
+    const unsigned int                dpc = fe.n_dofs_per_cell();
+    const dealii::MappingQ1<2>        mapping;
+    const auto                        unit_points = fe.get_unit_support_points();
+    std::vector<dealii::types::global_dof_index> local(dpc);
+    const auto                        n_dofs = dofs.n_dofs();
+    std::vector<std::uint8_t>         of_fe_cell(n_dofs, 0), boundary_dof(n_dofs, 0);
+    std::vector<dealii::Point<2>>     support(n_dofs);
+    std::vector<unsigned int>         dof_component(n_dofs, 0);
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (cell->active_fe_index() == 0)
+        {
+          cell->get_dof_indices(local);
+          for (unsigned int l = 0; l < dpc; ++l)
+            {
+              support[local[l]]       = mapping.transform_unit_to_real_cell(cell, unit_points[l]);
+              dof_component[local[l]] = fe.system_to_component_index(l).first;
+              if (!is_pd[cell->active_cell_index()])
+                of_fe_cell[local[l]] = 1;
+            }
+          for (const auto f : cell->face_indices())
+            if (cell->face(f)->at_boundary())
+              for (unsigned int l = 0; l < dpc; ++l)
+                if (fe.has_support_on_face(l, f))
+                  boundary_dof[local[l]] = 1;
+        }
+
+    // the unknowns: the unconstrained DoFs of FE cells, then 2 per real particle
+    std::vector<unsigned int> fe_unknown(n_dofs, invalid);
+    for (dealii::types::global_dof_index d = 0; d < n_dofs; ++d)
+      if (of_fe_cell[d] && !hanging.is_constrained(d))
+        {
+          fe_unknown[d] = n_fe++;
+          point.push_back(support[d]);
+          component.push_back(dof_component[d]);
+          at_boundary.push_back(boundary_dof[d]);
+        }
+    for (const unsigned int i : real)
+      for (unsigned int k = 0; k < 2; ++k)
+        {
+          point.emplace_back(particles.position[2 * i], particles.position[2 * i + 1]);
+          component.push_back(k);
+          at_boundary.push_back(0);
+        }
+    const unsigned int n = n_unknowns();
+
+    // the expansion of a DoF over the unknowns: itself, its hanging-node
+    // masters, or (a layer DoF) its reconstruction from real particles
+    std::vector<Expansion> own(n_dofs); // without the constraints
+    for (dealii::types::global_dof_index d = 0; d < n_dofs; ++d)
+      if (fe_unknown[d] != invalid)
+        own[d] = {{fe_unknown[d], 1.}};
+      else if (!of_fe_cell[d] && !hanging.is_constrained(d))
+        for (const auto &[i, r] : reconstruction(support[d], real, particles, fe_degree))
+          own[d].emplace_back(n_fe + 2 * real_position[i] + dof_component[d], r);
+    const auto full = [&](const dealii::types::global_dof_index d) {
+      const auto *masters = hanging.get_constraint_entries(d);
+      if (masters == nullptr)
+        return own[d];
+      Expansion e;
+      for (const auto &[master, alpha] : *masters)
+        add_scaled(e, own[master], alpha);
+      return e;
+    };
+    // the rows an FE cell's DoF contributes to: FE unknowns only, through the hanging nodes
+    const auto row_of = [&](const dealii::types::global_dof_index d) {
+      Expansion   e;
+      const auto *masters = hanging.get_constraint_entries(d);
+      if (masters == nullptr)
+        {
+          if (fe_unknown[d] != invalid)
+            e.emplace_back(fe_unknown[d], 1.);
+          return e;
+        }
+      for (const auto &[master, alpha] : *masters)
+        if (fe_unknown[master] != invalid)
+          e.emplace_back(fe_unknown[master], alpha);
+      return e;
+    };
+
+    // N: the FE displacement at the particle of every FE cell
+    interpolation.assign(n_particles, {});
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (!is_pd[cell->active_cell_index()])
+        {
+          const unsigned int i = particles.particle_of_cell[cell->active_cell_index()];
+          const auto         unit =
+            mapping.transform_real_to_unit_cell(cell, {particles.position[2 * i], particles.position[2 * i + 1]});
+          cell->get_dof_indices(local);
+          for (unsigned int l = 0; l < dpc; ++l)
+            {
+              const unsigned int k = fe.system_to_component_index(l).first;
+              add_scaled(interpolation[i][k], full(local[l]), fe.shape_value_component(l, unit, k));
+            }
+        }
+
+    std::vector<std::map<unsigned int, double>> rows(n);
+
+    // FE rows: the FE cells and the layer, rows by the hanging nodes only, columns fully expanded
+    const double E = elasticity.youngs_modulus, nu = elasticity.poissons_ratio;
+    const double lambda = E * nu / (1 - nu * nu), mu = E / (2 * (1 + nu)); // plane stress
+    dealii::FEValues<2> fe_values(mapping, fe, dealii::QGauss<2>(fe_degree + 1),
+                                  dealii::update_gradients | dealii::update_JxW_values);
+    const dealii::FEValuesExtractors::Vector displacement(0);
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (cell->active_fe_index() == 0)
+        {
+          fe_values.reinit(cell);
+          dealii::FullMatrix<double> k_cell(dpc, dpc);
+          for (const unsigned int q : fe_values.quadrature_point_indices())
+            for (unsigned int a = 0; a < dpc; ++a)
+              {
+                const auto eps_a = fe_values[displacement].symmetric_gradient(a, q);
+                for (unsigned int b = 0; b < dpc; ++b)
+                  {
+                    const auto eps_b = fe_values[displacement].symmetric_gradient(b, q);
+                    k_cell(a, b) += (lambda * dealii::trace(eps_a) * dealii::trace(eps_b) + 2 * mu * (eps_a * eps_b)) *
+                                    elasticity.thickness * fe_values.JxW(q);
+                  }
+              }
+          cell->get_dof_indices(local);
+          for (unsigned int a = 0; a < dpc; ++a)
+            {
+              const Expansion targets = row_of(local[a]);
+              if (targets.empty())
+                continue;
+              for (unsigned int b = 0; b < dpc; ++b)
+                for (const auto &[s, beta] : full(local[b]))
+                  for (const auto &[r, alpha] : targets)
+                    rows[r][s] += alpha * beta * k_cell(a, b);
+            }
+        }
+
+    // PD rows: sum_j w_ij e e^T (u_j - u_i) over the whole family, ghosts through N
+    const auto &x = particles.position;
+    for (const unsigned int i : real)
+      for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+        if (w[b] > 0)
+          {
+            const unsigned int j      = family.neighbours[b];
+            const double       dx     = x[2 * j] - x[2 * i], dy = x[2 * j + 1] - x[2 * i + 1];
+            const double       length = std::hypot(dx, dy);
+            const double       e[2]   = {dx / length, dy / length};
+            const bool         ghost  = real_position[j] == invalid;
+            for (unsigned int c = 0; c < 2; ++c)
+              for (unsigned int d = 0; d < 2; ++d)
+                {
+                  const double       k_cd = w[b] * e[c] * e[d];
+                  const unsigned int r    = particle_unknown(i, c);
+                  rows[r][particle_unknown(i, d)] += k_cd;
+                  if (!ghost)
+                    rows[r][particle_unknown(j, d)] -= k_cd;
+                  else
+                    for (const auto &[s, beta] : interpolation[j][d])
+                      rows[r][s] -= k_cd * beta;
+                  // the energy variant returns the ghost's bond force to the FE rows by N^T
+                  if (ghost && variant == Variant::energy)
+                    for (const auto &[t, alpha] : interpolation[j][c])
+                      {
+                        rows[t][particle_unknown(i, d)] -= alpha * k_cd;
+                        for (const auto &[s, beta] : interpolation[j][d])
+                          rows[t][s] += alpha * beta * k_cd;
+                      }
+                }
+          }
+    // count the ghosts: particles of FE cells in a real particle's family
+    std::vector<std::uint8_t> is_ghost(n_particles, 0);
+    for (const unsigned int i : real)
+      for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+        if (real_position[family.neighbours[b]] == invalid)
+          is_ghost[family.neighbours[b]] = 1;
+    n_ghost = static_cast<unsigned int>(std::count(is_ghost.begin(), is_ghost.end(), 1));
+
+    dealii::DynamicSparsityPattern dsp(n, n);
+    for (unsigned int r = 0; r < n; ++r)
+      {
+        dsp.add(r, r);
+        for (const auto &[s, value] : rows[r])
+          dsp.add(r, s);
+      }
+    pattern.copy_from(dsp);
+    stiffness.reinit(pattern);
+    for (unsigned int r = 0; r < n; ++r)
+      for (const auto &[s, value] : rows[r])
+        stiffness.set(r, s, value);
+  }
+
+  std::vector<double>
+  SpliceSystem::solve(const std::vector<double>       &f,
+                      const std::vector<std::uint8_t> &held,
+                      const std::vector<double>       &values) const
+  {
+    const unsigned int           n = n_unknowns();
+    dealii::SparseMatrix<double> k(pattern);
+    k.copy_from(stiffness);
+    dealii::Vector<double> rhs(f.begin(), f.end());
+    for (unsigned int r = 0; r < n; ++r)
+      if (held[r])
+        {
+          // q_r = value, scaled by the row's diagonal so that the pivots stay balanced
+          const double scale = std::abs(k.diag_element(r)) > 0 ? std::abs(k.diag_element(r)) : 1.;
+          for (auto entry = k.begin(r); entry != k.end(r); ++entry)
+            entry->value() = 0;
+          k.set(r, r, scale);
+          rhs[r] = scale * values[r];
+        }
+    dealii::SparseDirectUMFPACK umfpack;
+    umfpack.initialize(k);
+    umfpack.solve(rhs);
+    return {rhs.begin(), rhs.end()};
+  }
+
+  std::vector<double>
+  SpliceSystem::particle_displacement(const std::vector<double> &q) const
+  {
+    const auto          n_particles = static_cast<unsigned int>(real_position.size());
+    std::vector<double> u(2 * n_particles, 0.);
+    for (unsigned int i = 0; i < n_particles; ++i)
+      for (unsigned int k = 0; k < 2; ++k)
+        if (real_position[i] != invalid)
+          u[2 * i + k] = q[particle_unknown(i, k)];
+        else
+          for (const auto &[s, beta] : interpolation[i][k])
+            u[2 * i + k] += beta * q[s];
+    return u;
+  }
+} // namespace pdfe::coupling
