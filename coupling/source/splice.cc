@@ -1,4 +1,4 @@
-// The PD/FE splice hybrid on one triangulation (doc/theory.md §15): unknowns,
+// The PD/FE splice hybrid on one triangulation (doc/theory.md §17): unknowns,
 // ghost interpolation N, layer reconstruction R, and the monolithic matrix
 // with each unknown's own equation.
 #include <pdfe/base/exceptions.h>
@@ -43,7 +43,7 @@ namespace pdfe::coupling
     }
 
     /**
-     * The least-squares reconstruction (doc/theory.md §15.2) at @p y of the
+     * The least-squares reconstruction (doc/theory.md §17.2) at @p y of the
      * nearest real particles: weights R_i with sum_i R_i p(x_i) = p(y) for
      * every polynomial p of degree <= @p degree. It takes 6 (degree 1) or 12
      * (degree 2) particles, more while the fit is ill-conditioned.

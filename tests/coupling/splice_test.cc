@@ -1,4 +1,4 @@
-// The PD/FE splice hybrid (doc/theory.md §15): patch tests with a PD disc
+// The PD/FE splice hybrid (doc/theory.md §17): patch tests with a PD disc
 // inside an FE body (uniform, distorted FE region, hanging nodes, Q1 and Q2,
 // a quadratic bending field with Q2), the energy-based coupling as a negative
 // control that must fail the same test, and PD everywhere equal to the
@@ -86,7 +86,7 @@ namespace
     }
   };
 
-  /// The patch-test figures (doc/theory.md §15.5).
+  /// The patch-test figures (doc/theory.md §17.5).
   struct Patch
   {
     double error       = 0; ///< max |q - q_exact| / max |q_exact| over all unknowns

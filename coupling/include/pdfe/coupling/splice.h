@@ -18,7 +18,7 @@ namespace pdfe::coupling
   using Expansion = std::vector<std::pair<unsigned int, double>>;
 
   /**
-   * The PD/FE hybrid on one triangulation (doc/theory.md §15): every active
+   * The PD/FE hybrid on one triangulation (doc/theory.md §17): every active
    * cell is FE or PD. The unknowns are the FE degrees of freedom of the FE
    * cells (hanging ones eliminated) and the two displacement components of
    * every real particle (the particles of PD cells). Each unknown gets the
