@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <limits>
 #include <numeric>
 
 namespace pdfe::coupling
@@ -96,14 +97,33 @@ namespace pdfe::coupling
     }
   } // namespace
 
+  Expansion
+  SpliceSystem::rows_of(const dealii::types::global_dof_index d) const
+  {
+    Expansion   e;
+    const auto *masters = hanging.get_constraint_entries(d);
+    if (masters == nullptr)
+      {
+        if (fe_unknown[d] != invalid)
+          e.emplace_back(fe_unknown[d], 1.);
+        return e;
+      }
+    for (const auto &[master, alpha] : *masters)
+      if (fe_unknown[master] != invalid)
+        e.emplace_back(fe_unknown[master], alpha);
+    return e;
+  }
+
   SpliceSystem::SpliceSystem(const dealii::Triangulation<2>  &tria,
                              const pd::Particles             &particles,
                              const pd::Family                &family,
                              const std::vector<double>       &w,
-                             const std::vector<std::uint8_t> &is_pd,
+                             const std::vector<std::uint8_t> &is_pd_,
                              const unsigned int               fe_degree,
                              const Elasticity                &elasticity,
                              const Variant                    variant)
+    : is_pd(is_pd_)
+    , thickness(elasticity.thickness)
   {
     AssertThrow(fe_degree == 1 || fe_degree == 2, dealii::ExcMessage("SpliceSystem: FE degree 1 or 2"));
     AssertThrow(is_pd.size() == tria.n_active_cells(), dealii::ExcMessage("SpliceSystem: one flag per cell"));
@@ -140,15 +160,13 @@ namespace pdfe::coupling
       }
 
     // V_h: Q_p^2 on the FE and layer cells, nothing elsewhere
-    dealii::hp::FECollection<2> fe_collection;
     fe_collection.push_back(dealii::FESystem<2>(dealii::FE_Q<2>(fe_degree), 2));
     fe_collection.push_back(dealii::FESystem<2>(dealii::FE_Nothing<2>(), 2));
-    const auto           &fe = fe_collection[0];
-    dealii::DoFHandler<2> dofs(tria);
+    const auto &fe = fe_collection[0];
+    dofs.reinit(tria);
     for (const auto &cell : dofs.active_cell_iterators())
       cell->set_active_fe_index(has_fe[cell->active_cell_index()] ? 0 : 1);
     dofs.distribute_dofs(fe_collection);
-    dealii::AffineConstraints<double> hanging;
     dealii::DoFTools::make_hanging_node_constraints(dofs, hanging);
     hanging.close();
 
@@ -180,7 +198,7 @@ namespace pdfe::coupling
         }
 
     // the unknowns: the unconstrained DoFs of FE cells, then 2 per real particle
-    std::vector<unsigned int> fe_unknown(n_dofs, invalid);
+    fe_unknown.assign(n_dofs, invalid);
     for (dealii::types::global_dof_index d = 0; d < n_dofs; ++d)
       if (of_fe_cell[d] && !hanging.is_constrained(d))
         {
@@ -216,21 +234,7 @@ namespace pdfe::coupling
         add_scaled(e, own[master], alpha);
       return e;
     };
-    // the rows an FE cell's DoF contributes to: FE unknowns only, through the hanging nodes
-    const auto row_of = [&](const dealii::types::global_dof_index d) {
-      Expansion   e;
-      const auto *masters = hanging.get_constraint_entries(d);
-      if (masters == nullptr)
-        {
-          if (fe_unknown[d] != invalid)
-            e.emplace_back(fe_unknown[d], 1.);
-          return e;
-        }
-      for (const auto &[master, alpha] : *masters)
-        if (fe_unknown[master] != invalid)
-          e.emplace_back(fe_unknown[master], alpha);
-      return e;
-    };
+    const auto row_of = [this](const dealii::types::global_dof_index d) { return rows_of(d); };
 
     // N: the FE displacement at the particle of every FE cell
     interpolation.assign(n_particles, {});
@@ -377,5 +381,81 @@ namespace pdfe::coupling
           for (const auto &[s, beta] : interpolation[i][k])
             u[2 * i + k] += beta * q[s];
     return u;
+  }
+
+  std::vector<double>
+  SpliceSystem::traction_force(const std::vector<scene::TractionLoad> &tractions) const
+  {
+    std::vector<double>      f(n_unknowns(), 0.);
+    const auto              &fe = fe_collection[0];
+    const dealii::MappingQ1<2> mapping;
+    dealii::FEFaceValues<2>  face_values(mapping, fe, dealii::QGauss<1>(fe.degree + 1),
+                                         dealii::update_values | dealii::update_normal_vectors |
+                                           dealii::update_JxW_values);
+    std::vector<dealii::types::global_dof_index> local(fe.n_dofs_per_cell());
+    for (const auto &load : tractions)
+      for (const auto &[cell, face] : load.boundary.select(dofs.get_triangulation()))
+        {
+          if (is_pd[cell->active_cell_index()])
+            continue; // a PD cell's face loads its particle (the body force)
+          const auto dof_cell = dealii::DoFHandler<2>::active_cell_iterator(&dofs.get_triangulation(),
+                                                                                     cell->level(), cell->index(), &dofs);
+          face_values.reinit(dof_cell, face);
+          dof_cell->get_dof_indices(local);
+          for (const unsigned int q : face_values.quadrature_point_indices())
+            {
+              const auto traction = load.traction(face_values.normal_vector(q));
+              for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
+                {
+                  const unsigned int k     = fe.system_to_component_index(a).first;
+                  const double       value = face_values.shape_value_component(a, q, k) * traction[k] * thickness *
+                                       face_values.JxW(q);
+                  for (const auto &[r, alpha] : rows_of(local[a]))
+                    f[r] += alpha * value;
+                }
+            }
+        }
+    return f;
+  }
+
+  void
+  SpliceSystem::hold_prescribed(const std::vector<scene::DisplacementLoad> &loads,
+                                const double                              factor,
+                                std::vector<std::uint8_t>                &held,
+                                std::vector<double>                      &values) const
+  {
+    const auto &fe = fe_collection[0];
+    std::vector<dealii::types::global_dof_index> local(fe.n_dofs_per_cell());
+    for (const auto &load : loads)
+      {
+        if (load.at_point)
+          {
+            // the FE unknowns at the support point nearest the point, unless a real particle is nearer
+            unsigned int nearest = n_unknowns();
+            double       best    = std::numeric_limits<double>::max();
+            for (unsigned int r = 0; r < n_unknowns(); ++r)
+              if (const double d = point[r].distance(load.point); d < best)
+                best = d, nearest = r;
+            if (nearest >= n_fe)
+              continue; // a real particle: the PD constraints hold it
+            for (unsigned int r = 0; r < n_fe; ++r)
+              if (point[r].distance(point[nearest]) == 0 && load.constrains(component[r]))
+                held[r] = 1, values[r] = load.value(point[r], component[r], factor);
+            continue;
+          }
+        for (const auto &[cell, face] : load.boundary.select(dofs.get_triangulation()))
+          {
+            if (is_pd[cell->active_cell_index()])
+              continue;
+            const auto dof_cell = dealii::DoFHandler<2>::active_cell_iterator(
+              &dofs.get_triangulation(), cell->level(), cell->index(), &dofs);
+            dof_cell->get_dof_indices(local);
+            for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
+              if (fe.has_support_on_face(a, face))
+                for (const auto &[r, alpha] : rows_of(local[a]))
+                  if (load.constrains(component[r]) && !held[r])
+                    held[r] = 1, values[r] = load.value(point[r], component[r], factor);
+          }
+      }
   }
 } // namespace pdfe::coupling

@@ -251,6 +251,7 @@ namespace pdfe::scene
     solvers::Parameters::declare_parameters(prm);
     solvers::Loading::declare_parameters(prm);
     fe::Parameters::declare_parameters(prm);
+    coupling::Parameters::declare_parameters(prm);
     Output::declare_parameters(prm);
     Postprocessing::declare_parameters(prm);
   }
@@ -306,6 +307,7 @@ namespace pdfe::scene
     scene.solver.parse_parameters(entries);
     scene.loading.parse_parameters(entries, scene.solver.method);
     scene.fe_reference.parse_parameters(entries);
+    scene.coupling.parse_parameters(entries);
     scene.output.parse_parameters(entries, scene.mesh.boundary_names);
     scene.postprocessing.parse_parameters(entries, scene.mesh.boundary_names);
 
@@ -316,6 +318,28 @@ namespace pdfe::scene
         entries.fail("Poisson's ratio",
                      "the bond-based PD model in plane stress has nu = 1/3 "
                      "(set 0.3333333333333333, or disable Peridynamics for an FE-only scene)");
+      }
+    if (scene.coupling.method == coupling::Parameters::Method::splice)
+      {
+        // what the splice hybrid of doc/theory.md §17 supports so far
+        const auto refuse = [&](const std::string &subsection, const std::string &entry, const std::string &why) {
+          entries.enter_subsection(subsection);
+          entries.fail(entry, why + " (Coupling/Method = splice)");
+        };
+        if (!scene.peridynamics.enabled)
+          refuse("Peridynamics", "Enabled", "the hybrid needs the PD model");
+        if (scene.peridynamics.correction != "tensor")
+          refuse("Peridynamics", "Stiffness correction",
+                 "the hybrid needs 'tensor': the PD and FE materials must agree, or the fields near the "
+                 "interface are wrong");
+        if (scene.solver.method != "implicit")
+          refuse("Solver", "Method", "the hybrid is solved by the implicit method (ADR on the hybrid is not implemented)");
+        if (scene.solver.linear_solver != solvers::LinearSolver::direct)
+          refuse("Solver", "Linear solver",
+                 "the hybrid matrix is not symmetric, so neither CG nor Cholesky applies; the hybrid solves "
+                 "with UMFPACK: set 'direct'");
+        if (scene.fracture.enabled)
+          refuse("Fracture", "Enabled", "fracture in the hybrid is not implemented yet");
       }
     if (!scene.peridynamics.enabled && !scene.fe_reference.enabled)
       {

@@ -2,6 +2,7 @@
 #include <pdfe/base/exceptions.h>
 #include <pdfe/base/messages.h>
 #include <pdfe/base/stop_signal.h>
+#include <pdfe/coupling/hybrid.h>
 #include <pdfe/io/files.h>
 #include <pdfe/mesh/mesh.h>
 #include <pdfe/simulator/simulator.h>
@@ -141,6 +142,8 @@ namespace pdfe::simulator
           }
         if (scene.peridynamics.enabled)
           run_load_protocol();
+        if (hybrid != nullptr)
+          summary.set("momentum_imbalance", hybrid->momentum_imbalance());
         phase = "the field transfer";
         if (status == Status::done || status == Status::specimen_failed)
           compare_fields();
@@ -231,7 +234,24 @@ namespace pdfe::simulator
     model = std::make_unique<pd::Model>(tria, scene.material, scene.peridynamics, scene.fracture, scene.loads,
                                         pcout.get_stream());
     body  = std::make_unique<pd::LoadedBody>(*model, scene.fracture.enabled, scene.loads.pure_traction());
-    solver = solvers::make_solver(*model, scene.solver, scene.loading);
+    if (scene.coupling.method == coupling::Parameters::Method::splice)
+      {
+        auto splice = std::make_unique<coupling::HybridSolver>(tria, *model, scene.loads, scene.material, scene.coupling);
+        hybrid      = splice.get();
+        const auto &system = splice->system();
+        pcout << "  coupling: splice, " << splice->n_pd_cells() << " PD cells and "
+              << tria.n_active_cells() - splice->n_pd_cells() << " FE cells (Q" << scene.coupling.fe_degree << ", "
+              << system.n_fe_unknowns() << " FE unknowns), " << system.n_ghosts() << " ghost particles, "
+              << system.n_layer_cells() << " layer cells\n";
+        summary.set("coupling", "splice");
+        summary.set("pd_cells", splice->n_pd_cells());
+        summary.set("fe_cells", static_cast<unsigned int>(tria.n_active_cells() - splice->n_pd_cells()));
+        summary.set("ghost_particles", system.n_ghosts());
+        summary.set("hybrid_unknowns", system.n_unknowns());
+        solver = std::move(splice);
+      }
+    else
+      solver = solvers::make_solver(*model, scene.solver, scene.loading);
     postprocessors = postprocess::make_postprocessors({scene, tria, *model});
     history.columns = {"step", "load_factor", "iterations", "equilibrium"};
     for (const auto &p : postprocessors)

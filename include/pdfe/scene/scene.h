@@ -1,5 +1,6 @@
 #pragma once
 
+#include <pdfe/coupling/parameters.h>
 #include <pdfe/fe/elasticity.h>
 #include <pdfe/mesh/mesh.h>
 #include <pdfe/pd/fracture_parameters.h>
@@ -66,6 +67,7 @@ namespace pdfe::scene
     solvers::Parameters  solver;
     solvers::Loading     loading;
     fe::Parameters       fe_reference;
+    coupling::Parameters coupling;
     Output               output;
     Postprocessing       postprocessing;
     /// every entry's value after the file and the overrides, as a parameter file

@@ -21,6 +21,11 @@
 #include <string>
 #include <vector>
 
+namespace pdfe::coupling
+{
+  class HybridSolver;
+}
+
 namespace pdfe::simulator
 {
   /// How a run ended (summary.json `status`).
@@ -122,6 +127,8 @@ namespace pdfe::simulator
     std::unique_ptr<pd::Model>                              model;
     std::unique_ptr<pd::LoadedBody>                         body;
     std::unique_ptr<solvers::QuasiStaticSolver>             solver;
+    /// the solver when it is the PD/FE hybrid's (Coupling/Method = splice), else null
+    const coupling::HybridSolver                           *hybrid = nullptr;
     std::vector<std::unique_ptr<postprocess::Interface>>    postprocessors;
     std::vector<double>                                     displacement;
     unsigned int                                            next_stage = 0;  ///< the first stage not run

@@ -2,8 +2,12 @@
 
 #include <pdfe/pd/family.h>
 #include <pdfe/pd/particles.h>
+#include <pdfe/scene/loads.h>
 
 #include <deal.II/base/point.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/hp/fe_collection.h>
+#include <deal.II/lac/affine_constraints.h>
 #include <deal.II/grid/tria.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/sparsity_pattern.h>
@@ -135,12 +139,43 @@ namespace pdfe::coupling
           const std::vector<std::uint8_t> &held,
           const std::vector<double>       &values) const;
 
+    /**
+     * The FE rows' load of @p tractions at load factor 1 [N]: the tractions
+     * on faces of FE cells (a PD cell's face loads its particle through the
+     * body force, doc/theory.md §4).
+     */
+    std::vector<double>
+    traction_force(const std::vector<scene::TractionLoad> &tractions) const;
+
+    /**
+     * Marks in @p held, with their values at @p factor in @p values, the FE
+     * unknowns that @p loads prescribe: those on the loaded faces of FE
+     * cells; for a point support the FE unknowns nearest the point, unless a
+     * real particle is nearer (then the PD constraints hold it).
+     */
+    void
+    hold_prescribed(const std::vector<scene::DisplacementLoad> &loads,
+                    double                                      factor,
+                    std::vector<std::uint8_t>                  &held,
+                    std::vector<double>                        &values) const;
+
     /// The displacement of every particle (2 per particle): q for a real one, N U for one in an FE cell.
     std::vector<double>
     particle_displacement(const std::vector<double> &q) const;
 
   private:
     static constexpr unsigned int invalid = static_cast<unsigned int>(-1);
+
+    /// The FE rows a DoF of an FE or layer cell adds to: itself or its hanging-node masters, FE unknowns only.
+    Expansion
+    rows_of(dealii::types::global_dof_index d) const;
+
+    std::vector<std::uint8_t>         is_pd;
+    double                            thickness = 0;
+    dealii::hp::FECollection<2>       fe_collection;
+    dealii::DoFHandler<2>             dofs;
+    dealii::AffineConstraints<double> hanging;
+    std::vector<unsigned int>         fe_unknown; ///< per DoF: its unknown, or invalid
 
     unsigned int                  n_fe    = 0;
     unsigned int                  n_ghost = 0;

@@ -1,0 +1,63 @@
+#pragma once
+
+#include <pdfe/base/enum_names.h>
+#include <pdfe/scene/entries.h>
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/grid/tria.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pdfe::coupling
+{
+  /**
+   * A part of the body that is PD (`Coupling/PD region`): a disc, a ring or a
+   * box, or the whole body. A cell is PD when its barycentre lies in one of
+   * the parts (doc/theory.md §17.6).
+   */
+  struct Region
+  {
+    enum class Shape
+    {
+      all,
+      disc, ///< centre x, y, radius
+      ring, ///< centre x, y, inner and outer radius
+      box   ///< xmin, ymin, xmax, ymax
+    };
+    Shape               shape = Shape::all;
+    std::vector<double> values;
+
+    bool
+    contains(const dealii::Point<2> &x) const;
+  };
+
+  /// The subsection "Coupling": which cells are PD, and the FE of the others.
+  struct Parameters
+  {
+    enum class Method
+    {
+      none,  ///< PD everywhere, as without the subsection
+      splice ///< the splice hybrid of doc/theory.md §17
+    };
+    Method              method = Method::none;
+    std::vector<Region> pd_region;
+    std::string         region_origin; ///< where the region came from, for messages
+    unsigned int        fe_degree = 1;
+
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+    void
+    parse_parameters(scene::Entries &entries);
+  };
+
+  /// Per active cell of @p tria: 1 when the cell is PD under @p parameters (every cell for Method = none).
+  std::vector<std::uint8_t>
+  pd_cells(const dealii::Triangulation<2> &tria, const Parameters &parameters);
+
+} // namespace pdfe::coupling
+
+PDFE_ENUM_NAMES(pdfe::coupling::Parameters::Method,
+                {pdfe::coupling::Parameters::Method::none, "none"},
+                {pdfe::coupling::Parameters::Method::splice, "splice"})
