@@ -101,6 +101,24 @@ foreach(linear cg-amg direct)
       --output ${work}/out_b1_coarse_implicit_${linear})
 endforeach()
 
+# --- the PD/FE splice hybrid (doc/theory.md §17) ----------------------------
+# B1-H: PD in a disc around the hole, FE outside; at most half the all-PD error
+add_test(NAME cli.hybrid_b1 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hybrid_b1.sh $<TARGET_FILE:pdfe> ${work})
+set(hybrid --set Solver/Method=implicit --set "Solver/Linear solver=direct" --set Coupling/Method=splice
+  --set "Peridynamics/Stiffness correction=tensor")
+pdfe_bad_input(hybrid_region_without_cells "Coupling/PD region: the PD region holds no cell barycentre of the mesh"
+  ${small} ${hybrid} --set "Coupling/PD region=disc 1, 1, 0.001")
+pdfe_bad_input(hybrid_region_syntax "Coupling/PD region = .*'circle 0, 0, 1' is not 'all', 'disc CX, CY, R'"
+  ${small} ${hybrid} --set "Coupling/PD region=circle 0, 0, 1")
+pdfe_bad_input(hybrid_with_cg "Solver/Linear solver = cg-amg: the hybrid matrix is not symmetric"
+  ${small} ${hybrid} --set "Solver/Linear solver=cg-amg")
+pdfe_bad_input(hybrid_with_adr "Solver/Method = adr: the hybrid is solved by the implicit method"
+  ${small} ${hybrid} --set "Solver/Method=adr")
+pdfe_bad_input(hybrid_without_tensor "Peridynamics/Stiffness correction = none: the hybrid needs 'tensor'"
+  ${small} ${hybrid} --set "Peridynamics/Stiffness correction=none")
+pdfe_bad_input(hybrid_fe_degree "Coupling/FE degree = 3: must be 1 or 2"
+  ${small} ${hybrid} --set "Coupling/FE degree=3")
+
 # --- fracture ---------------------------------------------------------------
 set(b2 ${PROJECT_SOURCE_DIR}/benchmarks/b2_plate_hole_brittle)
 set(hard ${PROJECT_SOURCE_DIR}/benchmarks/hard_cases)
