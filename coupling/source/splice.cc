@@ -328,6 +328,9 @@ namespace pdfe::coupling
         if (real_position[family.neighbours[b]] == invalid)
           is_ghost[family.neighbours[b]] = 1;
     n_ghost = static_cast<unsigned int>(std::count(is_ghost.begin(), is_ghost.end(), 1));
+    kind_of_cell.resize(tria.n_active_cells());
+    for (unsigned int c = 0; c < tria.n_active_cells(); ++c)
+      kind_of_cell[c] = !is_pd[c] ? (is_ghost[particles.particle_of_cell[c]] ? 1 : 0) : (has_fe[c] ? 2 : 3);
 
     dealii::DynamicSparsityPattern dsp(n, n);
     for (unsigned int r = 0; r < n; ++r)

@@ -4,6 +4,7 @@
 #include <pdfe/fe/stress_postprocessor.h>
 #include <pdfe/io/files.h>
 #include <pdfe/io/tables.h>
+#include <pdfe/coupling/hybrid.h>
 #include <pdfe/simulator/simulator.h>
 
 #include <deal.II/base/data_out_base.h>
@@ -12,6 +13,7 @@
 #include <sys/file.h>
 
 #include <algorithm>
+#include <deque>
 #include <cstdio>
 #include <fcntl.h>
 #include <filesystem>
@@ -74,7 +76,7 @@ namespace pdfe::simulator
     /// The PD particle fields as cell data: u_x, u_y, damage.
     void
     add_particle_fields(dealii::DataOut<2> &out, const pd::Model &model, const std::vector<double> &u,
-                        std::vector<dealii::Vector<double>> &storage)
+                        std::deque<dealii::Vector<double>> &storage)
     {
       storage.push_back(cell_field(model.particles, u, 2, 0));
       out.add_data_vector(storage.back(), "pd_u_x", dealii::DataOut<2>::type_cell_data);
@@ -191,12 +193,19 @@ namespace pdfe::simulator
     // field at the particles and at the vertices
     dealii::DataOut<2> pd_out;
     pd_out.attach_triangulation(tria);
-    std::vector<dealii::Vector<double>> cell_data;
+    std::deque<dealii::Vector<double>> cell_data; // DataOut keeps pointers: a deque keeps them valid
     const fe::StressPostprocessor       pd_stress(scene.material, "pd_");
     dealii::Vector<double>              fe_nodal;
     if (model)
       {
         add_particle_fields(pd_out, *model, displacement, cell_data);
+        if (hybrid != nullptr)
+          {
+            // 0 FE, 1 ghost (an FE cell whose particle is in a real particle's family), 2 layer, 3 PD
+            const auto &kind = hybrid->system().cell_model();
+            cell_data.emplace_back(kind.begin(), kind.end());
+            pd_out.add_data_vector(cell_data.back(), "model", dealii::DataOut<2>::type_cell_data);
+          }
         if (pd_nodal_displacement.size() > 0)
           {
             pd_out.add_data_vector(vector_averaging->dof_handler(), pd_nodal_displacement,
@@ -329,7 +338,7 @@ namespace pdfe::simulator
         io::create_directory(out_dir + "/frames");
         dealii::DataOut<2> out;
         out.attach_triangulation(tria);
-        std::vector<dealii::Vector<double>> storage;
+        std::deque<dealii::Vector<double>> storage;
         add_particle_fields(out, *model, displacement, storage);
         // the displacement as a vector at the vertices, for ParaView's Warp By Vector
         const auto nodal = vector_averaging->average(displacement, model->particles);

@@ -98,6 +98,13 @@ namespace pdfe::coupling
       return n_layer;
     }
 
+    /// Per active cell: 0 FE, 1 ghost (an FE cell whose particle is a ghost), 2 layer, 3 PD (not layer).
+    const std::vector<std::uint8_t> &
+    cell_model() const
+    {
+      return kind_of_cell;
+    }
+
     /// Where unknown r lives (the support point of an FE unknown, the particle of a PD one) [m].
     const dealii::Point<2> &
     unknown_point(const unsigned int r) const
@@ -176,6 +183,7 @@ namespace pdfe::coupling
     dealii::DoFHandler<2>             dofs;
     dealii::AffineConstraints<double> hanging;
     std::vector<unsigned int>         fe_unknown; ///< per DoF: its unknown, or invalid
+    std::vector<std::uint8_t>         kind_of_cell;
 
     unsigned int                  n_fe    = 0;
     unsigned int                  n_ghost = 0;
