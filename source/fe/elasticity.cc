@@ -2,6 +2,7 @@
 // reference of the PD fracture model, and point evaluation of displacement
 // and stress fields on a quad mesh.
 #include <pdfe/base/exceptions.h>
+#include <pdfe/base/rigid_mode_amg.h>
 #include <pdfe/base/rigid_pins.h>
 #include <pdfe/base/stop_signal.h>
 #include <pdfe/fe/elasticity.h>
@@ -23,6 +24,7 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iterator>
@@ -201,6 +203,12 @@ namespace pdfe::fe
     prm.declare_entry("Solver tolerance", "1e-10", Double(),
                       "Relative residual |r|/|b| [-] at which the CG iteration "
                       "stops, in (0, 1).");
+    prm.declare_entry("Preconditioner", "amg-rigid", Anything(),
+                      "The near null space of the smoothed-aggregation AMG (Trilinos "
+                      "ML) that preconditions CG: amg-rigid = the three rigid-body "
+                      "modes (translations and rotation; about 4 times fewer "
+                      "iterations); amg-translations = the two translations only "
+                      "(the FE reference before issue 15, kept for comparison).");
     prm.leave_subsection();
   }
 
@@ -232,6 +240,13 @@ namespace pdfe::fe
     tolerance = entries.get_double_above("Solver tolerance", 0);
     if (!(tolerance < 1))
       entries.fail("Solver tolerance", "must be < 1 (a relative residual)");
+
+    const std::string preconditioner_text = entries.get("Preconditioner");
+    const auto &names = enum_table<Preconditioner>();
+    if (std::none_of(names.begin(), names.end(),
+                     [&](const auto &name) { return preconditioner_text == name.second; }))
+      entries.fail("Preconditioner", "must be amg-rigid or amg-translations");
+    preconditioner = enum_value<Preconditioner>(preconditioner_text);
     entries.leave_subsection();
   }
 
@@ -468,21 +483,67 @@ namespace pdfe::fe
         }
   }
 
+  std::vector<double>
+  ElasticitySolver::dof_pair_positions() const
+  {
+    // Each support point carries the DoFs 2k (x) and 2k + 1 (y): FESystem
+    // numbers the components of a DoF-carrying object consecutively, and a
+    // vertex, edge or cell interior of FE_Q(1 or 2) has one support point.
+    std::vector<double> positions(dofs.n_dofs());
+    FEValues<2> support_points(*mapping_q, fe, Quadrature<2>(fe.get_unit_support_points()),
+                               update_quadrature_points);
+    std::vector<types::global_dof_index> dof_indices(fe.n_dofs_per_cell());
+    for (const auto &cell : dofs.active_cell_iterators())
+      {
+        support_points.reinit(cell);
+        cell->get_dof_indices(dof_indices);
+        for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+          {
+            const unsigned int component = fe.system_to_component_index(i).first;
+            Assert(dof_indices[i] % 2 == component, ExcInternalError());
+            positions[dof_indices[i]] = support_points.quadrature_point(i)[component];
+          }
+      }
+    return positions;
+  }
+
   void
   ElasticitySolver::solve()
   {
     const auto start = Clock::now();
-    // Smoothed aggregation for a vector Laplacian-like operator: one
-    // constant mode per displacement component.
-    TrilinosWrappers::PreconditionAMG::AdditionalData amg_data;
-    amg_data.elliptic              = true;
-    amg_data.higher_order_elements = fe.degree > 1;
-    amg_data.smoother_sweeps       = 2;
-    amg_data.aggregation_threshold = 0.02;
-    DoFTools::extract_constant_modes(dofs, fe.component_mask(FEValuesExtractors::Vector(0)),
-                                     amg_data.constant_modes);
     TrilinosWrappers::PreconditionAMG amg;
-    amg.initialize(system->matrix, amg_data);
+    if (parameters.preconditioner == Preconditioner::amg_rigid)
+      {
+        // The near null space of plane elasticity: both translations and
+        // the rotation (doc/theory.md §7), aggregated in 2 x 2 nodal blocks.
+        // Measured on B1 (levels 3-6): the Q2 stencil makes aggregates of
+        // ~36 nodes, so the smoother does more work: Chebyshev of degree 4
+        // and a W-cycle (nearly free: the coarse levels are 5 % of the fine
+        // one) need 27-32 iterations against 41-43 for degree 2 and a
+        // V-cycle; a threshold > 0 only worsens the aggregates.
+        TrilinosWrappers::PreconditionAMG::AdditionalData amg_data;
+        amg_data.elliptic              = true;
+        amg_data.higher_order_elements = fe.degree > 1;
+        amg_data.w_cycle               = true;
+        amg_data.smoother_sweeps       = 4;
+        amg_data.aggregation_threshold = 0;
+        initialize_rigid_mode_amg(amg, system->matrix.trilinos_matrix(), amg_data,
+                                  dof_pair_positions());
+      }
+    else
+      {
+        // Smoothed aggregation for a vector Laplacian-like operator: one
+        // constant mode per displacement component.
+        TrilinosWrappers::PreconditionAMG::AdditionalData amg_data;
+        amg_data.elliptic              = true;
+        amg_data.higher_order_elements = fe.degree > 1;
+        amg_data.smoother_sweeps       = 2;
+        amg_data.aggregation_threshold = 0.02;
+        DoFTools::extract_constant_modes(dofs, fe.component_mask(FEValuesExtractors::Vector(0)),
+                                         amg_data.constant_modes);
+        amg.initialize(system->matrix, amg_data);
+      }
+    stats.amg_setup_seconds = seconds_since(start);
 
     TrilinosWrappers::MPI::Vector solution(system->rhs);
     solution                = 0;

@@ -266,11 +266,19 @@ namespace pdfe::simulator
     fe_solver->run();
     const auto &s = fe_solver->statistics();
     pcout << "  FE reference: Q" << scene.fe_reference.degree << ", " << fe_solver->triangulation().n_active_cells()
-          << " cells, " << s.n_dofs << " DOFs, " << s.cg_iterations << " CG iterations, "
-          << s.setup_seconds + s.assemble_seconds + s.solve_seconds << " s\n";
+          << " cells, " << s.n_dofs << " DOFs, " << s.cg_iterations << " CG iterations ("
+          << enum_name(scene.fe_reference.preconditioner) << "), "
+          << s.setup_seconds + s.assemble_seconds + s.solve_seconds << " s (set-up " << s.setup_seconds
+          << " s, assembly " << s.assemble_seconds << " s, solve " << s.solve_seconds << " s, of it AMG set-up "
+          << s.amg_setup_seconds << " s)\n";
     summary.set("fe_dofs", s.n_dofs);
     summary.set("fe_degree", scene.fe_reference.degree);
-    summary.set("fe_cg_iterations", s.cg_iterations);
+    summary.set("fe_preconditioner", enum_name(scene.fe_reference.preconditioner));
+    summary.set("fe_iterations", s.cg_iterations);
+    summary.set("fe_setup_seconds", s.setup_seconds);
+    summary.set("fe_assembly_seconds", s.assemble_seconds);
+    summary.set("fe_solve_seconds", s.solve_seconds);
+    summary.set("fe_amg_setup_seconds", s.amg_setup_seconds);
     summary.set("fe_seconds", s.setup_seconds + s.assemble_seconds + s.solve_seconds);
   }
 

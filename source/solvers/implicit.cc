@@ -2,6 +2,7 @@
 // stiffness assembled row by row, solved by CG + AMG or a sparse Cholesky.
 #include <pdfe/base/exceptions.h>
 #include <pdfe/base/parallel.h>
+#include <pdfe/base/rigid_mode_amg.h>
 #include <pdfe/base/rigid_pins.h>
 #include <pdfe/base/stop_signal.h>
 #include <pdfe/pd/pieces.h>
@@ -18,8 +19,6 @@
 #include <Epetra_IntSerialDenseVector.h>
 #include <Epetra_Map.h>
 #include <Epetra_MpiComm.h>
-#include <Epetra_MultiVector.h>
-#include <Teuchos_ParameterList.hpp>
 #include <cholmod.h>
 
 #include <algorithm>
@@ -78,22 +77,6 @@ namespace pdfe::solvers
       double              solve_seconds = 0;
     };
 
-    /// The rigid-body modes x, y, rotation as ML's near null space (column-major).
-    std::vector<double>
-    rigid_body_modes(const pd::Particles &particles)
-    {
-      const std::size_t   n_dofs = particles.position.size();
-      std::vector<double> modes(3 * n_dofs, 0.);
-      for (std::size_t i = 0; i < n_dofs / 2; ++i)
-        {
-          modes[2 * i]                  = 1;
-          modes[n_dofs + 2 * i + 1]     = 1;
-          modes[2 * n_dofs + 2 * i]     = -particles.position[2 * i + 1];
-          modes[2 * n_dofs + 2 * i + 1] = particles.position[2 * i];
-        }
-      return modes;
-    }
-
     LinearSolve
     solve_cg_amg(const StiffnessRows &rows, const pd::Particles &particles, const double tolerance)
     {
@@ -108,16 +91,8 @@ namespace pdfe::solvers
       data.elliptic              = true;
       data.smoother_sweeps       = 2;
       data.aggregation_threshold = 1e-4;
-      Teuchos::ParameterList              ml;
-      std::unique_ptr<Epetra_MultiVector> unused_modes;
-      data.set_parameters(ml, unused_modes, *matrix);
-      std::vector<double> modes = rigid_body_modes(particles);
-      ml.set("PDE equations", 2);
-      ml.set("null space: type", "pre-computed");
-      ml.set("null space: dimension", 3);
-      ml.set("null space: vectors", modes.data());
       TrilinosWrappers::PreconditionAMG amg;
-      amg.initialize(*matrix, ml);
+      initialize_rigid_mode_amg(amg, *matrix, data, particles.position);
       result.setup_seconds = seconds_since(start);
 
       start = Clock::now();

@@ -98,6 +98,18 @@ TEST(FEParameters, BadEntriesAreInputErrors)
             "a.prm:2: FE reference/Solver tolerance = 2: must be < 1 (a relative residual)");
 }
 
+TEST(FEParameters, PreconditionerIsOneOfTheNamedOnes)
+{
+  EXPECT_EQ(parse("").preconditioner, fe::Preconditioner::amg_rigid);
+  EXPECT_EQ(parse("subsection FE reference\n set Preconditioner = amg-translations\nend\n")
+              .preconditioner,
+            fe::Preconditioner::amg_translations);
+  for (const std::string bad : {"amg", "amg-rigid|amg-translations", "", "AMG-rigid"})
+    EXPECT_EQ(parse_error("subsection FE reference\nset Preconditioner = " + bad + "\nend\n"),
+              "a.prm:2: FE reference/Preconditioner = " + bad +
+                ": must be amg-rigid or amg-translations");
+}
+
 TEST(FEParameters, TractionOnMissingBoundaryIdListsTheIds)
 {
   dealii::Triangulation<2> mesh;

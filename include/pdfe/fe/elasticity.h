@@ -1,5 +1,6 @@
 #pragma once
 
+#include <pdfe/base/enum_names.h>
 #include <pdfe/scene/entries.h>
 #include <pdfe/scene/loads.h>
 #include <pdfe/scene/material.h>
@@ -19,19 +20,28 @@
 
 namespace pdfe::fe
 {
+  /// The AMG preconditioner's near null space (doc/theory.md §7).
+  enum class Preconditioner
+  {
+    amg_rigid,         ///< the three rigid-body modes: translations and rotation
+    amg_translations,  ///< the two translations only (the FE reference before issue 15)
+  };
+
   /**
    * The FE reference solution (subsection "FE reference"):
    *   set Enabled = true
    *   set Degree = 2
    *   set Refinements = 1
    *   set Solver tolerance = 1e-10
+   *   set Preconditioner = amg-rigid
    */
   struct Parameters
   {
-    bool         enabled     = true;
-    unsigned int degree      = 2;      ///< p of FE_Q(p)^2 and MappingQ(p) (1 or 2)
-    unsigned int refinements = 1;      ///< global refinements of the scene mesh
-    double       tolerance   = 1e-10;  ///< relative residual of CG
+    bool           enabled        = true;
+    unsigned int   degree         = 2;      ///< p of FE_Q(p)^2 and MappingQ(p) (1 or 2)
+    unsigned int   refinements    = 1;      ///< global refinements of the scene mesh
+    double         tolerance      = 1e-10;  ///< relative residual of CG
+    Preconditioner preconditioner = Preconditioner::amg_rigid;
 
     /// The largest accepted `Refinements`: each one quadruples the DoFs.
     static constexpr unsigned int max_refinements = 8;
@@ -51,6 +61,7 @@ namespace pdfe::fe
     double       setup_seconds    = 0;  ///< mesh copy and refinement, DoFs, constraints, sparsity
     double       assemble_seconds = 0;
     double       solve_seconds    = 0;  ///< AMG set-up and CG
+    double       amg_setup_seconds = 0; ///< of solve_seconds: the AMG set-up
   };
 
   /**
@@ -126,6 +137,9 @@ namespace pdfe::fe
     assemble_system();
     void
     solve();
+    /// x_0, y_0, x_1, y_1, ...: the support point of DoFs 2k and 2k + 1.
+    std::vector<double>
+    dof_pair_positions() const;
 
     /// A DoF with a prescribed value: its support point and component.
     using PrescribedDoF = std::pair<dealii::Point<2>, unsigned int>;
@@ -195,3 +209,6 @@ namespace pdfe::fe
                   const scene::Material        &material,
                   const dealii::Point<2>       &point);
 } // namespace pdfe::fe
+
+PDFE_ENUM_NAMES(pdfe::fe::Preconditioner, {pdfe::fe::Preconditioner::amg_rigid, "amg-rigid"},
+                {pdfe::fe::Preconditioner::amg_translations, "amg-translations"})
