@@ -10,6 +10,12 @@
 
 #include <deal.II/base/geometry_info.h>
 #include <deal.II/base/quadrature_lib.h>
+// GCC 12 sees a potential null dereference in WorkStream's item buffer
+// (work_stream.h:385, inlined): a false positive in the library's code
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnull-dereference"
+#include <deal.II/base/work_stream.h>
+#pragma GCC diagnostic pop
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
@@ -177,6 +183,57 @@ namespace pdfe::fe
       AssertThrow(field.size() == dofs.n_dofs(),
                   ExcDimensionMismatch(field.size(), dofs.n_dofs()));
     }
+
+    /**
+     * One thread's FEValues and work arrays for the cell matrices. With one
+     * thread, and only then, deal.II's FEValues reuses the previous cell's
+     * Jacobians on a translated cell (CellSimilarity, with MappingQ(1)),
+     * which changes the last bits; the worker then computes the cell again
+     * with a fresh FEValues (reset()), so that the matrix is the same for
+     * any number of threads.
+     */
+    struct AssemblyScratch
+    {
+      AssemblyScratch(const Mapping<2> &mapping, const FiniteElement<2> &fe, const Quadrature<2> &quadrature)
+        : mapping(mapping)
+        , quadrature(quadrature)
+        , strain(fe.n_dofs_per_cell())
+        , sigma(fe.n_dofs_per_cell())
+      {
+        reset(fe);
+      }
+      // WorkStream copies the scratch for each thread; FEValues is not copyable
+      AssemblyScratch(const AssemblyScratch &other)
+        : AssemblyScratch(other.mapping, other.fe_values->get_fe(), other.quadrature)
+      {}
+
+      void
+      reset(const FiniteElement<2> &fe)
+      {
+        fe_values = std::make_unique<FEValues<2>>(mapping, fe, quadrature,
+                                                  update_gradients | update_JxW_values);
+      }
+
+      const Mapping<2>                  &mapping;
+      const Quadrature<2>                quadrature;
+      std::unique_ptr<FEValues<2>>       fe_values;
+      std::vector<SymmetricTensor<2, 2>> strain;  ///< of each shape function at one point
+      std::vector<SymmetricTensor<2, 2>> sigma;
+    };
+
+    /// One cell's matrix and DoFs, from the worker to the copier.
+    struct CellMatrix
+    {
+      explicit CellMatrix(const unsigned int n)
+        : matrix(n, n)
+        , rhs(n)
+        , dof_indices(n)
+      {}
+
+      FullMatrix<double>                   matrix;
+      Vector<double>                       rhs;  ///< zero: the loads are tractions and prescribed values
+      std::vector<types::global_dof_index> dof_indices;
+    };
   } // namespace
 
   // ------------------------------------------------------------ Parameters
@@ -408,45 +465,53 @@ namespace pdfe::fe
   void
   ElasticitySolver::assemble_system()
   {
-    const auto        start = Clock::now();
-    const QGauss<2>   quadrature(fe.degree + 1);
-    FEValues<2>       fe_values(*mapping_q, fe, quadrature,
-                                update_gradients | update_JxW_values);
-    const unsigned int n = fe.n_dofs_per_cell();
-    FullMatrix<double> cell_matrix(n, n);
-    Vector<double>     cell_rhs(n);
-    std::vector<types::global_dof_index>  dof_indices(n);
-    std::vector<SymmetricTensor<2, 2>>     strain(n);
-    std::vector<SymmetricTensor<2, 2>>     sigma(n);
-    const FEValuesExtractors::Vector       u(0);
+    const auto start = Clock::now();
     // Stiffness per unit area times the thickness, as the tractions below.
     const double thickness = material.thickness;
+    const FEValuesExtractors::Vector u(0);
 
-    for (const auto &cell : dofs.active_cell_iterators())
-      {
-        fe_values.reinit(cell);
-        cell_matrix = 0;
-        cell_rhs    = 0;
-        for (const unsigned int q : fe_values.quadrature_point_indices())
-          {
-            for (unsigned int i = 0; i < n; ++i)
-              {
-                strain[i] = fe_values[u].symmetric_gradient(i, q);
-                sigma[i]  = stress(material, strain[i]);
-              }
-            const double dV = thickness * fe_values.JxW(q);
-            for (unsigned int i = 0; i < n; ++i)
-              for (unsigned int j = 0; j <= i; ++j)
-                cell_matrix(i, j) += strain[i] * sigma[j] * dV;
-          }
-        for (unsigned int i = 0; i < n; ++i)
-          for (unsigned int j = i + 1; j < n; ++j)
-            cell_matrix(i, j) = cell_matrix(j, i);
-        cell->get_dof_indices(dof_indices);
-        // with the matrix, so that prescribed values enter the right-hand side
-        constraints.distribute_local_to_global(cell_matrix, cell_rhs, dof_indices,
-                                               system->matrix, system->rhs);
-      }
+    // Cells in parallel, each into its own CellMatrix; WorkStream's copier
+    // adds them to the global matrix one at a time in cell order, so the
+    // sums, and the solution, are bitwise the same for any number of
+    // threads (doc/theory.md §7, §15).
+    const auto local_matrix = [&](const DoFHandler<2>::active_cell_iterator &cell,
+                                  AssemblyScratch &scratch, CellMatrix &local) {
+      scratch.fe_values->reinit(cell);
+      if (const auto similarity = scratch.fe_values->get_cell_similarity();
+          similarity == CellSimilarity::translation ||
+          similarity == CellSimilarity::inverted_translation)
+        {
+          scratch.reset(fe);
+          scratch.fe_values->reinit(cell);
+        }
+      const FEValues<2> &fe_values = *scratch.fe_values;
+      const unsigned int n = fe_values.dofs_per_cell;
+      local.matrix         = 0;
+      for (const unsigned int q : fe_values.quadrature_point_indices())
+        {
+          for (unsigned int i = 0; i < n; ++i)
+            {
+              scratch.strain[i] = fe_values[u].symmetric_gradient(i, q);
+              scratch.sigma[i]  = stress(material, scratch.strain[i]);
+            }
+          const double dV = thickness * fe_values.JxW(q);
+          for (unsigned int i = 0; i < n; ++i)
+            for (unsigned int j = 0; j <= i; ++j)
+              local.matrix(i, j) += scratch.strain[i] * scratch.sigma[j] * dV;
+        }
+      for (unsigned int i = 0; i < n; ++i)
+        for (unsigned int j = i + 1; j < n; ++j)
+          local.matrix(i, j) = local.matrix(j, i);
+      cell->get_dof_indices(local.dof_indices);
+    };
+    const auto add_to_global = [&](const CellMatrix &local) {
+      // with the matrix, so that prescribed values enter the right-hand side
+      constraints.distribute_local_to_global(local.matrix, local.rhs, local.dof_indices,
+                                             system->matrix, system->rhs);
+    };
+    WorkStream::run(dofs.begin_active(), dofs.end(), local_matrix, add_to_global,
+                    AssemblyScratch(*mapping_q, fe, QGauss<2>(fe.degree + 1)),
+                    CellMatrix(fe.n_dofs_per_cell()));
     assemble_tractions();
     system->matrix.compress(VectorOperation::add);
     system->rhs.compress(VectorOperation::add);
