@@ -81,6 +81,14 @@ add_test(NAME cli.no_convergence_exits_1
     "converged==false;iterations==5" "summary.json"
     $<TARGET_FILE:pdfe> ${small} --set "Solver/Maximum iterations=5" --output ${work}/out_no_convergence)
 
+# The FE reference's preconditioner changes the CG path, not the answer: on
+# the coarse B1, amg-rigid (the rigid-body modes) and amg-translations (the
+# FE reference before issue 15) give error_u_rel_l2 and the stress
+# concentrations to 6 significant digits, both computed in the test.
+add_test(NAME cli.b1_coarse_same_fe_answer_for_both_preconditioners
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_fe_answer.sh ${work}/out_same_fe_answer $<TARGET_FILE:pdfe>
+    ${b1}/b1_locally_refined.prm --set "Mesh/Global refinements=2")
+
 # results do not depend on the number of threads: bitwise identical fields
 add_test(NAME cli.same_fields_for_1_and_2_threads
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_fields_for_threads.sh ${work} $<TARGET_FILE:pdfe>
