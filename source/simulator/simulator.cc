@@ -271,6 +271,7 @@ namespace pdfe::simulator
           << s.setup_seconds + s.assemble_seconds + s.solve_seconds << " s (set-up " << s.setup_seconds
           << " s, assembly " << s.assemble_seconds << " s, solve " << s.solve_seconds << " s, of it AMG set-up "
           << s.amg_setup_seconds << " s)\n";
+    summary.set("fe_cells", fe_solver->triangulation().n_active_cells());
     summary.set("fe_dofs", s.n_dofs);
     summary.set("fe_degree", scene.fe_reference.degree);
     summary.set("fe_preconditioner", enum_name(scene.fe_reference.preconditioner));
