@@ -7,3 +7,7 @@ target_precompile_headers(pdfe_kernel_benchmark REUSE_FROM pdfe_core)
 add_executable(pdfe_speed_vs_error ${CMAKE_CURRENT_SOURCE_DIR}/speed_vs_error/speed_vs_error.cc)
 target_link_libraries(pdfe_speed_vs_error PRIVATE pdfe_core CLI11::CLI11)
 target_precompile_headers(pdfe_speed_vs_error REUSE_FROM pdfe_core)
+
+add_executable(pdfe_fe_matrix_free_vmult ${CMAKE_CURRENT_SOURCE_DIR}/fe_reference/matrix_free_vmult.cc)
+target_link_libraries(pdfe_fe_matrix_free_vmult PRIVATE pdfe_core)
+target_precompile_headers(pdfe_fe_matrix_free_vmult REUSE_FROM pdfe_core)

@@ -9,14 +9,15 @@
 # FE only (Peridynamics/Enabled = false). Each configuration runs REPEATS
 # times (default 2), old and new in turn; the table takes the run with the
 # smaller FE time. Writes results/fe_reference.csv (every run),
-# results/table.md and results/run.log; runs/ holds the outputs.
+# results/table.md and results/run.log; runs/ (not in git) holds the outputs.
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 pdfe=${PDFE:-$here/../../build/pdfe}
 scene=$here/../b1_plate_hole_elastic/b1_locally_refined.prm
 repeats=${REPEATS:-2}
 out=$here/results
-mkdir -p "$out/runs"
+runs=$here/runs
+mkdir -p "$out" "$runs"
 log=$out/run.log
 csv=$out/fe_reference.csv
 
@@ -29,11 +30,11 @@ value() { sed -n "s/^  \"$2\": \(.*\)$/\1/p" "$1" | sed 's/,$//; s/"//g'; }
   echo "start: $(date -Iseconds), load average $(cut -d' ' -f1-3 /proc/loadavg)"
 } | tee "$log"
 
-echo "level,preconditioner,repeat,cells,dofs,iterations,setup_s,assembly_s,solve_s,amg_setup_s,fe_s,peak_rss_mib,error_u_rel_l2,stress_concentration_fe" > "$csv"
+echo "level,preconditioner,repeat,cells,dofs,iterations,setup_s,assembly_s,solve_s,amg_setup_s,fe_s,peak_rss_mib,stress_concentration_fe" > "$csv"
 for level in 3 4 5 6; do
   for repeat in $(seq 1 "$repeats"); do
     for p in amg-translations amg-rigid; do
-      run=$out/runs/level${level}_${p}_$repeat
+      run=$runs/level${level}_${p}_$repeat
       rm -rf "$run"
       /usr/bin/time -v -o "$run.time" "$pdfe" "$scene" --set "Mesh/Global refinements=$((level - 1))" \
         --set "Peridynamics/Enabled=false" --set "Output/Plots=false" \
@@ -41,7 +42,7 @@ for level in 3 4 5 6; do
         { echo "level $level $p failed: $(tail -n 1 "$run.log")" | tee -a "$log"; continue; }
       s=$run/summary.json
       rss=$(awk -F: '/Maximum resident set size/ {printf "%.0f", $2 / 1024}' "$run.time")
-      row="$level,$p,$repeat,$(value $s fe_cells),$(value $s fe_dofs),$(value $s fe_iterations),$(value $s fe_setup_seconds),$(value $s fe_assembly_seconds),$(value $s fe_solve_seconds),$(value $s fe_amg_setup_seconds),$(value $s fe_seconds),$rss,$(value $s error_u_rel_l2),$(value $s stress_concentration_fe)"
+      row="$level,$p,$repeat,$(value $s fe_cells),$(value $s fe_dofs),$(value $s fe_iterations),$(value $s fe_setup_seconds),$(value $s fe_assembly_seconds),$(value $s fe_solve_seconds),$(value $s fe_amg_setup_seconds),$(value $s fe_seconds),$rss,$(value $s stress_concentration_fe)"
       echo "$row" >> "$csv"
       echo "$row" | tee -a "$log"
     done
