@@ -58,17 +58,19 @@ namespace pdfe::fe
     unsigned int n_dofs        = 0;
     unsigned int cg_iterations = 0;
     unsigned int n_pinned_dofs = 0;  ///< pinned against free rigid motions (0 to 3)
-    double       setup_seconds    = 0;  ///< mesh copy and refinement, DoFs, constraints, sparsity
-    double       assemble_seconds = 0;
-    double       solve_seconds    = 0;  ///< AMG set-up and CG
-    double       amg_setup_seconds = 0; ///< of solve_seconds: the AMG set-up
+    double       setup_seconds     = 0;  ///< mesh copy and refinement, DoFs, constraints, sparsity
+    double       assemble_seconds  = 0;
+    double       solve_seconds     = 0;  ///< AMG set-up and CG
+    double       amg_setup_seconds = 0;  ///< of solve_seconds: the AMG set-up
   };
 
   /**
    * Plane-stress linear elasticity on a copy of the scene mesh, refined
    * `refinements` times: FESystem(FE_Q(p), 2), tractions as Neumann data,
    * prescribed displacements as Dirichlet constraints, hanging-node
-   * constraints, Trilinos CG + AMG. The rigid motions the prescribed
+   * constraints, threaded assembly (bitwise the same for any number of
+   * threads), Trilinos CG + ML AMG with the near null space of
+   * `parameters.preconditioner` (doc/theory.md §7). The rigid motions the prescribed
    * displacements leave free (all three for pure traction, the
    * x-translation for rollers `y=min: free, 0`) are removed by pinning
    * degrees of freedom at two far-apart vertices; for a load in equilibrium
