@@ -581,11 +581,12 @@ namespace pdfe::fe
       {
         // The near null space of plane elasticity: both translations and
         // the rotation (doc/theory.md §7), aggregated in 2 x 2 nodal blocks.
-        // Measured on B1 (levels 3-6): the Q2 stencil makes aggregates of
-        // ~36 nodes, so the smoother does more work: Chebyshev of degree 4
-        // and a W-cycle (nearly free: the coarse levels are 5 % of the fine
-        // one) need 27-32 iterations against 41-43 for degree 2 and a
-        // V-cycle; a threshold > 0 only worsens the aggregates.
+        // Measured on B1 (doc/theory.md §7): the Q2 stencil makes aggregates
+        // of ~36 nodes, so the smoother does more work: Chebyshev of degree
+        // 4 and a W-cycle (nearly free: the coarse levels are 5 % of the
+        // fine one) need 27-32 iterations at levels 3-6 against 38-43 for
+        // degree 2 and a V-cycle at levels 3-4; a threshold > 0 only worsens
+        // the aggregates.
         TrilinosWrappers::PreconditionAMG::AdditionalData amg_data;
         amg_data.elliptic              = true;
         amg_data.higher_order_elements = fe.degree > 1;
