@@ -2,6 +2,7 @@
 // reference of the PD fracture model, and point evaluation of displacement
 // and stress fields on a quad mesh.
 #include <pdfe/base/exceptions.h>
+#include <pdfe/base/rigid_mode_amg.h>
 #include <pdfe/base/rigid_pins.h>
 #include <pdfe/base/stop_signal.h>
 #include <pdfe/fe/elasticity.h>
@@ -9,6 +10,12 @@
 
 #include <deal.II/base/geometry_info.h>
 #include <deal.II/base/quadrature_lib.h>
+// GCC 12 sees a potential null dereference in WorkStream's item buffer
+// (work_stream.h:385, inlined): a false positive in the library's code
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnull-dereference"
+#include <deal.II/base/work_stream.h>
+#pragma GCC diagnostic pop
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
@@ -23,6 +30,7 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iterator>
@@ -175,6 +183,57 @@ namespace pdfe::fe
       AssertThrow(field.size() == dofs.n_dofs(),
                   ExcDimensionMismatch(field.size(), dofs.n_dofs()));
     }
+
+    /**
+     * One thread's FEValues and work arrays for the cell matrices. With one
+     * thread, and only then, deal.II's FEValues reuses the previous cell's
+     * Jacobians on a translated cell (CellSimilarity, with MappingQ(1)),
+     * which changes the last bits; the worker then computes the cell again
+     * with a fresh FEValues (reset()), so that the matrix is the same for
+     * any number of threads.
+     */
+    struct AssemblyScratch
+    {
+      AssemblyScratch(const Mapping<2> &mapping, const FiniteElement<2> &fe, const Quadrature<2> &quadrature)
+        : mapping(mapping)
+        , quadrature(quadrature)
+        , strain(fe.n_dofs_per_cell())
+        , sigma(fe.n_dofs_per_cell())
+      {
+        reset(fe);
+      }
+      // WorkStream copies the scratch for each thread; FEValues is not copyable
+      AssemblyScratch(const AssemblyScratch &other)
+        : AssemblyScratch(other.mapping, other.fe_values->get_fe(), other.quadrature)
+      {}
+
+      void
+      reset(const FiniteElement<2> &fe)
+      {
+        fe_values = std::make_unique<FEValues<2>>(mapping, fe, quadrature,
+                                                  update_gradients | update_JxW_values);
+      }
+
+      const Mapping<2>                  &mapping;
+      const Quadrature<2>                quadrature;
+      std::unique_ptr<FEValues<2>>       fe_values;
+      std::vector<SymmetricTensor<2, 2>> strain;  ///< of each shape function at one point
+      std::vector<SymmetricTensor<2, 2>> sigma;
+    };
+
+    /// One cell's matrix and DoFs, from the worker to the copier.
+    struct CellMatrix
+    {
+      explicit CellMatrix(const unsigned int n)
+        : matrix(n, n)
+        , rhs(n)
+        , dof_indices(n)
+      {}
+
+      FullMatrix<double>                   matrix;
+      Vector<double>                       rhs;  ///< zero: the loads are tractions and prescribed values
+      std::vector<types::global_dof_index> dof_indices;
+    };
   } // namespace
 
   // ------------------------------------------------------------ Parameters
@@ -201,6 +260,12 @@ namespace pdfe::fe
     prm.declare_entry("Solver tolerance", "1e-10", Double(),
                       "Relative residual |r|/|b| [-] at which the CG iteration "
                       "stops, in (0, 1).");
+    prm.declare_entry("Preconditioner", "amg-rigid", Anything(),
+                      "The near null space of the smoothed-aggregation AMG (Trilinos "
+                      "ML) that preconditions CG: amg-rigid = the three rigid-body "
+                      "modes (translations and rotation; about 4 times fewer "
+                      "iterations); amg-translations = the two translations only "
+                      "(the FE reference before issue 15, kept for comparison).");
     prm.leave_subsection();
   }
 
@@ -232,6 +297,13 @@ namespace pdfe::fe
     tolerance = entries.get_double_above("Solver tolerance", 0);
     if (!(tolerance < 1))
       entries.fail("Solver tolerance", "must be < 1 (a relative residual)");
+
+    const std::string preconditioner_text = entries.get("Preconditioner");
+    const auto &names = enum_table<Preconditioner>();
+    if (std::none_of(names.begin(), names.end(),
+                     [&](const auto &name) { return preconditioner_text == name.second; }))
+      entries.fail("Preconditioner", "must be amg-rigid or amg-translations");
+    preconditioner = enum_value<Preconditioner>(preconditioner_text);
     entries.leave_subsection();
   }
 
@@ -393,45 +465,53 @@ namespace pdfe::fe
   void
   ElasticitySolver::assemble_system()
   {
-    const auto        start = Clock::now();
-    const QGauss<2>   quadrature(fe.degree + 1);
-    FEValues<2>       fe_values(*mapping_q, fe, quadrature,
-                                update_gradients | update_JxW_values);
-    const unsigned int n = fe.n_dofs_per_cell();
-    FullMatrix<double> cell_matrix(n, n);
-    Vector<double>     cell_rhs(n);
-    std::vector<types::global_dof_index>  dof_indices(n);
-    std::vector<SymmetricTensor<2, 2>>     strain(n);
-    std::vector<SymmetricTensor<2, 2>>     sigma(n);
-    const FEValuesExtractors::Vector       u(0);
+    const auto start = Clock::now();
     // Stiffness per unit area times the thickness, as the tractions below.
     const double thickness = material.thickness;
+    const FEValuesExtractors::Vector u(0);
 
-    for (const auto &cell : dofs.active_cell_iterators())
-      {
-        fe_values.reinit(cell);
-        cell_matrix = 0;
-        cell_rhs    = 0;
-        for (const unsigned int q : fe_values.quadrature_point_indices())
-          {
-            for (unsigned int i = 0; i < n; ++i)
-              {
-                strain[i] = fe_values[u].symmetric_gradient(i, q);
-                sigma[i]  = stress(material, strain[i]);
-              }
-            const double dV = thickness * fe_values.JxW(q);
-            for (unsigned int i = 0; i < n; ++i)
-              for (unsigned int j = 0; j <= i; ++j)
-                cell_matrix(i, j) += strain[i] * sigma[j] * dV;
-          }
-        for (unsigned int i = 0; i < n; ++i)
-          for (unsigned int j = i + 1; j < n; ++j)
-            cell_matrix(i, j) = cell_matrix(j, i);
-        cell->get_dof_indices(dof_indices);
-        // with the matrix, so that prescribed values enter the right-hand side
-        constraints.distribute_local_to_global(cell_matrix, cell_rhs, dof_indices,
-                                               system->matrix, system->rhs);
-      }
+    // Cells in parallel, each into its own CellMatrix; WorkStream's copier
+    // adds them to the global matrix one at a time in cell order, so the
+    // sums, and the solution, are bitwise the same for any number of
+    // threads (doc/theory.md §7, §15).
+    const auto local_matrix = [&](const DoFHandler<2>::active_cell_iterator &cell,
+                                  AssemblyScratch &scratch, CellMatrix &local) {
+      scratch.fe_values->reinit(cell);
+      if (const auto similarity = scratch.fe_values->get_cell_similarity();
+          similarity == CellSimilarity::translation ||
+          similarity == CellSimilarity::inverted_translation)
+        {
+          scratch.reset(fe);
+          scratch.fe_values->reinit(cell);
+        }
+      const FEValues<2> &fe_values = *scratch.fe_values;
+      const unsigned int n = fe_values.dofs_per_cell;
+      local.matrix         = 0;
+      for (const unsigned int q : fe_values.quadrature_point_indices())
+        {
+          for (unsigned int i = 0; i < n; ++i)
+            {
+              scratch.strain[i] = fe_values[u].symmetric_gradient(i, q);
+              scratch.sigma[i]  = stress(material, scratch.strain[i]);
+            }
+          const double dV = thickness * fe_values.JxW(q);
+          for (unsigned int i = 0; i < n; ++i)
+            for (unsigned int j = 0; j <= i; ++j)
+              local.matrix(i, j) += scratch.strain[i] * scratch.sigma[j] * dV;
+        }
+      for (unsigned int i = 0; i < n; ++i)
+        for (unsigned int j = i + 1; j < n; ++j)
+          local.matrix(i, j) = local.matrix(j, i);
+      cell->get_dof_indices(local.dof_indices);
+    };
+    const auto add_to_global = [&](const CellMatrix &local) {
+      // with the matrix, so that prescribed values enter the right-hand side
+      constraints.distribute_local_to_global(local.matrix, local.rhs, local.dof_indices,
+                                             system->matrix, system->rhs);
+    };
+    WorkStream::run(dofs.begin_active(), dofs.end(), local_matrix, add_to_global,
+                    AssemblyScratch(*mapping_q, fe, QGauss<2>(fe.degree + 1)),
+                    CellMatrix(fe.n_dofs_per_cell()));
     assemble_tractions();
     system->matrix.compress(VectorOperation::add);
     system->rhs.compress(VectorOperation::add);
@@ -468,21 +548,68 @@ namespace pdfe::fe
         }
   }
 
+  std::vector<double>
+  ElasticitySolver::dof_pair_positions() const
+  {
+    // Each support point carries the DoFs 2k (x) and 2k + 1 (y): FESystem
+    // numbers the components of a DoF-carrying object consecutively, and a
+    // vertex, edge or cell interior of FE_Q(1 or 2) has one support point.
+    std::vector<double> positions(dofs.n_dofs());
+    FEValues<2> support_points(*mapping_q, fe, Quadrature<2>(fe.get_unit_support_points()),
+                               update_quadrature_points);
+    std::vector<types::global_dof_index> dof_indices(fe.n_dofs_per_cell());
+    for (const auto &cell : dofs.active_cell_iterators())
+      {
+        support_points.reinit(cell);
+        cell->get_dof_indices(dof_indices);
+        for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+          {
+            const unsigned int component = fe.system_to_component_index(i).first;
+            Assert(dof_indices[i] % 2 == component, ExcInternalError());
+            positions[dof_indices[i]] = support_points.quadrature_point(i)[component];
+          }
+      }
+    return positions;
+  }
+
   void
   ElasticitySolver::solve()
   {
     const auto start = Clock::now();
-    // Smoothed aggregation for a vector Laplacian-like operator: one
-    // constant mode per displacement component.
-    TrilinosWrappers::PreconditionAMG::AdditionalData amg_data;
-    amg_data.elliptic              = true;
-    amg_data.higher_order_elements = fe.degree > 1;
-    amg_data.smoother_sweeps       = 2;
-    amg_data.aggregation_threshold = 0.02;
-    DoFTools::extract_constant_modes(dofs, fe.component_mask(FEValuesExtractors::Vector(0)),
-                                     amg_data.constant_modes);
     TrilinosWrappers::PreconditionAMG amg;
-    amg.initialize(system->matrix, amg_data);
+    if (parameters.preconditioner == Preconditioner::amg_rigid)
+      {
+        // The near null space of plane elasticity: both translations and
+        // the rotation (doc/theory.md §7), aggregated in 2 x 2 nodal blocks.
+        // Measured on B1 (doc/theory.md §7): the Q2 stencil makes aggregates
+        // of ~36 nodes, so the smoother does more work: Chebyshev of degree
+        // 4 and a W-cycle (nearly free: the coarse levels are 5 % of the
+        // fine one) need 27-32 iterations at levels 3-6 against 38-43 for
+        // degree 2 and a V-cycle at levels 3-4; a threshold > 0 only worsens
+        // the aggregates.
+        TrilinosWrappers::PreconditionAMG::AdditionalData amg_data;
+        amg_data.elliptic              = true;
+        amg_data.higher_order_elements = fe.degree > 1;
+        amg_data.w_cycle               = true;
+        amg_data.smoother_sweeps       = 4;
+        amg_data.aggregation_threshold = 0;
+        initialize_rigid_mode_amg(amg, system->matrix.trilinos_matrix(), amg_data,
+                                  dof_pair_positions());
+      }
+    else
+      {
+        // Smoothed aggregation for a vector Laplacian-like operator: one
+        // constant mode per displacement component.
+        TrilinosWrappers::PreconditionAMG::AdditionalData amg_data;
+        amg_data.elliptic              = true;
+        amg_data.higher_order_elements = fe.degree > 1;
+        amg_data.smoother_sweeps       = 2;
+        amg_data.aggregation_threshold = 0.02;
+        DoFTools::extract_constant_modes(dofs, fe.component_mask(FEValuesExtractors::Vector(0)),
+                                         amg_data.constant_modes);
+        amg.initialize(system->matrix, amg_data);
+      }
+    stats.amg_setup_seconds = seconds_since(start);
 
     TrilinosWrappers::MPI::Vector solution(system->rhs);
     solution                = 0;
