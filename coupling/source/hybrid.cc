@@ -1,10 +1,13 @@
 // The scene's PD/FE hybrid (doc/theory.md §17.6): the Coupling subsection,
 // the PD cells of its region, and the quasi-static solver of the hybrid body.
 #include <pdfe/base/exceptions.h>
+#include <pdfe/base/rigid_pins.h>
 #include <pdfe/coupling/hybrid.h>
 #include <pdfe/solvers/implicit.h>
 
 #include <algorithm>
+#include <array>
+#include <map>
 #include <chrono>
 #include <cmath>
 
@@ -181,30 +184,42 @@ namespace pdfe::coupling
       if (const unsigned int r = s.particle_unknown(fixed.dofs[k] / 2, fixed.dofs[k] % 2); r < n)
         held[r] = 1, values[r] = fixed.values[k];
 
-    // a free body: pins at a point and, against the rotation, at the farthest point from it
+    // pins against the rigid motions the held unknowns leave free (all
+    // three for a free body, one for a roller), among the FE unknowns when
+    // there are any (doc/theory.md §11)
     std::vector<unsigned int> pins;
-    if (free_body && std::none_of(held.begin(), held.end(), [](const std::uint8_t h) { return h != 0; }))
-      {
-        const unsigned int first = 0, end = s.n_fe_unknowns() > 0 ? s.n_fe_unknowns() : n;
-        unsigned int       a     = first;
-        for (unsigned int r = first; r < end; ++r)
-          if (s.unknown_component(r) == 0 && (s.unknown_point(r)[0] < s.unknown_point(a)[0] ||
-                                              (s.unknown_point(r)[0] == s.unknown_point(a)[0] &&
-                                               s.unknown_point(r)[1] < s.unknown_point(a)[1])))
-            a = r;
-        unsigned int b = a;
-        for (unsigned int r = first; r < end; ++r)
-          if (s.unknown_point(r).distance(s.unknown_point(a)) > s.unknown_point(b).distance(s.unknown_point(a)))
-            b = r;
-        const auto         d        = s.unknown_point(b) - s.unknown_point(a);
-        const unsigned int rotation = std::abs(d[0]) >= std::abs(d[1]) ? 1 : 0;
-        for (unsigned int r = first; r < end; ++r)
-          if ((s.unknown_point(r) == s.unknown_point(a)) ||
-              (s.unknown_point(r) == s.unknown_point(b) && s.unknown_component(r) == rotation))
-            pins.push_back(r);
-        for (const unsigned int r : pins)
-          held[r] = 1, values[r] = 0;
-      }
+    {
+      const unsigned int candidates = s.n_fe_unknowns() > 0 ? s.n_fe_unknowns() : n;
+      // the candidates by point, with the unknown of each component there
+      std::map<std::pair<double, double>, std::array<unsigned int, 2>> at_point;
+      for (unsigned int r = 0; r < candidates; ++r)
+        at_point.try_emplace({s.unknown_point(r)[0], s.unknown_point(r)[1]}, std::array<unsigned int, 2>{n, n})
+          .first->second[s.unknown_component(r)] = r;
+      std::vector<dealii::Point<2>>                          points;
+      std::vector<std::array<unsigned int, 2>>               unknowns;
+      std::vector<std::uint8_t>                              can_pin;
+      std::vector<std::pair<dealii::Point<2>, unsigned int>> held_points;
+      for (unsigned int r = 0; r < n; ++r)
+        if (held[r])
+          held_points.emplace_back(s.unknown_point(r), s.unknown_component(r));
+      for (const auto &[xy, both] : at_point)
+        {
+          points.emplace_back(xy.first, xy.second);
+          unknowns.push_back(both);
+          for (const unsigned int r : both)
+            can_pin.push_back(r < n && !held[r]);
+        }
+      const RigidPins chosen = rigid_motion_pins(points, can_pin, held_points);
+      if (!chosen.complete)
+        throw NumericalFailure("hybrid: no unknowns are left to pin the free rigid motions of the body");
+      for (const auto &pin : chosen.pins)
+        {
+          const unsigned int r = unknowns[pin.point][pin.component];
+          pins.push_back(r);
+          held[r]   = 1;
+          values[r] = 0;
+        }
+    }
 
     const std::vector<double> q = s.solve(f, held, values);
     if (!std::all_of(q.begin(), q.end(), [](const double v) { return std::isfinite(v); }))

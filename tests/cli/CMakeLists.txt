@@ -114,6 +114,14 @@ endforeach()
 add_test(NAME cli.hybrid_b1 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hybrid_b1.sh $<TARGET_FILE:pdfe> ${work})
 set(hybrid --set Solver/Method=implicit --set "Solver/Linear solver=direct" --set Coupling/Method=splice
   --set "Peridynamics/Stiffness correction=tensor")
+# a roller leaves the hybrid free to translate along it: pinned, the top edge
+# moves by the Poisson contraction only (|u_x| <= nu eps L = 1.0e-7 m), not by
+# an arbitrary translation (before: -2.6e-5 m, UMFPACK on a singular matrix)
+add_test(NAME cli.hybrid_on_a_roller
+  COMMAND sh -c "$0 \"$@\" > /dev/null && ${CMAKE_CURRENT_SOURCE_DIR}/check_csv.sh '{ u = $col[\"pd_u_x\"]; if (u < 0) u = -u; if (u > m) m = u } END { print \"largest |u_x| on y=max\", m; exit !(m > 0 && m <= 1.1e-7) }' ${work}/out_hybrid_roller/profile_y_max.csv"
+    $<TARGET_FILE:pdfe> ${small} ${hybrid} --set "Coupling/PD region=box 0.003, 0.003, 0.007, 0.007"
+    --set "Loads/Traction=y=max: normal 1e6" --set "Loads/Prescribed displacement=y=min: free, 0"
+    --set "Output/Plots=false" --output ${work}/out_hybrid_roller)
 pdfe_bad_input(hybrid_region_without_cells "Coupling/PD region: the PD region holds no cell barycentre of the mesh"
   ${small} ${hybrid} --set "Coupling/PD region=disc 1, 1, 0.001")
 pdfe_bad_input(hybrid_region_syntax "Coupling/PD region = .*'circle 0, 0, 1' is not 'all', 'disc CX, CY, R'"

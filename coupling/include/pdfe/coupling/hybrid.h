@@ -15,10 +15,11 @@ namespace pdfe::coupling
    * The quasi-static solver of the hybrid body (doc/theory.md §17): each load
    * stage one linear solve of the splice system at the stage's load factor.
    * PD particles are the real ones; a particle of an FE cell takes the FE
-   * displacement at its barycentre. A free body is pinned at three FE
-   * unknowns (or particles when there is no FE cell) and its rigid motion is
-   * removed from the result; the pins' reaction over the load is the
-   * momentum imbalance.
+   * displacement at its barycentre. The rigid motions the supports leave
+   * free (all three for a free body, one for a roller) are pinned at FE
+   * unknowns (or particles when there is no FE cell) by rigid_motion_pins();
+   * a free body's rigid motion is removed from the result. The pins'
+   * reaction over the load is the momentum imbalance.
    */
   class HybridSolver : public solvers::QuasiStaticSolver
   {
