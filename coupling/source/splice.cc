@@ -62,8 +62,10 @@ namespace pdfe::coupling
           const unsigned int i = real[k];
           by_distance[k]       = {std::hypot(particles.position[2 * i] - y[0], particles.position[2 * i + 1] - y[1]), i};
         }
-      std::sort(by_distance.begin(), by_distance.end());
-      for (std::size_t n = 2 * n_basis; n <= std::min<std::size_t>(8 * n_basis, by_distance.size()); n += 2)
+      // only the nearest 8 * n_basis are ever used: order those (distance, then index)
+      const std::size_t most = std::min<std::size_t>(8 * n_basis, by_distance.size());
+      std::partial_sort(by_distance.begin(), by_distance.begin() + static_cast<std::ptrdiff_t>(most), by_distance.end());
+      for (std::size_t n = 2 * n_basis; n <= most; n += 2)
         {
           const double                      scale = std::max(by_distance[n - 1].first, 1e-300);
           dealii::LAPACKFullMatrix<double> A(n, n_basis);
