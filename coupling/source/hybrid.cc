@@ -1,15 +1,26 @@
 // The scene's PD/FE hybrid (doc/theory.md §17.6): the Coupling subsection,
 // the PD cells of its region, and the quasi-static solver of the hybrid body.
 #include <pdfe/base/exceptions.h>
+#include <pdfe/base/parallel.h>
 #include <pdfe/base/rigid_pins.h>
 #include <pdfe/coupling/hybrid.h>
+#include <pdfe/base/stop_signal.h>
 #include <pdfe/solvers/implicit.h>
+
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_solver.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
+
+#include <nanoflann.hpp>
 
 #include <algorithm>
 #include <array>
 #include <map>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 
 namespace pdfe::coupling
 {
@@ -114,16 +125,57 @@ namespace pdfe::coupling
     return is_pd;
   }
 
+  namespace
+  {
+    /// nanoflann's view of some particles' positions.
+    struct Cloud
+    {
+      const pd::Particles             &particles;
+      const std::vector<unsigned int> &index;
+
+      std::size_t
+      kdtree_get_point_count() const
+      {
+        return index.size();
+      }
+      double
+      kdtree_get_pt(const std::size_t k, const std::size_t d) const
+      {
+        return particles.position[2 * index[k] + d];
+      }
+      template <class BoundingBox>
+      bool
+      kdtree_get_bbox(BoundingBox &) const
+      {
+        return false;
+      }
+    };
+    using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 2, unsigned int>;
+
+    constexpr unsigned int invalid = static_cast<unsigned int>(-1);
+
+    std::string
+    point_text(const pd::Particles &particles, const unsigned int i)
+    {
+      std::ostringstream s;
+      s << "(" << particles.position[2 * i] << ", " << particles.position[2 * i + 1] << ")";
+      return s.str();
+    }
+  } // namespace
+
   HybridSolver::HybridSolver(const dealii::Triangulation<2> &tria_,
-                             const pd::Model                &model_,
+                             pd::Model                      &model_,
                              const scene::Loads             &loads_,
                              const scene::Material          &material,
+                             const solvers::Parameters      &solver_,
                              const Parameters               &parameters_)
     : tria(tria_)
     , model(model_)
     , loads(loads_)
+    , solver(solver_)
     , parameters(parameters_)
     , elasticity{material.youngs_modulus, material.poissons_ratio, material.thickness}
+    , method(solver_.method)
     , is_pd(pd_cells(tria_, parameters_))
   {
     n_pd = static_cast<unsigned int>(std::count(is_pd.begin(), is_pd.end(), 1));
@@ -132,6 +184,38 @@ namespace pdfe::coupling
     solvers::Parameters linear;
     linear.method = "implicit";
     w             = solvers::ImplicitSolver(model.particles, model.family, model.bonds, linear).pair_stiffness();
+
+    // ghost bonds never break: the particles of FE cells are unbreakable
+    const auto        &particles = model.particles;
+    const unsigned int n_particles = particles.size();
+    if (model.unbreakable.empty())
+      model.unbreakable.assign(n_particles, 0);
+    std::vector<unsigned int> of_fe;
+    for (unsigned int i = 0; i < n_particles; ++i)
+      if (!is_pd[particles.cell[i]])
+        {
+          model.unbreakable[i] = 1;
+          of_fe.push_back(i);
+        }
+
+    // the damage clearance (doc/theory.md §17.7): real particles within 2 delta of an FE cell's barycentre
+    near_fe.assign(n_particles, invalid);
+    if (!of_fe.empty())
+      {
+        const Cloud cloud{particles, of_fe};
+        Tree        tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+        tree.buildIndex();
+        const double clearance = 2 * model.family.horizon;
+        for (unsigned int i = 0; i < n_particles; ++i)
+          if (is_pd[particles.cell[i]])
+            {
+              unsigned int nearest  = 0;
+              double       distance = 0;
+              tree.knnSearch(&particles.position[2 * i], 1, &nearest, &distance);
+              if (std::sqrt(distance) <= clearance)
+                near_fe[i] = of_fe[nearest];
+            }
+      }
     build();
   }
 
@@ -141,14 +225,324 @@ namespace pdfe::coupling
     splice      = std::make_unique<SpliceSystem>(tria, model.particles, model.family, w, is_pd, parameters.fe_degree,
                                             elasticity);
     fe_traction = splice->traction_force(loads.tractions);
+    q.assign(splice->n_unknowns(), 0.);
+    // ADR's density: a quarter of each row's absolute sum (Gershgorin, doc/theory.md §5)
+    const auto &k = splice->matrix();
+    lambda.assign(splice->n_unknowns(), 0.);
+    for (unsigned int r = 0; r < splice->n_unknowns(); ++r)
+      {
+        for (auto entry = k.begin(r); entry != k.end(r); ++entry)
+          lambda[r] += std::abs(entry->value());
+        lambda[r] *= 0.25;
+      }
+    const double largest = *std::max_element(lambda.begin(), lambda.end());
+    for (auto &l : lambda)
+      if (!(l > 0))
+        l = largest > 0 ? largest : 1.;
   }
 
   void
   HybridSolver::bonds_broken(const std::vector<std::size_t> &entries)
   {
+    const auto &offsets = model.family.offsets;
     for (const std::size_t b : entries)
-      w[b] = 0;
-    build();
+      {
+        if (w[b] == 0)
+          continue;
+        const auto i = static_cast<unsigned int>(std::upper_bound(offsets.begin(), offsets.end(), b) - offsets.begin() - 1);
+        splice->remove_bond(model.particles, model.family, i, b, w[b]);
+        w[b] = 0;
+      }
+  }
+
+  std::vector<double>
+  HybridSolver::saved_state() const
+  {
+    std::vector<double> state{reference_floor};
+    state.insert(state.end(), q.begin(), q.end());
+    return state;
+  }
+
+  void
+  HybridSolver::restore_state(const std::vector<double> &state)
+  {
+    AssertThrow(state.size() == q.size() + 1, dealii::ExcMessage("hybrid: the checkpoint holds another hybrid system"));
+    reference_floor = state[0];
+    std::copy(state.begin() + 1, state.end(), q.begin());
+  }
+
+  HybridSolver::Held
+  HybridSolver::held_at(const double factor, const std::vector<double> &body_force, const solvers::FixedDofs &fixed) const
+  {
+    const SpliceSystem &s = *splice;
+    const unsigned int  n = s.n_unknowns();
+    Held                h{std::vector<double>(n, 0.), std::vector<std::uint8_t>(n, 0), std::vector<double>(n, 0.), {}};
+    for (unsigned int r = 0; r < s.n_fe_unknowns(); ++r)
+      h.f[r] = factor * fe_traction[r];
+    for (unsigned int i = 0; i < model.particles.size(); ++i)
+      for (unsigned int k = 0; k < 2; ++k)
+        if (const unsigned int r = s.particle_unknown(i, k); r < n)
+          h.f[r] = factor * body_force[2 * i + k] * model.particles.volume[i];
+    s.hold_prescribed(loads.displacements, factor, h.held, h.values);
+    for (std::size_t k = 0; k < fixed.dofs.size(); ++k)
+      if (const unsigned int r = s.particle_unknown(fixed.dofs[k] / 2, fixed.dofs[k] % 2); r < n)
+        h.held[r] = 1, h.values[r] = fixed.values[k];
+
+    // pins against the rigid motions the held unknowns leave free (all
+    // three for a free body, one for a roller), among the FE unknowns when
+    // there are any (doc/theory.md §11)
+    const unsigned int candidates = s.n_fe_unknowns() > 0 ? s.n_fe_unknowns() : n;
+    // the candidates by point, with the unknown of each component there
+    std::map<std::pair<double, double>, std::array<unsigned int, 2>> at_point;
+    for (unsigned int r = 0; r < candidates; ++r)
+      at_point.try_emplace({s.unknown_point(r)[0], s.unknown_point(r)[1]}, std::array<unsigned int, 2>{n, n})
+        .first->second[s.unknown_component(r)] = r;
+    std::vector<dealii::Point<2>>                          points;
+    std::vector<std::array<unsigned int, 2>>               unknowns;
+    std::vector<std::uint8_t>                              can_pin;
+    std::vector<std::pair<dealii::Point<2>, unsigned int>> held_points;
+    for (unsigned int r = 0; r < n; ++r)
+      if (h.held[r])
+        held_points.emplace_back(s.unknown_point(r), s.unknown_component(r));
+    for (const auto &[xy, both] : at_point)
+      {
+        points.emplace_back(xy.first, xy.second);
+        unknowns.push_back(both);
+        for (const unsigned int r : both)
+          can_pin.push_back(r < n && !h.held[r]);
+      }
+    const RigidPins chosen = rigid_motion_pins(points, can_pin, held_points);
+    if (!chosen.complete)
+      throw NumericalFailure("hybrid: no unknowns are left to pin the free rigid motions of the body");
+    for (const auto &pin : chosen.pins)
+      {
+        const unsigned int r = unknowns[pin.point][pin.component];
+        h.pins.push_back(r);
+        h.held[r]   = 1;
+        h.values[r] = 0;
+      }
+    return h;
+  }
+
+  solvers::Result
+  HybridSolver::check(const Held &h)
+  {
+    const unsigned int     n = splice->n_unknowns();
+    dealii::Vector<double> kq(n);
+    splice->matrix().vmult(kq, dealii::Vector<double>(q.begin(), q.end()));
+    double residual = 0, load = 0, reaction = 0;
+    for (unsigned int r = 0; r < n; ++r)
+      {
+        load += h.f[r] * h.f[r];
+        if (std::find(h.pins.begin(), h.pins.end(), r) != h.pins.end())
+          reaction += (kq[r] - h.f[r]) * (kq[r] - h.f[r]);
+        else if (!h.held[r])
+          residual += (kq[r] - h.f[r]) * (kq[r] - h.f[r]);
+      }
+    imbalance = h.pins.empty() || load == 0 ? 0 : std::sqrt(reaction / load);
+    solvers::Result result;
+    result.reference = std::sqrt(load);
+    result.residual  = load > 0 ? std::sqrt(residual / load) : std::sqrt(residual);
+    return result;
+  }
+
+  solvers::Result
+  HybridSolver::linear_solve(const Held &h)
+  {
+    const auto         start = std::chrono::steady_clock::now();
+    const unsigned int n     = splice->n_unknowns();
+    solvers::Result result;
+    if (solver.linear_solver == solvers::LinearSolver::gmres_amg)
+      {
+        dealii::SparseMatrix<double> k;
+        dealii::Vector<double>       rhs;
+        splice->held_system(h.f, h.held, h.values, k, rhs);
+        dealii::TrilinosWrappers::SparseMatrix matrix;
+        matrix.reinit(k);
+        dealii::TrilinosWrappers::PreconditionAMG                 amg;
+        dealii::TrilinosWrappers::PreconditionAMG::AdditionalData data;
+        data.elliptic              = false; // a non-symmetric operator
+        data.higher_order_elements = parameters.fe_degree > 1;
+        data.smoother_sweeps       = 2;
+        amg.initialize(matrix, data);
+        const auto setup = std::chrono::steady_clock::now();
+        result.setup_seconds = std::chrono::duration<double>(setup - start).count();
+        dealii::TrilinosWrappers::MPI::Vector x(matrix.locally_owned_domain_indices(), MPI_COMM_SELF),
+          b(matrix.locally_owned_range_indices(), MPI_COMM_SELF);
+        for (unsigned int r = 0; r < n; ++r)
+          x[r] = q[r], b[r] = rhs[r];
+        dealii::SolverControl control(2000, solver.tolerance * 1e-3 * b.l2_norm());
+        dealii::TrilinosWrappers::SolverGMRES gmres(control, dealii::TrilinosWrappers::SolverGMRES::AdditionalData(false, 200));
+        try
+          {
+            gmres.solve(matrix, x, b, amg);
+          }
+        catch (const std::exception &)
+          {
+            throw NumericalFailure("hybrid: GMRES + AMG did not converge within " + std::to_string(control.last_step()) +
+                                   " iterations (residual " + std::to_string(control.last_value()) +
+                                   "); the direct solver may still solve it");
+          }
+        for (unsigned int r = 0; r < n; ++r)
+          q[r] = x[r];
+        result.linear_iterations = control.last_step();
+      }
+    else
+      {
+        q                        = splice->solve(h.f, h.held, h.values);
+        result.linear_iterations = 1;
+      }
+    if (!std::all_of(q.begin(), q.end(), [](const double v) { return std::isfinite(v); }))
+      throw NumericalFailure("the hybrid system has no unique solution (a non-finite displacement)");
+    const solvers::Result checked = check(h);
+    result.reference  = checked.reference;
+    result.residual   = checked.residual;
+    result.iterations = 1;
+    result.converged  = true;
+    result.seconds    = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.solve_seconds = result.seconds - result.setup_seconds;
+    return result;
+  }
+
+  solvers::Result
+  HybridSolver::relax(pd::LoadedBody                            &body,
+                      const std::function<double(unsigned int)> &factor_of,
+                      const double                               final_factor,
+                      const AfterIteration                      &after)
+  {
+    const auto         start = std::chrono::steady_clock::now();
+    const unsigned int n     = splice->n_unknowns();
+    const solvers::FixedDofs fixed{model.constraints.dofs(), body.held_values(final_factor)};
+    double                   factor = factor_of(0);
+    Held                     h      = held_at(factor, body.load, {fixed.dofs, body.held_values(factor)});
+    std::vector<double>      v(n, 0.), f_old(n, 0.);
+    dealii::Vector<double>   q_vector(n), kq(n);
+    const double             body_size = model.particles.diameter();
+    solvers::Result          result;
+    double                   largest_reference = reference_floor;
+    for (unsigned int it = 0;; ++it)
+      {
+        if (const double next = std::min(factor_of(it), final_factor); next != factor)
+          {
+            factor = next;
+            h      = held_at(factor, body.load, {fixed.dofs, body.held_values(factor)});
+          }
+        for (unsigned int r = 0; r < n; ++r)
+          if (h.held[r])
+            q[r] = h.values[r];
+        std::copy(q.begin(), q.end(), q_vector.begin());
+        splice->matrix().vmult(kq, q_vector);
+        // ||F||^2 of the free rows, ||reaction||^2 of the held ones, q^T K_local q, q^T q
+        const auto sums = parallel::sum<4>(n, [&](const std::size_t r, std::array<double, 4> &acc) {
+          const double force = h.f[r] - kq[r];
+          if (h.held[r])
+            {
+              acc[1] += force * force;
+              return;
+            }
+          acc[0] += force * force;
+          if (it > 0 && v[r] != 0)
+            acc[2] += q[r] * q[r] * (f_old[r] - force) / (lambda[r] * v[r]);
+          acc[3] += q[r] * q[r];
+        });
+        const double residual_norm = std::sqrt(sums[0]);
+        double       load          = 0;
+        for (unsigned int r = 0; r < n; ++r)
+          if (!h.held[r])
+            load += h.f[r] * h.f[r];
+        largest_reference = std::max({largest_reference, std::sqrt(load), std::sqrt(sums[1])});
+        result.reference  = largest_reference;
+        result.residual   = result.reference > 0 ? residual_norm / result.reference : residual_norm;
+        result.iterations = it;
+        if (!std::isfinite(residual_norm))
+          throw NumericalFailure("hybrid ADR: a non-finite force in iteration " + std::to_string(it));
+        if (it % 100 == 0)
+          {
+            double largest = 0;
+            for (const double value : q)
+              largest = std::max(largest, std::abs(value));
+            if (largest > body_size)
+              {
+                std::ostringstream message;
+                message << "hybrid ADR diverged: a displacement reached " << largest << " m, more than the body's size "
+                        << body_size << " m, in iteration " << it << " (residual " << result.residual
+                        << "): a mechanism, a loaded piece without support, or a load beyond what the body can carry";
+                throw NumericalFailure(message.str());
+              }
+          }
+        if (factor >= final_factor && (residual_norm <= solver.tolerance * result.reference || residual_norm == 0))
+          {
+            result.converged = true;
+            break;
+          }
+        if (it >= solver.max_iterations)
+          break;
+        // damping (18), velocity Verlet (21)-(23) with Delta t = 1
+        double c = 0;
+        if (it > 0 && sums[2] > 0 && sums[3] > 0)
+          c = std::min(2 * std::sqrt(sums[2] / sums[3]), 1.999);
+        const double keep = (2 - c) / (2 + c), push = 2 / (2 + c);
+        for (unsigned int r = 0; r < n; ++r)
+          {
+            const double force = h.held[r] ? 0. : h.f[r] - kq[r];
+            v[r]               = it == 0 ? 0.5 * force / lambda[r] : keep * v[r] + push * force / lambda[r];
+            q[r] += v[r];
+            f_old[r] = force;
+          }
+        if (after)
+          {
+            const Next next = after(it, factor, result.residual);
+            if (next == Next::stop)
+              {
+                result.stopped = true;
+                break;
+              }
+            if (next == Next::reload)
+              h = held_at(factor, body.load, {fixed.dofs, body.held_values(factor)});
+          }
+      }
+    reference_floor = std::max(reference_floor, result.reference);
+    check(h);
+    result.seconds = result.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return result;
+  }
+
+  void
+  HybridSolver::to_particles(const bool free_body, std::vector<double> &u) const
+  {
+    u = splice->particle_displacement(q);
+    if (free_body)
+      pd::remove_rigid_motion(model.particles, u);
+  }
+
+  std::string
+  HybridSolver::break_bonds(pd::LoadedBody &body, std::size_t &broken)
+  {
+    // the real particles' displacement is q; the others' bonds do not break
+    std::vector<double> u(2 * model.particles.size(), 0.);
+    for (unsigned int i = 0; i < model.particles.size(); ++i)
+      for (unsigned int k = 0; k < 2; ++k)
+        if (const unsigned int r = splice->particle_unknown(i, k); r < splice->n_unknowns())
+          u[2 * i + k] = q[r];
+    broken = body.break_bonds(u, 0);
+    bonds_broken(body.last_broken);
+    for (const std::size_t b : body.last_broken)
+      {
+        const auto        &offsets = model.family.offsets;
+        const auto         i = static_cast<unsigned int>(std::upper_bound(offsets.begin(), offsets.end(), b) - offsets.begin() - 1);
+        for (const unsigned int p : {i, model.family.neighbours[b]})
+          if (near_fe[p] != invalid)
+            {
+              std::ostringstream message;
+              message << "PD/FE coupling: a bond of the particle at " << point_text(model.particles, p)
+                      << " broke within 2 delta = " << 2 * model.family.horizon << " m of the FE cell at "
+                      << point_text(model.particles, near_fe[p])
+                      << " (doc/theory.md §17.7): the PD region is too small there; make it larger ("
+                      << parameters.region_origin << ")";
+              return message.str();
+            }
+      }
+    return {};
   }
 
   solvers::Result
@@ -158,99 +552,16 @@ namespace pdfe::coupling
                       std::vector<double>       &u,
                       std::ostream *)
   {
-    return solve_at(1, body_force, fixed, remove_rigid_modes, u);
-  }
-
-  solvers::Result
-  HybridSolver::solve_at(const double               factor,
-                         const std::vector<double> &body_force,
-                         const solvers::FixedDofs  &fixed,
-                         const bool                 free_body,
-                         std::vector<double>       &u)
-  {
-    const auto         start = std::chrono::steady_clock::now();
-    const SpliceSystem &s    = *splice;
-    const unsigned int n     = s.n_unknowns();
-    std::vector<double> f(n, 0.), values(n, 0.);
-    std::vector<std::uint8_t> held(n, 0);
-    for (unsigned int r = 0; r < s.n_fe_unknowns(); ++r)
-      f[r] = factor * fe_traction[r];
-    for (unsigned int i = 0; i < model.particles.size(); ++i)
-      for (unsigned int k = 0; k < 2; ++k)
-        if (const unsigned int r = s.particle_unknown(i, k); r < n)
-          f[r] = body_force[2 * i + k] * model.particles.volume[i];
-    s.hold_prescribed(loads.displacements, factor, held, values);
-    for (std::size_t k = 0; k < fixed.dofs.size(); ++k)
-      if (const unsigned int r = s.particle_unknown(fixed.dofs[k] / 2, fixed.dofs[k] % 2); r < n)
-        held[r] = 1, values[r] = fixed.values[k];
-
-    // pins against the rigid motions the held unknowns leave free (all
-    // three for a free body, one for a roller), among the FE unknowns when
-    // there are any (doc/theory.md §11)
-    std::vector<unsigned int> pins;
-    {
-      const unsigned int candidates = s.n_fe_unknowns() > 0 ? s.n_fe_unknowns() : n;
-      // the candidates by point, with the unknown of each component there
-      std::map<std::pair<double, double>, std::array<unsigned int, 2>> at_point;
-      for (unsigned int r = 0; r < candidates; ++r)
-        at_point.try_emplace({s.unknown_point(r)[0], s.unknown_point(r)[1]}, std::array<unsigned int, 2>{n, n})
-          .first->second[s.unknown_component(r)] = r;
-      std::vector<dealii::Point<2>>                          points;
-      std::vector<std::array<unsigned int, 2>>               unknowns;
-      std::vector<std::uint8_t>                              can_pin;
-      std::vector<std::pair<dealii::Point<2>, unsigned int>> held_points;
-      for (unsigned int r = 0; r < n; ++r)
-        if (held[r])
-          held_points.emplace_back(s.unknown_point(r), s.unknown_component(r));
-      for (const auto &[xy, both] : at_point)
-        {
-          points.emplace_back(xy.first, xy.second);
-          unknowns.push_back(both);
-          for (const unsigned int r : both)
-            can_pin.push_back(r < n && !held[r]);
-        }
-      const RigidPins chosen = rigid_motion_pins(points, can_pin, held_points);
-      if (!chosen.complete)
-        throw NumericalFailure("hybrid: no unknowns are left to pin the free rigid motions of the body");
-      for (const auto &pin : chosen.pins)
-        {
-          const unsigned int r = unknowns[pin.point][pin.component];
-          pins.push_back(r);
-          held[r]   = 1;
-          values[r] = 0;
-        }
-    }
-
-    const std::vector<double> q = s.solve(f, held, values);
-    if (!std::all_of(q.begin(), q.end(), [](const double v) { return std::isfinite(v); }))
-      throw NumericalFailure("the hybrid system has no unique solution (a non-finite displacement)");
-
-    // the residual of the free rows and the reaction of the pins
-    dealii::Vector<double> kq(n);
-    s.matrix().vmult(kq, dealii::Vector<double>(q.begin(), q.end()));
-    double residual = 0, load = 0, reaction = 0;
-    for (unsigned int r = 0; r < n; ++r)
-      {
-        load += f[r] * f[r];
-        if (std::find(pins.begin(), pins.end(), r) != pins.end())
-          reaction += (kq[r] - f[r]) * (kq[r] - f[r]);
-        else if (!held[r])
-          residual += (kq[r] - f[r]) * (kq[r] - f[r]);
-      }
-    imbalance = pins.empty() || load == 0 ? 0 : std::sqrt(reaction / load);
-
-    u = s.particle_displacement(q);
-    if (free_body && !pins.empty())
-      pd::remove_rigid_motion(model.particles, u);
-
     solvers::Result result;
-    result.iterations        = 1;
-    result.linear_iterations = 1;
-    result.converged         = true;
-    result.reference         = std::sqrt(load);
-    result.residual          = load > 0 ? std::sqrt(residual / load) : std::sqrt(residual);
-    result.seconds = result.solve_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (method == "adr")
+      {
+        pd::LoadedBody body(model, false, remove_rigid_modes);
+        body.load = body_force;
+        result    = relax(body, [](unsigned int) { return 1.; }, 1., {});
+      }
+    else
+      result = linear_solve(held_at(1, body_force, fixed));
+    to_particles(remove_rigid_modes, u);
     return result;
   }
 
@@ -261,17 +572,124 @@ namespace pdfe::coupling
                           solvers::StageObserver   &observer)
   {
     solvers::StageResult r;
-    r.factor = stage.factor;
-    std::vector<double> b(body.load.size());
-    for (std::size_t d = 0; d < b.size(); ++d)
-      b[d] = stage.factor * body.load[d];
-    r.last              = solve_at(stage.factor, b, {model.constraints.dofs(), body.held_values(stage.factor)},
-                                   body.free_body, u);
-    r.iterations        = 1;
-    r.linear_iterations = 1;
-    r.solve_seconds     = r.last.solve_seconds;
-    r.equilibrium       = true;
-    observer.progress(1, 0, stage.factor, r.last.residual);
+    r.factor        = stage.factor;
+    body.kinematics = pd::Kinematics::linearized; // the hybrid rows are the linearised PD
+    const auto accumulate = [&r](const solvers::Result &s) {
+      r.iterations += s.iterations;
+      r.linear_iterations += s.linear_iterations;
+      r.setup_seconds += s.setup_seconds;
+      r.solve_seconds += s.solve_seconds;
+      r.last = s;
+    };
+    try
+      {
+        if (method != "adr")
+          {
+            accumulate(linear_solve(held_at(stage.factor, body.load, {model.constraints.dofs(), body.held_values(stage.factor)})));
+            observer.progress(1, 0, stage.factor, r.last.residual);
+            r.equilibrium = true;
+            to_particles(body.free_body, u);
+            return r;
+          }
+        // ADR (doc/theory.md §12, §17.7): a load step first relaxes to
+        // equilibrium without breaking; then bonds break after every iteration
+        std::size_t  broken_in_stage = 0;
+        unsigned int last_check      = 0;
+        bool         checked = false, unchecked = false;
+        const auto   factor_of = [&stage](const unsigned int it) {
+          return stage.ramp() ? stage.start + stage.ramp_rate * (it + 1) : stage.factor;
+        };
+        const auto quiet = [&](const unsigned int it, const double factor, const double residual) {
+          if (stop_requested())
+            {
+              r.stopped = true;
+              return Next::stop;
+            }
+          observer.progress(it, 0, factor, residual);
+          return Next::go_on;
+        };
+        const auto breaking = [&](const unsigned int it, const double factor, const double residual) {
+          if (stop_requested())
+            {
+              r.stopped = true;
+              return Next::stop;
+            }
+          r.factor          = factor;
+          std::size_t found = 0;
+          r.failure         = break_bonds(body, found);
+          if (!r.failure.empty())
+            return Next::stop;
+          broken_in_stage += found;
+          unchecked = unchecked || found > 0;
+          Next next = Next::go_on;
+          if (unchecked && (!checked || it - last_check >= 20))
+            {
+              checked = true, unchecked = false, last_check = it;
+              bool load_changed = false;
+              if (!body.check_pieces(factor, load_changed))
+                return Next::stop;
+              if (load_changed)
+                next = Next::reload;
+            }
+          observer.progress(it, broken_in_stage, factor, residual);
+          return next;
+        };
+        if (!stage.ramp() && body.breaking)
+          {
+            accumulate(relax(body, factor_of, stage.factor, quiet));
+            if (!r.last.converged || r.stopped)
+              {
+                to_particles(body.free_body, u);
+                if (!r.last.converged && !r.stopped)
+                  r.failure = "hybrid ADR did not converge within " + std::to_string(r.last.iterations) +
+                              " iterations at load factor " + std::to_string(stage.factor);
+                return r;
+              }
+            r.failure = break_bonds(body, broken_in_stage);
+            bool load_changed = false;
+            if (!r.failure.empty() || (!body.last_broken.empty() && !body.check_pieces(stage.factor, load_changed)))
+              {
+                to_particles(body.free_body, u);
+                return r;
+              }
+            if (body.last_broken.empty())
+              {
+                r.equilibrium = true;
+                to_particles(body.free_body, u);
+                return r;
+              }
+          }
+        accumulate(relax(body, factor_of, stage.factor, body.breaking ? AfterIteration(breaking) : AfterIteration(quiet)));
+        to_particles(body.free_body, u);
+        if (!r.failure.empty() || body.specimen_failed || r.stopped)
+          return r;
+        r.factor = stage.ramp() ? std::min(stage.factor, stage.start + stage.ramp_rate * (r.last.iterations + 1)) :
+                                  stage.factor;
+        r.equilibrium = r.last.converged && !r.last.stopped;
+        if (!r.last.converged && !r.last.stopped)
+          r.failure = "hybrid ADR did not converge within " + std::to_string(r.last.iterations) +
+                      " iterations at load factor " + std::to_string(r.factor);
+      }
+    catch (const NumericalFailure &failure)
+      {
+        // a free piece after fracture shows as divergence: name it if it is
+        // one; else, after fracture, the cracked body is a mechanism of the
+        // linearised hybrid (a piece hinged on its last bonds, which a
+        // rotation does not stretch): the specimen has failed
+        bool load_changed = false;
+        if (body.check_pieces(r.factor, load_changed))
+          {
+            if (body.breaking && body.broken_bonds > 0)
+              {
+                body.specimen_failure = "the cracked body is a mechanism under the load at load factor " +
+                                        std::to_string(r.factor) + " (" + failure.what() + "): the specimen has failed";
+                body.specimen_failed = true;
+              }
+            else
+              r.failure = failure.what();
+          }
+        to_particles(body.free_body, u);
+      }
     return r;
   }
 } // namespace pdfe::coupling

@@ -348,29 +348,63 @@ namespace pdfe::coupling
         stiffness.set(r, s, value);
   }
 
-  std::vector<double>
-  SpliceSystem::solve(const std::vector<double>       &f,
-                      const std::vector<std::uint8_t> &held,
-                      const std::vector<double>       &values) const
+  void
+  SpliceSystem::held_system(const std::vector<double>       &f,
+                            const std::vector<std::uint8_t> &held,
+                            const std::vector<double>       &values,
+                            dealii::SparseMatrix<double>    &k,
+                            dealii::Vector<double>          &rhs) const
   {
-    const unsigned int           n = n_unknowns();
-    dealii::SparseMatrix<double> k(pattern);
+    k.reinit(pattern);
     k.copy_from(stiffness);
-    dealii::Vector<double> rhs(f.begin(), f.end());
-    for (unsigned int r = 0; r < n; ++r)
+    rhs.reinit(n_unknowns());
+    std::copy(f.begin(), f.end(), rhs.begin());
+    for (unsigned int r = 0; r < n_unknowns(); ++r)
       if (held[r])
         {
-          // q_r = value, scaled by the row's diagonal so that the pivots stay balanced
           const double scale = std::abs(k.diag_element(r)) > 0 ? std::abs(k.diag_element(r)) : 1.;
           for (auto entry = k.begin(r); entry != k.end(r); ++entry)
             entry->value() = 0;
           k.set(r, r, scale);
           rhs[r] = scale * values[r];
         }
+  }
+
+  std::vector<double>
+  SpliceSystem::solve(const std::vector<double>       &f,
+                      const std::vector<std::uint8_t> &held,
+                      const std::vector<double>       &values) const
+  {
+    dealii::SparseMatrix<double> k;
+    dealii::Vector<double>       rhs;
+    held_system(f, held, values, k, rhs);
     dealii::SparseDirectUMFPACK umfpack;
     umfpack.initialize(k);
     umfpack.solve(rhs);
     return {rhs.begin(), rhs.end()};
+  }
+
+  void
+  SpliceSystem::remove_bond(const pd::Particles &particles,
+                            const pd::Family    &family,
+                            const unsigned int   i,
+                            const std::size_t    b,
+                            const double         w)
+  {
+    const unsigned int j = family.neighbours[b];
+    AssertThrow(real_position[i] != invalid && real_position[j] != invalid,
+                dealii::ExcMessage("SpliceSystem::remove_bond: a ghost bond cannot break"));
+    const auto  &x      = particles.position;
+    const double dx     = x[2 * j] - x[2 * i], dy = x[2 * j + 1] - x[2 * i + 1];
+    const double length = std::hypot(dx, dy);
+    const double e[2]   = {dx / length, dy / length};
+    for (unsigned int c = 0; c < 2; ++c)
+      for (unsigned int d = 0; d < 2; ++d)
+        {
+          const double k_cd = w * e[c] * e[d];
+          stiffness.add(particle_unknown(i, c), particle_unknown(i, d), -k_cd);
+          stiffness.add(particle_unknown(i, c), particle_unknown(j, d), k_cd);
+        }
   }
 
   std::vector<double>

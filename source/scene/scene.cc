@@ -332,14 +332,21 @@ namespace pdfe::scene
           refuse("Peridynamics", "Stiffness correction",
                  "the hybrid needs 'tensor': the PD and FE materials must agree, or the fields near the "
                  "interface are wrong");
-        if (scene.solver.method != "implicit")
-          refuse("Solver", "Method", "the hybrid is solved by the implicit method (ADR on the hybrid is not implemented)");
-        if (scene.solver.linear_solver != solvers::LinearSolver::direct)
+        if (scene.solver.method != "implicit" && scene.solver.method != "adr")
+          refuse("Solver", "Method", "the hybrid is solved by 'implicit' (one linear solve per stage) or 'adr'");
+        if (scene.solver.method == "implicit" && scene.solver.linear_solver == solvers::LinearSolver::cg_amg)
           refuse("Solver", "Linear solver",
                  "the hybrid matrix is not symmetric, so neither CG nor Cholesky applies; the hybrid solves "
-                 "with UMFPACK: set 'direct'");
-        if (scene.fracture.enabled)
-          refuse("Fracture", "Enabled", "fracture in the hybrid is not implemented yet");
+                 "with 'direct' (UMFPACK) or 'gmres-amg'");
+        if (scene.fracture.enabled && scene.solver.method != "adr")
+          refuse("Solver", "Method",
+                 "fracture in the hybrid is followed by ADR (set 'adr'); the implicit hybrid is elastic only");
+      }
+    else if (scene.solver.method == "implicit" && scene.solver.linear_solver == solvers::LinearSolver::gmres_amg)
+      {
+        entries.enter_subsection("Solver");
+        entries.fail("Linear solver", "gmres-amg is for the non-symmetric PD/FE hybrid (Coupling/Method = splice); "
+                                      "the PD stiffness is symmetric: set 'cg-amg' or 'direct'");
       }
     if (!scene.peridynamics.enabled && !scene.fe_reference.enabled)
       {

@@ -236,7 +236,8 @@ namespace pdfe::simulator
     body  = std::make_unique<pd::LoadedBody>(*model, scene.fracture.enabled, scene.loads.pure_traction());
     if (scene.coupling.method == coupling::Parameters::Method::splice)
       {
-        auto splice = std::make_unique<coupling::HybridSolver>(tria, *model, scene.loads, scene.material, scene.coupling);
+        auto splice = std::make_unique<coupling::HybridSolver>(tria, *model, scene.loads, scene.material, scene.solver,
+                                                             scene.coupling);
         hybrid      = splice.get();
         const auto &system = splice->system();
         pcout << "  coupling: splice, " << splice->n_pd_cells() << " PD cells and "

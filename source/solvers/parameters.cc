@@ -27,7 +27,9 @@ namespace pdfe::solvers
                       "Implicit: cg-amg = conjugate gradients with smoothed-aggregation "
                       "multigrid (Trilinos ML; memory ~ the matrix; for large meshes); "
                       "direct = supernodal sparse Cholesky (CHOLMOD; exact; memory grows "
-                      "faster than the mesh, for small and medium meshes).");
+                      "faster than the mesh, for small and medium meshes). The PD/FE hybrid "
+                      "(Coupling/Method = splice): direct = UMFPACK, gmres-amg = GMRES with ML "
+                      "(its matrix is not symmetric: cg-amg does not apply, gmres-amg is for it only).");
     prm.leave_subsection();
   }
 

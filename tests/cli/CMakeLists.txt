@@ -109,11 +109,26 @@ foreach(linear cg-amg direct)
       --output ${work}/out_b1_coarse_implicit_${linear})
 endforeach()
 
+set(b2 ${PROJECT_SOURCE_DIR}/benchmarks/b2_plate_hole_brittle)
+set(check_end ${CMAKE_CURRENT_SOURCE_DIR}/check_end.sh)
+
 # --- the PD/FE splice hybrid (doc/theory.md §17) ----------------------------
 # B1-H: PD in a disc around the hole, FE outside; at most half the all-PD error
 add_test(NAME cli.hybrid_b1 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hybrid_b1.sh $<TARGET_FILE:pdfe> ${work})
 set(hybrid --set Solver/Method=implicit --set "Solver/Linear solver=direct" --set Coupling/Method=splice
   --set "Peridynamics/Stiffness correction=tensor")
+# UMFPACK, GMRES + AMG and ADR (tolerance 1e-10) give the same B1-H
+# displacements to 1e-6 (measured: 1.5e-9 .. 4.4e-9)
+add_test(NAME cli.hybrid_solvers_agree
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hybrid_solvers_agree.sh $<TARGET_FILE:pdfe> ${work})
+# B2-H coarse: fracture in the hybrid (ADR), a fixed PD band |y| <= 12 mm, against all-PD
+add_test(NAME cli.hybrid_b2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hybrid_b2.sh $<TARGET_FILE:pdfe> ${work})
+# a band |y| <= 8 mm leaves the crack's bonds within 2 delta = 7.3 mm of the
+# FE cells: the run ends with a numerical failure naming the particle and the cell
+add_test(NAME cli.hybrid_crack_too_near_fe
+  COMMAND sh -c "$0 \"$@\" > ${work}/out_hybrid_near.log 2>&1; s=$?; tail -2 ${work}/out_hybrid_near.log; test $s -eq 1 && grep -q 'numerical_failure: PD/FE coupling: a bond of the particle at (.*) broke within 2 delta = 0.00732.* m of the FE cell at (.*): the PD region is too small there' ${work}/out_hybrid_near.log && ${check_end} ${work}/out_hybrid_near numerical_failure 1"
+    $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set Solver/Method=adr --set Coupling/Method=splice
+    --set "Coupling/PD region=box -0.03, -0.008, 0.03, 0.008" --set Output/Plots=false --output ${work}/out_hybrid_near)
 # a roller leaves the hybrid free to translate along it: pinned, the top edge
 # moves by the Poisson contraction only (|u_x| <= nu eps L = 1.0e-7 m), not by
 # an arbitrary translation (before: -2.6e-5 m, UMFPACK on a singular matrix)
@@ -128,15 +143,16 @@ pdfe_bad_input(hybrid_region_syntax "Coupling/PD region = .*'circle 0, 0, 1' is 
   ${small} ${hybrid} --set "Coupling/PD region=circle 0, 0, 1")
 pdfe_bad_input(hybrid_with_cg "Solver/Linear solver = cg-amg: the hybrid matrix is not symmetric"
   ${small} ${hybrid} --set "Solver/Linear solver=cg-amg")
-pdfe_bad_input(hybrid_with_adr "Solver/Method = adr: the hybrid is solved by the implicit method"
-  ${small} ${hybrid} --set "Solver/Method=adr")
+pdfe_bad_input(hybrid_fracture_implicit "Solver/Method = implicit: fracture in the hybrid is followed by ADR"
+  ${small} ${hybrid} --set "Fracture/Enabled=true")
+pdfe_bad_input(gmres_on_pd "Solver/Linear solver = gmres-amg: gmres-amg is for the non-symmetric PD/FE hybrid"
+  ${small} --set Solver/Method=implicit --set "Solver/Linear solver=gmres-amg")
 pdfe_bad_input(hybrid_without_tensor "Peridynamics/Stiffness correction = none: the hybrid needs 'tensor'"
   ${small} ${hybrid} --set "Peridynamics/Stiffness correction=none")
 pdfe_bad_input(hybrid_fe_degree "Coupling/FE degree = 3: must be 1 or 2"
   ${small} ${hybrid} --set "Coupling/FE degree=3")
 
 # --- fracture ---------------------------------------------------------------
-set(b2 ${PROJECT_SOURCE_DIR}/benchmarks/b2_plate_hole_brittle)
 set(hard ${PROJECT_SOURCE_DIR}/benchmarks/hard_cases)
 
 # B2 coarse (868 cells, m = 3, 20 load steps): two cracks from the hole along
@@ -191,7 +207,6 @@ add_test(NAME cli.dissipated_energy_of_a_straight_crack
     $<TARGET_FILE:pdfe> ${scenes}/straight_crack.prm --output ${work}/out_straight_crack)
 
 # --- every run ends well (doc/theory.md §13) ---------------------------------
-set(check_end ${CMAKE_CURRENT_SOURCE_DIR}/check_end.sh)
 
 # until the distributed version: one line and exit 2 under mpirun -np 2, no
 # two processes racing on the same files

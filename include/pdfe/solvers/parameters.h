@@ -11,7 +11,8 @@ namespace pdfe::solvers
   enum class LinearSolver
   {
     cg_amg,  ///< conjugate gradients, smoothed-aggregation AMG (Trilinos ML)
-    direct   ///< supernodal sparse Cholesky (CHOLMOD)
+    direct,   ///< supernodal sparse Cholesky (CHOLMOD); the hybrid's: UMFPACK
+    gmres_amg ///< GMRES, AMG (Trilinos ML): the hybrid's non-symmetric matrix only
   };
 
   /// The fictitious diagonal density lambda of ADR (doc/theory.md §5).
@@ -55,6 +56,7 @@ namespace pdfe::solvers
 } // namespace pdfe::solvers
 
 PDFE_ENUM_NAMES(pdfe::solvers::LinearSolver, {pdfe::solvers::LinearSolver::cg_amg, "cg-amg"},
-                {pdfe::solvers::LinearSolver::direct, "direct"})
+                {pdfe::solvers::LinearSolver::direct, "direct"},
+                {pdfe::solvers::LinearSolver::gmres_amg, "gmres-amg"})
 PDFE_ENUM_NAMES(pdfe::solvers::FictitiousDensity, {pdfe::solvers::FictitiousDensity::gershgorin, "gershgorin"},
                 {pdfe::solvers::FictitiousDensity::paper, "paper"})

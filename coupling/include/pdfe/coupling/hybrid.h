@@ -5,6 +5,7 @@
 #include <pdfe/pd/model.h>
 #include <pdfe/solvers/solver.h>
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -12,22 +13,27 @@
 namespace pdfe::coupling
 {
   /**
-   * The quasi-static solver of the hybrid body (doc/theory.md §17): each load
-   * stage one linear solve of the splice system at the stage's load factor.
-   * PD particles are the real ones; a particle of an FE cell takes the FE
-   * displacement at its barycentre. The rigid motions the supports leave
-   * free (all three for a free body, one for a roller) are pinned at FE
-   * unknowns (or particles when there is no FE cell) by rigid_motion_pins();
-   * a free body's rigid motion is removed from the result. The pins'
-   * reaction over the load is the momentum imbalance.
+   * The quasi-static solver of the hybrid body (doc/theory.md §17): the
+   * splice system solved directly (UMFPACK), by GMRES + AMG (Trilinos ML),
+   * one linear solve per load stage, or relaxed by ADR on the hybrid
+   * unknowns, which also breaks bonds (§17.7). PD particles are the real
+   * ones; a particle of an FE cell takes the FE displacement at its
+   * barycentre, and its bonds never break (it is marked unbreakable in the
+   * model). The rigid motions the supports leave free (all three for a free
+   * body, one for a roller) are pinned at FE unknowns (or particles when
+   * there is no FE cell) by rigid_motion_pins(); a free body's rigid motion
+   * is removed from the result. The pins' reaction over the load is the
+   * momentum imbalance.
    */
   class HybridSolver : public solvers::QuasiStaticSolver
   {
   public:
+    /// Marks the particles of FE cells unbreakable in @p model.
     HybridSolver(const dealii::Triangulation<2> &tria,
-                 const pd::Model                &model,
+                 pd::Model                      &model,
                  const scene::Loads             &loads,
                  const scene::Material          &material,
+                 const solvers::Parameters      &solver,
                  const Parameters               &parameters);
 
     /**
@@ -43,7 +49,7 @@ namespace pdfe::coupling
           std::vector<double>       &u,
           std::ostream              *log) override;
 
-    /// Removes the broken bonds from the PD rows (the system is built again).
+    /// Removes the broken bonds from the PD rows.
     void
     bonds_broken(const std::vector<std::size_t> &entries) override;
 
@@ -53,10 +59,16 @@ namespace pdfe::coupling
               std::vector<double>      &u,
               solvers::StageObserver   &observer) override;
 
+    /// ADR's convergence reference and the hybrid unknowns.
+    std::vector<double>
+    saved_state() const override;
+    void
+    restore_state(const std::vector<double> &state) override;
+
     std::string
     name() const override
     {
-      return "hybrid";
+      return method;
     }
 
     const SpliceSystem &
@@ -75,27 +87,88 @@ namespace pdfe::coupling
     {
       return imbalance;
     }
+    /// The hybrid unknowns of the last solve (FE ones first).
+    const std::vector<double> &
+    unknowns() const
+    {
+      return q;
+    }
 
   private:
-    /// One solve at load factor @p factor of the FE loads.
+    /// The unknowns held at a load factor, with their values, and the loads.
+    struct Held
+    {
+      std::vector<double>       f;      ///< the load of every row [N]
+      std::vector<std::uint8_t> held;   ///< prescribed, fixed or pinned
+      std::vector<double>       values; ///< of the held ones
+      std::vector<unsigned int> pins;   ///< the rows pinned against rigid motions
+    };
+
+    /// The loads and holds at load factor @p factor (the body force is @p body_force x @p factor).
+    Held
+    held_at(double factor, const std::vector<double> &body_force, const solvers::FixedDofs &fixed) const;
+
+    /// The momentum imbalance and the relative residual of the free rows under @p h.
     solvers::Result
-    solve_at(double factor, const std::vector<double> &body_force, const solvers::FixedDofs &fixed, bool free_body,
-             std::vector<double> &u);
+    check(const Held &h);
+
+    /// One linear solve (direct or GMRES + AMG) under @p h; sets q.
+    solvers::Result
+    linear_solve(const Held &h);
+
+    /// What ADR asks after an iteration.
+    enum class Next
+    {
+      go_on,
+      reload, ///< the body force changed (debris lost its load)
+      stop
+    };
+    using AfterIteration = std::function<Next(unsigned int it, double factor, double residual)>;
+
+    /**
+     * ADR on q (doc/theory.md §5, §17.7) from the current q: the load factor
+     * of iteration n is @p factor_of(n), converged at @p final_factor; @p after
+     * (may be empty) after every update of q.
+     */
+    solvers::Result
+    relax(pd::LoadedBody                           &body,
+          const std::function<double(unsigned int)> &factor_of,
+          double                                    final_factor,
+          const AfterIteration                     &after);
+
+    /// The particle displacement of q, without a free body's rigid motion.
+    void
+    to_particles(bool free_body, std::vector<double> &u) const;
+
+    /**
+     * Breaks the bonds above s0 under q (real-real only) and removes them
+     * from the rows; an empty string, or the clearance violation (a broken
+     * bond with a particle within 2 delta of an FE cell) as one line.
+     */
+    std::string
+    break_bonds(pd::LoadedBody &body, std::size_t &broken);
 
     /// Builds the splice system of the current bonds.
     void
     build();
 
     const dealii::Triangulation<2> &tria;
-    const pd::Model                &model;
+    pd::Model                      &model;
     const scene::Loads             &loads;
+    const solvers::Parameters       solver;
     const Parameters                parameters;
     const SpliceSystem::Elasticity  elasticity;
+    std::string                     method; ///< "implicit" or "adr"
     std::vector<std::uint8_t>       is_pd;
     std::vector<double>             w; ///< pair stiffness of each family entry
     unsigned int                    n_pd = 0;
     std::unique_ptr<SpliceSystem>   splice;
     std::vector<double>             fe_traction; ///< at load factor 1
-    double                          imbalance = 0;
+    std::vector<double>             q;           ///< the hybrid unknowns
+    std::vector<double>             lambda;      ///< ADR's fictitious density per row
+    /// per particle: the FE cell barycentre nearest, when within 2 delta (else invalid)
+    std::vector<unsigned int>       near_fe;
+    double                          imbalance       = 0;
+    double                          reference_floor = 0;
   };
 } // namespace pdfe::coupling

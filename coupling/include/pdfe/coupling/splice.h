@@ -11,6 +11,7 @@
 #include <deal.II/grid/tria.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/sparsity_pattern.h>
+#include <deal.II/lac/vector.h>
 
 #include <cstdint>
 #include <utility>
@@ -138,9 +139,18 @@ namespace pdfe::coupling
     }
 
     /**
-     * Solves K q = f with the unknowns marked in @p held set to their values
-     * in @p values (their rows replaced by q_r = values_r), by UMFPACK.
+     * K q = f with the unknowns marked in @p held set to their values in
+     * @p values: their rows replaced by q_r = values_r (scaled by the row's
+     * diagonal, so that the pivots stay balanced), into @p k and @p rhs.
      */
+    void
+    held_system(const std::vector<double>       &f,
+                const std::vector<std::uint8_t> &held,
+                const std::vector<double>       &values,
+                dealii::SparseMatrix<double>    &k,
+                dealii::Vector<double>          &rhs) const;
+
+    /// Solves held_system() by UMFPACK.
     std::vector<double>
     solve(const std::vector<double>       &f,
           const std::vector<std::uint8_t> &held,
@@ -165,6 +175,14 @@ namespace pdfe::coupling
                     double                                      factor,
                     std::vector<std::uint8_t>                  &held,
                     std::vector<double>                        &values) const;
+
+    /**
+     * Removes the bond of family entry @p b (from real particle @p i to a
+     * real particle), of pair stiffness @p w, from the PD rows of @p i: a
+     * broken bond (doc/theory.md §17.7). Ghost bonds never break.
+     */
+    void
+    remove_bond(const pd::Particles &particles, const pd::Family &family, unsigned int i, std::size_t b, double w);
 
     /// The displacement of every particle (2 per particle): q for a real one, N U for one in an FE cell.
     std::vector<double>

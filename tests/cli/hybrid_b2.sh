@@ -1,0 +1,36 @@
+#!/bin/sh
+# hybrid_b2.sh PDFE WORK: B2-H coarse (b2_coarse.prm: 868 cells, m = 3, 20
+# load steps, ADR): the splice hybrid with a fixed PD band |y| <= 12 mm (FE
+# outside; 2 delta = 7.3 mm of clearance between the crack and the FE cells)
+# against all-PD on the same mesh. Passes when the hybrid's cracks run along
+# y = 0 to both side edges (|x| > 20 mm of 25 mm), its last equilibrium load
+# equals all-PD's or is one step (0.05) off, its crack deviation (26) is
+# within 0.15 mm of all-PD's, its fracture work within 5 %, and it ends as a
+# failed specimen, not by a broken bond within 2 delta of an FE cell (which
+# ends the run with a numerical failure naming the cell).
+set -u
+pdfe=$1 work=$2
+b2=$(dirname "$0")/../../benchmarks/b2_plate_hole_brittle/b2_coarse.prm
+value() { grep -o "\"$2\": [^,}]*" "$1/summary.json" | head -1 | sed 's/.*: //; s/"//g'; }
+run() {
+  name=$1 out=$work/out_hybrid_b2_$1
+  shift
+  rm -rf "$out"
+  "$pdfe" "$b2" --set Solver/Method=adr --set Output/Plots=false --output "$out" "$@" > "$out.log" 2>&1
+  status=$(value "$out" status)
+  echo "$name: $status, last equilibrium $(value "$out" largest_equilibrium_load_factor), crack x $(value "$out" crack_x_min) .. $(value "$out" crack_x_max), deviation $(value "$out" crack_deviation) m, fracture work $(value "$out" fracture_work) J, $(value "$out" broken_bonds) bonds, $(value "$out" wall_seconds) s"
+  [ "$status" = specimen_failed ] || { echo "  expected specimen_failed:"; tail -2 "$out.log"; exit 1; }
+}
+run all_pd
+run hybrid --set Coupling/Method=splice --set "Coupling/PD region=box -0.03, -0.012, 0.03, 0.012"
+pd=$work/out_hybrid_b2_all_pd h=$work/out_hybrid_b2_hybrid
+awk -v l0="$(value $pd largest_equilibrium_load_factor)" -v l1="$(value $h largest_equilibrium_load_factor)" \
+    -v d0="$(value $pd crack_deviation)" -v d1="$(value $h crack_deviation)" \
+    -v w0="$(value $pd fracture_work)" -v w1="$(value $h fracture_work)" \
+    -v x0="$(value $h crack_x_min)" -v x1="$(value $h crack_x_max)" 'BEGIN {
+  dl = l1 - l0; if (dl < 0) dl = -dl
+  dd = d1 - d0; if (dd < 0) dd = -dd
+  dw = (w1 - w0) / w0; if (dw < 0) dw = -dw
+  printf "hybrid - all-PD: last equilibrium %+.3g, deviation %.3g mm, fracture work %.2f %%\n", l1 - l0, dd * 1e3, 100 * dw
+  exit !(x0 < -0.02 && x1 > 0.02 && dl <= 0.05 + 1e-9 && dd <= 0.15e-3 && dw <= 0.05)
+}'
