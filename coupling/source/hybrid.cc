@@ -20,6 +20,7 @@
 #include <map>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace pdfe::coupling
@@ -72,6 +73,7 @@ namespace pdfe::coupling
         const auto   kind  = part.substr(0, blank);
         const auto   numbers = scene::split(blank == std::string::npos ? "" : part.substr(blank + 1), ',');
         Region       region;
+        region.text = part;
         const std::map<std::string, std::pair<Region::Shape, std::size_t>> shapes = {
           {"all", {Region::Shape::all, 0}},
           {"disc", {Region::Shape::disc, 3}},
@@ -198,23 +200,52 @@ namespace pdfe::coupling
           of_fe.push_back(i);
         }
 
-    // the damage clearance (doc/theory.md §17.7): real particles within 2 delta of an FE cell's barycentre
+    // per real particle: the distance to the nearest FE cell's barycentre
+    std::vector<double> depth(n_particles, std::numeric_limits<double>::infinity());
     near_fe.assign(n_particles, invalid);
     if (!of_fe.empty())
       {
         const Cloud cloud{particles, of_fe};
         Tree        tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
         tree.buildIndex();
-        const double clearance = 2 * model.family.horizon;
         for (unsigned int i = 0; i < n_particles; ++i)
           if (is_pd[particles.cell[i]])
             {
               unsigned int nearest  = 0;
               double       distance = 0;
               tree.knnSearch(&particles.position[2 * i], 1, &nearest, &distance);
-              if (std::sqrt(distance) <= clearance)
+              depth[i] = std::sqrt(distance);
+              // the damage clearance (doc/theory.md §17.7): within 2 delta of an FE cell
+              if (depth[i] <= 2 * model.family.horizon)
                 near_fe[i] = of_fe[nearest];
             }
+      }
+
+    // every part of the region holds cells, and is at least the horizon
+    // across: its thickness, 2 d_i - h_i for its particle i deepest in it (d_i
+    // from the nearest FE barycentre, h_i its cell's size: one column of cells
+    // is h thick), is at least delta (doc/theory.md §17.6)
+    const double delta = model.family.horizon;
+    for (const Region &part : parameters.pd_region)
+      {
+        bool   holds = false;
+        double thickest = 0;
+        for (unsigned int i = 0; i < n_particles; ++i)
+          if (is_pd[particles.cell[i]] && part.contains({particles.position[2 * i], particles.position[2 * i + 1]}))
+            {
+              holds    = true;
+              thickest = std::max(thickest, 2 * depth[i] - std::sqrt(particles.volume[i] / particles.thickness));
+            }
+        std::ostringstream message;
+        message << parameters.region_origin << ": the part '" << part.text << "' ";
+        if (!holds)
+          message << "holds no cell barycentre of the mesh (is it outside the body?)";
+        else if (thickest < delta)
+          message << "is thinner than the horizon: about " << thickest << " m across its cells, less than delta = "
+                  << delta << " m; make it at least delta + 2 h (two cells more) across";
+        else
+          continue;
+        throw InputError(message.str());
       }
     build();
   }

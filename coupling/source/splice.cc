@@ -236,6 +236,9 @@ namespace pdfe::coupling
         add_scaled(e, own[master], alpha);
       return e;
     };
+    dof_expansion.resize(n_dofs);
+    for (dealii::types::global_dof_index d = 0; d < n_dofs; ++d)
+      dof_expansion[d] = full(d);
     const auto row_of = [this](const dealii::types::global_dof_index d) { return rows_of(d); };
 
     // N: the FE displacement at the particle of every FE cell
@@ -405,6 +408,38 @@ namespace pdfe::coupling
           stiffness.add(particle_unknown(i, c), particle_unknown(i, d), -k_cd);
           stiffness.add(particle_unknown(i, c), particle_unknown(j, d), k_cd);
         }
+  }
+
+  std::vector<double>
+  SpliceSystem::fe_stress(const std::vector<double> &q, const Elasticity &elasticity) const
+  {
+    const auto                &fe = fe_collection[0];
+    const dealii::MappingQ1<2> mapping;
+    dealii::FEValues<2>        values(mapping, fe, dealii::QMidpoint<2>(), dealii::update_gradients);
+    const dealii::FEValuesExtractors::Vector displacement(0);
+    const double E = elasticity.youngs_modulus, nu = elasticity.poissons_ratio;
+    std::vector<dealii::types::global_dof_index> local(fe.n_dofs_per_cell());
+    std::vector<double>                          stress(3 * is_pd.size(), 0.);
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (!is_pd[cell->active_cell_index()])
+        {
+          values.reinit(cell);
+          cell->get_dof_indices(local);
+          dealii::SymmetricTensor<2, 2> eps;
+          for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
+            {
+              double value = 0;
+              for (const auto &[s, beta] : dof_expansion[local[a]])
+                value += beta * q[s];
+              eps += value * values[displacement].symmetric_gradient(a, 0);
+            }
+          const double c = E / (1 - nu * nu);
+          const auto k = 3 * cell->active_cell_index();
+          stress[k]     = c * (eps[0][0] + nu * eps[1][1]);
+          stress[k + 1] = c * (eps[1][1] + nu * eps[0][0]);
+          stress[k + 2] = c * (1 - nu) * eps[0][1];
+        }
+    return stress;
   }
 
   std::vector<double>

@@ -8,11 +8,14 @@
 #include <pdfe/simulator/simulator.h>
 
 #include <deal.II/base/data_out_base.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/fe/fe_values.h>
 #include <deal.II/numerics/data_out.h>
 
 #include <sys/file.h>
 
 #include <algorithm>
+#include <array>
 #include <deque>
 #include <cstdio>
 #include <fcntl.h>
@@ -205,6 +208,35 @@ namespace pdfe::simulator
             const auto &kind = hybrid->system().cell_model();
             cell_data.emplace_back(kind.begin(), kind.end());
             pd_out.add_data_vector(cell_data.back(), "model", dealii::DataOut<2>::type_cell_data);
+            // one stress per cell: the FE field's in FE cells, the PD node averages' in PD cells
+            std::vector<double> stress = hybrid->system().fe_stress(
+              hybrid->unknowns(), {scene.material.youngs_modulus, scene.material.poissons_ratio, scene.material.thickness});
+            if (pd_nodal_displacement.size() > 0)
+              {
+                const auto &q1 = vector_averaging->dof_handler();
+                dealii::FEValues<2> values(vector_averaging->mapping(), q1.get_fe(), dealii::QMidpoint<2>(),
+                                           dealii::update_gradients);
+                const dealii::FEValuesExtractors::Vector u(0);
+                std::vector<dealii::SymmetricTensor<2, 2>> eps(1);
+                const double E = scene.material.youngs_modulus, nu = scene.material.poissons_ratio, c = E / (1 - nu * nu);
+                for (const auto &cell : q1.active_cell_iterators())
+                  if (const auto k = cell->active_cell_index(); kind[k] >= 2)
+                    {
+                      values.reinit(cell);
+                      values[u].get_function_symmetric_gradients(pd_nodal_displacement, eps);
+                      stress[3 * k]     = c * (eps[0][0][0] + nu * eps[0][1][1]);
+                      stress[3 * k + 1] = c * (eps[0][1][1] + nu * eps[0][0][0]);
+                      stress[3 * k + 2] = c * (1 - nu) * eps[0][0][1];
+                    }
+              }
+            for (unsigned int component = 0; component < 3; ++component)
+              {
+                cell_data.emplace_back(tria.n_active_cells());
+                for (unsigned int k = 0; k < tria.n_active_cells(); ++k)
+                  cell_data.back()[k] = stress[3 * k + component];
+                pd_out.add_data_vector(cell_data.back(), std::array{"stress_xx", "stress_yy", "stress_xy"}[component],
+                                       dealii::DataOut<2>::type_cell_data);
+              }
           }
         if (pd_nodal_displacement.size() > 0)
           {

@@ -139,6 +139,11 @@ add_test(NAME cli.hybrid_on_a_roller
     --set "Output/Plots=false" --output ${work}/out_hybrid_roller)
 pdfe_bad_input(hybrid_region_without_cells "Coupling/PD region: the PD region holds no cell barycentre of the mesh"
   ${small} ${hybrid} --set "Coupling/PD region=disc 1, 1, 0.001")
+pdfe_bad_input(hybrid_region_part_outside "Coupling/PD region: the part 'disc 1, 1, 0.001' holds no cell barycentre of the mesh"
+  ${small} ${hybrid} --set "Coupling/PD region=disc 0.005, 0.005, 0.003\; disc 1, 1, 0.001")
+# one column of 1.25 mm cells against delta = 2.1 mm
+pdfe_bad_input(hybrid_region_thinner_than_horizon "Coupling/PD region: the part 'box 0.004, 0, 0.0055, 0.01' is thinner than the horizon: about 0.00125 m across its cells, less than delta = 0.00211571 m"
+  ${small} ${hybrid} --set "Coupling/PD region=box 0.004, 0, 0.0055, 0.01")
 pdfe_bad_input(hybrid_region_syntax "Coupling/PD region = .*'circle 0, 0, 1' is not 'all', 'disc CX, CY, R'"
   ${small} ${hybrid} --set "Coupling/PD region=circle 0, 0, 1")
 pdfe_bad_input(hybrid_with_cg "Solver/Linear solver = cg-amg: the hybrid matrix is not symmetric"

@@ -4,7 +4,8 @@
 # the same mesh, both against the FE reference. Each hybrid must have at most
 # half the all-PD displacement error, a stress concentration within 0.10 of
 # all-PD's (the hole edge is PD in both), a momentum imbalance <= 1e-3, and
-# fields.vtu with the cell data 'model' (FE, ghost, layer, PD).
+# fields.vtu with the cell data 'model' (FE, ghost, layer, PD) and the stress
+# (stress_xx, _yy, _xy: the FE field's in FE cells, the PD one's in PD cells).
 set -u
 pdfe=$1 work=$2
 b1=$(dirname "$0")/../../benchmarks/b1_plate_hole_elastic/b1_locally_refined.prm
@@ -28,7 +29,9 @@ for case in "q1_r10:disc 0, 0, 0.010:1" "q2_r10:disc 0, 0, 0.010:2" "q1_r7.5:dis
   out=$work/out_hybrid_b1_$name
   e=$(value "$out" error_u_rel_l2) scf=$(value "$out" stress_concentration_pd) m=$(value "$out" momentum_imbalance)
   echo "$name ($region, Q$degree): error_u_rel_l2 $e ($(awk "BEGIN { print $e / $e_pd }") x all-PD), stress concentration $scf, momentum imbalance $m, $(value "$out" pd_cells) PD cells"
-  grep -q 'Name="model"' "$out/fields.vtu" || { echo "  no cell data 'model' in $out/fields.vtu"; status=1; }
+  for data in model stress_xx stress_yy stress_xy; do
+    grep -q "Name=\"$data\"" "$out/fields.vtu" || { echo "  no cell data '$data' in $out/fields.vtu"; status=1; }
+  done
   awk "BEGIN { d = $scf - $scf_pd; if (d < 0) d = -d; exit !($e <= 0.5 * $e_pd && d <= 0.10 && $m <= 1e-3) }" || { echo "  FAILED"; status=1; }
 done
 exit $status

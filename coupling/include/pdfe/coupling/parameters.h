@@ -28,6 +28,7 @@ namespace pdfe::coupling
     };
     Shape               shape = Shape::all;
     std::vector<double> values;
+    std::string         text; ///< as the scene wrote it, for messages
 
     bool
     contains(const dealii::Point<2> &x) const;

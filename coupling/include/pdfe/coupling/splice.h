@@ -184,6 +184,13 @@ namespace pdfe::coupling
     void
     remove_bond(const pd::Particles &particles, const pd::Family &family, unsigned int i, std::size_t b, double w);
 
+    /**
+     * The plane-stress stress (xx, yy, xy) [Pa] of the FE field at the centre
+     * of every FE cell (3 per active cell; 0 for the PD cells).
+     */
+    std::vector<double>
+    fe_stress(const std::vector<double> &q, const Elasticity &elasticity) const;
+
     /// The displacement of every particle (2 per particle): q for a real one, N U for one in an FE cell.
     std::vector<double>
     particle_displacement(const std::vector<double> &q) const;
@@ -212,6 +219,8 @@ namespace pdfe::coupling
     std::vector<unsigned int>     real_position; ///< per particle: its index among the real ones
     /// per particle of an FE cell: the expansion of its 2 components over the unknowns
     std::vector<std::array<Expansion, 2>> interpolation;
+    /// per DoF of the FE and layer cells: its expansion over the unknowns
+    std::vector<Expansion>        dof_expansion;
     dealii::SparsityPattern       pattern;
     dealii::SparseMatrix<double>  stiffness;
   };
