@@ -647,9 +647,15 @@ namespace pdfe::coupling
             }
           r.factor          = factor;
           std::size_t found = 0;
-          r.failure         = break_bonds(body, found);
-          if (!r.failure.empty())
-            return Next::stop;
+          const std::string too_near = break_bonds(body, found);
+          if (!too_near.empty())
+            {
+              // after the specimen has come apart, bonds break anywhere: that is its failure
+              bool load_changed = false;
+              if (body.check_pieces(factor, load_changed))
+                r.failure = too_near;
+              return Next::stop;
+            }
           broken_in_stage += found;
           unchecked = unchecked || found > 0;
           Next next = Next::go_on;
