@@ -12,6 +12,7 @@
 //   pdfe_speed_vs_error --output results                 (the full ladder)
 //   pdfe_speed_vs_error --levels 2,3 --reference-level 4 --output /tmp/quick
 #include <pdfe/coupling/field_transfer.h>
+#include <pdfe/coupling/hybrid.h>
 #include <pdfe/base/memory.h>
 #include <pdfe/base/timing.h>
 #include <pdfe/fe/elasticity.h>
@@ -88,7 +89,8 @@ main(int argc, char **argv)
   std::string scene_file = std::string(PDFE_SOURCE_DIR) +
                            "/benchmarks/b1_plate_hole_elastic/b1_locally_refined.prm";
   std::vector<std::string> levels = {"2", "3", "4", "5", "6"}, horizons = {"3", "5"},
-                           corrections = {"none", "energy", "tensor"}, methods = {"adr", "implicit"};
+                           corrections = {"none", "energy", "tensor"}, methods = {"adr", "implicit"},
+                           hybrid_radii = {"0.0075", "0.010"};
   // symmetric partial volumes: ADR and the implicit solver then solve the same
   // discrete model (with the paper's, the implicit stiffness averages V_i k_ij and V_j k_ji)
   std::string reference_level = "6", output = "results", partial_volume = "symmetric";
@@ -99,6 +101,8 @@ main(int argc, char **argv)
     ->capture_default_str();
   app.add_option("--horizons", horizons, "PD horizon factors m, 'a,b,...'")->delimiter(',');
   app.add_option("--methods", methods, "PD solvers, 'adr,implicit'")->delimiter(',');
+  app.add_option("--hybrid-radii", hybrid_radii, "PD disc radii of the PD/FE hybrid (m = 3, tensor, Q1) [m], 'a,b,...'")
+    ->delimiter(',');
   app.add_option("--partial-volume", partial_volume, "paper or symmetric")->capture_default_str();
   app.add_option("--output", output, "folder of the results")->capture_default_str();
   try
@@ -214,7 +218,46 @@ main(int argc, char **argv)
         report(r);
       }
 
-  // 4. the table, and one CSV file per curve for the Pareto plot
+  // 4. the PD/FE splice hybrid (doc/theory.md §17): PD in a disc around the
+  // hole, Q1 outside, m = 3, tensor; UMFPACK and ADR, from scratch
+  for (const auto &level : levels)
+    for (const auto &radius : hybrid_radii)
+      for (const std::string method : {"implicit", "adr"})
+        {
+          const auto s = scene_at({"Mesh/Global refinements=" + level, "Peridynamics/Horizon factor=3",
+                                   "Peridynamics/Stiffness correction=tensor",
+                                   "Peridynamics/Partial volume=" + partial_volume, "Solver/Method=" + method,
+                                   "Solver/Linear solver=direct", "Coupling/Method=splice",
+                                   "Coupling/PD region=disc 0, 0, " + radius, "Coupling/FE degree=1"});
+          reset_peak_memory_of_run();
+          const double baseline = status_mib("VmRSS");
+          const auto   start    = Clock::now();
+          dealii::Triangulation<2> tria;
+          mesh::build(s.mesh, tria);
+          pd::Model              model(tria, s.material, s.peridynamics, s.fracture, s.loads, quiet);
+          coupling::HybridSolver solver(tria, model, s.loads, s.material, s.solver, s.coupling);
+          std::vector<double>    u(2 * model.particles.size(), 0.);
+          const auto             result = solver.solve(model.body_force,
+                                                       {model.constraints.dofs(), model.constraints.values(1.)},
+                                                       s.loads.pure_traction(), u, nullptr);
+          Run r;
+          r.seconds        = seconds_since(start);
+          r.peak_mib       = status_mib("VmHWM") - baseline;
+          r.method         = "hybrid " + method;
+          r.configuration  = "PD r<=" + radius + " Q1";
+          r.level          = std::stoi(level);
+          r.n_cells        = tria.n_active_cells();
+          r.unknowns       = solver.system().n_unknowns();
+          r.iterations     = method == "adr" ? result.iterations : result.linear_iterations;
+          r.solver_seconds = result.seconds;
+          r.converged      = result.converged;
+          const auto reference_at = coupling::fe_to_particles(reference.mapping(), reference.dof_handler(),
+                                                              reference.solution(), model.particles);
+          r.error = coupling::relative_l2_difference(model.particles, u, reference_at);
+          report(r);
+        }
+
+  // 5. the table, and one CSV file per curve for the Pareto plot
   const std::vector<std::string> columns = {"level", "n_cells", "unknowns", "seconds", "peak_mib",
                                             "error_u_rel_l2", "iterations", "converged"};
   std::ofstream md(output + "/speed_vs_error.md");
