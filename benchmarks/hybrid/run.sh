@@ -42,14 +42,14 @@ done
   echo "| case | PD cells | error_u_rel_l2 | SCF | momentum imbalance | iterations | wall [s] | peak [MB] |"
   echo "|---|---|---|---|---|---|---|---|"
   for c in b1_all_pd b1_r0.0075_q1 b1_r0.0075_q2 b1_r0.0075_q1_adr b1_r0.010_q1 b1_r0.010_q2 b1_r0.010_q1_adr; do
-    read -r wall kb < "$results/$c.time"
+    read -r wall kb < <(tail -1 "$results/$c.time")
     echo "| $c | $(value $c pd_cells) | $(value $c error_u_rel_l2) | $(value $c stress_concentration_pd) | $(value $c momentum_imbalance) | $(value $c iterations) | $wall | $((kb / 1000)) |"
   done
   echo
   echo "| case | status | last equilibrium | crack x | deviation [m] | fracture work [J] | bonds | ADR iterations | wall [s] | peak [MB] |"
   echo "|---|---|---|---|---|---|---|---|---|---|"
   for c in b2_all_pd b2_band07 b2_band10; do
-    read -r wall kb < "$results/$c.time"
+    read -r wall kb < <(tail -1 "$results/$c.time")
     echo "| $c | $(value $c status) | $(value $c largest_equilibrium_load_factor) | $(value $c crack_x_min) .. $(value $c crack_x_max) | $(value $c crack_deviation) | $(value $c fracture_work) | $(value $c broken_bonds) | $(value $c iterations) | $wall | $((kb / 1000)) |"
   done
 } > "$results/table.md"
