@@ -21,6 +21,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <sstream>
 
 namespace pdfe::coupling
@@ -129,10 +130,10 @@ namespace pdfe::coupling
 
   namespace
   {
-    /// nanoflann's view of some particles' positions.
+    /// nanoflann's view of some of the points of @p position (2 per point).
     struct Cloud
     {
-      const pd::Particles             &particles;
+      const std::vector<double>       &position;
       const std::vector<unsigned int> &index;
 
       std::size_t
@@ -143,7 +144,7 @@ namespace pdfe::coupling
       double
       kdtree_get_pt(const std::size_t k, const std::size_t d) const
       {
-        return particles.position[2 * index[k] + d];
+        return position[2 * index[k] + d];
       }
       template <class BoundingBox>
       bool
@@ -205,7 +206,7 @@ namespace pdfe::coupling
     near_fe.assign(n_particles, invalid);
     if (!of_fe.empty())
       {
-        const Cloud cloud{particles, of_fe};
+        const Cloud cloud{particles.position, of_fe};
         Tree        tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
         tree.buildIndex();
         for (unsigned int i = 0; i < n_particles; ++i)
@@ -218,6 +219,54 @@ namespace pdfe::coupling
               // the damage clearance (doc/theory.md §17.7): within 2 delta of an FE cell
               if (depth[i] <= 2 * model.family.horizon)
                 near_fe[i] = of_fe[nearest];
+            }
+      }
+
+    // no sliver: between an FE cell and the boundary of the body on the far
+    // side of a real particle (more than 120 degrees apart), the PD material
+    // is at least delta across
+    // (doc/theory.md §17.6; a thinner wedge gives the splice matrix
+    // eigenvalues far off the real axis, which ADR cannot damp)
+    if (!of_fe.empty())
+      {
+        std::vector<double> face_point;
+        for (const auto &cell : tria.active_cell_iterators())
+          for (const auto f : cell->face_indices())
+            if (cell->face(f)->at_boundary())
+              {
+                const auto c = cell->face(f)->center();
+                face_point.insert(face_point.end(), {c[0], c[1]});
+              }
+        std::vector<unsigned int> all(face_point.size() / 2);
+        std::iota(all.begin(), all.end(), 0u);
+        const Cloud faces{face_point, all};
+        Tree        tree(2, faces, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+        tree.buildIndex();
+        const Cloud fe_cloud{particles.position, of_fe};
+        Tree        fe_tree(2, fe_cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+        fe_tree.buildIndex();
+        for (unsigned int i = 0; i < n_particles; ++i)
+          if (is_pd[particles.cell[i]] && depth[i] < model.family.horizon)
+            {
+              const double *x       = &particles.position[2 * i];
+              unsigned int  b       = 0, g = 0;
+              double        d_b     = 0, d_g = 0;
+              tree.knnSearch(x, 1, &b, &d_b);
+              fe_tree.knnSearch(x, 1, &g, &d_g);
+              const double *y = &face_point[2 * b], *z = &particles.position[2 * of_fe[g]];
+              const double  across = std::sqrt(d_b) + std::sqrt(d_g);
+              // on the far side: the boundary and the FE cell more than 120 degrees apart as seen from x
+              const double dot = (y[0] - x[0]) * (z[0] - x[0]) + (y[1] - x[1]) * (z[1] - x[1]);
+              if (across < model.family.horizon && dot < -0.5 * std::sqrt(d_b * d_g))
+                {
+                  std::ostringstream message;
+                  message << parameters.region_origin << ": the PD region is thinner than the horizon at "
+                          << point_text(particles, i) << ": about " << across
+                          << " m from the boundary at (" << y[0] << ", " << y[1] << ") to the FE cell at "
+                          << point_text(particles, of_fe[g]) << ", less than delta = " << model.family.horizon
+                          << " m; move the region's edge at least delta away from that boundary, or across it";
+                  throw InputError(message.str());
+                }
             }
       }
 

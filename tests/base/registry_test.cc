@@ -95,7 +95,7 @@ TEST(Registry, PdfeModelsAreRegistered)
 
 TEST(EnumNames, OneMappingBothWays)
 {
-  EXPECT_EQ(enum_names<solvers::LinearSolver>(), "cg-amg|direct");
+  EXPECT_EQ(enum_names<solvers::LinearSolver>(), "cg-amg|direct|gmres-amg");
   EXPECT_EQ(enum_name(solvers::LinearSolver::direct), "direct");
   EXPECT_EQ(enum_value<solvers::LinearSolver>("cg-amg"), solvers::LinearSolver::cg_amg);
   EXPECT_THROW(enum_value<solvers::LinearSolver>("lu"), std::logic_error);

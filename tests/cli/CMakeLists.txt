@@ -123,12 +123,17 @@ add_test(NAME cli.hybrid_solvers_agree
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hybrid_solvers_agree.sh $<TARGET_FILE:pdfe> ${work})
 # B2-H coarse: fracture in the hybrid (ADR), a fixed PD band |y| <= 12 mm, against all-PD
 add_test(NAME cli.hybrid_b2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hybrid_b2.sh $<TARGET_FILE:pdfe> ${work})
-# a band |y| <= 8 mm leaves the crack's bonds within 2 delta = 7.3 mm of the
+# a band |y| <= 9 mm leaves the crack's bonds within 2 delta = 7.3 mm of the
 # FE cells: the run ends with a numerical failure naming the particle and the cell
 add_test(NAME cli.hybrid_crack_too_near_fe
   COMMAND sh -c "$0 \"$@\" > ${work}/out_hybrid_near.log 2>&1; s=$?; tail -2 ${work}/out_hybrid_near.log; test $s -eq 1 && grep -q 'numerical_failure: PD/FE coupling: a bond of the particle at (.*) broke within 2 delta = 0.00732.* m of the FE cell at (.*): the PD region is too small there' ${work}/out_hybrid_near.log && ${check_end} ${work}/out_hybrid_near numerical_failure 1"
     $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set Solver/Method=adr --set Coupling/Method=splice
-    --set "Coupling/PD region=box -0.03, -0.008, 0.03, 0.008" --set Output/Plots=false --output ${work}/out_hybrid_near)
+    --set "Coupling/PD region=box -0.03, -0.009, 0.03, 0.009" --set Output/Plots=false --output ${work}/out_hybrid_near)
+# a band |y| <= 8 mm leaves 3.2 mm of PD between the hole and the FE cells
+# above it, less than delta = 3.66 mm: refused (such a wedge gave the splice
+# matrix eigenvalues with |Im| / Re up to 0.46, on which ADR stalled)
+pdfe_bad_input(hybrid_region_sliver "Coupling/PD region: the PD region is thinner than the horizon at \\(.*\\): about 0.0032.* m from the boundary at \\(.*\\) to the FE cell at \\(.*\\), less than delta = 0.00366452 m"
+  ${b2}/b2_coarse.prm --set Solver/Method=adr --set Coupling/Method=splice --set "Coupling/PD region=box -0.03, -0.008, 0.03, 0.008")
 # a roller leaves the hybrid free to translate along it: pinned, the top edge
 # moves by the Poisson contraction only (|u_x| <= nu eps L = 1.0e-7 m), not by
 # an arbitrary translation (before: -2.6e-5 m, UMFPACK on a singular matrix)
