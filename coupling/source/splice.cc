@@ -11,7 +11,7 @@
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_system.h>
 #include <deal.II/fe/fe_values.h>
-#include <deal.II/fe/mapping_q1.h>
+#include <deal.II/fe/mapping_q.h>
 #include <deal.II/hp/fe_collection.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
@@ -174,7 +174,7 @@ namespace pdfe::coupling
 
     // DoF classes, support points, components, boundary
     const unsigned int                dpc = fe.n_dofs_per_cell();
-    const dealii::MappingQ1<2>        mapping;
+    const dealii::MappingQ<2>         mapping(fe_degree);
     const auto                        unit_points = fe.get_unit_support_points();
     std::vector<dealii::types::global_dof_index> local(dpc);
     const auto                        n_dofs = dofs.n_dofs();
@@ -414,7 +414,7 @@ namespace pdfe::coupling
   SpliceSystem::fe_stress(const std::vector<double> &q, const Elasticity &elasticity) const
   {
     const auto                &fe = fe_collection[0];
-    const dealii::MappingQ1<2> mapping;
+    const dealii::MappingQ<2>  mapping(fe.degree);
     dealii::FEValues<2>        values(mapping, fe, dealii::QMidpoint<2>(), dealii::update_gradients);
     const dealii::FEValuesExtractors::Vector displacement(0);
     const double E = elasticity.youngs_modulus, nu = elasticity.poissons_ratio;
@@ -462,7 +462,7 @@ namespace pdfe::coupling
   {
     std::vector<double>      f(n_unknowns(), 0.);
     const auto              &fe = fe_collection[0];
-    const dealii::MappingQ1<2> mapping;
+    const dealii::MappingQ<2>  mapping(fe.degree);
     dealii::FEFaceValues<2>  face_values(mapping, fe, dealii::QGauss<1>(fe.degree + 1),
                                          dealii::update_values | dealii::update_normal_vectors |
                                            dealii::update_JxW_values);

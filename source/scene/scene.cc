@@ -328,9 +328,9 @@ namespace pdfe::scene
         };
         if (!scene.peridynamics.enabled)
           refuse("Peridynamics", "Enabled", "the hybrid needs the PD model");
-        if (scene.peridynamics.correction != "tensor")
+        if (scene.peridynamics.correction != "tensor" && scene.peridynamics.correction != "tensor+consistent")
           refuse("Peridynamics", "Stiffness correction",
-                 "the hybrid needs 'tensor': the PD and FE materials must agree, or the fields near the "
+                 "the hybrid needs 'tensor' or 'tensor+consistent': the PD and FE materials must agree, or the fields near the "
                  "interface are wrong");
         if (scene.solver.method != "implicit" && scene.solver.method != "adr")
           refuse("Solver", "Method", "the hybrid is solved by 'implicit' (one linear solve per stage) or 'adr'");

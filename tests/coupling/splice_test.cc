@@ -3,6 +3,7 @@
 // a quadratic bending field with Q2), the energy-based coupling as a negative
 // control that must fail the same test, and PD everywhere equal to the
 // implicit PD solver.
+#include <pdfe/base/exceptions.h>
 #include <pdfe/coupling/splice.h>
 #include <pdfe/pd/bonds.h>
 #include <pdfe/pd/micromodulus.h>
@@ -67,15 +68,15 @@ namespace
           }
     }
 
-    /// The PD model at horizon factor m with the tensor correction, PD in the disc (or everywhere).
+    /// The PD model at horizon factor m with the stiffness correction @p correction, PD in the disc (or everywhere).
     void
-    build(const double m = 3, const bool all_pd = false)
+    build(const double m = 3, const bool all_pd = false, const std::string &correction = "tensor")
     {
       particles          = pd::make_particles(tria, t);
       const double delta = m * particles.reference_spacing();
       family             = pd::build_family(particles, delta);
       bonds = pd::make_bonds(particles, family, pd::Micromodulus("huang", E, t, delta), pd::PartialVolume::symmetric);
-      pd::apply_stiffness_correction("tensor", particles, family, E, bonds);
+      pd::apply_stiffness_correction(correction, particles, family, E, bonds);
       solvers::Parameters prm;
       prm.method    = "implicit";
       prm.tolerance = 1e-12;
@@ -183,6 +184,30 @@ TEST(Splice, AffinePatchTestHangingNodesInFeRegion)
   plate.build();
   for (const unsigned int degree : {1u, 2u})
     expect_exact(patch_test(plate, degree, affine, E * 1e-3), "hanging nodes, Q" + std::to_string(degree));
+}
+
+// PT-4 and PT-5: the whole mesh distorted (0.3), PD disc included. With
+// 'tensor' the PD rows of irregular families are not exact for affine fields
+// (their third moments), so the patch error is the PD's own; with
+// 'tensor+consistent' (m = 4) the third moments of every particle with a
+// complete family vanish, to the float precision of the stored bond
+// stiffnesses (about 1e-7 relative), and the affine field is reproduced to
+// that precision. The FE rows never see a ghost force: the coupling adds none.
+TEST(Splice, AffinePatchTestFullyDistortedConsistent)
+{
+  const auto run = [](const double m, const std::string &correction) {
+    Plate plate(32);
+    plate.distort_beyond(0, 0.3);
+    plate.build(m, false, correction);
+    return patch_test(plate, 1, affine, E * 1e-3);
+  };
+  const Patch tensor = run(3, "tensor"), tensor4 = run(4, "tensor"), consistent = run(4, "tensor+consistent");
+  std::cout << "fully distorted, Q1: patch error tensor m = 3 " << tensor.error << ", tensor m = 4 " << tensor4.error
+            << ", tensor+consistent m = 4 " << consistent.error << " (ghost force " << consistent.ghost_force << ")\n";
+  EXPECT_GE(tensor4.error, 1e-4);          // the PD rows' own error, so the test can fail
+  EXPECT_LE(consistent.error, 1e-8);       // float bond stiffnesses: measured 1.4e-9, not 1e-10
+  EXPECT_LE(consistent.error, 1e-2 * tensor4.error);
+  EXPECT_THROW(run(3, "tensor+consistent"), InputError);
 }
 
 // PT-6: Q2 reproduces the quadratic pure-bending field (zero body force) on a uniform mesh
