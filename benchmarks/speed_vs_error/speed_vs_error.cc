@@ -11,6 +11,7 @@
 // Sample runs:
 //   pdfe_speed_vs_error --output results                 (the full ladder)
 //   pdfe_speed_vs_error --levels 2,3 --reference-level 4 --output /tmp/quick
+#include <pdfe/base/exceptions.h>
 #include <pdfe/coupling/field_transfer.h>
 #include <pdfe/coupling/hybrid.h>
 #include <pdfe/base/memory.h>
@@ -29,6 +30,7 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <memory>
 #include <malloc.h>
 #include <cstdio>
 #include <fstream>
@@ -234,8 +236,20 @@ main(int argc, char **argv)
           const auto   start    = Clock::now();
           dealii::Triangulation<2> tria;
           mesh::build(s.mesh, tria);
-          pd::Model              model(tria, s.material, s.peridynamics, s.fracture, s.loads, quiet);
-          coupling::HybridSolver solver(tria, model, s.loads, s.material, s.solver, s.coupling);
+          pd::Model                               model(tria, s.material, s.peridynamics, s.fracture, s.loads, quiet);
+          std::unique_ptr<coupling::HybridSolver> made;
+          try
+            {
+              made = std::make_unique<coupling::HybridSolver>(tria, model, s.loads, s.material, s.solver, s.coupling);
+            }
+          catch (const InputError &e)
+            {
+              // e.g. a ring thinner than the horizon of a coarse level
+              std::printf("hybrid %s, r <= %s, level %s: refused: %s\n", method.c_str(), radius.c_str(),
+                          level.c_str(), e.what());
+              continue;
+            }
+          coupling::HybridSolver &solver = *made;
           std::vector<double>    u(2 * model.particles.size(), 0.);
           const auto             result = solver.solve(model.body_force,
                                                        {model.constraints.dofs(), model.constraints.values(1.)},
