@@ -92,7 +92,7 @@ main(int argc, char **argv)
                            "/benchmarks/b1_plate_hole_elastic/b1_locally_refined.prm";
   std::vector<std::string> levels = {"2", "3", "4", "5", "6"}, horizons = {"3", "5"},
                            corrections = {"none", "energy", "tensor"}, methods = {"adr", "implicit"},
-                           hybrid_radii = {"0.0075", "0.010"};
+                           hybrid_radii = {"0.0075", "0.010"}, hybrid_levels = {"2", "3", "4", "5"};
   // symmetric partial volumes: ADR and the implicit solver then solve the same
   // discrete model (with the paper's, the implicit stiffness averages V_i k_ij and V_j k_ji)
   std::string reference_level = "6", output = "results", partial_volume = "symmetric";
@@ -104,6 +104,9 @@ main(int argc, char **argv)
   app.add_option("--horizons", horizons, "PD horizon factors m, 'a,b,...'")->delimiter(',');
   app.add_option("--methods", methods, "PD solvers, 'adr,implicit'")->delimiter(',');
   app.add_option("--hybrid-radii", hybrid_radii, "PD disc radii of the PD/FE hybrid (m = 3, tensor, Q1) [m], 'a,b,...'")
+    ->delimiter(',');
+  app.add_option("--hybrid-levels", hybrid_levels,
+                 "levels of the hybrid runs, 'a,b,...' (ADR on the hybrid at level 6 takes tens of minutes)")
     ->delimiter(',');
   app.add_option("--partial-volume", partial_volume, "paper or symmetric")->capture_default_str();
   app.add_option("--output", output, "folder of the results")->capture_default_str();
@@ -222,7 +225,7 @@ main(int argc, char **argv)
 
   // 4. the PD/FE splice hybrid (doc/theory.md §17): PD in a disc around the
   // hole, Q1 outside, m = 3, tensor; UMFPACK and ADR, from scratch
-  for (const auto &level : levels)
+  for (const auto &level : hybrid_levels)
     for (const auto &radius : hybrid_radii)
       for (const std::string method : {"implicit", "adr"})
         {

@@ -92,6 +92,7 @@ namespace
   {
     double error       = 0; ///< max |q - q_exact| / max |q_exact| over all unknowns
     double ghost_force = 0; ///< max |K q_exact| over the free rows / (|sigma| h t)
+    double fe_ghost_force = 0; ///< the same over the free FE rows only
     unsigned int n_ghosts = 0, n_layer = 0, n_fe = 0;
   };
 
@@ -117,7 +118,11 @@ namespace
     system.matrix().vmult(kq, dealii::Vector<double>(q_exact.begin(), q_exact.end()));
     for (unsigned int r = 0; r < n; ++r)
       if (!held[r])
-        patch.ghost_force = std::max(patch.ghost_force, std::abs(kq[r]) / (sigma * h * t));
+        {
+          patch.ghost_force = std::max(patch.ghost_force, std::abs(kq[r]) / (sigma * h * t));
+          if (r < system.n_fe_unknowns())
+            patch.fe_ghost_force = std::max(patch.fe_ghost_force, std::abs(kq[r]) / (sigma * h * t));
+        }
     const auto q = system.solve(zero, held, q_exact);
     for (unsigned int r = 0; r < n; ++r)
       patch.error = std::max(patch.error, std::abs(q[r] - q_exact[r]) / largest);
@@ -203,7 +208,11 @@ TEST(Splice, AffinePatchTestFullyDistortedConsistent)
   };
   const Patch tensor = run(3, "tensor"), tensor4 = run(4, "tensor"), consistent = run(4, "tensor+consistent");
   std::cout << "fully distorted, Q1: patch error tensor m = 3 " << tensor.error << ", tensor m = 4 " << tensor4.error
-            << ", tensor+consistent m = 4 " << consistent.error << " (ghost force " << consistent.ghost_force << ")\n";
+            << ", tensor+consistent m = 4 " << consistent.error << " (ghost force " << consistent.ghost_force
+            << "; at the FE rows " << tensor.fe_ghost_force << ", " << consistent.fe_ghost_force << ")\n";
+  // PT-5: with 'tensor' at m = 3 the error is the PD rows' own; the FE rows see no ghost force
+  EXPECT_LE(tensor.fe_ghost_force, 1e-12);
+  EXPECT_LE(consistent.fe_ghost_force, 1e-12);
   EXPECT_GE(tensor4.error, 1e-4);          // the PD rows' own error, so the test can fail
   EXPECT_LE(consistent.error, 1e-8);       // float bond stiffnesses: measured 1.4e-9, not 1e-10
   EXPECT_LE(consistent.error, 1e-2 * tensor4.error);
