@@ -410,22 +410,21 @@ namespace pdfe::coupling
         }
   }
 
-  std::vector<double>
-  SpliceSystem::fe_stress(const std::vector<double> &q, const Elasticity &elasticity) const
+  std::vector<dealii::SymmetricTensor<2, 2>>
+  SpliceSystem::fe_strain(const std::vector<double> &q) const
   {
     const auto                &fe = fe_collection[0];
     const dealii::MappingQ<2>  mapping(fe.degree);
     dealii::FEValues<2>        values(mapping, fe, dealii::QMidpoint<2>(), dealii::update_gradients);
     const dealii::FEValuesExtractors::Vector displacement(0);
-    const double E = elasticity.youngs_modulus, nu = elasticity.poissons_ratio;
     std::vector<dealii::types::global_dof_index> local(fe.n_dofs_per_cell());
-    std::vector<double>                          stress(3 * is_pd.size(), 0.);
+    std::vector<dealii::SymmetricTensor<2, 2>>   strain(is_pd.size());
     for (const auto &cell : dofs.active_cell_iterators())
       if (!is_pd[cell->active_cell_index()])
         {
           values.reinit(cell);
           cell->get_dof_indices(local);
-          dealii::SymmetricTensor<2, 2> eps;
+          auto &eps = strain[cell->active_cell_index()];
           for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
             {
               double value = 0;
@@ -433,13 +432,8 @@ namespace pdfe::coupling
                 value += beta * q[s];
               eps += value * values[displacement].symmetric_gradient(a, 0);
             }
-          const double c = E / (1 - nu * nu);
-          const auto k = 3 * cell->active_cell_index();
-          stress[k]     = c * (eps[0][0] + nu * eps[1][1]);
-          stress[k + 1] = c * (eps[1][1] + nu * eps[0][0]);
-          stress[k + 2] = c * (1 - nu) * eps[0][1];
         }
-    return stress;
+    return strain;
   }
 
   std::vector<double>

@@ -1,6 +1,7 @@
 // What a run writes: the output folder, fields and frames, damage maps, edge
 // profiles, the load history and the summary; every file whole or not at all.
 #include <pdfe/base/exceptions.h>
+#include <pdfe/fe/elasticity.h>
 #include <pdfe/fe/stress_postprocessor.h>
 #include <pdfe/io/files.h>
 #include <pdfe/io/tables.h>
@@ -209,8 +210,7 @@ namespace pdfe::simulator
             cell_data.emplace_back(kind.begin(), kind.end());
             pd_out.add_data_vector(cell_data.back(), "model", dealii::DataOut<2>::type_cell_data);
             // one stress per cell: the FE field's in FE cells, the PD node averages' in PD cells
-            std::vector<double> stress = hybrid->system().fe_stress(
-              hybrid->unknowns(), {scene.material.youngs_modulus, scene.material.poissons_ratio, scene.material.thickness});
+            std::vector<dealii::SymmetricTensor<2, 2>> strain = hybrid->system().fe_strain(hybrid->unknowns());
             if (pd_nodal_displacement.size() > 0)
               {
                 const auto &q1 = vector_averaging->dof_handler();
@@ -218,23 +218,21 @@ namespace pdfe::simulator
                                            dealii::update_gradients);
                 const dealii::FEValuesExtractors::Vector u(0);
                 std::vector<dealii::SymmetricTensor<2, 2>> eps(1);
-                const double E = scene.material.youngs_modulus, nu = scene.material.poissons_ratio, c = E / (1 - nu * nu);
                 for (const auto &cell : q1.active_cell_iterators())
                   if (const auto k = cell->active_cell_index(); kind[k] >= 2)
                     {
                       values.reinit(cell);
                       values[u].get_function_symmetric_gradients(pd_nodal_displacement, eps);
-                      stress[3 * k]     = c * (eps[0][0][0] + nu * eps[0][1][1]);
-                      stress[3 * k + 1] = c * (eps[0][1][1] + nu * eps[0][0][0]);
-                      stress[3 * k + 2] = c * (1 - nu) * eps[0][0][1];
+                      strain[k] = eps[0];
                     }
               }
-            for (unsigned int component = 0; component < 3; ++component)
+            const unsigned int component[3][2] = {{0, 0}, {1, 1}, {0, 1}};
+            for (unsigned int c = 0; c < 3; ++c)
               {
                 cell_data.emplace_back(tria.n_active_cells());
                 for (unsigned int k = 0; k < tria.n_active_cells(); ++k)
-                  cell_data.back()[k] = stress[3 * k + component];
-                pd_out.add_data_vector(cell_data.back(), std::array{"stress_xx", "stress_yy", "stress_xy"}[component],
+                  cell_data.back()[k] = fe::stress(scene.material, strain[k])[component[c][0]][component[c][1]];
+                pd_out.add_data_vector(cell_data.back(), std::array{"stress_xx", "stress_yy", "stress_xy"}[c],
                                        dealii::DataOut<2>::type_cell_data);
               }
           }

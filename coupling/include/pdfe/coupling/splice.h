@@ -5,6 +5,7 @@
 #include <pdfe/scene/loads.h>
 
 #include <deal.II/base/point.h>
+#include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/hp/fe_collection.h>
 #include <deal.II/lac/affine_constraints.h>
@@ -184,12 +185,9 @@ namespace pdfe::coupling
     void
     remove_bond(const pd::Particles &particles, const pd::Family &family, unsigned int i, std::size_t b, double w);
 
-    /**
-     * The plane-stress stress (xx, yy, xy) [Pa] of the FE field at the centre
-     * of every FE cell (3 per active cell; 0 for the PD cells).
-     */
-    std::vector<double>
-    fe_stress(const std::vector<double> &q, const Elasticity &elasticity) const;
+    /// The strain of the FE field at the centre of every FE cell (per active cell; 0 for the PD cells).
+    std::vector<dealii::SymmetricTensor<2, 2>>
+    fe_strain(const std::vector<double> &q) const;
 
     /// The displacement of every particle (2 per particle): q for a real one, N U for one in an FE cell.
     std::vector<double>
