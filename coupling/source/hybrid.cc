@@ -2,9 +2,11 @@
 // the PD cells of its region, and the quasi-static solver of the hybrid body.
 #include <pdfe/base/exceptions.h>
 #include <pdfe/base/parallel.h>
+#include <pdfe/base/point_cloud.h>
 #include <pdfe/base/rigid_pins.h>
 #include <pdfe/coupling/hybrid.h>
 #include <pdfe/base/stop_signal.h>
+#include <pdfe/solvers/adr.h>
 #include <pdfe/solvers/implicit.h>
 
 #include <deal.II/lac/solver_control.h>
@@ -13,15 +15,12 @@
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_vector.h>
 
-#include <nanoflann.hpp>
-
 #include <algorithm>
 #include <array>
 #include <map>
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <sstream>
 
 namespace pdfe::coupling
@@ -130,31 +129,6 @@ namespace pdfe::coupling
 
   namespace
   {
-    /// nanoflann's view of some of the points of @p position (2 per point).
-    struct Cloud
-    {
-      const std::vector<double>       &position;
-      const std::vector<unsigned int> &index;
-
-      std::size_t
-      kdtree_get_point_count() const
-      {
-        return index.size();
-      }
-      double
-      kdtree_get_pt(const std::size_t k, const std::size_t d) const
-      {
-        return position[2 * index[k] + d];
-      }
-      template <class BoundingBox>
-      bool
-      kdtree_get_bbox(BoundingBox &) const
-      {
-        return false;
-      }
-    };
-    using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 2, unsigned int>;
-
     constexpr unsigned int invalid = static_cast<unsigned int>(-1);
 
     std::string
@@ -201,13 +175,14 @@ namespace pdfe::coupling
           of_fe.push_back(i);
         }
 
-    // per real particle: the distance to the nearest FE cell's barycentre
-    std::vector<double> depth(n_particles, std::numeric_limits<double>::infinity());
+    // per real particle: the nearest FE cell's particle and the distance to it
+    std::vector<double>       depth(n_particles, std::numeric_limits<double>::infinity());
+    std::vector<unsigned int> nearest_fe(n_particles, invalid);
     near_fe.assign(n_particles, invalid);
     if (!of_fe.empty())
       {
-        const Cloud cloud{particles.position, of_fe};
-        Tree        tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+        const PointCloud cloud{particles.position, &of_fe};
+        KdTree           tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
         tree.buildIndex();
         for (unsigned int i = 0; i < n_particles; ++i)
           if (is_pd[particles.cell[i]])
@@ -215,10 +190,11 @@ namespace pdfe::coupling
               unsigned int nearest  = 0;
               double       distance = 0;
               tree.knnSearch(&particles.position[2 * i], 1, &nearest, &distance);
-              depth[i] = std::sqrt(distance);
+              depth[i]      = std::sqrt(distance);
+              nearest_fe[i] = of_fe[nearest];
               // the damage clearance (doc/theory.md §17.7): within 2 delta of an FE cell
               if (depth[i] <= 2 * model.family.horizon)
-                near_fe[i] = of_fe[nearest];
+                near_fe[i] = nearest_fe[i];
             }
       }
 
@@ -237,33 +213,27 @@ namespace pdfe::coupling
                 const auto c = cell->face(f)->center();
                 face_point.insert(face_point.end(), {c[0], c[1]});
               }
-        std::vector<unsigned int> all(face_point.size() / 2);
-        std::iota(all.begin(), all.end(), 0u);
-        const Cloud faces{face_point, all};
-        Tree        tree(2, faces, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+        const PointCloud faces{face_point};
+        KdTree           tree(2, faces, nanoflann::KDTreeSingleIndexAdaptorParams(16));
         tree.buildIndex();
-        const Cloud fe_cloud{particles.position, of_fe};
-        Tree        fe_tree(2, fe_cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-        fe_tree.buildIndex();
         for (unsigned int i = 0; i < n_particles; ++i)
           if (is_pd[particles.cell[i]] && depth[i] < model.family.horizon)
             {
-              const double *x       = &particles.position[2 * i];
-              unsigned int  b       = 0, g = 0;
-              double        d_b     = 0, d_g = 0;
+              const double *x   = &particles.position[2 * i];
+              unsigned int  b   = 0;
+              double        d_b = 0;
               tree.knnSearch(x, 1, &b, &d_b);
-              fe_tree.knnSearch(x, 1, &g, &d_g);
-              const double *y = &face_point[2 * b], *z = &particles.position[2 * of_fe[g]];
-              const double  across = std::sqrt(d_b) + std::sqrt(d_g);
+              const double *y = &face_point[2 * b], *z = &particles.position[2 * nearest_fe[i]];
+              const double  across = std::sqrt(d_b) + depth[i];
               // on the far side: the boundary and the FE cell more than 120 degrees apart as seen from x
               const double dot = (y[0] - x[0]) * (z[0] - x[0]) + (y[1] - x[1]) * (z[1] - x[1]);
-              if (across < model.family.horizon && dot < -0.5 * std::sqrt(d_b * d_g))
+              if (across < model.family.horizon && dot < -0.5 * std::sqrt(d_b) * depth[i])
                 {
                   std::ostringstream message;
                   message << parameters.region_origin << ": the PD region is thinner than the horizon at "
                           << point_text(particles, i) << ": about " << across
                           << " m from the boundary at (" << y[0] << ", " << y[1] << ") to the FE cell at "
-                          << point_text(particles, of_fe[g]) << ", less than delta = " << model.family.horizon
+                          << point_text(particles, nearest_fe[i]) << ", less than delta = " << model.family.horizon
                           << " m; move the region's edge at least delta away from that boundary, or across it";
                   throw InputError(message.str());
                 }
@@ -324,13 +294,11 @@ namespace pdfe::coupling
   void
   HybridSolver::bonds_broken(const std::vector<std::size_t> &entries)
   {
-    const auto &offsets = model.family.offsets;
     for (const std::size_t b : entries)
       {
         if (w[b] == 0)
           continue;
-        const auto i = static_cast<unsigned int>(std::upper_bound(offsets.begin(), offsets.end(), b) - offsets.begin() - 1);
-        splice->remove_bond(model.particles, model.family, i, b, w[b]);
+        splice->remove_bond(model.particles, model.family, model.family.owner(b), b, w[b]);
         w[b] = 0;
       }
   }
@@ -356,17 +324,12 @@ namespace pdfe::coupling
   {
     const SpliceSystem &s = *splice;
     const unsigned int  n = s.n_unknowns();
-    Held                h{std::vector<double>(n, 0.), std::vector<std::uint8_t>(n, 0), std::vector<double>(n, 0.), {}};
-    for (unsigned int r = 0; r < s.n_fe_unknowns(); ++r)
-      h.f[r] = factor * fe_traction[r];
-    for (unsigned int i = 0; i < model.particles.size(); ++i)
-      for (unsigned int k = 0; k < 2; ++k)
-        if (const unsigned int r = s.particle_unknown(i, k); r < n)
-          h.f[r] = factor * body_force[2 * i + k] * model.particles.volume[i];
-    s.hold_prescribed(loads.displacements, factor, h.held, h.values);
-    for (std::size_t k = 0; k < fixed.dofs.size(); ++k)
-      if (const unsigned int r = s.particle_unknown(fixed.dofs[k] / 2, fixed.dofs[k] % 2); r < n)
-        h.held[r] = 1, h.values[r] = fixed.values[k];
+    Held                h{std::vector<double>(n, 0.), std::vector<std::uint8_t>(n, 0), std::vector<double>(n, 0.), {}, 0};
+    std::vector<double> unused(n);
+    s.hold_prescribed(loads.displacements, factor, h.held, unused);
+    for (const unsigned int d : fixed.dofs)
+      if (const unsigned int r = s.particle_unknown(d / 2, d % 2); r < n)
+        h.held[r] = 1;
 
     // pins against the rigid motions the held unknowns leave free (all
     // three for a free body, one for a roller), among the FE unknowns when
@@ -398,10 +361,41 @@ namespace pdfe::coupling
       {
         const unsigned int r = unknowns[pin.point][pin.component];
         h.pins.push_back(r);
-        h.held[r]   = 1;
-        h.values[r] = 0;
+        h.held[r] = 1;
       }
+    load_at(factor, body_force, fixed, h);
     return h;
+  }
+
+  void
+  HybridSolver::load_at(const double               factor,
+                        const std::vector<double> &body_force,
+                        const solvers::FixedDofs  &fixed,
+                        Held                      &h) const
+  {
+    const SpliceSystem &s = *splice;
+    const unsigned int  n = s.n_unknowns();
+    for (unsigned int r = 0; r < s.n_fe_unknowns(); ++r)
+      h.f[r] = factor * fe_traction[r];
+    for (unsigned int i = 0; i < model.particles.size(); ++i)
+      for (unsigned int k = 0; k < 2; ++k)
+        if (const unsigned int r = s.particle_unknown(i, k); r < n)
+          h.f[r] = factor * body_force[2 * i + k] * model.particles.volume[i];
+    // the prescribed values (hold_prescribed marks and sets only rows it has not marked yet)
+    std::vector<std::uint8_t> prescribed(n, 0);
+    std::vector<double>       values(n, 0.);
+    s.hold_prescribed(loads.displacements, factor, prescribed, values);
+    for (unsigned int r = 0; r < n; ++r)
+      if (prescribed[r])
+        h.values[r] = values[r];
+    for (std::size_t k = 0; k < fixed.dofs.size(); ++k)
+      if (const unsigned int r = s.particle_unknown(fixed.dofs[k] / 2, fixed.dofs[k] % 2); r < n)
+        h.values[r] = fixed.values[k];
+    double load = 0;
+    for (unsigned int r = 0; r < n; ++r)
+      if (!h.held[r])
+        load += h.f[r] * h.f[r];
+    h.free_load = std::sqrt(load);
   }
 
   solvers::Result
@@ -492,9 +486,8 @@ namespace pdfe::coupling
   {
     const auto         start = std::chrono::steady_clock::now();
     const unsigned int n     = splice->n_unknowns();
-    const solvers::FixedDofs fixed{model.constraints.dofs(), body.held_values(final_factor)};
     double                   factor = factor_of(0);
-    Held                     h      = held_at(factor, body.load, {fixed.dofs, body.held_values(factor)});
+    Held                     h      = held_at(factor, body.load, {model.constraints.dofs(), body.held_values(factor)});
     std::vector<double>      v(n, 0.), f_old(n, 0.);
     dealii::Vector<double>   q_vector(n), kq(n);
     const double             body_size = model.particles.diameter();
@@ -505,7 +498,7 @@ namespace pdfe::coupling
         if (const double next = std::min(factor_of(it), final_factor); next != factor)
           {
             factor = next;
-            h      = held_at(factor, body.load, {fixed.dofs, body.held_values(factor)});
+            load_at(factor, body.load, {model.constraints.dofs(), body.held_values(factor)}, h);
           }
         for (unsigned int r = 0; r < n; ++r)
           if (h.held[r])
@@ -526,11 +519,7 @@ namespace pdfe::coupling
           acc[3] += q[r] * q[r];
         });
         const double residual_norm = std::sqrt(sums[0]);
-        double       load          = 0;
-        for (unsigned int r = 0; r < n; ++r)
-          if (!h.held[r])
-            load += h.f[r] * h.f[r];
-        largest_reference = std::max({largest_reference, std::sqrt(load), std::sqrt(sums[1])});
+        largest_reference          = std::max({largest_reference, h.free_load, std::sqrt(sums[1])});
         result.reference  = largest_reference;
         result.residual   = result.reference > 0 ? residual_norm / result.reference : residual_norm;
         result.iterations = it;
@@ -558,10 +547,7 @@ namespace pdfe::coupling
         if (it >= solver.max_iterations)
           break;
         // damping (18), velocity Verlet (21)-(23) with Delta t = 1
-        double c = 0;
-        if (it > 0 && sums[2] > 0 && sums[3] > 0)
-          c = std::min(2 * std::sqrt(sums[2] / sums[3]), 1.999);
-        const double keep = (2 - c) / (2 + c), push = 2 / (2 + c);
+        const auto [keep, push] = solvers::adr_damping(it == 0, sums[2], sums[3]);
         for (unsigned int r = 0; r < n; ++r)
           {
             const double force = h.held[r] ? 0. : h.f[r] - kq[r];
@@ -578,7 +564,7 @@ namespace pdfe::coupling
                 break;
               }
             if (next == Next::reload)
-              h = held_at(factor, body.load, {fixed.dofs, body.held_values(factor)});
+              load_at(factor, body.load, {model.constraints.dofs(), body.held_values(factor)}, h);
           }
       }
     reference_floor = std::max(reference_floor, result.reference);
@@ -608,9 +594,7 @@ namespace pdfe::coupling
     bonds_broken(body.last_broken);
     for (const std::size_t b : body.last_broken)
       {
-        const auto        &offsets = model.family.offsets;
-        const auto         i = static_cast<unsigned int>(std::upper_bound(offsets.begin(), offsets.end(), b) - offsets.begin() - 1);
-        for (const unsigned int p : {i, model.family.neighbours[b]})
+        for (const unsigned int p : {model.family.owner(b), model.family.neighbours[b]})
           if (near_fe[p] != invalid)
             {
               std::ostringstream message;

@@ -1,45 +1,13 @@
 #include <pdfe/base/parallel.h>
+#include <pdfe/base/point_cloud.h>
 #include <pdfe/pd/family.h>
 
-#include <nanoflann.hpp>
 
 #include <algorithm>
 #include <cmath>
 
 namespace pdfe::pd
 {
-  namespace
-  {
-    /// nanoflann's view of the particle positions.
-    struct PointCloud
-    {
-      const std::vector<double> &position;
-
-      std::size_t
-      kdtree_get_point_count() const
-      {
-        return position.size() / 2;
-      }
-      double
-      kdtree_get_pt(const std::size_t i, const std::size_t d) const
-      {
-        return position[2 * i + d];
-      }
-      template <class BoundingBox>
-      bool
-      kdtree_get_bbox(BoundingBox &) const
-      {
-        return false;
-      }
-    };
-
-    using KdTree = nanoflann::KDTreeSingleIndexAdaptor<
-      nanoflann::L2_Simple_Adaptor<double, PointCloud>,
-      PointCloud,
-      2,
-      unsigned int>;
-  } // namespace
-
   Family
   build_family(const Particles &particles, const double horizon)
   {

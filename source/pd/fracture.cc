@@ -138,13 +138,9 @@ namespace pdfe::pd
 
     Breakage breakage;
     broken_entries.clear();
-    const auto owner = [&](const std::size_t b) {
-      return static_cast<unsigned int>(std::upper_bound(family.offsets.begin(), family.offsets.end(), b) -
-                                       family.offsets.begin() - 1);
-    };
     for (const auto &[s, b] : candidates)
       {
-        const unsigned int i = owner(b), j = family.neighbours[b];
+        const unsigned int i = family.owner(b), j = family.neighbours[b];
         const std::size_t  r = reverse[b];
         const double       e = s * bonds.length[b], e0 = critical_stretch * bonds.length[b];
         breakage.energy += pair_energy(particles, bonds, i, j, b, r, e);

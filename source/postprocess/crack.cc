@@ -133,8 +133,7 @@ namespace pdfe::postprocess
         };
         for (const std::size_t b : body.crack_bonds)
           {
-            const unsigned int i = std::upper_bound(m.family.offsets.begin(), m.family.offsets.end(), b) -
-                                   m.family.offsets.begin() - 1;
+            const unsigned int i = m.family.owner(b);
             const unsigned int j = m.family.neighbours[b];
             if (m.bonds.length[b] <= 1.5 * std::min(shortest(i), shortest(j)))
               path.emplace_back((x[2 * i] + x[2 * j]) / 2, (x[2 * i + 1] + x[2 * j + 1]) / 2);

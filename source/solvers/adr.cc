@@ -257,11 +257,8 @@ namespace pdfe::solvers
           }
         if (it >= parameters.max_iterations)
           break;
-        // damping (18): c = 2 sqrt(U^T K U / U^T U), 0 when not positive, below critical
-        double c = 0;
-        if (it > 0 && s[2] > 0 && s[3] > 0)
-          c = std::min(2 * std::sqrt(s[2] / s[3]), 1.999);
-        const double keep = (2 - c) / (2 + c), push = 2 / (2 + c);
+        const Damping damping = adr_damping(it == 0, s[2], s[3]);
+        const double  keep = damping.keep, push = damping.push;
 
         // (23) at the start, (21) after, then (22); with the rigid moments of u and v
         const auto m = parallel::sum<6>(n, [&](const std::size_t i, std::array<double, 6> &acc) {

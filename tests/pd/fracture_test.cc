@@ -81,8 +81,7 @@ namespace
   bool
   carries_force(const Body &body, const std::size_t b)
   {
-    const unsigned int i = std::upper_bound(body.family.offsets.begin(), body.family.offsets.end(), b) -
-                           body.family.offsets.begin() - 1;
+    const unsigned int i = body.family.owner(b);
     const unsigned int j = body.family.neighbours[b];
     for (std::size_t r = body.family.offsets[j]; r < body.family.offsets[j + 1]; ++r)
       if (body.family.neighbours[r] == i)
@@ -593,9 +592,7 @@ TEST(Fracture, LargestStretchRatioIsTheWorstIntactBreakableBond)
         ADD_FAILURE() << what << ": no entry returned (" << b << "), ratio " << ratio;
         return expected;
       }
-    const unsigned int i =
-      static_cast<unsigned int>(std::upper_bound(family.offsets.begin(), family.offsets.end(), b) -
-                                family.offsets.begin() - 1);
+    const unsigned int i = family.owner(b);
     const unsigned int j = family.neighbours[b];
     EXPECT_EQ(bonds.intact[b], 1) << what;
     EXPECT_FALSE(!mask.empty() && (mask[i] || mask[j])) << what;

@@ -2,6 +2,7 @@
 
 #include <pdfe/pd/particles.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <vector>
 
@@ -31,6 +32,12 @@ namespace pdfe::pd
     n_entries() const
     {
       return neighbours.size();
+    }
+    /// The particle i of family entry @p b (the directed bond (i, j)).
+    unsigned int
+    owner(const std::size_t b) const
+    {
+      return static_cast<unsigned int>(std::upper_bound(offsets.begin(), offsets.end(), b) - offsets.begin() - 1);
     }
   };
 

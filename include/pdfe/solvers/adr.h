@@ -6,6 +6,8 @@
 #include <pdfe/pd/particles.h>
 #include <pdfe/solvers/solver.h>
 
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <iosfwd>
 #include <string>
@@ -13,6 +15,26 @@
 
 namespace pdfe::solvers
 {
+  /// The velocity-Verlet factors of a damping c: v <- keep v + push F / lambda.
+  struct Damping
+  {
+    double keep = 1, push = 1;
+  };
+
+  /**
+   * ADR's damping (18), c = 2 sqrt(u^T K u / u^T u) with the local stiffness
+   * estimate (20) in u^T K u: 0 in the first iteration and where either sum
+   * is not positive, kept below critical (1.999).
+   */
+  inline Damping
+  adr_damping(const bool first, const double uku, const double uu)
+  {
+    double c = 0;
+    if (!first && uku > 0 && uu > 0)
+      c = std::min(2 * std::sqrt(uku / uu), 1.999);
+    return {(2 - c) / (2 + c), 2 / (2 + c)};
+  }
+
   /**
    * Adaptive dynamic relaxation (Kilic & Madenci 2010; doc/theory.md §5) with Δt = 1:
    * per-particle fictitious density, local-stiffness damping (18)-(20) from

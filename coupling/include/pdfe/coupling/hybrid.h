@@ -102,11 +102,19 @@ namespace pdfe::coupling
       std::vector<std::uint8_t> held;   ///< prescribed, fixed or pinned
       std::vector<double>       values; ///< of the held ones
       std::vector<unsigned int> pins;   ///< the rows pinned against rigid motions
+      double                    free_load = 0; ///< ||f|| over the rows that are not held [N]
     };
 
     /// The loads and holds at load factor @p factor (the body force is @p body_force x @p factor).
     Held
     held_at(double factor, const std::vector<double> &body_force, const solvers::FixedDofs &fixed) const;
+
+    /**
+     * The loads and held values of @p h at another load factor, the held
+     * rows and pins kept (@p fixed: the particle DoFs held_at() had).
+     */
+    void
+    load_at(double factor, const std::vector<double> &body_force, const solvers::FixedDofs &fixed, Held &h) const;
 
     /// The momentum imbalance and the relative residual of the free rows under @p h.
     solvers::Result

@@ -1,0 +1,37 @@
+#pragma once
+
+#include <nanoflann.hpp>
+
+#include <cstddef>
+#include <vector>
+
+namespace pdfe
+{
+  /// nanoflann's view of points given as (x0, y0, x1, y1, ...): all of them, or those of @p subset.
+  struct PointCloud
+  {
+    const std::vector<double>       &position;
+    const std::vector<unsigned int> *subset = nullptr; ///< the points in the cloud, in order; null: all
+
+    std::size_t
+    kdtree_get_point_count() const
+    {
+      return subset != nullptr ? subset->size() : position.size() / 2;
+    }
+    double
+    kdtree_get_pt(const std::size_t k, const std::size_t d) const
+    {
+      return position[2 * (subset != nullptr ? (*subset)[k] : k) + d];
+    }
+    template <class BoundingBox>
+    bool
+    kdtree_get_bbox(BoundingBox &) const
+    {
+      return false;
+    }
+  };
+
+  /// A 2D k-d tree over a PointCloud; its indices count the cloud's points.
+  using KdTree =
+    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointCloud>, PointCloud, 2, unsigned int>;
+} // namespace pdfe
