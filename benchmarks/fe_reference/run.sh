@@ -42,7 +42,7 @@ for level in 3 4 5 6; do
         { echo "level $level $p failed: $(tail -n 1 "$run.log")" | tee -a "$log"; continue; }
       s=$run/summary.json
       rss=$(awk -F: '/Maximum resident set size/ {printf "%.0f", $2 / 1024}' "$run.time")
-      row="$level,$p,$repeat,$(value $s fe_cells),$(value $s fe_dofs),$(value $s fe_iterations),$(value $s fe_setup_seconds),$(value $s fe_assembly_seconds),$(value $s fe_solve_seconds),$(value $s fe_amg_setup_seconds),$(value $s fe_seconds),$rss,$(value $s stress_concentration_fe)"
+      row="$level,$p,$repeat,$(value $s fe_reference_cells),$(value $s fe_dofs),$(value $s fe_iterations),$(value $s fe_setup_seconds),$(value $s fe_assembly_seconds),$(value $s fe_solve_seconds),$(value $s fe_amg_setup_seconds),$(value $s fe_seconds),$rss,$(value $s stress_concentration_fe)"
       echo "$row" >> "$csv"
       echo "$row" | tee -a "$log"
     done

@@ -247,6 +247,7 @@ namespace pdfe::simulator
         summary.set("coupling", "splice");
         summary.set("pd_cells", splice->n_pd_cells());
         summary.set("fe_cells", static_cast<unsigned int>(tria.n_active_cells() - splice->n_pd_cells()));
+        summary.set("coupling_fe_degree", scene.coupling.fe_degree);
         summary.set("ghost_particles", system.n_ghosts());
         summary.set("hybrid_unknowns", system.n_unknowns());
         solver = std::move(splice);
@@ -292,9 +293,9 @@ namespace pdfe::simulator
           << s.setup_seconds + s.assemble_seconds + s.solve_seconds << " s (set-up " << s.setup_seconds
           << " s, assembly " << s.assemble_seconds << " s, solve " << s.solve_seconds << " s, of it AMG set-up "
           << s.amg_setup_seconds << " s)\n";
-    summary.set("fe_cells", fe_solver->triangulation().n_active_cells());
+    summary.set("fe_reference_cells", fe_solver->triangulation().n_active_cells());
     summary.set("fe_dofs", s.n_dofs);
-    summary.set("fe_degree", scene.fe_reference.degree);
+    summary.set("fe_reference_degree", scene.fe_reference.degree);
     summary.set("fe_preconditioner", enum_name(scene.fe_reference.preconditioner));
     summary.set("fe_iterations", s.cg_iterations);
     summary.set("fe_setup_seconds", s.setup_seconds);

@@ -191,6 +191,59 @@ TEST(Splice, AffinePatchTestHangingNodesInFeRegion)
     expect_exact(patch_test(plate, degree, affine, E * 1e-3), "hanging nodes, Q" + std::to_string(degree));
 }
 
+// PT-3b: a level change inside the PD disc, on the interface and just
+// outside it. Near a level change the PD rows are not exact for an affine
+// field at m = 3 (their families are irregular): that is PD's own error, the
+// same with PD everywhere. The coupling must add nothing to it: at every real
+// particle the residual K q_exact equals the all-PD one on the same mesh, and
+// the FE rows see no force.
+TEST(Splice, AffinePatchTestLevelChangeOnInterface)
+{
+  const double h = 2 * half_width / 32;
+  for (const double offset : {-3 * h, 0., 0.5 * h, 2 * h})
+    {
+      Plate plate(32);
+      for (const auto &cell : plate.tria.active_cell_iterators())
+        if (cell->center().norm() <= disc_radius + offset)
+          cell->set_refine_flag();
+      plate.tria.execute_coarsening_and_refinement();
+      plate.build();
+      // K q_exact of PD everywhere, at the particles
+      const std::vector<std::uint8_t> all(plate.tria.n_active_cells(), 1);
+      const coupling::SpliceSystem    all_pd(plate.tria, plate.particles, plate.family, plate.w, all, 1, {E, 1. / 3, t});
+      const auto residual = [](const coupling::SpliceSystem &system) {
+        dealii::Vector<double> q(system.n_unknowns()), kq(system.n_unknowns());
+        for (unsigned int r = 0; r < q.size(); ++r)
+          q[r] = affine(system.unknown_point(r))[system.unknown_component(r)];
+        system.matrix().vmult(kq, q);
+        return kq;
+      };
+      const auto   pd_residual = residual(all_pd);
+      const double scale       = E * 1e-3 * h * t;
+      for (const unsigned int degree : {1u, 2u})
+        {
+          const coupling::SpliceSystem system(plate.tria, plate.particles, plate.family, plate.w, plate.is_pd, degree,
+                                              {E, 1. / 3, t});
+          const auto   hybrid_residual = residual(system);
+          double       difference = 0, pd_own = 0;
+          for (unsigned int i = 0; i < plate.particles.size(); ++i)
+            for (unsigned int k = 0; k < 2; ++k)
+              if (const unsigned int r = system.particle_unknown(i, k); r < system.n_unknowns())
+                {
+                  difference = std::max(difference, std::abs(hybrid_residual[r] - pd_residual[all_pd.particle_unknown(i, k)]));
+                  pd_own     = std::max(pd_own, std::abs(hybrid_residual[r]));
+                }
+          const Patch patch = patch_test(plate, degree, affine, E * 1e-3);
+          const std::string what = "level change at " + std::to_string(offset / h) + " h, Q" + std::to_string(degree);
+          EXPECT_GT(system.n_ghosts(), 0u) << what;
+          EXPECT_LE(patch.fe_ghost_force, 1e-12) << what;
+          EXPECT_LE(difference / scale, 1e-12) << what;
+          std::cout << what << ": patch error " << patch.error << ", PD rows' own residual " << pd_own / scale
+                    << ", coupling's share " << difference / scale << ", FE rows " << patch.fe_ghost_force << "\n";
+        }
+    }
+}
+
 // PT-4 and PT-5: the whole mesh distorted (0.3), PD disc included. With
 // 'tensor' the PD rows of irregular families are not exact for affine fields
 // (their third moments), so the patch error is the PD's own; with
