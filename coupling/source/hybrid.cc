@@ -629,6 +629,23 @@ namespace pdfe::coupling
     return result;
   }
 
+  solvers::Result
+  HybridSolver::linear_response(const pd::LoadedBody &body, const solvers::Parameters &)
+  {
+    const auto result = linear_solve(held_at(1, body.load, {model.constraints.dofs(), body.held_values(1)}));
+    unit_q            = q;
+    unit_free_body    = body.free_body;
+    return result;
+  }
+
+  void
+  HybridSolver::elastic_state(const double factor, std::vector<double> &u)
+  {
+    for (std::size_t r = 0; r < q.size(); ++r)
+      q[r] = factor * unit_q[r];
+    to_particles(unit_free_body, u);
+  }
+
   solvers::StageResult
   HybridSolver::run_stage(const solvers::LoadStage &stage,
                           pd::LoadedBody           &body,

@@ -38,6 +38,12 @@ namespace pdfe::pd
     return v;
   }
 
+  bool
+  LoadedBody::proportional() const
+  {
+    return held_linear && std::all_of(held_at_0.begin(), held_at_0.end(), [](const double v) { return v == 0; });
+  }
+
   std::size_t
   LoadedBody::break_bonds(const std::vector<double> &u, const std::size_t max_count, const double energy_scale)
   {

@@ -5,6 +5,7 @@
 #include <pdfe/coupling/hybrid.h>
 #include <pdfe/io/files.h>
 #include <pdfe/mesh/mesh.h>
+#include <pdfe/pd/fracture.h>
 #include <pdfe/simulator/simulator.h>
 
 #include <deal.II/base/multithread_info.h>
@@ -15,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <limits>
 #include <ostream>
 #include <sstream>
 
@@ -321,7 +323,47 @@ namespace pdfe::simulator
     frame_series = scene.fracture.enabled || stages.size() > 1;
     take_snapshot();
     const unsigned int first = next_stage;  // after a restart, the first stage of this run
-    for (unsigned int k = first; k < stages.size(); ++k)
+    const auto print_step = [&](const unsigned int k, const double factor, const std::string &how) {
+      const auto &row = history.rows.back();
+      pcout << "  step " << k + 1 << " of " << stages.size() << ": load factor " << std::setprecision(4) << factor
+            << ", " << how;
+      for (std::size_t c = 4; c < row.size(); ++c)
+        if (const auto &name = history.columns[c];
+            name == "broken_bonds" || name == "max_damage" || name == "pieces" || name == "stress")
+          pcout << ", " << name << " " << row[c];
+      pcout << std::setprecision(6) << std::endl;
+    };
+    // the end of load step k at load factor `factor`; false: the run ends here
+    const auto end_of_step = [&](const unsigned int k, const double factor, const std::string &how) {
+      print_step(k, factor, how);
+      next_stage = k + 1;
+      write_frame(false);
+      if (scene.output.checkpoint_interval > 0)
+        {
+          take_snapshot();
+          if (next_stage % scene.output.checkpoint_interval == 0 || next_stage == stages.size())
+            write_checkpoint();
+        }
+      if (next_stage == stop_after && next_stage < stages.size())
+        {
+          status      = Status::stopped;
+          exit_reason = "stopped after step " + std::to_string(stop_after) + " of " + std::to_string(stages.size()) +
+                        " (--stop-after)";
+          return false;
+        }
+      return true;
+    };
+    unsigned int k = first;
+    for (const unsigned int last = elastic_steps(stages); k < last; ++k)
+      {
+        solver->elastic_state(stages[k].factor, displacement);
+        record_state(stages[k].factor, totals.iterations, true);
+        if (!end_of_step(k, stages[k].factor, "elastic (the linear response scaled)"))
+          return;
+      }
+    if (k > first && k < stages.size())
+      solver->elastic_state(stages[k].factor, displacement); // the start of the first relaxed step
+    for (; k < stages.size(); ++k)
       {
         progress.begin(stages[k], first);
         phase = "load step " + std::to_string(k + 1) + " of " + std::to_string(stages.size());
@@ -333,40 +375,86 @@ namespace pdfe::simulator
         totals.bond_evaluations += r.bond_evaluations;
         totals.last = r.last;
         record_state(r.factor, totals.iterations, r.equilibrium);
-        const auto &row = history.rows.back();
-        pcout << "  step " << k + 1 << " of " << stages.size() << ": load factor " << std::setprecision(4)
-              << r.factor << ", " << r.iterations << (solver->name() == "adr" ? " ADR iterations" : " linear solves");
-        for (std::size_t c = 4; c < row.size(); ++c)
-          if (const auto &name = history.columns[c];
-              name == "broken_bonds" || name == "max_damage" || name == "pieces" || name == "stress")
-            pcout << ", " << name << " " << row[c];
-        pcout << std::setprecision(6) << std::endl;
+        const std::string how = std::to_string(r.iterations) + (solver->name() == "adr" ? " ADR iterations" : " linear solves");
         if (r.stopped)
-          throw StopRequested();
+          {
+            print_step(k, r.factor, how);
+            throw StopRequested();
+          }
         if (body->specimen_failed)
           {
+            print_step(k, r.factor, how);
             status      = Status::specimen_failed;
             exit_reason = body->specimen_failure;
             return;
           }
         if (!r.failure.empty())
-          throw NumericalFailure(r.failure);
-        next_stage = k + 1;
-        write_frame(false);
-        if (scene.output.checkpoint_interval > 0)
           {
-            take_snapshot();
-            if (next_stage % scene.output.checkpoint_interval == 0 || next_stage == stages.size())
-              write_checkpoint();
+            print_step(k, r.factor, how);
+            throw NumericalFailure(r.failure);
           }
-        if (next_stage == stop_after && next_stage < stages.size())
-          {
-            status      = Status::stopped;
-            exit_reason = "stopped after step " + std::to_string(stop_after) + " of " +
-                          std::to_string(stages.size()) + " (--stop-after)";
-            return;
-          }
+        if (!end_of_step(k, r.factor, how))
+          return;
       }
+  }
+
+  unsigned int
+  Simulator::elastic_steps(const std::vector<solvers::LoadStage> &stages)
+  {
+    // the elastic shortcut (doc/theory.md §12): while no bond has reached s0
+    // the small-strain state is linear in the load factor
+    const unsigned int first = next_stage;
+    if (!scene.loading.elastic_shortcut || !body->breaking || body->broken_bonds > 0 || first >= stages.size())
+      return first;
+    if (std::any_of(stages.begin(), stages.end(), [](const auto &s) { return s.ramp(); }) || !body->proportional())
+      {
+        pcout << "  elastic shortcut: not used ("
+              << (body->proportional() ? "a ramp raises the load every iteration" :
+                                         "the prescribed displacements are not proportional to the load factor")
+              << ")\n";
+        return first;
+      }
+    dealii::TimerOutput::Scope t(timer, "elastic shortcut");
+    solvers::Parameters linear = scene.solver;
+    linear.method              = "implicit";
+    linear.tolerance           = 1e-10;
+    if (linear.linear_solver == solvers::LinearSolver::gmres_amg)
+      linear.linear_solver = solvers::LinearSolver::cg_amg;
+    const auto result = solver->linear_response(*body, linear);
+    totals.linear_iterations += result.linear_iterations;
+    const bool adr = solver->name() == "adr";
+    if (adr)
+      totals.iterations += result.iterations;
+    if (!result.converged)
+      {
+        pcout << "  elastic shortcut: not used (the response at load factor 1 did not converge, residual "
+              << result.residual << ")\n";
+        return first;
+      }
+    std::vector<double> unit;
+    solver->elastic_state(1, unit);
+    const auto  &m     = *model;
+    const double ratio = pd::largest_stretch_ratio(m.particles, m.family, m.bonds, unit, m.critical_stretch,
+                                                   m.unbreakable, pd::Kinematics::linearized)
+                           .first;
+    // the steps below the first bond's s0 by a margin, for what the
+    // linearisation leaves out (about 1e-3 of the stretch here)
+    constexpr double margin = 0.01;
+    const double     onset  = ratio > 0 ? 1 / ratio : std::numeric_limits<double>::infinity();
+    unsigned int     last   = first;
+    while (last < stages.size() && stages[last].factor <= (1 - margin) * onset)
+      ++last;
+    pcout << "  elastic shortcut: the response at load factor 1 in " << result.seconds << " s ("
+          << result.linear_iterations << " linear iterations"
+          << (adr ? ", then " + std::to_string(result.iterations) + " ADR iterations" : std::string()) << ")"
+          << "; the first bond reaches s0 at load factor " << onset << "; ";
+    if (last > first)
+      pcout << "steps " << first + 1 << "-" << last << " are its scaled states\n";
+    else
+      pcout << "no step lies below it\n";
+    summary.set("elastic_onset_load_factor", onset);
+    summary.set("elastic_shortcut_steps", last - first);
+    return last;
   }
 
   void

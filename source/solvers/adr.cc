@@ -86,6 +86,17 @@ namespace pdfe::solvers
     return iterate(body_force, fixed, remove_rigid_modes, u, &control);
   }
 
+  Result
+  AdrSolver::linear_response(const pd::LoadedBody &body, const Parameters &linear)
+  {
+    const Result start  = QuasiStaticSolver::linear_response(body, linear);
+    Result       result = solve(body.load, {body.model.constraints.dofs(), body.held_values(1)}, body.free_body,
+                                unit_response, nullptr);
+    result.linear_iterations = start.linear_iterations;
+    result.seconds += start.seconds;
+    return result;
+  }
+
   void
   AdrSolver::bonds_broken(const std::vector<std::size_t> &entries)
   {

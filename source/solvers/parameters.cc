@@ -68,6 +68,11 @@ namespace pdfe::solvers
                       "breaks a wide band at once).");
     prm.declare_entry("Maximum re-solves", "10000", Patterns::Integer(1),
                       "Re-equilibrations after breaking, per load step, before giving up.");
+    prm.declare_entry("Elastic shortcut", "false", Patterns::Bool(),
+                      "Load steps with fracture: while no bond has reached s0 the small-strain "
+                      "state is linear in the load, so one linear solve at load factor 1 gives "
+                      "every step below the first bond's critical stretch by scaling "
+                      "(doc/theory.md §12); the solver starts at the first step above it.");
     prm.leave_subsection();
   }
 
@@ -81,6 +86,7 @@ namespace pdfe::solvers
     ramp_rate       = entries.get_double_above("Ramp rate", 0);
     bonds_per_solve = entries.get_integer("Bonds per solve", 0);
     max_resolves    = entries.get_integer("Maximum re-solves", 1);
+    elastic_shortcut = entries.get_bool("Elastic shortcut");
     for (const auto &stage : LoadProtocolRegistry::create(protocol, *this)->stages())
       if (stage.ramp() && method != "adr")
         entries.fail("Protocol", "a ramp raises the load every ADR iteration: it needs Solver/Method = adr");

@@ -49,6 +49,10 @@ namespace pdfe::pd
     std::vector<double>
     held_values(double factor) const;
 
+    /// The held values are the load factor times their values at 1 (so is the load).
+    bool
+    proportional() const;
+
     /**
      * Breaks the bonds above the critical stretch under @p u (all, or the
      * @p max_count most stretched); returns how many force-carrying pairs.

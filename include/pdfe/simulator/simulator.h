@@ -84,6 +84,9 @@ namespace pdfe::simulator
     solve_fe_reference();
     void
     run_load_protocol();
+    /// The elastic shortcut (doc/theory.md §12): the first stage the solver must run.
+    unsigned int
+    elastic_steps(const std::vector<solvers::LoadStage> &stages);
     /// One row of the load history.
     void
     record_state(double factor, unsigned int iterations, bool equilibrium);

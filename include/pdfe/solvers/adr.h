@@ -135,6 +135,14 @@ namespace pdfe::solvers
     run_stage(const LoadStage &stage, pd::LoadedBody &body, std::vector<double> &u,
               StageObserver &observer) override;
 
+    /**
+     * ADR's own model at load factor 1 (doc/theory.md §12): ADR relaxes from
+     * the implicit solver's solution, which is a different model with
+     * `paper` partial volumes (§6).
+     */
+    Result
+    linear_response(const pd::LoadedBody &body, const Parameters &linear) override;
+
     /// The convergence reference: the largest reaction met so far.
     std::vector<double>
     saved_state() const override

@@ -46,6 +46,7 @@ namespace pdfe::solvers
     double       ramp_rate       = 1e-4;  ///< load factor per ADR iteration
     unsigned int bonds_per_solve = 10;    ///< implicit: 0 = every bond above s0
     unsigned int max_resolves    = 10000; ///< re-equilibrations per load step
+    bool         elastic_shortcut = false; ///< scale one linear solve up to the first bond's s0 (doc/theory.md §12)
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);

@@ -119,6 +119,19 @@ namespace pdfe::solvers
     virtual StageResult
     run_stage(const LoadStage &stage, pd::LoadedBody &body, std::vector<double> &u, StageObserver &observer) = 0;
 
+    /**
+     * The elastic shortcut (doc/theory.md §12): the small-strain state of
+     * @p body at load factor 1 with its bonds as they are, by one linear
+     * solve with @p linear (an implicit solver's parameters); kept for
+     * elastic_state(). Throws NumericalFailure as solve() does.
+     */
+    virtual Result
+    linear_response(const pd::LoadedBody &body, const Parameters &linear);
+
+    /// Sets @p u, and the solver's own state, to @p factor times the linear response.
+    virtual void
+    elastic_state(double factor, std::vector<double> &u);
+
     /// The state a checkpoint must keep between stages (ADR: its convergence reference).
     virtual std::vector<double>
     saved_state() const
@@ -134,6 +147,9 @@ namespace pdfe::solvers
     /// The method's name, as in `Solver/Method`.
     virtual std::string
     name() const = 0;
+
+  protected:
+    std::vector<double> unit_response;  ///< linear_response(): u at load factor 1
   };
 
   /**

@@ -59,6 +59,12 @@ namespace pdfe::coupling
               std::vector<double>      &u,
               solvers::StageObserver   &observer) override;
 
+    /// The hybrid at load factor 1 by UMFPACK or GMRES (doc/theory.md §12, §17.7): its rows are linear.
+    solvers::Result
+    linear_response(const pd::LoadedBody &body, const solvers::Parameters &linear) override;
+    void
+    elastic_state(double factor, std::vector<double> &u) override;
+
     /// ADR's convergence reference and the hybrid unknowns.
     std::vector<double>
     saved_state() const override;
@@ -173,6 +179,8 @@ namespace pdfe::coupling
     std::unique_ptr<SpliceSystem>   splice;
     std::vector<double>             fe_traction; ///< at load factor 1
     std::vector<double>             q;           ///< the hybrid unknowns
+    std::vector<double>             unit_q;      ///< linear_response(): q at load factor 1
+    bool                            unit_free_body = false;
     std::vector<double>             lambda;      ///< ADR's fictitious density per row
     /// per particle: the FE cell barycentre nearest, when within 2 delta (else invalid)
     std::vector<unsigned int>       near_fe;
