@@ -14,6 +14,7 @@ pdfe=$build/pdfe
 results=$here/results
 rm -rf "$results"
 mkdir -p "$results"
+printf '*\n!.gitignore\n!table.md\n!*.log\n!*/\n!*/summary.json\n!*/load_steps.csv\n' > "$results/.gitignore"
 value() { grep -o "\"$2\": [^,}]*" "$results/$1/summary.json" | head -1 | sed 's/.*: //; s/"//g'; }
 run() {
   local name=$1
