@@ -36,6 +36,7 @@ namespace pdfe::simulator
     {
       dealii::DataOutBase::VtkFlags flags;
       flags.print_date_and_time = false;
+      flags.compression_level   = dealii::DataOutBase::VtkFlags::best_speed; // frames are written every step
       out.set_flags(flags);
     }
 

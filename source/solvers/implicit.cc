@@ -78,37 +78,55 @@ namespace pdfe::solvers
     };
 
     LinearSolve
-    solve_cg_amg(const StiffnessRows &rows, const pd::Particles &particles, const double tolerance)
+    solve_cg_amg(const StiffnessRows &rows, const pd::Particles &particles, const double tolerance,
+                 ImplicitSolver::Preconditioner &cache, const std::vector<double> &start_value)
     {
       LinearSolve result;
       auto        start  = Clock::now();
-      const auto  matrix = ImplicitSolver::to_epetra(rows);
+      auto        matrix = ImplicitSolver::to_epetra(rows);
 
       // Smoothed aggregation of the 2 x 2 blocks of each particle, with the
       // exact null space of the PD stiffness: the three rigid-body modes (the
       // rotation as well: e e^T (u_j - u_i) vanishes for u = w e_z x x).
-      TrilinosWrappers::PreconditionAMG::AdditionalData data;
-      data.elliptic              = true;
-      data.smoother_sweeps       = 2;
-      data.aggregation_threshold = 1e-4;
-      TrilinosWrappers::PreconditionAMG amg;
-      initialize_rigid_mode_amg(amg, *matrix, data, particles.position);
+      // Kept for the next solves (doc/theory.md §12): their matrices differ
+      // by broken bonds and holds only, and it is rebuilt once CG needs twice
+      // the iterations it took when it was new.
+      const bool rebuild = !cache.amg || cache.n_rows != rows.n_rows() ||
+                           cache.last_iterations > 2 * cache.first_iterations + 10;
+      if (rebuild)
+        {
+          TrilinosWrappers::PreconditionAMG::AdditionalData data;
+          data.elliptic              = true;
+          data.smoother_sweeps       = 2;
+          data.aggregation_threshold = 1e-4;
+          cache.amg.reset();
+          cache.matrix = std::move(matrix);
+          cache.amg    = std::make_unique<TrilinosWrappers::PreconditionAMG>();
+          initialize_rigid_mode_amg(*cache.amg, *cache.matrix, data, particles.position);
+          cache.n_rows = rows.n_rows();
+        }
       result.setup_seconds = seconds_since(start);
 
       start = Clock::now();
       const IndexSet                all = complete_index_set(rows.n_rows());
       TrilinosWrappers::MPI::Vector rhs(all, MPI_COMM_SELF), du(all, MPI_COMM_SELF);
       for (std::size_t d = 0; d < rows.n_rows(); ++d)
-        rhs[d] = rows.rhs[d];
+        {
+          rhs[d] = rows.rhs[d];
+          // the previous solution as the start
+          if (start_value.size() == rows.n_rows())
+            du[d] = start_value[d];
+        }
       const double                 rhs_norm = rhs.l2_norm();
       SolverControl                control(max_cg_iterations, tolerance * rhs_norm);
       TrilinosWrappers::SolverCG   cg(control);
       try
         {
-          cg.solve(*matrix, du, rhs, amg);
+          cg.solve(matrix ? *matrix : *cache.matrix, du, rhs, *cache.amg);
         }
       catch (const SolverControl::NoConvergence &failure)
         {
+          cache.amg.reset();
           std::ostringstream message;
           message << "implicit: CG did not converge in " << failure.last_step
                   << " iterations (relative residual " << failure.last_residual / rhs_norm
@@ -118,9 +136,13 @@ namespace pdfe::solvers
       catch (const dealii::ExceptionBase &)
         {
           // AztecOO's numerical breakdown (an indefinite or singular system)
+          cache.amg.reset();
           throw NumericalFailure(std::string("implicit: CG broke down (AztecOO numerical breakdown): ") +
                                  singular_hint);
         }
+      cache.last_iterations = control.last_step();
+      if (rebuild)
+        cache.first_iterations = control.last_step();
       result.iterations = control.last_step();
       result.du.assign(du.begin(), du.end());
       result.solve_seconds = seconds_since(start);
@@ -601,7 +623,15 @@ namespace pdfe::solvers
     if (cg)
       try
         {
-          linear = solve_cg_amg(rows, particles, parameters.tolerance);
+          std::vector<double> start_value;
+          if (u.size() == n_dofs)
+            {
+              start_value = u;
+              for (std::size_t d = 0; d < n_dofs; ++d)
+                if (held[d])
+                  start_value[d] = 0; // a held row solves K_dd x = 0
+            }
+          linear = solve_cg_amg(rows, particles, parameters.tolerance, preconditioner, start_value);
         }
       catch (const NumericalFailure &e)
         {

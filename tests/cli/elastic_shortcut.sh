@@ -1,38 +1,39 @@
 #!/bin/sh
-# elastic_shortcut.sh PDFE WORK SCENE...: the elastic shortcut (doc/theory.md
-# §12) changes nothing but the elastic states. For each scene (load steps with
-# fracture, ADR) it runs pdfe with `Loading/Elastic shortcut` true and false
-# and passes when
+# elastic_shortcut.sh PDFE WORK METHOD SCENE...: the elastic shortcut
+# (doc/theory.md §12) changes nothing but the elastic states. For each scene
+# (load steps with fracture) it runs pdfe with Solver/Method = METHOD (adr or
+# implicit) and `Loading/Elastic shortcut` true and false, and passes when
 # - the shortcut scaled at least one step;
 # - both end alike (status), with the same last equilibrium and final load factor;
 # - every equilibrium state with broken bonds has the same broken bonds and
 #   fracture work (relative 1e-6): the same crack up to the failure;
-# - at the scaled steps the macroscopic strain is ADR's to 2e-3 relative (the
-#   geometric nonlinearity ADR keeps; the printed figure is the measured one).
+# - at the scaled steps the macroscopic strain is the solver's to 2e-3
+#   relative (the geometric nonlinearity ADR keeps; the implicit solver's
+#   differs by its CG tolerance; the printed figure is the measured one).
 # The failure step itself (an unstable crack run after the last equilibrium)
 # is not compared: ADR's path through it depends on its start to round-off.
 set -u
-pdfe=$1 work=$2
-shift 2
+pdfe=$1 work=$2 method=$3
+shift 3
 value() { grep -o "\"$2\": [^,}]*" "$1/summary.json" | head -1 | sed 's/.*: //; s/"//g'; }
 for scene in "$@"; do
   name=$(basename "$scene" .prm)
   for shortcut in true false; do
-    out=$work/out_elastic_shortcut_${name}_$shortcut
+    out=$work/out_elastic_shortcut_${method}_${name}_$shortcut
     rm -rf "$out"
-    "$pdfe" "$scene" --set Solver/Method=adr --set "Loading/Elastic shortcut=$shortcut" --set Output/Plots=false \
+    "$pdfe" "$scene" --set Solver/Method=$method --set "Loading/Elastic shortcut=$shortcut" --set Output/Plots=false \
       --output "$out" > "$out.log" 2>&1
     [ -f "$out/summary.json" ] || { echo "$name: no summary.json"; tail -2 "$out.log"; exit 1; }
   done
-  on=$work/out_elastic_shortcut_${name}_true off=$work/out_elastic_shortcut_${name}_false
+  on=$work/out_elastic_shortcut_${method}_${name}_true off=$work/out_elastic_shortcut_${method}_${name}_false
   for key in status largest_equilibrium_load_factor final_load_factor; do
     [ "$(value "$on" $key)" = "$(value "$off" $key)" ] ||
       { echo "$name: $key $(value "$on" $key) with the shortcut, $(value "$off" $key) without"; exit 1; }
   done
   steps=$(value "$on" elastic_shortcut_steps)
   [ "${steps:-0}" -gt 0 ] || { echo "$name: the shortcut scaled no step"; exit 1; }
-  echo "$name: $steps steps scaled, $(value "$on" iterations) against $(value "$off" iterations) ADR iterations, $(value "$on" status) at $(value "$on" final_load_factor)"
-  paste -d, "$on/load_steps.csv" "$off/load_steps.csv" | awk -F, -v name="$name" -v steps="$steps" '
+  echo "$name: $steps steps scaled, $(value "$on" iterations) against $(value "$off" iterations) iterations, $(value "$on" status) at $(value "$on" final_load_factor)"
+  paste -d, "$on/load_steps.csv" "$off/load_steps.csv" | awk -F, -v name="$name" -v steps="$steps" -v method="$method" '
     NR == 1 { n = NF / 2; for (c = 1; c <= n; ++c) col[$c] = c; next }
     {
       eq = col["equilibrium"]; b = col["broken_bonds"]; w = col["fracture_work"]; s = col["strain"]
@@ -44,7 +45,7 @@ for scene in "$@"; do
       if ($eq == 1 && $b > 0) cracked = NR - 1
     }
     END {
-      printf "%s: strain at the scaled steps within %.2g of ADR; equilibrium states with bonds broken up to step %d agree\n", name, worst, cracked
+      printf "%s: strain at the scaled steps within %.2g of %s without the shortcut; equilibrium states with bonds broken up to step %d agree\n", name, worst, method, cracked
       exit bad || worst > 2e-3
     }' || exit 1
 done

@@ -2,6 +2,8 @@
 
 #include <pdfe/solvers/solver.h>
 
+#include <deal.II/lac/trilinos_precondition.h>
+
 #include <Epetra_CrsMatrix.h>
 
 #include <cstddef>
@@ -54,6 +56,16 @@ namespace pdfe::solvers
   class ImplicitSolver : public QuasiStaticSolver
   {
   public:
+    /// CG's AMG hierarchy, kept across solves (doc/theory.md §12).
+    struct Preconditioner
+    {
+      std::unique_ptr<Epetra_CrsMatrix>                          matrix;  ///< the one it was built from (ML keeps a pointer)
+      std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> amg;
+      std::size_t  n_rows           = 0;
+      unsigned int first_iterations = 0;  ///< CG iterations of the first solve with it
+      unsigned int last_iterations  = 0;
+    };
+
     ImplicitSolver(const pd::Particles &particles,
                    const pd::Family    &family,
                    const pd::Bonds     &bonds,
@@ -169,6 +181,7 @@ namespace pdfe::solvers
     const pd::Bonds          &bonds;
     const Parameters          parameters;
     Loading                   loading;  ///< the batch and the re-solve limit of the SLA
+    Preconditioner            preconditioner;  ///< CG's AMG, kept between solves
     std::vector<unsigned int> reverse;  ///< the family entry (j, i) of entry (i, j)
   };
 } // namespace pdfe::solvers
