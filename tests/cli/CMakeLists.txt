@@ -121,7 +121,7 @@ set(hybrid --set Solver/Method=implicit --set "Solver/Linear solver=direct" --se
 # displacements to 1e-6 (measured: 1.5e-9 .. 4.4e-9)
 add_test(NAME cli.hybrid_solvers_agree
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hybrid_solvers_agree.sh $<TARGET_FILE:pdfe> ${work})
-# the elastic shortcut changes only the elastic states (ADR: B2, B3, B5 coarse; implicit SLA: B2, B5 coarse)
+# the elastic shortcut changes only the elastic states (ADR: B2, B3, B5 coarse; implicit SLA: B2, B5 coarse; the hybrid: B2 coarse)
 add_test(NAME cli.elastic_shortcut
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/elastic_shortcut.sh $<TARGET_FILE:pdfe> ${work} adr
     ${b2}/b2_coarse.prm ${CMAKE_SOURCE_DIR}/benchmarks/b3_precracked_hole/b3_coarse.prm
@@ -129,6 +129,8 @@ add_test(NAME cli.elastic_shortcut
 add_test(NAME cli.elastic_shortcut_implicit
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/elastic_shortcut.sh $<TARGET_FILE:pdfe> ${work} implicit
     ${b2}/b2_coarse.prm ${CMAKE_SOURCE_DIR}/benchmarks/b5_griffith/b5_coarse.prm)
+add_test(NAME cli.elastic_shortcut_hybrid
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/elastic_shortcut.sh $<TARGET_FILE:pdfe> ${work} hybrid ${b2}/b2_coarse.prm)
 # B2-H coarse: fracture in the hybrid (ADR), a fixed PD band |y| <= 12 mm, against all-PD
 add_test(NAME cli.hybrid_b2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hybrid_b2.sh $<TARGET_FILE:pdfe> ${work})
 # a band |y| <= 9 mm leaves the crack's bonds within 2 delta = 7.3 mm of the

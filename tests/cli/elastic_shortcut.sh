@@ -2,9 +2,11 @@
 # elastic_shortcut.sh PDFE WORK METHOD SCENE...: the elastic shortcut
 # (doc/theory.md §12) changes nothing but the elastic states. For each scene
 # (load steps with fracture) it runs pdfe with Solver/Method = METHOD (adr or
-# implicit) and `Loading/Elastic shortcut` true and false, and passes when
+# implicit; `hybrid`: ADR on the splice hybrid with PD in |y| <= 12 mm) and
+# `Loading/Elastic shortcut` true and false, and passes when
 # - the shortcut scaled at least one step;
-# - both end alike (status), with the same last equilibrium and final load factor;
+# - both end alike (status; for the hybrid only printed, see below), with the
+#   same last equilibrium and final load factor;
 # - every equilibrium state with broken bonds has the same broken bonds and
 #   fracture work (relative 1e-6): the same crack up to the failure;
 # - at the scaled steps the macroscopic strain is the solver's to 2e-3
@@ -15,18 +17,33 @@
 set -u
 pdfe=$1 work=$2 method=$3
 shift 3
+# pdfe SCENE OUT SHORTCUT with the method's settings
+solve() {
+  if [ "$method" = hybrid ]; then
+    "$pdfe" "$1" --set Solver/Method=adr --set Coupling/Method=splice \
+      --set "Coupling/PD region=box -0.03, -0.012, 0.03, 0.012" --set "Loading/Elastic shortcut=$3" \
+      --set Output/Plots=false --output "$2" > "$2.log" 2>&1
+  else
+    "$pdfe" "$1" --set Solver/Method="$method" --set "Loading/Elastic shortcut=$3" --set Output/Plots=false \
+      --output "$2" > "$2.log" 2>&1
+  fi
+}
 value() { grep -o "\"$2\": [^,}]*" "$1/summary.json" | head -1 | sed 's/.*: //; s/"//g'; }
 for scene in "$@"; do
   name=$(basename "$scene" .prm)
   for shortcut in true false; do
     out=$work/out_elastic_shortcut_${method}_${name}_$shortcut
     rm -rf "$out"
-    "$pdfe" "$scene" --set Solver/Method=$method --set "Loading/Elastic shortcut=$shortcut" --set Output/Plots=false \
-      --output "$out" > "$out.log" 2>&1
+    solve "$scene" "$out" $shortcut
     [ -f "$out/summary.json" ] || { echo "$name: no summary.json"; tail -2 "$out.log"; exit 1; }
   done
   on=$work/out_elastic_shortcut_${method}_${name}_true off=$work/out_elastic_shortcut_${method}_${name}_false
-  for key in status largest_equilibrium_load_factor final_load_factor; do
+  # the hybrid's failing step may also end on the damage clearance (a branch of
+  # the unstable crack run within 2 delta of FE), so its end is printed, not compared
+  keys="largest_equilibrium_load_factor final_load_factor"
+  [ "$method" = hybrid ] || keys="status $keys"
+  echo "$name: ends $(value "$on" status) with the shortcut, $(value "$off" status) without"
+  for key in $keys; do
     [ "$(value "$on" $key)" = "$(value "$off" $key)" ] ||
       { echo "$name: $key $(value "$on" $key) with the shortcut, $(value "$off" $key) without"; exit 1; }
   done

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# SENT (sent.prm): ADR and the implicit SLA, each with and without the
+# elastic shortcut (doc/theory.md §12), one after the other on this machine.
+# Builds pdfe (Release) if needed (BUILD=folder, default build/), writes
+# results/<case>/ and results/table.md. About 3 minutes on 2 cores.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+"$root/scripts/install-dependencies"
+build=${BUILD:-$root/build}
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release > /dev/null
+cmake --build "$build" --target pdfe -j"$(nproc)"
+pdfe=$build/pdfe
+results=$here/results
+rm -rf "$results"
+mkdir -p "$results"
+printf '*\n!.gitignore\n!table.md\n!*.log\n!*/\n!*/summary.json\n!*/load_steps.csv\n' > "$results/.gitignore"
+value() { grep -o "\"$2\": [^,}]*" "$results/$1/summary.json" | head -1 | sed 's/.*: //; s/"//g'; }
+cases=()
+for method in adr implicit; do
+  for s in true false; do
+    c=${method}_$([ $s = true ] && echo on || echo off)
+    cases+=("$c")
+    echo "== $c"
+    "$pdfe" "$here/sent.prm" --set Output/Plots=false --set Solver/Method=$method \
+      --set "Loading/Elastic shortcut=$s" --output "$results/$c" > "$results/$c.log" 2>&1 || true
+    tail -1 "$results/$c.log"
+  done
+done
+{
+  echo "| case | scaled steps | status | last equilibrium [σ_c] | failed at [σ_c] | bonds | fracture work [J] | iterations | linear iterations | wall [s] |"
+  echo "|---|---|---|---|---|---|---|---|---|---|"
+  for c in "${cases[@]}"; do
+    echo "| $c | $(value $c elastic_shortcut_steps) | $(value $c status) | $(value $c largest_equilibrium_load_factor) | $(value $c final_load_factor) | $(value $c broken_bonds) | $(value $c fracture_work) | $(value $c iterations) | $(value $c linear_iterations) | $(value $c wall_seconds) |"
+  done
+} > "$results/table.md"
+cat "$results/table.md"
