@@ -129,6 +129,11 @@ add_test(NAME cli.elastic_shortcut
 add_test(NAME cli.elastic_shortcut_implicit
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/elastic_shortcut.sh $<TARGET_FILE:pdfe> ${work} implicit
     ${b2}/b2_coarse.prm ${CMAKE_SOURCE_DIR}/benchmarks/b5_griffith/b5_coarse.prm)
+# a ramp raises the load every iteration: the shortcut says it is not used, and the run goes on
+add_test(NAME cli.elastic_shortcut_not_for_ramps
+  COMMAND sh -c "$0 \"$@\" > ${work}/out_shortcut_ramp.log 2>&1; s=$?; tail -1 ${work}/out_shortcut_ramp.log; test $s -eq 0 && grep -q 'elastic shortcut: not used (a ramp raises the load every iteration)' ${work}/out_shortcut_ramp.log"
+    $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set Solver/Method=adr --set Loading/Protocol=ramp --set "Loading/Ramp rate=1e-3"
+    --set "Loading/Elastic shortcut=true" --set Output/Plots=false --output ${work}/out_shortcut_ramp)
 add_test(NAME cli.elastic_shortcut_hybrid
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/elastic_shortcut.sh $<TARGET_FILE:pdfe> ${work} hybrid ${b2}/b2_coarse.prm)
 # B2-H coarse: fracture in the hybrid (ADR), a fixed PD band |y| <= 12 mm, against all-PD
