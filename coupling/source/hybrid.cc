@@ -646,6 +646,15 @@ namespace pdfe::coupling
     to_particles(unit_free_body, u);
   }
 
+  void
+  HybridSolver::scale_state(const double ratio, std::vector<double> &u)
+  {
+    for (double &v : q)
+      v *= ratio;
+    for (double &v : u)
+      v *= ratio;
+  }
+
   solvers::StageResult
   HybridSolver::run_stage(const solvers::LoadStage &stage,
                           pd::LoadedBody           &body,

@@ -361,10 +361,14 @@ namespace pdfe::simulator
         if (!end_of_step(k, stages[k].factor, "elastic (the linear response scaled)"))
           return;
       }
-    if (k > first && k < stages.size())
-      solver->elastic_state(stages[k].factor, displacement); // the start of the first relaxed step
+    // with the shortcut every step starts from the elastic prediction: the
+    // last equilibrium scaled to the step's load (doc/theory.md §12)
+    const bool predict = scene.loading.elastic_shortcut && body->proportional() &&
+                         std::none_of(stages.begin(), stages.end(), [](const auto &s) { return s.ramp(); });
     for (; k < stages.size(); ++k)
       {
+        if (predict && !history.rows.empty() && history.rows.back()[3] == 1 && history.rows.back()[1] > 0)
+          solver->scale_state(stages[k].factor / history.rows.back()[1], displacement);
         progress.begin(stages[k], first);
         phase = "load step " + std::to_string(k + 1) + " of " + std::to_string(stages.size());
         const auto r = solver->run_stage(stages[k], *body, displacement, progress);

@@ -20,6 +20,13 @@ namespace pdfe::solvers
       u[k] = factor * unit_response[k];
   }
 
+  void
+  QuasiStaticSolver::scale_state(const double ratio, std::vector<double> &u)
+  {
+    for (double &v : u)
+      v *= ratio;
+  }
+
   std::unique_ptr<QuasiStaticSolver>
   make_solver(const pd::Model &model, const Parameters &parameters, const Loading &loading)
   {

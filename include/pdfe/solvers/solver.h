@@ -132,6 +132,10 @@ namespace pdfe::solvers
     virtual void
     elastic_state(double factor, std::vector<double> &u);
 
+    /// Scales @p u, and the solver's own state, by @p ratio: the elastic prediction at another load factor.
+    virtual void
+    scale_state(double ratio, std::vector<double> &u);
+
     /// The state a checkpoint must keep between stages (ADR: its convergence reference).
     virtual std::vector<double>
     saved_state() const

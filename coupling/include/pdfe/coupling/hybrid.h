@@ -64,6 +64,8 @@ namespace pdfe::coupling
     linear_response(const pd::LoadedBody &body, const solvers::Parameters &linear) override;
     void
     elastic_state(double factor, std::vector<double> &u) override;
+    void
+    scale_state(double ratio, std::vector<double> &u) override;
 
     /// ADR's convergence reference and the hybrid unknowns.
     std::vector<double>
