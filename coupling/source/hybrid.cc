@@ -57,6 +57,9 @@ namespace pdfe::coupling
                       "';': 'all', 'disc CX, CY, R', 'ring CX, CY, R_INNER, R_OUTER', "
                       "'box XMIN, YMIN, XMAX, YMAX' [m].");
     prm.declare_entry("FE degree", "1", dealii::Patterns::Anything(), "Degree p of the FE cells' Q_p elements: 1 or 2.");
+    prm.declare_entry("Switch strain fraction", "0.5", dealii::Patterns::Anything(),
+                      "alpha in (0, 1): with fracture, an FE cell whose largest principal strain reaches "
+                      "alpha s0 should be PD (doc/theory.md §17.8); the run reports such cells.");
     prm.leave_subsection();
   }
 
@@ -111,6 +114,9 @@ namespace pdfe::coupling
     if (degree != "1" && degree != "2")
       entries.fail("FE degree", "must be 1 or 2");
     fe_degree = degree == "1" ? 1 : 2;
+    switch_strain_fraction = entries.get_double_above("Switch strain fraction", 0);
+    if (switch_strain_fraction >= 1)
+      entries.fail("Switch strain fraction", "must be < 1: a cell at s0 is already breaking");
     entries.leave_subsection();
   }
 

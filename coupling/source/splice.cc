@@ -437,6 +437,43 @@ namespace pdfe::coupling
   }
 
   std::vector<double>
+  SpliceSystem::fe_principal_strain(const std::vector<double> &q) const
+  {
+    const auto                   &fe = fe_collection[0];
+    const dealii::MappingQ<2>     mapping(fe.degree);
+    std::vector<dealii::Point<2>> points = dealii::QGauss<2>(fe.degree + 1).get_points();
+    points.emplace_back(0.5, 0.5);
+    dealii::FEValues<2> values(mapping, fe, dealii::Quadrature<2>(points), dealii::update_gradients);
+    const dealii::FEValuesExtractors::Vector     displacement(0);
+    std::vector<dealii::types::global_dof_index> local(fe.n_dofs_per_cell());
+    std::vector<double>                          cell_values(fe.n_dofs_per_cell());
+    std::vector<double>                          largest(is_pd.size(), 0.);
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (!is_pd[cell->active_cell_index()])
+        {
+          values.reinit(cell);
+          cell->get_dof_indices(local);
+          for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
+            {
+              cell_values[a] = 0;
+              for (const auto &[s, beta] : dof_expansion[local[a]])
+                cell_values[a] += beta * q[s];
+            }
+          for (unsigned int p = 0; p < points.size(); ++p)
+            {
+              dealii::SymmetricTensor<2, 2> eps;
+              for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
+                eps += cell_values[a] * values[displacement].symmetric_gradient(a, p);
+              const double mean = (eps[0][0] + eps[1][1]) / 2;
+              const double e1   = mean + std::hypot((eps[0][0] - eps[1][1]) / 2, eps[0][1]);
+              auto        &l    = largest[cell->active_cell_index()];
+              l                 = std::max(l, e1);
+            }
+        }
+    return largest;
+  }
+
+  std::vector<double>
   SpliceSystem::particle_displacement(const std::vector<double> &q) const
   {
     const auto          n_particles = static_cast<unsigned int>(real_position.size());

@@ -210,6 +210,14 @@ namespace pdfe::simulator
             const auto &kind = hybrid->system().cell_model();
             cell_data.emplace_back(kind.begin(), kind.end());
             pd_out.add_data_vector(cell_data.back(), "model", dealii::DataOut<2>::type_cell_data);
+            // the switching indicator (doc/theory.md §17.8): max(eps_1, 0) / s0 in FE cells
+            if (scene.fracture.enabled && model->critical_stretch > 0)
+              {
+                const auto largest = hybrid->system().fe_principal_strain(hybrid->unknowns());
+                cell_data.emplace_back(largest.begin(), largest.end());
+                cell_data.back() /= model->critical_stretch;
+                pd_out.add_data_vector(cell_data.back(), "fe_strain_over_s0", dealii::DataOut<2>::type_cell_data);
+              }
             // one stress per cell: the FE field's in FE cells, the PD node averages' in PD cells
             std::vector<dealii::SymmetricTensor<2, 2>> strain = hybrid->system().fe_strain(hybrid->unknowns());
             if (pd_nodal_displacement.size() > 0)

@@ -145,7 +145,10 @@ namespace pdfe::simulator
         if (scene.peridynamics.enabled)
           run_load_protocol();
         if (hybrid != nullptr)
-          summary.set("momentum_imbalance", hybrid->momentum_imbalance());
+          {
+            summary.set("momentum_imbalance", hybrid->momentum_imbalance());
+            report_switch_indicator();
+          }
         phase = "the field transfer";
         if (status == Status::done || status == Status::specimen_failed)
           compare_fields();
@@ -402,6 +405,45 @@ namespace pdfe::simulator
       }
   }
 
+  void
+  Simulator::track_switch_indicator(const double factor)
+  {
+    // the FE cells that would carry alpha s0 as PD (doc/theory.md §17.8), over the equilibrium states
+    if (hybrid == nullptr || !scene.fracture.enabled || model->critical_stretch <= 0)
+      return;
+    const auto   largest = hybrid->system().fe_principal_strain(hybrid->unknowns());
+    const double limit   = scene.coupling.switch_strain_fraction * model->critical_stretch;
+    auto        &s       = switch_indicator;
+    unsigned int above   = 0;
+    for (unsigned int c = 0; c < largest.size(); ++c)
+      {
+        above += largest[c] >= limit;
+        if (largest[c] / model->critical_stretch > s.largest)
+          s.largest = largest[c] / model->critical_stretch, s.cell = c, s.factor = factor;
+      }
+    s.most_cells = std::max(s.most_cells, above);
+    if (above > 0 && s.first_factor < 0)
+      s.first_factor = factor;
+  }
+
+  void
+  Simulator::report_switch_indicator()
+  {
+    const auto &s = switch_indicator;
+    if (s.largest < 0)
+      return;
+    summary.set("fe_switch_indicator_max", s.largest);
+    summary.set("fe_cells_above_switch_strain", s.most_cells);
+    if (s.most_cells == 0)
+      return;
+    const unsigned int i = model->particles.particle_of_cell[s.cell];
+    pcout << "  coupling: from load factor " << s.first_factor << " on, up to " << s.most_cells
+          << " FE cells carry a largest principal strain of at least Coupling/Switch strain fraction = "
+          << scene.coupling.switch_strain_fraction << " times s0 in equilibrium; the most, " << s.largest
+          << " s0, the cell at (" << model->particles.position[2 * i] << ", " << model->particles.position[2 * i + 1]
+          << ") at load factor " << s.factor << ": the PD region may be too small there\n";
+  }
+
   unsigned int
   Simulator::elastic_steps(const std::vector<solvers::LoadStage> &stages)
   {
@@ -464,6 +506,8 @@ namespace pdfe::simulator
   void
   Simulator::record_state(const double factor, const unsigned int iterations, const bool equilibrium)
   {
+    if (equilibrium)
+      track_switch_indicator(factor);
     std::vector<double> row{double(history.rows.size() + 1), factor, double(iterations), double(equilibrium)};
     const postprocess::State state{*body, displacement, factor};
     for (const auto &p : postprocessors)

@@ -166,6 +166,8 @@ pdfe_bad_input(hybrid_region_thinner_than_horizon "Coupling/PD region: the part 
   ${small} ${hybrid} --set "Coupling/PD region=box 0.004, 0, 0.0055, 0.01")
 pdfe_bad_input(hybrid_region_syntax "Coupling/PD region = .*'circle 0, 0, 1' is not 'all', 'disc CX, CY, R'"
   ${small} ${hybrid} --set "Coupling/PD region=circle 0, 0, 1")
+pdfe_bad_input(hybrid_switch_strain_fraction "Coupling/Switch strain fraction = 1.5: must be < 1"
+  ${small} ${hybrid} --set "Coupling/Switch strain fraction=1.5")
 pdfe_bad_input(hybrid_with_cg "Solver/Linear solver = cg-amg: the hybrid matrix is not symmetric"
   ${small} ${hybrid} --set "Solver/Linear solver=cg-amg")
 pdfe_bad_input(hybrid_fracture_implicit "Solver/Method = implicit: fracture in the hybrid is followed by ADR"

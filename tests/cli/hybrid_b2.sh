@@ -24,6 +24,9 @@ run() {
 run all_pd
 run hybrid --set Coupling/Method=splice --set "Coupling/PD region=box -0.03, -0.012, 0.03, 0.012"
 pd=$work/out_hybrid_b2_all_pd h=$work/out_hybrid_b2_hybrid
+# the switching indicator (doc/theory.md §17.8) is evaluated and reported
+[ -n "$(value $h fe_switch_indicator_max)" ] || { echo "no fe_switch_indicator_max in the hybrid's summary"; exit 1; }
+echo "hybrid: largest FE principal strain $(value $h fe_switch_indicator_max) s0, $(value $h fe_cells_above_switch_strain) FE cells at 0.5 s0 or more"
 awk -v l0="$(value $pd largest_equilibrium_load_factor)" -v l1="$(value $h largest_equilibrium_load_factor)" \
     -v d0="$(value $pd crack_deviation)" -v d1="$(value $h crack_deviation)" \
     -v w0="$(value $pd fracture_work)" -v w1="$(value $h fracture_work)" \

@@ -272,6 +272,41 @@ TEST(Splice, AffinePatchTestFullyDistortedConsistent)
   EXPECT_THROW(run(3, "tensor+consistent"), InputError);
 }
 
+// The switching indicator's strain (doc/theory.md §17.8): the largest
+// principal strain of an affine field, in every FE cell of a distorted FE
+// region, Q1 and Q2; 0 in the PD cells
+TEST(Splice, FePrincipalStrainOfAnAffineField)
+{
+  Plate plate(32);
+  plate.distort_beyond(disc_radius + 6 * 2 * half_width / 32, 0.3);
+  plate.build();
+  const double exx = 1e-3, eyy = -4e-4, exy = 3e-4; // affine()'s strain
+  const double e1  = (exx + eyy) / 2 + std::hypot((exx - eyy) / 2, exy);
+  for (const unsigned int degree : {1u, 2u})
+    {
+      const coupling::SpliceSystem system(plate.tria, plate.particles, plate.family, plate.w, plate.is_pd, degree,
+                                          {E, 1. / 3, t});
+      std::vector<double> q(system.n_unknowns());
+      for (unsigned int r = 0; r < q.size(); ++r)
+        q[r] = affine(system.unknown_point(r))[system.unknown_component(r)];
+      const auto   largest = system.fe_principal_strain(q);
+      double       worst   = 0;
+      unsigned int n_fe    = 0;
+      for (unsigned int c = 0; c < largest.size(); ++c)
+        if (plate.is_pd[c])
+          EXPECT_EQ(largest[c], 0.);
+        else
+          {
+            worst = std::max(worst, std::abs(largest[c] - e1) / e1);
+            ++n_fe;
+          }
+      EXPECT_GT(n_fe, 0u);
+      EXPECT_LE(worst, 1e-10) << "Q" << degree;
+      std::cout << "Q" << degree << ": largest principal strain in " << n_fe << " FE cells within " << worst
+                << " of " << e1 << "\n";
+    }
+}
+
 // PT-6: Q2 reproduces the quadratic pure-bending field (zero body force) on a uniform mesh
 TEST(Splice, QuadraticBendingWithQ2)
 {

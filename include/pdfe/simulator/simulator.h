@@ -84,6 +84,21 @@ namespace pdfe::simulator
     solve_fe_reference();
     void
     run_load_protocol();
+    /// The hybrid with fracture: the FE cells at alpha s0 or more (doc/theory.md §17.8) in the state at @p factor.
+    void
+    track_switch_indicator(double factor);
+    /// What track_switch_indicator() found, to the log and the summary.
+    void
+    report_switch_indicator();
+    /// The largest switching indicator over the equilibrium states.
+    struct SwitchIndicator
+    {
+      double       largest      = -1;  ///< max eps_1 / s0 of an FE cell (-1: not evaluated)
+      unsigned int cell         = 0;
+      double       factor       = 0;   ///< the load factor of that state
+      double       first_factor = -1;  ///< the first state with a cell at alpha s0
+      unsigned int most_cells   = 0;   ///< the most cells at alpha s0 in one state
+    } switch_indicator;
     /// The elastic shortcut (doc/theory.md §12): the first stage the solver must run.
     unsigned int
     elastic_steps(const std::vector<solvers::LoadStage> &stages);

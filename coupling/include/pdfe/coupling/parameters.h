@@ -46,6 +46,7 @@ namespace pdfe::coupling
     std::vector<Region> pd_region;
     std::string         region_origin; ///< where the region came from, for messages
     unsigned int        fe_degree = 1;
+    double              switch_strain_fraction = 0.5; ///< alpha of doc/theory.md §17.8
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);

@@ -189,6 +189,15 @@ namespace pdfe::coupling
     std::vector<dealii::SymmetricTensor<2, 2>>
     fe_strain(const std::vector<double> &q) const;
 
+    /**
+     * Per active cell, the largest principal strain max(ε₁, 0) of the FE
+     * field of @p q over the Gauss points of degree p + 1 and the centre of
+     * each FE cell (doc/theory.md §17.8): a bond in that cell, were it PD,
+     * would stretch at most this much. 0 in PD cells.
+     */
+    std::vector<double>
+    fe_principal_strain(const std::vector<double> &q) const;
+
     /// The displacement of every particle (2 per particle): q for a real one, N U for one in an FE cell.
     std::vector<double>
     particle_displacement(const std::vector<double> &q) const;
