@@ -149,48 +149,166 @@ namespace pdfe::solvers
       return result;
     }
 
+  } // namespace
+
+  /// CHOLMOD's factor of the last direct solve, and what it factorised (doc/theory.md §12).
+  struct ImplicitSolver::DirectFactor
+  {
+    cholmod_common            common;
+    cholmod_factor           *L = nullptr;
+    std::vector<double>       w;     ///< the pair weights it holds
+    std::vector<std::uint8_t> held;  ///< the held degrees of freedom (rows of the diagonal only)
+
+    DirectFactor()
+    {
+      cholmod_start(&common);
+      common.print = 0;
+    }
+    ~DirectFactor()
+    {
+      if (L)
+        cholmod_free_factor(&L, &common);
+      cholmod_finish(&common);
+    }
+    DirectFactor(const DirectFactor &) = delete;
+    DirectFactor &
+    operator=(const DirectFactor &) = delete;
+  };
+
+  namespace
+  {
+    /**
+     * The factor of the last solve made that of the new weights @p w by a
+     * rank-k downdate (doc/theory.md §12): each pair whose weight fell by
+     * dw (a broken bond) takes dw g g^T off, g = e at particle i and -e at j
+     * over the free degrees of freedom. False (nothing changed) when the
+     * holds differ, a weight grew, too many pairs changed, or a pivot of the
+     * downdated factor is not clearly positive: then the matrix is factorised anew.
+     */
+    bool
+    downdate(ImplicitSolver::DirectFactor &f, const std::vector<double> &w, const std::vector<std::uint8_t> &held,
+             const pd::Particles &particles, const pd::Family &family, const pd::Bonds &bonds)
+    {
+      if (!f.L || f.w.size() != w.size() || f.held != held)
+        return false;
+      std::vector<std::pair<std::size_t, double>> fallen; // entry (i < j), dw
+      for (std::size_t i = 0; i < family.n_particles(); ++i)
+        for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+          if (family.neighbours[b] > i && w[b] != f.w[b])
+            {
+              if (w[b] > f.w[b])
+                return false;
+              fallen.emplace_back(b, f.w[b] - w[b]);
+            }
+      if (fallen.empty())
+        return true;
+      const std::size_t n = held.size();
+      if (fallen.size() > n / 50)
+        return false;
+      const int  *perm = static_cast<const int *>(f.L->Perm);
+      std::vector<int> inverse(n);
+      for (std::size_t k = 0; k < n; ++k)
+        inverse[perm[k]] = static_cast<int>(k);
+      cholmod_sparse *C = cholmod_allocate_sparse(n, fallen.size(), 4 * fallen.size(), 1, 1, 0, CHOLMOD_REAL, &f.common);
+      auto *p = static_cast<int *>(C->p);
+      auto *r = static_cast<int *>(C->i);
+      auto *x = static_cast<double *>(C->x);
+      int   nz = 0;
+      for (std::size_t k = 0; k < fallen.size(); ++k)
+        {
+          const auto [b, dw]     = fallen[k];
+          const std::size_t  i   = family.owner(b);
+          const unsigned int j   = family.neighbours[b];
+          const auto        &pos = particles.position;
+          const double       e[2] = {(pos[2 * j] - pos[2 * i]) / bonds.length[b], (pos[2 * j + 1] - pos[2 * i + 1]) / bonds.length[b]};
+          const double       root = std::sqrt(dw);
+          std::vector<std::pair<int, double>> column;
+          for (unsigned int c = 0; c < 2; ++c)
+            {
+              if (!held[2 * i + c])
+                column.emplace_back(inverse[2 * i + c], root * e[c]);
+              if (!held[2 * j + c])
+                column.emplace_back(inverse[2 * j + c], -root * e[c]);
+            }
+          std::sort(column.begin(), column.end());
+          p[k] = nz;
+          for (const auto &[row, value] : column)
+            r[nz] = row, x[nz++] = value;
+        }
+      p[fallen.size()] = nz;
+      const int ok = cholmod_updown(0, C, f.L, &f.common);
+      cholmod_free_sparse(&C, &f.common);
+      // LDL': the pivot D_k is the first entry of column k
+      bool positive = ok && f.common.status == CHOLMOD_OK;
+      if (positive)
+        {
+          const auto  *lp = static_cast<const int *>(f.L->p);
+          const auto  *lx = static_cast<const double *>(f.L->x);
+          double       largest = 0, smallest = std::numeric_limits<double>::infinity();
+          for (std::size_t k = 0; k < n; ++k)
+            {
+              largest  = std::max(largest, lx[lp[k]]);
+              smallest = std::min(smallest, lx[lp[k]]);
+            }
+          positive = std::isfinite(largest) && smallest > 1e-12 * largest;
+        }
+      if (!positive)
+        {
+          cholmod_free_factor(&f.L, &f.common);
+          return false;
+        }
+      f.w = w;
+      return true;
+    }
+
+    /**
+     * CHOLMOD: the factor @p f holds unless @p factorise (then K is
+     * analysed and factorised anew into f), then the triangular solves.
+     */
     LinearSolve
-    solve_direct(const StiffnessRows &rows)
+    solve_direct(const StiffnessRows &rows, ImplicitSolver::DirectFactor &f, const bool factorise)
     {
       LinearSolve result;
       auto        start = Clock::now();
-      // CHOLMOD reads the rows of the symmetric matrix as its columns
-      std::vector<int> offsets(rows.offsets.begin(), rows.offsets.end());
-      std::vector<int> columns(rows.columns.begin(), rows.columns.end());
-      cholmod_common   common;
-      cholmod_start(&common);
-      common.supernodal = CHOLMOD_SUPERNODAL;
-      common.print      = 0;  // failures are reported below, in one line
-      cholmod_sparse K{};
-      K.nrow = K.ncol = rows.n_rows();
-      K.nzmax         = rows.values.size();
-      K.p             = offsets.data();
-      K.i             = columns.data();
-      K.x             = const_cast<double *>(rows.values.data());
-      K.stype         = 1;
-      K.itype         = CHOLMOD_INT;
-      K.xtype         = CHOLMOD_REAL;
-      K.dtype         = CHOLMOD_DOUBLE;
-      K.sorted        = 1;
-      K.packed        = 1;
-      cholmod_factor *L = cholmod_analyze(&K, &common);
-      if (L)
-        cholmod_factorize(&K, L, &common);
-      if (!L || common.status != CHOLMOD_OK)
+      if (factorise)
         {
-          const bool not_positive = L && common.status == CHOLMOD_NOT_POSDEF;
-          std::ostringstream message;
-          message << "implicit: the Cholesky factorisation failed ("
-                  << (not_positive ? "not positive definite at column " + std::to_string(L->minor) :
-                                     "CHOLMOD status " + std::to_string(common.status))
-                  << "): " << singular_hint;
-          const unsigned int column =
-            not_positive ? static_cast<const int *>(L->Perm)[L->minor] : 0;  // the original row
-          cholmod_free_factor(&L, &common);
-          cholmod_finish(&common);
-          if (not_positive)
-            throw MechanismFailure(message.str(), column / 2);
-          throw NumericalFailure(message.str());
+          // CHOLMOD reads the rows of the symmetric matrix as its columns
+          std::vector<int> offsets(rows.offsets.begin(), rows.offsets.end());
+          std::vector<int> columns(rows.columns.begin(), rows.columns.end());
+          if (f.L)
+            cholmod_free_factor(&f.L, &f.common);
+          f.common.supernodal = CHOLMOD_SUPERNODAL;
+          cholmod_sparse K{};
+          K.nrow = K.ncol = rows.n_rows();
+          K.nzmax         = rows.values.size();
+          K.p             = offsets.data();
+          K.i             = columns.data();
+          K.x             = const_cast<double *>(rows.values.data());
+          K.stype         = 1;
+          K.itype         = CHOLMOD_INT;
+          K.xtype         = CHOLMOD_REAL;
+          K.dtype         = CHOLMOD_DOUBLE;
+          K.sorted        = 1;
+          K.packed        = 1;
+          f.L             = cholmod_analyze(&K, &f.common);
+          if (f.L)
+            cholmod_factorize(&K, f.L, &f.common);
+          if (!f.L || f.common.status != CHOLMOD_OK)
+            {
+              const bool not_positive = f.L && f.common.status == CHOLMOD_NOT_POSDEF;
+              std::ostringstream message;
+              message << "implicit: the Cholesky factorisation failed ("
+                      << (not_positive ? "not positive definite at column " + std::to_string(f.L->minor) :
+                                         "CHOLMOD status " + std::to_string(f.common.status))
+                      << "): " << singular_hint;
+              const unsigned int column =
+                not_positive ? static_cast<const int *>(f.L->Perm)[f.L->minor] : 0;  // the original row
+              if (f.L)
+                cholmod_free_factor(&f.L, &f.common);
+              if (not_positive)
+                throw MechanismFailure(message.str(), column / 2);
+              throw NumericalFailure(message.str());
+            }
         }
       result.setup_seconds = seconds_since(start);
 
@@ -201,12 +319,10 @@ namespace pdfe::solvers
       b.x                    = const_cast<double *>(rows.rhs.data());
       b.xtype                = CHOLMOD_REAL;
       b.dtype                = CHOLMOD_DOUBLE;
-      cholmod_dense *x       = cholmod_solve(CHOLMOD_A, L, &b, &common);
+      cholmod_dense *x       = cholmod_solve(CHOLMOD_A, f.L, &b, &f.common);
       const auto    *values  = static_cast<const double *>(x->x);
       result.du.assign(values, values + rows.n_rows());
-      cholmod_free_dense(&x, &common);
-      cholmod_free_factor(&L, &common);
-      cholmod_finish(&common);
+      cholmod_free_dense(&x, &f.common);
       result.iterations    = 1;
       result.solve_seconds = seconds_since(start);
       return result;
@@ -640,8 +756,23 @@ namespace pdfe::solvers
             *log << "  (" << e.what() << "; solved directly instead)" << std::endl;
           cg = false;
         }
+    bool downdated = false;
     if (!cg)
-      linear = solve_direct(rows);
+      {
+        // after broken bonds only, the last factor downdated (doc/theory.md §12)
+        if (!direct)
+          direct = std::make_shared<DirectFactor>();
+        const auto   update_start = Clock::now();
+        const bool   springs      = std::any_of(frozen.begin(), frozen.end(), [](const auto v) { return v == 2; });
+        downdated = !springs && downdate(*direct, w, held, particles, family, bonds);
+        const double update_seconds = seconds_since(update_start);
+        n_factorisations += !downdated;
+        linear = solve_direct(rows, *direct, !downdated);
+        if (downdated)
+          linear.setup_seconds += update_seconds;
+        direct->w    = w;
+        direct->held = held;
+      }
     // the result goes to u only when it is accepted: a failed solve leaves u as it was
     const std::vector<double> start_value = u;
     const auto                reject      = [&](const auto &failure) {
@@ -673,6 +804,12 @@ namespace pdfe::solvers
     const double residual = residual_norm(force, excluded, u);
     result.residual       = result.reference > 0 ? residual / result.reference : residual;
     const double bound    = cg ? 10 * parameters.tolerance : max_direct_residual;
+    if (!(result.residual <= bound) && downdated)
+      {
+        direct.reset();
+        u = start_value;
+        return solve(body_force, fixed, remove_rigid_modes, u, log);
+      }
     if (!(result.residual <= bound))
       {
         std::ostringstream message;

@@ -269,6 +269,62 @@ TEST(Implicit, BarUnderTractionMatchesAnalyticDisplacement)
     }
 }
 
+// The sequentially linear analysis's re-solves (doc/theory.md §12): after
+// bonds break, the CHOLMOD factor is downdated, not made anew, and the
+// solution is a fresh factorisation's; a change of the holds factorises anew
+TEST(Implicit, DowndatedFactorEqualsAFreshOne)
+{
+  Bar                bar;
+  const auto        &p = bar.particles;
+  solvers::FixedDofs fixed;
+  for (unsigned int i = 0; i < p.size(); ++i)
+    if (p.position[2 * i] < Bar::h)
+      {
+        fixed.dofs.push_back(2 * i);
+        fixed.dofs.push_back(2 * i + 1);
+        bar.body_force[2 * i] = 0;
+      }
+  fixed.values.assign(fixed.dofs.size(), 0.);
+  solvers::Parameters prm;
+  prm.method        = "implicit";
+  prm.linear_solver = solvers::LinearSolver::direct;
+  solvers::ImplicitSolver solver(bar.particles, bar.family, bar.bonds, prm);
+  std::vector<double>     u;
+  solver.solve(bar.body_force, fixed, false, u, nullptr);
+  // cut the bonds of a particle pair row across the middle, as a crack would
+  unsigned int cut = 0;
+  for (unsigned int i = 0; i < p.size(); ++i)
+    for (std::size_t b = bar.family.offsets[i]; b < bar.family.offsets[i + 1]; ++b)
+      {
+        const unsigned int j = bar.family.neighbours[b];
+        if (j > i && (p.position[2 * i] - 0.05) * (p.position[2 * j] - 0.05) < 0 && p.position[2 * i + 1] < 0.008 &&
+            bar.bonds.intact[b])
+          {
+            bar.cut(i, j);
+            ++cut;
+          }
+      }
+  ASSERT_GT(cut, 10u);
+  const auto updated = solver.solve(bar.body_force, fixed, false, u, nullptr);
+  EXPECT_EQ(solver.factorisations(), 1u);
+  std::vector<double> fresh;
+  const auto          reference = bar.solve_implicit(solvers::LinearSolver::direct, fixed, false, fresh);
+  double difference = 0, size = 0;
+  for (std::size_t d = 0; d < u.size(); ++d)
+    {
+      difference = std::max(difference, std::abs(u[d] - fresh[d]));
+      size       = std::max(size, std::abs(fresh[d]));
+    }
+  std::cout << cut << " pairs cut: downdated against fresh, largest difference " << difference / size
+            << ", residuals " << updated.residual << " and " << reference.residual << "\n";
+  EXPECT_LE(difference, 1e-10 * size);
+  // another hold (the last particle's y, the largest DoF: the list stays sorted): a new factorisation
+  fixed.dofs.push_back(2 * (p.size() - 1) + 1);
+  fixed.values.push_back(0.);
+  solver.solve(bar.body_force, fixed, false, u, nullptr);
+  EXPECT_EQ(solver.factorisations(), 2u);
+}
+
 TEST(Implicit, PureTractionPlateHasNoRigidMotionAndBothSolversAgree)
 {
   // traction on x = min and x = max of a distorted, locally refined plate,

@@ -56,6 +56,9 @@ namespace pdfe::solvers
   class ImplicitSolver : public QuasiStaticSolver
   {
   public:
+    /// CHOLMOD's factor, kept across solves and downdated for broken bonds (doc/theory.md §12).
+    struct DirectFactor;
+
     /// CG's AMG hierarchy, kept across solves (doc/theory.md §12).
     struct Preconditioner
     {
@@ -123,6 +126,13 @@ namespace pdfe::solvers
     std::vector<double>
     pair_stiffness() const;
 
+    /// CHOLMOD factorisations made so far (`direct`): the others were downdates of the last.
+    unsigned int
+    factorisations() const
+    {
+      return n_factorisations;
+    }
+
     /**
      * The rows of K with the degrees of freedom @p held (held[d] != 0)
      * eliminated as in StiffnessRows, right-hand side from the force
@@ -182,6 +192,8 @@ namespace pdfe::solvers
     const Parameters          parameters;
     Loading                   loading;  ///< the batch and the re-solve limit of the SLA
     Preconditioner            preconditioner;  ///< CG's AMG, kept between solves
+    std::shared_ptr<DirectFactor> direct;      ///< CHOLMOD's factor, kept between solves
+    unsigned int                  n_factorisations = 0;
     std::vector<unsigned int> reverse;  ///< the family entry (j, i) of entry (i, j)
   };
 } // namespace pdfe::solvers
