@@ -30,12 +30,13 @@ run() {
 b=$root/benchmarks
 run default_adr
 run default_implicit --set Solver/Method=implicit
+run default_direct --set Solver/Method=implicit --set "Solver/Linear solver=direct"
 run b3_coarse "$b/b3_precracked_hole/b3_coarse.prm"
 run b5_coarse "$b/b5_griffith/b5_coarse.prm"
 {
   echo "| case | shortcut | scaled steps | status | last equilibrium | bonds | fracture work [J] | iterations | linear iterations | wall [s] | off / on |"
   echo "|---|---|---|---|---|---|---|---|---|---|---|"
-  for c in default_adr default_implicit b3_coarse b5_coarse; do
+  for c in default_adr default_implicit default_direct b3_coarse b5_coarse; do
     off=$(value ${c}_off wall_seconds)
     for s in on off; do
       echo "| $c | $s | $(value ${c}_$s elastic_shortcut_steps) | $(value ${c}_$s status) | $(value ${c}_$s largest_equilibrium_load_factor) | $(value ${c}_$s broken_bonds) | $(value ${c}_$s fracture_work) | $(value ${c}_$s iterations) | $(value ${c}_$s linear_iterations) | $(value ${c}_$s wall_seconds) | $(awk -v a="$off" -v b="$(value ${c}_$s wall_seconds)" 'BEGIN { printf "%.2f", a / b }') |"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# SENT (sent.prm): ADR and the implicit SLA, each with and without the
+# SENT (sent.prm): ADR and the implicit SLA (CG + AMG and CHOLMOD), each with and without the
 # elastic shortcut (doc/theory.md §12), one after the other on this machine.
 # Builds pdfe (Release) if needed (BUILD=folder, default build/), writes
 # results/<case>/ and results/table.md. About 3 minutes on 2 cores.
@@ -17,12 +17,14 @@ mkdir -p "$results"
 printf '*\n!.gitignore\n!table.md\n!*.log\n!*/\n!*/summary.json\n!*/load_steps.csv\n' > "$results/.gitignore"
 value() { grep -o "\"$2\": [^,}]*" "$results/$1/summary.json" | head -1 | sed 's/.*: //; s/"//g'; }
 cases=()
-for method in adr implicit; do
+for method in adr implicit direct; do
   for s in true false; do
     c=${method}_$([ $s = true ] && echo on || echo off)
     cases+=("$c")
     echo "== $c"
-    "$pdfe" "$here/sent.prm" --set Output/Plots=false --set Solver/Method=$method \
+    solver=(--set Solver/Method=$method)
+    [ $method = direct ] && solver=(--set Solver/Method=implicit --set "Solver/Linear solver=direct")
+    "$pdfe" "$here/sent.prm" --set Output/Plots=false "${solver[@]}" \
       --set "Loading/Elastic shortcut=$s" --output "$results/$c" > "$results/$c.log" 2>&1 || true
     tail -1 "$results/$c.log"
   done
