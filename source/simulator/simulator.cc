@@ -336,9 +336,8 @@ namespace pdfe::simulator
           pcout << ", " << name << " " << row[c];
       pcout << std::setprecision(6) << std::endl;
     };
-    // the end of load step k at load factor `factor`; false: the run ends here
-    const auto end_of_step = [&](const unsigned int k, const double factor, const std::string &how) {
-      print_step(k, factor, how);
+    // after load step k, in equilibrium: its frame and checkpoint; false: the run ends here
+    const auto end_of_step = [&](const unsigned int k) {
       next_stage = k + 1;
       write_frame(false);
       if (scene.output.checkpoint_interval > 0)
@@ -361,7 +360,8 @@ namespace pdfe::simulator
       {
         solver->elastic_state(stages[k].factor, displacement);
         record_state(stages[k].factor, totals.iterations, true);
-        if (!end_of_step(k, stages[k].factor, "elastic (the linear response scaled)"))
+        print_step(k, stages[k].factor, "elastic (the linear response scaled)");
+        if (!end_of_step(k))
           return;
       }
     // with the shortcut every step starts from the elastic prediction: the
@@ -382,25 +382,19 @@ namespace pdfe::simulator
         totals.bond_evaluations += r.bond_evaluations;
         totals.last = r.last;
         record_state(r.factor, totals.iterations, r.equilibrium);
-        const std::string how = std::to_string(r.iterations) + (solver->name() == "adr" ? " ADR iterations" : " linear solves");
+        print_step(k, r.factor,
+                   std::to_string(r.iterations) + (solver->name() == "adr" ? " ADR iterations" : " linear solves"));
         if (r.stopped)
-          {
-            print_step(k, r.factor, how);
-            throw StopRequested();
-          }
+          throw StopRequested();
         if (body->specimen_failed)
           {
-            print_step(k, r.factor, how);
             status      = Status::specimen_failed;
             exit_reason = body->specimen_failure;
             return;
           }
         if (!r.failure.empty())
-          {
-            print_step(k, r.factor, how);
-            throw NumericalFailure(r.failure);
-          }
-        if (!end_of_step(k, r.factor, how))
+          throw NumericalFailure(r.failure);
+        if (!end_of_step(k))
           return;
       }
   }
