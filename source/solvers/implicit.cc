@@ -210,6 +210,8 @@ namespace pdfe::solvers
       for (std::size_t k = 0; k < n; ++k)
         inverse[perm[k]] = static_cast<int>(k);
       cholmod_sparse *C = cholmod_allocate_sparse(n, fallen.size(), 4 * fallen.size(), 1, 1, 0, CHOLMOD_REAL, &f.common);
+      if (!C)
+        return false;
       auto *p = static_cast<int *>(C->p);
       auto *r = static_cast<int *>(C->i);
       auto *x = static_cast<double *>(C->x);
