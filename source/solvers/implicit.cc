@@ -851,6 +851,11 @@ namespace pdfe::solvers
   {
     StageResult        r;
     const auto        &m      = body.model;
+    // the AMG hierarchy and the CHOLMOD factor serve the re-solves of one
+    // stage only: a run restarted at a stage (its checkpoint) then repeats
+    // the uninterrupted one bit for bit
+    preconditioner = Preconditioner();
+    direct.reset();
     // the linear model's stretch decides (a rotation of a piece stretches no bond)
     body.kinematics = pd::Kinematics::linearized;
     const double       factor = stage.factor;

@@ -291,6 +291,15 @@ foreach(method adr implicit)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches.sh ${work}/restart_${method} 7
       $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Solver/Method=${method}" --set "Output/Checkpoint every=2")
 endforeach()
+# a restart inside stable crack growth (B3 coarse, after step 15 of 20, 20
+# bonds broken): the implicit solver's AMG and CHOLMOD factor live for one
+# stage, so the restarted run repeats the uninterrupted one bit for bit
+foreach(linear cg-amg direct)
+  add_test(NAME cli.restart_matches_uninterrupted_implicit_cracked_${linear}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches.sh ${work}/restart_cracked_${linear} 15
+      $<TARGET_FILE:pdfe> ${PROJECT_SOURCE_DIR}/benchmarks/b3_precracked_hole/b3_coarse.prm --set "Solver/Method=implicit"
+      --set "Solver/Linear solver=${linear}" --set "Output/Checkpoint every=1")
+endforeach()
 
 # Robustness cases a new user tries (tests/data/robustness/README.md): an
 # unstructured L-panel on rollers whose loaded leg breaks off (held in y by
