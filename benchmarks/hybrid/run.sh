@@ -16,6 +16,7 @@ b2=$root/benchmarks/b2_plate_hole_brittle/b2_locally_refined_steps.prm
 results=$here/results
 rm -rf "$results"
 mkdir -p "$results"
+printf '*\n!.gitignore\n!table.md\n!*.log\n!*.time\n!*/\n!*/summary.json\n' > "$results/.gitignore"
 value() { grep -o "\"$2\": [^,}]*" "$results/$1/summary.json" | head -1 | sed 's/.*: //; s/"//g'; }
 run() {
   local name=$1 scene=$2
