@@ -88,9 +88,9 @@ namespace pdfe::solvers
       // Smoothed aggregation of the 2 x 2 blocks of each particle, with the
       // exact null space of the PD stiffness: the three rigid-body modes (the
       // rotation as well: e e^T (u_j - u_i) vanishes for u = w e_z x x).
-      // Kept for the next solves (doc/theory.md §12): their matrices differ
-      // by broken bonds and holds only, and it is rebuilt once CG needs twice
-      // the iterations it took when it was new.
+      // Kept for the stage's next solves (doc/theory.md §6): their matrices
+      // differ by broken bonds and holds only, and it is rebuilt once CG needs
+      // twice the iterations it took when it was new.
       const bool rebuild = !cache.amg || cache.n_rows != rows.n_rows() ||
                            cache.last_iterations > 2 * cache.first_iterations + 10;
       if (rebuild)
@@ -151,7 +151,7 @@ namespace pdfe::solvers
 
   } // namespace
 
-  /// CHOLMOD's factor of the last direct solve, and what it factorised (doc/theory.md §12).
+  /// CHOLMOD's factor of the last direct solve, and what it factorised (doc/theory.md §6).
   struct ImplicitSolver::DirectFactor
   {
     cholmod_common            common;
@@ -179,11 +179,12 @@ namespace pdfe::solvers
   {
     /**
      * The factor of the last solve made that of the new weights @p w by a
-     * rank-k downdate (doc/theory.md §12): each pair whose weight fell by
+     * rank-k downdate (doc/theory.md §6): each pair whose weight fell by
      * dw (a broken bond) takes dw g g^T off, g = e at particle i and -e at j
      * over the free degrees of freedom. False (nothing changed) when the
      * holds differ, a weight grew, too many pairs changed, or a pivot of the
-     * downdated factor is not clearly positive: then the matrix is factorised anew.
+     * downdated factor is not clearly positive (the factor is then freed):
+     * the matrix is factorised anew. The caller records w and the holds.
      */
     bool
     downdate(ImplicitSolver::DirectFactor &f, const std::vector<double> &w, const std::vector<std::uint8_t> &held,
@@ -218,11 +219,10 @@ namespace pdfe::solvers
       int   nz = 0;
       for (std::size_t k = 0; k < fallen.size(); ++k)
         {
-          const auto [b, dw]     = fallen[k];
-          const std::size_t  i   = family.owner(b);
-          const unsigned int j   = family.neighbours[b];
-          const auto        &pos = particles.position;
-          const double       e[2] = {(pos[2 * j] - pos[2 * i]) / bonds.length[b], (pos[2 * j + 1] - pos[2 * i + 1]) / bonds.length[b]};
+          const auto [b, dw]    = fallen[k];
+          const std::size_t  i  = family.owner(b);
+          const unsigned int j  = family.neighbours[b];
+          const auto         e  = direction(particles, family, bonds, i, b);
           const double       root = std::sqrt(dw);
           std::vector<std::pair<int, double>> column;
           for (unsigned int c = 0; c < 2; ++c)
@@ -255,12 +255,8 @@ namespace pdfe::solvers
           positive = std::isfinite(largest) && smallest > 1e-12 * largest;
         }
       if (!positive)
-        {
-          cholmod_free_factor(&f.L, &f.common);
-          return false;
-        }
-      f.w = w;
-      return true;
+        cholmod_free_factor(&f.L, &f.common);
+      return positive;
     }
 
     /**
@@ -761,7 +757,7 @@ namespace pdfe::solvers
     bool downdated = false;
     if (!cg)
       {
-        // after broken bonds only, the last factor downdated (doc/theory.md §12)
+        // after broken bonds only, the last factor downdated (doc/theory.md §6)
         if (!direct)
           direct = std::make_shared<DirectFactor>();
         const auto   update_start = Clock::now();

@@ -56,10 +56,10 @@ namespace pdfe::solvers
   class ImplicitSolver : public QuasiStaticSolver
   {
   public:
-    /// CHOLMOD's factor, kept across solves and downdated for broken bonds (doc/theory.md §12).
+    /// CHOLMOD's factor, kept within a load stage and downdated for broken bonds (doc/theory.md §6).
     struct DirectFactor;
 
-    /// CG's AMG hierarchy, kept across solves (doc/theory.md §12).
+    /// CG's AMG hierarchy, kept within a load stage (doc/theory.md §6).
     struct Preconditioner
     {
       std::unique_ptr<Epetra_CrsMatrix>                          matrix;  ///< the one it was built from (ML keeps a pointer)
@@ -191,8 +191,8 @@ namespace pdfe::solvers
     const pd::Bonds          &bonds;
     const Parameters          parameters;
     Loading                   loading;  ///< the batch and the re-solve limit of the SLA
-    Preconditioner            preconditioner;  ///< CG's AMG, kept between solves
-    std::shared_ptr<DirectFactor> direct;      ///< CHOLMOD's factor, kept between solves
+    Preconditioner            preconditioner;  ///< CG's AMG, kept within a stage
+    std::shared_ptr<DirectFactor> direct;      ///< CHOLMOD's factor, kept within a stage
     unsigned int                  n_factorisations = 0;
     std::vector<unsigned int> reverse;  ///< the family entry (j, i) of entry (i, j)
   };
