@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <limits>
 #include <numeric>
@@ -410,44 +411,18 @@ namespace pdfe::coupling
         }
   }
 
-  std::vector<dealii::SymmetricTensor<2, 2>>
-  SpliceSystem::fe_strain(const std::vector<double> &q) const
+  void
+  SpliceSystem::for_each_fe_strain(
+    const std::vector<double>                                                           &q,
+    const std::vector<dealii::Point<2>>                                                 &unit_points,
+    const std::function<void(unsigned int cell, const dealii::SymmetricTensor<2, 2> &)> &visit) const
   {
     const auto                &fe = fe_collection[0];
     const dealii::MappingQ<2>  mapping(fe.degree);
-    dealii::FEValues<2>        values(mapping, fe, dealii::QMidpoint<2>(), dealii::update_gradients);
-    const dealii::FEValuesExtractors::Vector displacement(0);
-    std::vector<dealii::types::global_dof_index> local(fe.n_dofs_per_cell());
-    std::vector<dealii::SymmetricTensor<2, 2>>   strain(is_pd.size());
-    for (const auto &cell : dofs.active_cell_iterators())
-      if (!is_pd[cell->active_cell_index()])
-        {
-          values.reinit(cell);
-          cell->get_dof_indices(local);
-          auto &eps = strain[cell->active_cell_index()];
-          for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
-            {
-              double value = 0;
-              for (const auto &[s, beta] : dof_expansion[local[a]])
-                value += beta * q[s];
-              eps += value * values[displacement].symmetric_gradient(a, 0);
-            }
-        }
-    return strain;
-  }
-
-  std::vector<double>
-  SpliceSystem::fe_principal_strain(const std::vector<double> &q) const
-  {
-    const auto                   &fe = fe_collection[0];
-    const dealii::MappingQ<2>     mapping(fe.degree);
-    std::vector<dealii::Point<2>> points = dealii::QGauss<2>(fe.degree + 1).get_points();
-    points.emplace_back(0.5, 0.5);
-    dealii::FEValues<2> values(mapping, fe, dealii::Quadrature<2>(points), dealii::update_gradients);
+    dealii::FEValues<2>        values(mapping, fe, dealii::Quadrature<2>(unit_points), dealii::update_gradients);
     const dealii::FEValuesExtractors::Vector     displacement(0);
     std::vector<dealii::types::global_dof_index> local(fe.n_dofs_per_cell());
     std::vector<double>                          cell_values(fe.n_dofs_per_cell());
-    std::vector<double>                          largest(is_pd.size(), 0.);
     for (const auto &cell : dofs.active_cell_iterators())
       if (!is_pd[cell->active_cell_index()])
         {
@@ -459,17 +434,35 @@ namespace pdfe::coupling
               for (const auto &[s, beta] : dof_expansion[local[a]])
                 cell_values[a] += beta * q[s];
             }
-          for (unsigned int p = 0; p < points.size(); ++p)
+          for (unsigned int p = 0; p < unit_points.size(); ++p)
             {
               dealii::SymmetricTensor<2, 2> eps;
               for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
                 eps += cell_values[a] * values[displacement].symmetric_gradient(a, p);
-              const double mean = (eps[0][0] + eps[1][1]) / 2;
-              const double e1   = mean + std::hypot((eps[0][0] - eps[1][1]) / 2, eps[0][1]);
-              auto        &l    = largest[cell->active_cell_index()];
-              l                 = std::max(l, e1);
+              visit(cell->active_cell_index(), eps);
             }
         }
+  }
+
+  std::vector<dealii::SymmetricTensor<2, 2>>
+  SpliceSystem::fe_strain(const std::vector<double> &q) const
+  {
+    std::vector<dealii::SymmetricTensor<2, 2>> strain(is_pd.size());
+    for_each_fe_strain(q, {dealii::Point<2>(0.5, 0.5)},
+                       [&](const unsigned int c, const dealii::SymmetricTensor<2, 2> &eps) { strain[c] = eps; });
+    return strain;
+  }
+
+  std::vector<double>
+  SpliceSystem::fe_principal_strain(const std::vector<double> &q) const
+  {
+    std::vector<dealii::Point<2>> points = dealii::QGauss<2>(fe_collection[0].degree + 1).get_points();
+    points.emplace_back(0.5, 0.5);
+    std::vector<double> largest(is_pd.size(), 0.);
+    for_each_fe_strain(q, points, [&](const unsigned int c, const dealii::SymmetricTensor<2, 2> &eps) {
+      const double e1 = (eps[0][0] + eps[1][1]) / 2 + std::hypot((eps[0][0] - eps[1][1]) / 2, eps[0][1]);
+      largest[c]      = std::max(largest[c], e1);
+    });
     return largest;
   }
 

@@ -15,6 +15,7 @@
 #include <deal.II/lac/vector.h>
 
 #include <cstdint>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -203,6 +204,12 @@ namespace pdfe::coupling
     particle_displacement(const std::vector<double> &q) const;
 
   private:
+    /// @p visit(cell, strain) for the FE field of @p q at each of @p unit_points of every FE cell.
+    void
+    for_each_fe_strain(const std::vector<double>                                                           &q,
+                       const std::vector<dealii::Point<2>>                                                 &unit_points,
+                       const std::function<void(unsigned int cell, const dealii::SymmetricTensor<2, 2> &)> &visit) const;
+
     static constexpr unsigned int invalid = static_cast<unsigned int>(-1);
 
     /// The FE rows a DoF of an FE or layer cell adds to: itself or its hanging-node masters, FE unknowns only.
