@@ -4,20 +4,9 @@
 # case into results/<case>/ and writes results/table.md (BUILD=folder picks
 # the build folder, default build/). About 4 minutes on 2 cores.
 set -euo pipefail
-here=$(cd "$(dirname "$0")" && pwd)
-root=$(cd "$here/../.." && pwd)
-"$root/scripts/install-dependencies"
-build=${BUILD:-$root/build}
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release > /dev/null
-cmake --build "$build" --target pdfe -j"$(nproc)"
-pdfe=$build/pdfe
+source "$(dirname "$0")/../prepare.sh" '*.time' '*/summary.json'
 b1=$root/benchmarks/b1_plate_hole_elastic/b1_locally_refined.prm
 b2=$root/benchmarks/b2_plate_hole_brittle/b2_locally_refined_steps.prm
-results=$here/results
-rm -rf "$results"
-mkdir -p "$results"
-printf '*\n!.gitignore\n!table.md\n!*.log\n!*.time\n!*/\n!*/summary.json\n' > "$results/.gitignore"
-value() { grep -o "\"$2\": [^,}]*" "$results/$1/summary.json" | head -1 | sed 's/.*: //; s/"//g'; }
 run() {
   local name=$1 scene=$2
   shift 2

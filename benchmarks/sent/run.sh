@@ -4,18 +4,7 @@
 # Builds pdfe (Release) if needed (BUILD=folder, default build/), writes
 # results/<case>/ and results/table.md. About 3 minutes on 2 cores.
 set -euo pipefail
-here=$(cd "$(dirname "$0")" && pwd)
-root=$(cd "$here/../.." && pwd)
-"$root/scripts/install-dependencies"
-build=${BUILD:-$root/build}
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release > /dev/null
-cmake --build "$build" --target pdfe -j"$(nproc)"
-pdfe=$build/pdfe
-results=$here/results
-rm -rf "$results"
-mkdir -p "$results"
-printf '*\n!.gitignore\n!table.md\n!*.log\n!*/\n!*/summary.json\n!*/load_steps.csv\n' > "$results/.gitignore"
-value() { grep -o "\"$2\": [^,}]*" "$results/$1/summary.json" | head -1 | sed 's/.*: //; s/"//g'; }
+source "$(dirname "$0")/../prepare.sh" '*/summary.json' '*/load_steps.csv'
 cases=()
 for method in adr implicit direct; do
   for s in true false; do
