@@ -341,6 +341,10 @@ pdfe_robustness(l_panel_roller specimen_failed
   "fracture_work<0.0165;largest_equilibrium_load_factor>0.4;largest_equilibrium_load_factor<0.5;iterations<500")
 pdfe_robustness(l_panel_clamped_disp done "fracture_work<0.0165;fracture_work>0.0018"
   "fracture_work<0.0165;fracture_work>0.0018;iterations<500")
+# a crack that runs within a step (the clamped L-panel): the shortcut keeps the
+# onset step and the end, not the bonds of the run
+add_test(NAME cli.elastic_shortcut_burst
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/elastic_shortcut_burst.sh $<TARGET_FILE:pdfe> ${work} ${robust}/l_panel_clamped_disp.prm)
 pdfe_robustness(sent_traction specimen_failed
   "fracture_work<0.01;fracture_work>0.0011;largest_equilibrium_load_factor>0.65;largest_equilibrium_load_factor<0.75"
   "fracture_work<0.01;largest_equilibrium_load_factor>0.65;largest_equilibrium_load_factor<0.75;iterations<500")
