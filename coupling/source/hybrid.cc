@@ -21,7 +21,9 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <iomanip>
 #include <sstream>
+#include <tuple>
 
 namespace pdfe::coupling
 {
@@ -30,6 +32,8 @@ namespace pdfe::coupling
   {
     switch (shape)
       {
+        case Shape::none:
+          return false;
         case Shape::all:
           return true;
         case Shape::disc:
@@ -55,11 +59,22 @@ namespace pdfe::coupling
     prm.declare_entry("PD region", "all", dealii::Patterns::Anything(),
                       "Where the body is PD (a cell whose barycentre lies in a part), parts separated by "
                       "';': 'all', 'disc CX, CY, R', 'ring CX, CY, R_INNER, R_OUTER', "
-                      "'box XMIN, YMIN, XMAX, YMAX' [m].");
+                      "'box XMIN, YMIN, XMAX, YMAX' [m], or 'none' (all FE: with Adaptive = true).");
     prm.declare_entry("FE degree", "1", dealii::Patterns::Anything(), "Degree p of the FE cells' Q_p elements: 1 or 2.");
     prm.declare_entry("Switch strain fraction", "0.5", dealii::Patterns::Anything(),
                       "alpha in (0, 1): with fracture, an FE cell whose largest principal strain reaches "
-                      "alpha s0 should be PD (doc/theory.md §17.8); the run reports such cells.");
+                      "alpha s0 should be PD (doc/theory.md §17.8): the run reports such cells, and with "
+                      "Adaptive = true switches them.");
+    prm.declare_entry("Adaptive", "false", dealii::Patterns::Anything(),
+                      "true: the PD region grows during the run where the FE strain reaches alpha s0 or a bond "
+                      "near the FE cells reaches beta s0 (doc/theory.md §17.9); switched cells stay PD. "
+                      "Needs Fracture/Enabled and Solver/Method = adr.");
+    prm.declare_entry("Switch stretch fraction", "0.8", dealii::Patterns::Anything(),
+                      "beta in (alpha, 1): with Adaptive, a PD bond within 2 delta of the FE cells at beta s0 or "
+                      "more switches the FE cells near it (doc/theory.md §17.9).");
+    prm.declare_entry("Switch margin", "1", dealii::Patterns::Anything(),
+                      "With Adaptive: the FE cells within (1 + margin) delta of a marked cell switch with it; "
+                      "margin in horizons, at least 0.5 (doc/theory.md §17.9).");
     prm.leave_subsection();
   }
 
@@ -78,6 +93,7 @@ namespace pdfe::coupling
         Region       region;
         region.text = part;
         const std::map<std::string, std::pair<Region::Shape, std::size_t>> shapes = {
+          {"none", {Region::Shape::none, 0}},
           {"all", {Region::Shape::all, 0}},
           {"disc", {Region::Shape::disc, 3}},
           {"ring", {Region::Shape::ring, 4}},
@@ -103,7 +119,7 @@ namespace pdfe::coupling
           good = region.values[0] < region.values[2] && region.values[1] < region.values[3];
         if (!good)
           entries.fail("PD region", "'" + part +
-                                      "' is not 'all', 'disc CX, CY, R' (R > 0), 'ring CX, CY, R_INNER, R_OUTER' "
+                                      "' is not 'none', 'all', 'disc CX, CY, R' (R > 0), 'ring CX, CY, R_INNER, R_OUTER' "
                                       "(0 <= R_INNER < R_OUTER) or 'box XMIN, YMIN, XMAX, YMAX' (XMIN < XMAX, "
                                       "YMIN < YMAX) [m]");
         pd_region.push_back(region);
@@ -117,6 +133,23 @@ namespace pdfe::coupling
     switch_strain_fraction = entries.get_double_above("Switch strain fraction", 0);
     if (switch_strain_fraction >= 1)
       entries.fail("Switch strain fraction", "must be < 1: a cell at s0 is already breaking");
+    adaptive                = entries.get_bool("Adaptive");
+    switch_stretch_fraction = entries.get_double_above("Switch stretch fraction", 0);
+    if (switch_stretch_fraction >= 1 || switch_stretch_fraction <= switch_strain_fraction)
+      entries.fail("Switch stretch fraction", "must lie between Switch strain fraction = " +
+                                                scene::to_text(switch_strain_fraction) +
+                                                " and 1: a bond at s0 breaks before the switch");
+    switch_margin = entries.get_double_above("Switch margin", 0);
+    if (switch_margin < 0.5)
+      entries.fail("Switch margin", "must be at least 0.5 (horizons): a thinner dilation leaves the marked cells' "
+                                    "families with ghosts");
+    const bool none = std::any_of(pd_region.begin(), pd_region.end(),
+                                  [](const Region &r) { return r.shape == Region::Shape::none; });
+    if (none && pd_region.size() > 1)
+      entries.fail("PD region", "'none' cannot be combined with other parts");
+    if (none && !adaptive && method == Method::splice)
+      entries.fail("PD region", "'none' leaves the body all FE, which cannot crack: set Coupling/Adaptive = true "
+                                "to grow the PD region where it is needed, or give a region");
     entries.leave_subsection();
   }
 
@@ -151,7 +184,8 @@ namespace pdfe::coupling
                              const scene::Loads             &loads_,
                              const scene::Material          &material,
                              const solvers::Parameters      &solver_,
-                             const Parameters               &parameters_)
+                             const Parameters               &parameters_,
+                             std::vector<std::uint8_t>       initial_pd)
     : tria(tria_)
     , model(model_)
     , loads(loads_)
@@ -159,18 +193,76 @@ namespace pdfe::coupling
     , parameters(parameters_)
     , elasticity{material.youngs_modulus, material.poissons_ratio, material.thickness}
     , method(solver_.method)
-    , is_pd(pd_cells(tria_, parameters_))
+    , is_pd(initial_pd.empty() ? pd_cells(tria_, parameters_) : initial_pd)
+    , own_unbreakable(model_.unbreakable)
   {
+    AssertThrow(is_pd.size() == tria.n_active_cells(), dealii::ExcMessage("hybrid: one PD flag per active cell"));
     n_pd = static_cast<unsigned int>(std::count(is_pd.begin(), is_pd.end(), 1));
-    if (n_pd == 0)
+    if (n_pd == 0 && !parameters.adaptive)
       throw InputError(parameters.region_origin + ": the PD region holds no cell barycentre of the mesh");
     solvers::Parameters linear;
     linear.method = "implicit";
     w             = solvers::ImplicitSolver(model.particles, model.family, model.bonds, linear).pair_stiffness();
+    switched_at.resize(is_pd.size());
+    for (std::size_t c = 0; c < is_pd.size(); ++c)
+      switched_at[c] = is_pd[c] ? 0. : -1.;
+    partition();
+    if (initial_pd.empty())
+      {
+        // the region's checks (doc/theory.md §17.6)
+        if (const auto thin = slivers(); !thin.empty())
+          {
+            const auto        &t = thin.front();
+            std::ostringstream message;
+            message << parameters.region_origin << ": the PD region is thinner than the horizon at "
+                    << point_text(model.particles, t.particle) << ": about " << t.across << " m from the boundary at ("
+                    << t.boundary[0] << ", " << t.boundary[1] << ") to the FE cell at "
+                    << point_text(model.particles, nearest_fe[t.particle])
+                    << ", less than delta = " << model.family.horizon
+                    << " m; move the region's edge at least delta away from that boundary, or across it";
+            throw InputError(message.str());
+          }
+        // every part of the region holds cells, and is at least the horizon
+        // across: its thickness, 2 d_i - h_i for its particle i deepest in it
+        // (d_i from the nearest FE barycentre, h_i its cell's size: one
+        // column of cells is h thick), is at least delta
+        const auto  &particles = model.particles;
+        const double delta     = model.family.horizon;
+        for (const Region &part : parameters.pd_region)
+          {
+            if (part.shape == Region::Shape::none)
+              continue;
+            bool   holds = false;
+            double thickest = 0;
+            for (unsigned int i = 0; i < particles.size(); ++i)
+              if (is_pd[particles.cell[i]] && part.contains({particles.position[2 * i], particles.position[2 * i + 1]}))
+                {
+                  holds    = true;
+                  thickest = std::max(thickest, 2 * depth[i] - std::sqrt(particles.volume[i] / particles.thickness));
+                }
+            std::ostringstream message;
+            message << parameters.region_origin << ": the part '" << part.text << "' ";
+            if (!holds)
+              message << "holds no cell barycentre of the mesh (is it outside the body?)";
+            else if (thickest < delta)
+              message << "is thinner than the horizon: about " << thickest
+                      << " m across its cells, less than delta = " << delta
+                      << " m; make it at least delta + 2 h (two cells more) across";
+            else
+              continue;
+            throw InputError(message.str());
+          }
+      }
+    build();
+  }
 
+  void
+  HybridSolver::partition()
+  {
     // ghost bonds never break: the particles of FE cells are unbreakable
-    const auto        &particles = model.particles;
+    const auto        &particles   = model.particles;
     const unsigned int n_particles = particles.size();
+    model.unbreakable              = own_unbreakable;
     if (model.unbreakable.empty())
       model.unbreakable.assign(n_particles, 0);
     std::vector<unsigned int> of_fe;
@@ -182,97 +274,66 @@ namespace pdfe::coupling
         }
 
     // per real particle: the nearest FE cell's particle and the distance to it
-    std::vector<double>       depth(n_particles, std::numeric_limits<double>::infinity());
-    std::vector<unsigned int> nearest_fe(n_particles, invalid);
+    depth.assign(n_particles, std::numeric_limits<double>::infinity());
+    nearest_fe.assign(n_particles, invalid);
     near_fe.assign(n_particles, invalid);
-    if (!of_fe.empty())
-      {
-        const PointCloud cloud{particles.position, &of_fe};
-        KdTree           tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-        tree.buildIndex();
-        for (unsigned int i = 0; i < n_particles; ++i)
-          if (is_pd[particles.cell[i]])
-            {
-              unsigned int nearest  = 0;
-              double       distance = 0;
-              tree.knnSearch(&particles.position[2 * i], 1, &nearest, &distance);
-              depth[i]      = std::sqrt(distance);
-              nearest_fe[i] = of_fe[nearest];
-              // the damage clearance (doc/theory.md §17.7): within 2 delta of an FE cell
-              if (depth[i] <= 2 * model.family.horizon)
-                near_fe[i] = nearest_fe[i];
-            }
-      }
+    if (of_fe.empty())
+      return;
+    const PointCloud cloud{particles.position, &of_fe};
+    KdTree           tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+    tree.buildIndex();
+    for (unsigned int i = 0; i < n_particles; ++i)
+      if (is_pd[particles.cell[i]])
+        {
+          unsigned int nearest  = 0;
+          double       distance = 0;
+          tree.knnSearch(&particles.position[2 * i], 1, &nearest, &distance);
+          depth[i]      = std::sqrt(distance);
+          nearest_fe[i] = of_fe[nearest];
+          // the damage clearance (doc/theory.md §17.7): within 2 delta of an FE cell
+          if (depth[i] <= 2 * model.family.horizon)
+            near_fe[i] = nearest_fe[i];
+        }
+  }
 
-    // no sliver: between an FE cell and the boundary of the body on the far
-    // side of a real particle (more than 120 degrees apart), the PD material
-    // is at least delta across
-    // (doc/theory.md §17.6; a thinner wedge gives the splice matrix
-    // eigenvalues far off the real axis, which ADR cannot damp)
-    if (!of_fe.empty())
-      {
-        std::vector<double> face_point;
-        for (const auto &cell : tria.active_cell_iterators())
-          for (const auto f : cell->face_indices())
-            if (cell->face(f)->at_boundary())
-              {
-                const auto c = cell->face(f)->center();
-                face_point.insert(face_point.end(), {c[0], c[1]});
-              }
-        const PointCloud faces{face_point};
-        KdTree           tree(2, faces, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-        tree.buildIndex();
-        for (unsigned int i = 0; i < n_particles; ++i)
-          if (is_pd[particles.cell[i]] && depth[i] < model.family.horizon)
-            {
-              const double *x   = &particles.position[2 * i];
-              unsigned int  b   = 0;
-              double        d_b = 0;
-              tree.knnSearch(x, 1, &b, &d_b);
-              const double *y = &face_point[2 * b], *z = &particles.position[2 * nearest_fe[i]];
-              const double  across = std::sqrt(d_b) + depth[i];
-              // on the far side: the boundary and the FE cell more than 120 degrees apart as seen from x
-              const double dot = (y[0] - x[0]) * (z[0] - x[0]) + (y[1] - x[1]) * (z[1] - x[1]);
-              if (across < model.family.horizon && dot < -0.5 * std::sqrt(d_b) * depth[i])
-                {
-                  std::ostringstream message;
-                  message << parameters.region_origin << ": the PD region is thinner than the horizon at "
-                          << point_text(particles, i) << ": about " << across
-                          << " m from the boundary at (" << y[0] << ", " << y[1] << ") to the FE cell at "
-                          << point_text(particles, nearest_fe[i]) << ", less than delta = " << model.family.horizon
-                          << " m; move the region's edge at least delta away from that boundary, or across it";
-                  throw InputError(message.str());
-                }
-            }
-      }
-
-    // every part of the region holds cells, and is at least the horizon
-    // across: its thickness, 2 d_i - h_i for its particle i deepest in it (d_i
-    // from the nearest FE barycentre, h_i its cell's size: one column of cells
-    // is h thick), is at least delta (doc/theory.md §17.6)
+  std::vector<HybridSolver::Sliver>
+  HybridSolver::slivers() const
+  {
+    // between an FE cell and the boundary of the body on the far side of a
+    // real particle (more than 120 degrees apart), the PD material is at
+    // least delta across (doc/theory.md §17.6; a thinner wedge gives the
+    // splice matrix eigenvalues far off the real axis, which ADR cannot damp)
+    std::vector<Sliver> found;
+    if (n_pd == tria.n_active_cells())
+      return found;
+    const auto         &particles = model.particles;
+    std::vector<double> face_point;
+    for (const auto &cell : tria.active_cell_iterators())
+      for (const auto f : cell->face_indices())
+        if (cell->face(f)->at_boundary())
+          {
+            const auto c = cell->face(f)->center();
+            face_point.insert(face_point.end(), {c[0], c[1]});
+          }
+    const PointCloud faces{face_point};
+    KdTree           tree(2, faces, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+    tree.buildIndex();
     const double delta = model.family.horizon;
-    for (const Region &part : parameters.pd_region)
-      {
-        bool   holds = false;
-        double thickest = 0;
-        for (unsigned int i = 0; i < n_particles; ++i)
-          if (is_pd[particles.cell[i]] && part.contains({particles.position[2 * i], particles.position[2 * i + 1]}))
-            {
-              holds    = true;
-              thickest = std::max(thickest, 2 * depth[i] - std::sqrt(particles.volume[i] / particles.thickness));
-            }
-        std::ostringstream message;
-        message << parameters.region_origin << ": the part '" << part.text << "' ";
-        if (!holds)
-          message << "holds no cell barycentre of the mesh (is it outside the body?)";
-        else if (thickest < delta)
-          message << "is thinner than the horizon: about " << thickest << " m across its cells, less than delta = "
-                  << delta << " m; make it at least delta + 2 h (two cells more) across";
-        else
-          continue;
-        throw InputError(message.str());
-      }
-    build();
+    for (unsigned int i = 0; i < particles.size(); ++i)
+      if (is_pd[particles.cell[i]] && depth[i] < delta)
+        {
+          const double *x   = &particles.position[2 * i];
+          unsigned int  b   = 0;
+          double        d_b = 0;
+          tree.knnSearch(x, 1, &b, &d_b);
+          const double *y = &face_point[2 * b], *z = &particles.position[2 * nearest_fe[i]];
+          const double  across = std::sqrt(d_b) + depth[i];
+          // on the far side: the boundary and the FE cell more than 120 degrees apart as seen from x
+          const double dot = (y[0] - x[0]) * (z[0] - x[0]) + (y[1] - x[1]) * (z[1] - x[1]);
+          if (across < delta && dot < -0.5 * std::sqrt(d_b) * depth[i])
+            found.push_back({i, dealii::Point<2>(y[0], y[1]), across});
+        }
+    return found;
   }
 
   void
@@ -297,6 +358,241 @@ namespace pdfe::coupling
         l = largest > 0 ? largest : 1.;
   }
 
+  HybridSolver::Scan
+  HybridSolver::scan(const std::vector<double> &state, const bool fe_strain) const
+  {
+    // doc/theory.md §17.9: C10 an FE cell at alpha s0; C11 a real particle
+    // within 2 delta of the FE cells with a bond at beta s0 or a broken bond
+    // marks the FE cells within 2 delta of it
+    Scan               result;
+    const auto        &particles = model.particles;
+    const auto        &family    = model.family;
+    const double       s0        = model.critical_stretch;
+    const unsigned int n_cells   = tria.n_active_cells();
+    std::vector<std::uint8_t> mark(n_cells, 0);
+    if (fe_strain)
+      {
+        const auto largest = splice->fe_principal_strain(state);
+        for (unsigned int c = 0; c < n_cells; ++c)
+          if (!is_pd[c])
+            {
+              result.strain = std::max(result.strain, largest[c] / s0);
+              mark[c]       = largest[c] >= parameters.switch_strain_fraction * s0;
+            }
+      }
+    const auto          u = splice->particle_displacement(state);
+    std::vector<double> near_points;
+    for (unsigned int i = 0; i < particles.size(); ++i)
+      if (near_fe[i] != invalid)
+        {
+          bool trigger = false;
+          for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+            {
+              if (!model.bonds.intact[b])
+                {
+                  trigger = true;
+                  continue;
+                }
+              // every intact bond, also those beyond delta that count only in the damage
+              const unsigned int j  = family.neighbours[b];
+              const double       dx = particles.position[2 * j] - particles.position[2 * i];
+              const double       dy = particles.position[2 * j + 1] - particles.position[2 * i + 1];
+              const double       l  = model.bonds.length[b];
+              const double stretch = (dx * (u[2 * j] - u[2 * i]) + dy * (u[2 * j + 1] - u[2 * i + 1])) / (l * l);
+              result.stretch = std::max(result.stretch, stretch / s0);
+              trigger        = trigger || stretch >= parameters.switch_stretch_fraction * s0;
+            }
+          if (trigger)
+            near_points.insert(near_points.end(), {particles.position[2 * i], particles.position[2 * i + 1]});
+        }
+    if (!near_points.empty())
+      {
+        // the FE cells within 2 delta of a triggering particle
+        const PointCloud cloud{near_points};
+        KdTree           tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+        tree.buildIndex();
+        const double radius = 2 * model.family.horizon;
+        for (unsigned int i = 0; i < particles.size(); ++i)
+          if (const unsigned int c = particles.cell[i]; !is_pd[c] && !mark[c])
+            {
+              unsigned int nearest  = 0;
+              double       distance = 0;
+              tree.knnSearch(&particles.position[2 * i], 1, &nearest, &distance);
+              mark[c] = distance <= radius * radius;
+            }
+      }
+    for (unsigned int c = 0; c < n_cells; ++c)
+      if (mark[c])
+        result.marked.push_back(c);
+    return result;
+  }
+
+  double
+  HybridSolver::switch_onset() const
+  {
+    if (!parameters.adaptive || unit_q.empty() || model.critical_stretch <= 0)
+      return std::numeric_limits<double>::infinity();
+    const Scan   s      = scan(unit_q, true);
+    double       onset  = std::numeric_limits<double>::infinity();
+    if (s.strain > 0)
+      onset = parameters.switch_strain_fraction / s.strain;
+    if (s.stretch > 0)
+      onset = std::min(onset, parameters.switch_stretch_fraction / s.stretch);
+    return onset;
+  }
+
+  void
+  HybridSolver::switch_marked(const Scan &s, const double factor, solvers::StageObserver &observer)
+  {
+    // the dilation (doc/theory.md §17.9): every FE cell within (1 + margin) delta of a marked cell
+    const auto &particles = model.particles;
+    std::vector<double> marked_points;
+    for (const unsigned int c : s.marked)
+      {
+        const unsigned int i = particles.particle_of_cell[c];
+        marked_points.insert(marked_points.end(), {particles.position[2 * i], particles.position[2 * i + 1]});
+      }
+    std::vector<std::uint8_t> pd = is_pd;
+    {
+      const PointCloud cloud{marked_points};
+      KdTree           tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+      tree.buildIndex();
+      const double radius = (1 + parameters.switch_margin) * model.family.horizon;
+      for (unsigned int i = 0; i < particles.size(); ++i)
+        if (const unsigned int c = particles.cell[i]; !pd[c])
+          {
+            unsigned int nearest  = 0;
+            double       distance = 0;
+            tree.knnSearch(&particles.position[2 * i], 1, &nearest, &distance);
+            pd[c] = distance <= radius * radius;
+          }
+    }
+    const unsigned int before = n_pd;
+    switch_cells(pd, factor);
+    Switch event{factor, static_cast<unsigned int>(s.marked.size()), n_pd - before, n_pd, s.strain, s.stretch};
+    events.push_back(event);
+    std::ostringstream line;
+    line << "switch at load factor " << factor << ": " << event.marked << " FE cells marked (FE strain up to "
+         << std::setprecision(3) << s.strain << " s0, stretch near the FE cells up to " << s.stretch << " s0), "
+         << event.switched << " cells switched to PD, now " << n_pd << " PD cells of " << tria.n_active_cells()
+         << " (" << splice->n_unknowns() << " unknowns)";
+    observer.note(line.str());
+  }
+
+  void
+  HybridSolver::switch_cells(const std::vector<std::uint8_t> &pd, const double factor)
+  {
+    AssertThrow(pd.size() == is_pd.size(), dealii::ExcMessage("hybrid: one PD flag per active cell"));
+    const auto &particles = model.particles;
+    const auto  old_pd    = is_pd;
+    for (std::size_t c = 0; c < pd.size(); ++c)
+      is_pd[c] = is_pd[c] || pd[c];
+    const double       delta = model.family.horizon;
+    const unsigned int n     = tria.n_active_cells();
+    // the fill (doc/theory.md §17.9): an FE island no cell of which is
+    // delta from the PD cells becomes PD, and so do the FE cells within
+    // delta of the FE side of a sliver; until there is neither
+    for (unsigned int pass = 0; pass < 20; ++pass)
+      {
+        n_pd = static_cast<unsigned int>(std::count(is_pd.begin(), is_pd.end(), 1));
+        partition();
+        bool filled = false;
+        // FE islands: the FE cells joined by shared vertices
+        std::vector<unsigned int> root(n);
+        for (unsigned int c = 0; c < n; ++c)
+          root[c] = c;
+        const auto find = [&root](unsigned int c) {
+          while (root[c] != c)
+            c = root[c] = root[root[c]];
+          return c;
+        };
+        std::vector<unsigned int> cell_at_vertex(tria.n_vertices(), invalid);
+        for (const auto &cell : tria.active_cell_iterators())
+          if (const unsigned int c = cell->active_cell_index(); !is_pd[c])
+            for (const unsigned int v : cell->vertex_indices())
+              {
+                unsigned int &other = cell_at_vertex[cell->vertex_index(v)];
+                if (other == invalid)
+                  other = c;
+                else
+                  root[find(c)] = find(other);
+              }
+        // the distance of each FE cell to the PD cells, largest per island
+        std::vector<double> island_depth(n, -1);
+        if (n_pd > 0)
+          {
+            std::vector<unsigned int> of_pd;
+            for (unsigned int i = 0; i < particles.size(); ++i)
+              if (is_pd[particles.cell[i]])
+                of_pd.push_back(i);
+            const PointCloud cloud{particles.position, &of_pd};
+            KdTree           tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+            tree.buildIndex();
+            for (unsigned int i = 0; i < particles.size(); ++i)
+              if (const unsigned int c = particles.cell[i]; !is_pd[c])
+                {
+                  unsigned int nearest  = 0;
+                  double       distance = 0;
+                  tree.knnSearch(&particles.position[2 * i], 1, &nearest, &distance);
+                  double &d = island_depth[find(c)];
+                  d         = std::max(d, std::sqrt(distance));
+                }
+            for (unsigned int c = 0; c < n; ++c)
+              if (!is_pd[c] && island_depth[find(c)] < delta)
+                is_pd[c] = 1, filled = true;
+          }
+        // slivers: the FE cells within delta of the FE particle nearest a sliver
+        for (const Sliver &t : slivers())
+          {
+            const double *z = &particles.position[2 * nearest_fe[t.particle]];
+            for (unsigned int i = 0; i < particles.size(); ++i)
+              if (const unsigned int c = particles.cell[i]; !is_pd[c] &&
+                  std::hypot(particles.position[2 * i] - z[0], particles.position[2 * i + 1] - z[1]) <= delta)
+                is_pd[c] = 1, filled = true;
+          }
+        if (!filled)
+          break;
+      }
+    n_pd = static_cast<unsigned int>(std::count(is_pd.begin(), is_pd.end(), 1));
+    partition();
+    for (unsigned int c = 0; c < n; ++c)
+      if (is_pd[c] && !old_pd[c])
+        switched_at[c] = factor;
+
+    // the state: a new real particle takes its ghost value N U, an FE unknown
+    // its old value at the same support point (else the nearest particle's)
+    const auto                                                     old     = std::move(splice);
+    const std::vector<double>                                      old_q   = q;
+    const std::vector<double>                                      u       = old->particle_displacement(old_q);
+    std::map<std::tuple<double, double, unsigned int>, unsigned int> old_fe;
+    for (unsigned int r = 0; r < old->n_fe_unknowns(); ++r)
+      old_fe.emplace(std::make_tuple(old->unknown_point(r)[0], old->unknown_point(r)[1], old->unknown_component(r)), r);
+    build();
+    const PointCloud cloud{particles.position};
+    KdTree           tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+    tree.buildIndex();
+    for (unsigned int r = 0; r < splice->n_fe_unknowns(); ++r)
+      {
+        const auto        &x = splice->unknown_point(r);
+        const unsigned int k = splice->unknown_component(r);
+        if (const auto found = old_fe.find(std::make_tuple(x[0], x[1], k)); found != old_fe.end())
+          q[r] = old_q[found->second];
+        else
+          {
+            unsigned int nearest  = 0;
+            double       distance = 0;
+            const double point[2] = {x[0], x[1]};
+            tree.knnSearch(point, 1, &nearest, &distance);
+            q[r] = u[2 * nearest + k];
+          }
+      }
+    for (unsigned int i = 0; i < particles.size(); ++i)
+      for (unsigned int k = 0; k < 2; ++k)
+        if (const unsigned int r = splice->particle_unknown(i, k); r < splice->n_unknowns())
+          q[r] = u[2 * i + k];
+    unit_q.clear(); // the linear response of the old partition
+  }
+
   void
   HybridSolver::bonds_broken(const std::vector<std::size_t> &entries)
   {
@@ -312,7 +608,9 @@ namespace pdfe::coupling
   std::vector<double>
   HybridSolver::saved_state() const
   {
+    // the floor, per cell the load factor it became PD at (-1: FE), the unknowns
     std::vector<double> state{reference_floor};
+    state.insert(state.end(), switched_at.begin(), switched_at.end());
     state.insert(state.end(), q.begin(), q.end());
     return state;
   }
@@ -320,9 +618,20 @@ namespace pdfe::coupling
   void
   HybridSolver::restore_state(const std::vector<double> &state)
   {
-    AssertThrow(state.size() == q.size() + 1, dealii::ExcMessage("hybrid: the checkpoint holds another hybrid system"));
+    const std::size_t n_cells = switched_at.size();
+    AssertThrow(state.size() > n_cells, dealii::ExcMessage("hybrid: the checkpoint holds another hybrid system"));
+    std::vector<std::uint8_t> pd(n_cells);
+    for (std::size_t c = 0; c < n_cells; ++c)
+      pd[c] = state[1 + c] >= 0;
+    for (std::size_t c = 0; c < n_cells; ++c)
+      AssertThrow(pd[c] || !is_pd[c], dealii::ExcMessage("hybrid: the checkpoint has FE cells that are PD here"));
+    if (pd != is_pd)
+      switch_cells(pd, 0);
+    AssertThrow(state.size() == 1 + n_cells + q.size(),
+                dealii::ExcMessage("hybrid: the checkpoint holds another hybrid system"));
     reference_floor = state[0];
-    std::copy(state.begin() + 1, state.end(), q.begin());
+    std::copy(state.begin() + 1, state.begin() + 1 + n_cells, switched_at.begin());
+    std::copy(state.begin() + 1 + n_cells, state.end(), q.begin());
   }
 
   HybridSolver::Held
@@ -704,13 +1013,25 @@ namespace pdfe::coupling
           observer.progress(it, 0, factor, residual);
           return Next::go_on;
         };
+        // Coupling/Adaptive (doc/theory.md §17.9): the cells the indicators
+        // mark in the breaking phase, for a switch between two relaxations
+        const bool adaptive = parameters.adaptive && body.breaking;
+        Scan       pending;
         const auto breaking = [&](const unsigned int it, const double factor, const double residual) {
           if (stop_requested())
             {
               r.stopped = true;
               return Next::stop;
             }
-          r.factor          = factor;
+          r.factor = factor;
+          if (adaptive)
+            {
+              // before any bond breaks: the bonds near the FE cells every
+              // iteration, the FE strain every 100
+              pending = scan(q, it % 10 == 0);
+              if (!pending.marked.empty())
+                return Next::stop;
+            }
           std::size_t found = 0;
           const std::string too_near = break_bonds(body, found);
           if (!too_near.empty())
@@ -736,32 +1057,65 @@ namespace pdfe::coupling
           observer.progress(it, broken_in_stage, factor, residual);
           return next;
         };
-        if (!stage.ramp() && body.breaking)
+        // a load step first relaxes to equilibrium without breaking (with
+        // Adaptive: switching and relaxing again until no cell is marked),
+        // then breaks the bonds above s0; false: the stage ends here
+        const auto settle = [&]() {
+          for (;;)
+            {
+              // the rows are linear: one linear solve, unless a piece that
+              // nothing holds (debris) makes the system singular; then ADR
+              try
+                {
+                  accumulate(linear_solve(held_at(stage.factor, body.load,
+                                                  {model.constraints.dofs(), body.held_values(stage.factor)})));
+                  observer.progress(0, 0, stage.factor, r.last.residual);
+                }
+              catch (const NumericalFailure &)
+                {
+                  accumulate(relax(body, factor_of, stage.factor, quiet));
+                }
+              if (!r.last.converged || r.stopped)
+                {
+                  if (!r.last.converged && !r.stopped)
+                    r.failure = "hybrid ADR did not converge within " + std::to_string(r.last.iterations) +
+                                " iterations at load factor " + std::to_string(stage.factor);
+                  return false;
+                }
+              if (!adaptive)
+                break;
+              const Scan s = scan(q, true);
+              if (s.marked.empty())
+                break;
+              switch_marked(s, stage.factor, observer);
+            }
+          std::size_t found = 0;
+          r.failure         = break_bonds(body, found);
+          broken_in_stage += found;
+          bool load_changed = false;
+          if (!r.failure.empty() || (!body.last_broken.empty() && !body.check_pieces(stage.factor, load_changed)))
+            return false;
+          if (body.last_broken.empty())
+            {
+              r.equilibrium = true;
+              return false;
+            }
+          return true;
+        };
+        if (!stage.ramp() && body.breaking && !settle())
           {
-            accumulate(relax(body, factor_of, stage.factor, quiet));
-            if (!r.last.converged || r.stopped)
-              {
-                to_particles(body.free_body, u);
-                if (!r.last.converged && !r.stopped)
-                  r.failure = "hybrid ADR did not converge within " + std::to_string(r.last.iterations) +
-                              " iterations at load factor " + std::to_string(stage.factor);
-                return r;
-              }
-            r.failure = break_bonds(body, broken_in_stage);
-            bool load_changed = false;
-            if (!r.failure.empty() || (!body.last_broken.empty() && !body.check_pieces(stage.factor, load_changed)))
-              {
-                to_particles(body.free_body, u);
-                return r;
-              }
-            if (body.last_broken.empty())
-              {
-                r.equilibrium = true;
-                to_particles(body.free_body, u);
-                return r;
-              }
+            to_particles(body.free_body, u);
+            return r;
           }
-        accumulate(relax(body, factor_of, stage.factor, body.breaking ? AfterIteration(breaking) : AfterIteration(quiet)));
+        for (;;)
+          {
+            pending.marked.clear();
+            accumulate(relax(body, factor_of, stage.factor, body.breaking ? AfterIteration(breaking) : AfterIteration(quiet)));
+            if (pending.marked.empty())
+              break;
+            // the crack runs on in the grown PD region, from the state carried over
+            switch_marked(pending, r.factor, observer);
+          }
         to_particles(body.free_body, u);
         if (!r.failure.empty() || body.specimen_failed || r.stopped)
           return r;

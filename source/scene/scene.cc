@@ -341,6 +341,18 @@ namespace pdfe::scene
         if (scene.fracture.enabled && scene.solver.method != "adr")
           refuse("Solver", "Method",
                  "fracture in the hybrid is followed by ADR (set 'adr'); the implicit hybrid is elastic only");
+        if (scene.coupling.adaptive && !scene.fracture.enabled)
+          refuse("Coupling", "Adaptive",
+                 "switching is driven by the critical stretch s0: it needs Fracture/Enabled = true");
+        if (scene.coupling.adaptive && scene.loading.protocol == "ramp")
+          refuse("Loading", "Protocol",
+                 "with Coupling/Adaptive a switch re-solves the state at the same load, which a ramp, raising the "
+                 "load every iteration, does not have: use 'steps' or 'once'");
+      }
+    else if (scene.coupling.adaptive)
+      {
+        entries.enter_subsection("Coupling");
+        entries.fail("Adaptive", "switching FE cells to PD needs the hybrid: set Coupling/Method = splice");
       }
     else if (scene.solver.method == "implicit" && scene.solver.linear_solver == solvers::LinearSolver::gmres_amg)
       {

@@ -210,6 +210,13 @@ namespace pdfe::simulator
             const auto &kind = hybrid->system().cell_model();
             cell_data.emplace_back(kind.begin(), kind.end());
             pd_out.add_data_vector(cell_data.back(), "model", dealii::DataOut<2>::type_cell_data);
+            if (scene.coupling.adaptive)
+              {
+                // the load factor at which each cell became PD (0: from the start, -1: FE)
+                const auto &at = hybrid->switch_factors();
+                cell_data.emplace_back(at.begin(), at.end());
+                pd_out.add_data_vector(cell_data.back(), "switch_load_factor", dealii::DataOut<2>::type_cell_data);
+              }
             // the switching indicator (doc/theory.md §17.8): max(eps_1, 0) / s0 in FE cells
             if (scene.fracture.enabled && model->critical_stretch > 0)
               {
@@ -379,6 +386,13 @@ namespace pdfe::simulator
         out.attach_triangulation(tria);
         std::deque<dealii::Vector<double>> storage;
         add_particle_fields(out, *model, displacement, storage);
+        if (hybrid != nullptr)
+          {
+            // 0 FE, 1 ghost, 2 layer, 3 PD, as the PD region grows (Coupling/Adaptive)
+            const auto &kind = hybrid->system().cell_model();
+            storage.emplace_back(kind.begin(), kind.end());
+            out.add_data_vector(storage.back(), "model", dealii::DataOut<2>::type_cell_data);
+          }
         // the displacement as a vector at the vertices, for ParaView's Warp By Vector
         const auto nodal = vector_averaging->average(displacement, model->particles);
         out.add_data_vector(vector_averaging->dof_handler(), nodal,

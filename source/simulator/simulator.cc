@@ -80,6 +80,12 @@ namespace pdfe::simulator
         record(factor, u, it);
       }
 
+      void
+      note(const std::string &line) override
+      {
+        out << "    step " << stage.index + 1 << " of " << stage.count << ": " << line << std::endl;
+      }
+
     private:
       dealii::ConditionalOStream                                            &out;
       const double                                                           interval;  ///< [s]
@@ -148,6 +154,7 @@ namespace pdfe::simulator
           {
             summary.set("momentum_imbalance", hybrid->momentum_imbalance());
             report_switch_indicator();
+            report_switches();
           }
         phase = "the field transfer";
         if (status == Status::done || status == Status::specimen_failed)
@@ -249,7 +256,13 @@ namespace pdfe::simulator
               << tria.n_active_cells() - splice->n_pd_cells() << " FE cells (Q" << scene.coupling.fe_degree << ", "
               << system.n_fe_unknowns() << " FE unknowns), " << system.n_ghosts() << " ghost particles, "
               << system.n_layer_cells() << " layer cells\n";
+        if (scene.coupling.adaptive)
+          pcout << "  coupling: adaptive, alpha = " << scene.coupling.switch_strain_fraction
+                << ", beta = " << scene.coupling.switch_stretch_fraction << ", dilation radius (1 + "
+                << scene.coupling.switch_margin << ") delta = " << (1 + scene.coupling.switch_margin) * model->family.horizon
+                << " m\n";
         summary.set("coupling", "splice");
+        summary.set("coupling_adaptive", scene.coupling.adaptive);
         summary.set("pd_cells", splice->n_pd_cells());
         summary.set("fe_cells", static_cast<unsigned int>(tria.n_active_cells() - splice->n_pd_cells()));
         summary.set("coupling_fe_degree", scene.coupling.fe_degree);
@@ -264,6 +277,8 @@ namespace pdfe::simulator
     for (const auto &p : postprocessors)
       for (const auto &c : p->columns())
         history.columns.push_back(c);
+    if (hybrid != nullptr)
+      history.columns.push_back("pd_cells");
     displacement.assign(2 * model->particles.size(), 0.);
     // PD fields to the vertices (doc/theory.md §8), for the fields and the frames
     vector_averaging = std::make_unique<coupling::NodeAveraging>(tria, 2);
@@ -332,7 +347,8 @@ namespace pdfe::simulator
             << ", " << how;
       for (std::size_t c = 4; c < row.size(); ++c)
         if (const auto &name = history.columns[c];
-            name == "broken_bonds" || name == "max_damage" || name == "pieces" || name == "stress")
+            name == "broken_bonds" || name == "max_damage" || name == "pieces" || name == "stress" ||
+            name == "pd_cells")
           pcout << ", " << name << " " << row[c];
       pcout << std::setprecision(6) << std::endl;
     };
@@ -438,6 +454,31 @@ namespace pdfe::simulator
           << ") at load factor " << s.factor << ": the PD region may be too small there\n";
   }
 
+  void
+  Simulator::report_switches()
+  {
+    // Coupling/Adaptive (doc/theory.md §17.9)
+    if (!scene.coupling.adaptive)
+      return;
+    const auto        &events = hybrid->switches();
+    const unsigned int cells  = tria.n_active_cells();
+    double             mean   = 0; // the PD fraction averaged over the recorded states
+    const auto         column = std::find(history.columns.begin(), history.columns.end(), "pd_cells") - history.columns.begin();
+    for (const auto &row : history.rows)
+      mean += row[column] / cells;
+    if (!history.rows.empty())
+      mean /= history.rows.size();
+    summary.set("switch_events", static_cast<unsigned int>(events.size()));
+    summary.set("pd_cells_final", hybrid->n_pd_cells());
+    summary.set("pd_fraction_final", double(hybrid->n_pd_cells()) / cells);
+    summary.set("pd_fraction_mean", mean);
+    if (!events.empty())
+      summary.set("first_switch_load_factor", events.front().factor);
+    pcout << "  coupling: " << events.size() << " switches, " << hybrid->n_pd_cells() << " of " << cells
+          << " cells PD at the end (" << std::setprecision(3) << 100. * hybrid->n_pd_cells() / cells
+          << " %, averaged over the states " << 100 * mean << " %)" << std::setprecision(6) << "\n";
+  }
+
   unsigned int
   Simulator::elastic_steps(const std::vector<solvers::LoadStage> &stages)
   {
@@ -478,16 +519,23 @@ namespace pdfe::simulator
                                                    m.unbreakable, pd::Kinematics::linearized)
                            .first;
     // the steps below the first bond's s0 by a margin, for what the
-    // linearisation leaves out (about 1e-3 of the stretch here)
+    // linearisation leaves out (about 1e-3 of the stretch here); with
+    // Coupling/Adaptive also below the first switch
     constexpr double margin = 0.01;
     const double     onset  = ratio > 0 ? 1 / ratio : std::numeric_limits<double>::infinity();
+    const double     switch_onset = hybrid != nullptr ? hybrid->switch_onset() : std::numeric_limits<double>::infinity();
     unsigned int     last   = first;
-    while (last < stages.size() && stages[last].factor <= (1 - margin) * onset)
+    while (last < stages.size() && stages[last].factor <= (1 - margin) * std::min(onset, switch_onset))
       ++last;
     pcout << "  elastic shortcut: the response at load factor 1 in " << result.seconds << " s ("
           << result.linear_iterations << " linear iterations"
           << (adr ? ", then " + std::to_string(result.iterations) + " ADR iterations" : std::string()) << ")"
           << "; the first bond reaches s0 at load factor " << onset << "; ";
+    if (std::isfinite(switch_onset))
+      {
+        pcout << "the first cell switches to PD at load factor " << switch_onset << "; ";
+        summary.set("elastic_switch_load_factor", switch_onset);
+      }
     if (last > first)
       pcout << "steps " << first + 1 << "-" << last << " are its scaled states\n";
     else
@@ -507,6 +555,8 @@ namespace pdfe::simulator
     for (const auto &p : postprocessors)
       for (const double v : p->execute(state))
         row.push_back(v);
+    if (hybrid != nullptr)
+      row.push_back(hybrid->n_pd_cells());
     history.rows.push_back(row);
   }
 

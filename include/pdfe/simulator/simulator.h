@@ -90,6 +90,9 @@ namespace pdfe::simulator
     /// What track_switch_indicator() found, to the log and the summary.
     void
     report_switch_indicator();
+    /// Coupling/Adaptive: the switches of the run, to the log and the summary.
+    void
+    report_switches();
     /// The largest switching indicator over the equilibrium states.
     struct SwitchIndicator
     {

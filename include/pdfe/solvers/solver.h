@@ -65,6 +65,11 @@ namespace pdfe::solvers
     /// A ramp's state on its way (every so many iterations), to record.
     virtual void
     intermediate_state(double factor, const std::vector<double> &u, unsigned int iterations) = 0;
+
+    /// A line of the log about the stage (a switch of the hybrid's FE cells to PD).
+    virtual void
+    note(const std::string &)
+    {}
   };
 
   /// The degrees of freedom 2 i + c held at given values.

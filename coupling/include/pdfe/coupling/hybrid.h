@@ -28,13 +28,19 @@ namespace pdfe::coupling
   class HybridSolver : public solvers::QuasiStaticSolver
   {
   public:
-    /// Marks the particles of FE cells unbreakable in @p model.
+    /**
+     * Marks the particles of FE cells unbreakable in @p model. The PD cells
+     * are those of the region of @p parameters, or, when @p initial_pd is
+     * not empty, its cells (per active cell, 1 for PD; the region's checks
+     * are then skipped).
+     */
     HybridSolver(const dealii::Triangulation<2> &tria,
                  pd::Model                      &model,
                  const scene::Loads             &loads,
                  const scene::Material          &material,
                  const solvers::Parameters      &solver,
-                 const Parameters               &parameters);
+                 const Parameters               &parameters,
+                 std::vector<std::uint8_t>       initial_pd = {});
 
     /**
      * The hybrid body with the PD body force @p body_force (2 per particle;
@@ -102,6 +108,53 @@ namespace pdfe::coupling
       return q;
     }
 
+    /// Per active cell: 1 for a PD cell.
+    const std::vector<std::uint8_t> &
+    pd_flags() const
+    {
+      return is_pd;
+    }
+
+    /// One switch of FE cells to PD (Coupling/Adaptive, doc/theory.md §17.9).
+    struct Switch
+    {
+      double       factor   = 0; ///< the load factor
+      unsigned int marked   = 0; ///< the cells the indicators marked
+      unsigned int switched = 0; ///< the cells switched (the marked ones dilated and filled)
+      unsigned int pd_cells = 0; ///< PD cells after it
+      double       strain   = 0; ///< the largest FE strain / s0 (C10)
+      double       stretch  = 0; ///< the largest stretch / s0 of a bond within 2 delta of the FE cells (C11)
+    };
+    const std::vector<Switch> &
+    switches() const
+    {
+      return events;
+    }
+    /// Per active cell: the load factor at which it became PD (0: PD from the start, -1: FE).
+    const std::vector<double> &
+    switch_factors() const
+    {
+      return switched_at;
+    }
+
+    /**
+     * With Coupling/Adaptive: the load factor at which the response of
+     * linear_response() first marks a cell (infinity: never), for the
+     * elastic shortcut, which must stop before it.
+     */
+    double
+    switch_onset() const;
+
+    /**
+     * Makes the cells of @p pd (per active cell) PD as well, at load factor
+     * @p factor (doc/theory.md §17.9): the splice system is rebuilt with the
+     * current bonds; the new real particles start from their ghost values,
+     * the FE unknowns from the old FE field. Cells never revert: a cell PD
+     * now stays PD whatever @p pd says.
+     */
+    void
+    switch_cells(const std::vector<std::uint8_t> &pd, double factor);
+
   private:
     /// The unknowns held at a load factor, with their values, and the loads.
     struct Held
@@ -168,6 +221,39 @@ namespace pdfe::coupling
     void
     build();
 
+    /// For the PD flags: the particles of FE cells unbreakable, depth, nearest_fe and near_fe.
+    void
+    partition();
+
+    /**
+     * The real particles in a PD sliver (doc/theory.md §17.6): less than
+     * delta of PD material between the FE cell nearest them and the boundary
+     * on their far side. Per sliver: the particle, the boundary point, the
+     * distance across.
+     */
+    struct Sliver
+    {
+      unsigned int     particle;
+      dealii::Point<2> boundary;
+      double           across;
+    };
+    std::vector<Sliver>
+    slivers() const;
+
+    /// What the switching indicators (doc/theory.md §17.9) find in the state @p state.
+    struct Scan
+    {
+      double                    strain  = 0; ///< the largest FE strain / s0 (C10; with fe_strain only)
+      double                    stretch = 0; ///< the largest stretch / s0 within 2 delta of FE (C11)
+      std::vector<unsigned int> marked;      ///< the FE cells marked, in active-cell order
+    };
+    Scan
+    scan(const std::vector<double> &state, bool fe_strain) const;
+
+    /// The marked cells of @p s switched (dilated, filled), at @p factor, and the event logged to @p observer.
+    void
+    switch_marked(const Scan &s, double factor, solvers::StageObserver &observer);
+
     const dealii::Triangulation<2> &tria;
     pd::Model                      &model;
     const scene::Loads             &loads;
@@ -186,6 +272,12 @@ namespace pdfe::coupling
     std::vector<double>             lambda;      ///< ADR's fictitious density per row
     /// per particle: the FE cell barycentre nearest, when within 2 delta (else invalid)
     std::vector<unsigned int>       near_fe;
+    /// per real particle: the distance to the nearest FE cell's particle, and that particle
+    std::vector<double>             depth;
+    std::vector<unsigned int>       nearest_fe;
+    std::vector<std::uint8_t>       own_unbreakable; ///< the model's own (its no-fail zones; may be empty)
+    std::vector<Switch>             events;
+    std::vector<double>             switched_at;
     double                          imbalance       = 0;
     double                          reference_floor = 0;
   };

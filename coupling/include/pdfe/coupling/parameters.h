@@ -21,6 +21,7 @@ namespace pdfe::coupling
   {
     enum class Shape
     {
+      none, ///< no cell: an adaptive hybrid that starts all FE
       all,
       disc, ///< centre x, y, radius
       ring, ///< centre x, y, inner and outer radius
@@ -47,6 +48,10 @@ namespace pdfe::coupling
     std::string         region_origin; ///< where the region came from, for messages
     unsigned int        fe_degree = 1;
     double              switch_strain_fraction = 0.5; ///< alpha of doc/theory.md §17.8
+    /// grow the PD region where the indicators of doc/theory.md §17.9 fire
+    bool                adaptive = false;
+    double              switch_stretch_fraction = 0.8; ///< beta of doc/theory.md §17.9
+    double              switch_margin = 1;             ///< the dilation's margin, in horizons
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);
