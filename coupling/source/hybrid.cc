@@ -339,7 +339,8 @@ namespace pdfe::coupling
   void
   HybridSolver::build()
   {
-    splice      = std::make_unique<SpliceSystem>(tria, model.particles, model.family, w, is_pd, parameters.fe_degree,
+    rows_changed = false;
+    splice       = std::make_unique<SpliceSystem>(tria, model.particles, model.family, w, is_pd, parameters.fe_degree,
                                             elasticity);
     fe_traction = splice->traction_force(loads.tractions);
     q.assign(splice->n_unknowns(), 0.);
@@ -468,6 +469,7 @@ namespace pdfe::coupling
           }
     }
     const unsigned int before = n_pd;
+    const auto         start  = std::chrono::steady_clock::now();
     switch_cells(pd, factor);
     Switch event{factor, static_cast<unsigned int>(s.marked.size()), n_pd - before, n_pd, s.strain, s.stretch};
     events.push_back(event);
@@ -475,7 +477,8 @@ namespace pdfe::coupling
     line << "switch at load factor " << factor << ": " << event.marked << " FE cells marked (FE strain up to "
          << std::setprecision(3) << s.strain << " s0, stretch near the FE cells up to " << s.stretch << " s0), "
          << event.switched << " cells switched to PD, now " << n_pd << " PD cells of " << tria.n_active_cells()
-         << " (" << splice->n_unknowns() << " unknowns)";
+         << " (" << splice->n_unknowns() << " unknowns), rebuilt in "
+         << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s";
     observer.note(line.str());
   }
 
@@ -601,16 +604,21 @@ namespace pdfe::coupling
         if (w[b] == 0)
           continue;
         splice->remove_bond(model.particles, model.family, model.family.owner(b), b, w[b]);
-        w[b] = 0;
+        w[b]         = 0;
+        rows_changed = true;
       }
   }
 
   std::vector<double>
   HybridSolver::saved_state() const
   {
-    // the floor, per cell the load factor it became PD at (-1: FE), the unknowns
+    // the floor, per cell the load factor it became PD at (-1: FE), the
+    // switches (6 numbers each), the unknowns
     std::vector<double> state{reference_floor};
     state.insert(state.end(), switched_at.begin(), switched_at.end());
+    state.push_back(static_cast<double>(events.size()));
+    for (const Switch &e : events)
+      state.insert(state.end(), {e.factor, double(e.marked), double(e.switched), double(e.pd_cells), e.strain, e.stretch});
     state.insert(state.end(), q.begin(), q.end());
     return state;
   }
@@ -627,11 +635,18 @@ namespace pdfe::coupling
       AssertThrow(pd[c] || !is_pd[c], dealii::ExcMessage("hybrid: the checkpoint has FE cells that are PD here"));
     if (pd != is_pd)
       switch_cells(pd, 0);
-    AssertThrow(state.size() == 1 + n_cells + q.size(),
+    std::size_t k = 1 + n_cells;
+    AssertThrow(state.size() > k, dealii::ExcMessage("hybrid: the checkpoint holds another hybrid system"));
+    const auto n_events = static_cast<std::size_t>(state[k++]);
+    AssertThrow(state.size() == k + 6 * n_events + q.size(),
                 dealii::ExcMessage("hybrid: the checkpoint holds another hybrid system"));
+    events.clear();
+    for (std::size_t e = 0; e < n_events; ++e, k += 6)
+      events.push_back({state[k], static_cast<unsigned int>(state[k + 1]), static_cast<unsigned int>(state[k + 2]),
+                        static_cast<unsigned int>(state[k + 3]), state[k + 4], state[k + 5]});
     reference_floor = state[0];
     std::copy(state.begin() + 1, state.begin() + 1 + n_cells, switched_at.begin());
-    std::copy(state.begin() + 1 + n_cells, state.end(), q.begin());
+    std::copy(state.begin() + k, state.end(), q.begin());
   }
 
   HybridSolver::Held
@@ -995,6 +1010,14 @@ namespace pdfe::coupling
             r.equilibrium = true;
             to_particles(body.free_body, u);
             return r;
+          }
+        // the rows assembled anew when bonds broke in an earlier stage: a run
+        // restarted at a stage (its checkpoint) then has the same matrix
+        if (rows_changed)
+          {
+            const auto kept = q;
+            build();
+            q = kept;
           }
         // ADR (doc/theory.md §12, §17.7): a load step first relaxes to
         // equilibrium without breaking; then bonds break after every iteration

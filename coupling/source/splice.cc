@@ -2,6 +2,7 @@
 // ghost interpolation N, layer reconstruction R, and the monolithic matrix
 // with each unknown's own equation.
 #include <pdfe/base/exceptions.h>
+#include <pdfe/base/point_cloud.h>
 #include <pdfe/coupling/splice.h>
 
 #include <deal.II/base/quadrature_lib.h>
@@ -53,19 +54,28 @@ namespace pdfe::coupling
     std::vector<std::pair<unsigned int, double>>
     reconstruction(const dealii::Point<2>        &y,
                    const std::vector<unsigned int> &real,
+                   const KdTree                  &tree,
                    const pd::Particles           &particles,
                    const unsigned int             degree)
     {
       const unsigned int n_basis = degree == 1 ? 3 : 6;
-      std::vector<std::pair<double, unsigned int>> by_distance(real.size());
-      for (std::size_t k = 0; k < real.size(); ++k)
+      // only the nearest 8 * n_basis are ever used: order those (distance,
+      // then index), from the particles no farther than the last of them
+      // (all of its ties)
+      const std::size_t most  = std::min<std::size_t>(8 * n_basis, real.size());
+      const double      at[2] = {y[0], y[1]};
+      std::vector<unsigned int> nearest(most);
+      std::vector<double>       squared(most);
+      tree.knnSearch(at, most, nearest.data(), squared.data());
+      std::vector<std::pair<unsigned int, double>> found;
+      tree.radiusSearch(at, squared[most - 1] * (1 + 1e-9) + 1e-300, found, nanoflann::SearchParams(32, 0, false));
+      std::vector<std::pair<double, unsigned int>> by_distance;
+      for (const auto &[k, unused] : found)
         {
           const unsigned int i = real[k];
-          by_distance[k]       = {std::hypot(particles.position[2 * i] - y[0], particles.position[2 * i + 1] - y[1]), i};
+          by_distance.emplace_back(std::hypot(particles.position[2 * i] - y[0], particles.position[2 * i + 1] - y[1]), i);
         }
-      // only the nearest 8 * n_basis are ever used: order those (distance, then index)
-      const std::size_t most = std::min<std::size_t>(8 * n_basis, by_distance.size());
-      std::partial_sort(by_distance.begin(), by_distance.begin() + static_cast<std::ptrdiff_t>(most), by_distance.end());
+      std::sort(by_distance.begin(), by_distance.end());
       for (std::size_t n = 2 * n_basis; n <= most; n += 2)
         {
           const double                      scale = std::max(by_distance[n - 1].first, 1e-300);
@@ -221,12 +231,19 @@ namespace pdfe::coupling
 
     // the expansion of a DoF over the unknowns: itself, its hanging-node
     // masters, or (a layer DoF) its reconstruction from real particles
+    const PointCloud        real_cloud{particles.position, &real};
+    std::unique_ptr<KdTree> real_tree;
+    if (!real.empty())
+      {
+        real_tree = std::make_unique<KdTree>(2, real_cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+        real_tree->buildIndex();
+      }
     std::vector<Expansion> own(n_dofs); // without the constraints
     for (dealii::types::global_dof_index d = 0; d < n_dofs; ++d)
       if (fe_unknown[d] != invalid)
         own[d] = {{fe_unknown[d], 1.}};
       else if (!of_fe_cell[d] && !hanging.is_constrained(d))
-        for (const auto &[i, r] : reconstruction(support[d], real, particles, fe_degree))
+        for (const auto &[i, r] : reconstruction(support[d], real, *real_tree, particles, fe_degree))
           own[d].emplace_back(n_fe + 2 * real_position[i] + dof_component[d], r);
     const auto full = [&](const dealii::types::global_dof_index d) {
       const auto *masters = hanging.get_constraint_entries(d);
@@ -254,11 +271,15 @@ namespace pdfe::coupling
           for (unsigned int l = 0; l < dpc; ++l)
             {
               const unsigned int k = fe.system_to_component_index(l).first;
-              add_scaled(interpolation[i][k], full(local[l]), fe.shape_value_component(l, unit, k));
+              add_scaled(interpolation[i][k], dof_expansion[local[l]], fe.shape_value_component(l, unit, k));
             }
         }
 
-    std::vector<std::map<unsigned int, double>> rows(n);
+    // the entries of each row as added; summed per column in that order at the end
+    std::vector<std::vector<std::pair<unsigned int, double>>> rows(n);
+    const auto add = [&rows](const unsigned int r, const unsigned int s, const double value) {
+      rows[r].emplace_back(s, value);
+    };
 
     // FE rows: the FE cells and the layer, rows by the hanging nodes only, columns fully expanded
     const double E = elasticity.youngs_modulus, nu = elasticity.poissons_ratio;
@@ -266,22 +287,21 @@ namespace pdfe::coupling
     dealii::FEValues<2> fe_values(mapping, fe, dealii::QGauss<2>(fe_degree + 1),
                                   dealii::update_gradients | dealii::update_JxW_values);
     const dealii::FEValuesExtractors::Vector displacement(0);
+    std::vector<dealii::SymmetricTensor<2, 2>> eps(dpc);
     for (const auto &cell : dofs.active_cell_iterators())
       if (cell->active_fe_index() == 0)
         {
           fe_values.reinit(cell);
           dealii::FullMatrix<double> k_cell(dpc, dpc);
           for (const unsigned int q : fe_values.quadrature_point_indices())
-            for (unsigned int a = 0; a < dpc; ++a)
-              {
-                const auto eps_a = fe_values[displacement].symmetric_gradient(a, q);
+            {
+              for (unsigned int a = 0; a < dpc; ++a)
+                eps[a] = fe_values[displacement].symmetric_gradient(a, q);
+              for (unsigned int a = 0; a < dpc; ++a)
                 for (unsigned int b = 0; b < dpc; ++b)
-                  {
-                    const auto eps_b = fe_values[displacement].symmetric_gradient(b, q);
-                    k_cell(a, b) += (lambda * dealii::trace(eps_a) * dealii::trace(eps_b) + 2 * mu * (eps_a * eps_b)) *
-                                    elasticity.thickness * fe_values.JxW(q);
-                  }
-              }
+                  k_cell(a, b) += (lambda * dealii::trace(eps[a]) * dealii::trace(eps[b]) + 2 * mu * (eps[a] * eps[b])) *
+                                  elasticity.thickness * fe_values.JxW(q);
+            }
           cell->get_dof_indices(local);
           for (unsigned int a = 0; a < dpc; ++a)
             {
@@ -289,9 +309,9 @@ namespace pdfe::coupling
               if (targets.empty())
                 continue;
               for (unsigned int b = 0; b < dpc; ++b)
-                for (const auto &[s, beta] : full(local[b]))
+                for (const auto &[s, beta] : dof_expansion[local[b]])
                   for (const auto &[r, alpha] : targets)
-                    rows[r][s] += alpha * beta * k_cell(a, b);
+                    add(r, s, alpha * beta * k_cell(a, b));
             }
         }
 
@@ -311,19 +331,19 @@ namespace pdfe::coupling
                 {
                   const double       k_cd = w[b] * e[c] * e[d];
                   const unsigned int r    = particle_unknown(i, c);
-                  rows[r][particle_unknown(i, d)] += k_cd;
+                  add(r, particle_unknown(i, d), k_cd);
                   if (!ghost)
-                    rows[r][particle_unknown(j, d)] -= k_cd;
+                    add(r, particle_unknown(j, d), -k_cd);
                   else
                     for (const auto &[s, beta] : interpolation[j][d])
-                      rows[r][s] -= k_cd * beta;
+                      add(r, s, -(k_cd * beta));
                   // the energy variant returns the ghost's bond force to the FE rows by N^T
                   if (ghost && variant == Variant::energy)
                     for (const auto &[t, alpha] : interpolation[j][c])
                       {
-                        rows[t][particle_unknown(i, d)] -= alpha * k_cd;
+                        add(t, particle_unknown(i, d), -(alpha * k_cd));
                         for (const auto &[s, beta] : interpolation[j][d])
-                          rows[t][s] += alpha * beta * k_cd;
+                          add(t, s, alpha * beta * k_cd);
                       }
                 }
           }
@@ -341,8 +361,17 @@ namespace pdfe::coupling
     dealii::DynamicSparsityPattern dsp(n, n);
     for (unsigned int r = 0; r < n; ++r)
       {
+        auto &row = rows[r];
+        std::stable_sort(row.begin(), row.end(), [](const auto &a, const auto &b) { return a.first < b.first; });
+        std::size_t last = 0;
+        for (std::size_t k = 1; k < row.size(); ++k)
+          if (row[k].first == row[last].first)
+            row[last].second += row[k].second;
+          else
+            row[++last] = row[k];
+        row.resize(row.empty() ? 0 : last + 1);
         dsp.add(r, r);
-        for (const auto &[s, value] : rows[r])
+        for (const auto &[s, value] : row)
           dsp.add(r, s);
       }
     pattern.copy_from(dsp);

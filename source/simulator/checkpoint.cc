@@ -19,7 +19,7 @@ namespace pdfe::simulator
   namespace
   {
     /// The format of checkpoint.h5; a file of another version is refused.
-    constexpr int checkpoint_version = 1;
+    constexpr int checkpoint_version = 2;
 
     template <typename T>
     void
@@ -98,6 +98,9 @@ namespace pdfe::simulator
       write_vector(file, "frame load factors", frame_factors);
       file.set_attribute("frame files", join(frame_files));
       write_vector(file, "pending damage maps", s.pending_maps);
+      const auto &i = s.switch_indicator;
+      write_vector(file, "switch indicator",
+                   std::vector<double>{i.largest, double(i.cell), i.factor, i.first_factor, double(i.most_cells)});
     }
     if (std::rename((path + ".tmp").c_str(), path.c_str()) != 0)
       throw std::runtime_error("cannot rename '" + path + ".tmp'");
@@ -150,9 +153,25 @@ namespace pdfe::simulator
         for (std::size_t k = 0; k < factors.size() && k < files.size(); ++k)
           frames.emplace_back(factors[k], files[k]);
         pending_maps = read_vector<double>(file, "pending damage maps");
-        // the solver is made anew: ADR's force kernel from the bonds as they are now
-        solver = solvers::make_solver(*model, scene.solver, scene.loading);
+        const auto indicator = read_vector<double>(file, "switch indicator");
+        if (indicator.size() != 5)
+          throw InputError(path + ": not a readable pdfe checkpoint");
+        switch_indicator = {indicator[0], static_cast<unsigned int>(indicator[1]), indicator[2], indicator[3],
+                            static_cast<unsigned int>(indicator[4])};
+        // the solver is made anew: ADR's force kernel from the bonds as they
+        // are now; the hybrid takes its PD cells and state, then its rows
+        // lose the broken bonds
+        if (hybrid == nullptr)
+          solver = solvers::make_solver(*model, scene.solver, scene.loading);
         solver->restore_state(read_vector<double>(file, "solver_state"));
+        if (hybrid != nullptr)
+          {
+            std::vector<std::size_t> broken;
+            for (std::size_t b = 0; b < model->bonds.intact.size(); ++b)
+              if (!model->bonds.intact[b])
+                broken.push_back(b);
+            solver->bonds_broken(broken);
+          }
       }
     catch (const InputError &)
       {

@@ -580,6 +580,7 @@ namespace pdfe::simulator
     s.frames            = frames;
     s.pending_maps      = pending_maps;
     s.last_frame_step   = last_frame_step;
+    s.switch_indicator  = switch_indicator;
     s.broken_entries.clear();
     const auto &intact = model->bonds.intact;
     for (std::size_t b = 0; b < intact.size(); ++b)

@@ -138,6 +138,8 @@ add_test(NAME cli.elastic_shortcut_hybrid
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/elastic_shortcut.sh $<TARGET_FILE:pdfe> ${work} hybrid ${b2}/b2_coarse.prm)
 # B2-H coarse: fracture in the hybrid (ADR), a fixed PD band |y| <= 12 mm, against all-PD
 add_test(NAME cli.hybrid_b2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hybrid_b2.sh $<TARGET_FILE:pdfe> ${work})
+# B2 coarse as the adaptive hybrid from an all-FE start, against all-PD
+add_test(NAME cli.adaptive_b2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/adaptive_b2.sh $<TARGET_FILE:pdfe> ${work})
 # a band |y| <= 9 mm leaves the crack's bonds within 2 delta = 7.3 mm of the
 # FE cells: the run ends with a numerical failure naming the particle and the cell
 add_test(NAME cli.hybrid_crack_too_near_fe
@@ -164,10 +166,25 @@ pdfe_bad_input(hybrid_region_part_outside "Coupling/PD region: the part 'disc 1,
 # one column of 1.25 mm cells against delta = 2.1 mm
 pdfe_bad_input(hybrid_region_thinner_than_horizon "Coupling/PD region: the part 'box 0.004, 0, 0.0055, 0.01' is thinner than the horizon: about 0.00125 m across its cells, less than delta = 0.00211571 m"
   ${small} ${hybrid} --set "Coupling/PD region=box 0.004, 0, 0.0055, 0.01")
-pdfe_bad_input(hybrid_region_syntax "Coupling/PD region = .*'circle 0, 0, 1' is not 'all', 'disc CX, CY, R'"
+pdfe_bad_input(hybrid_region_syntax "Coupling/PD region = .*'circle 0, 0, 1' is not 'none', 'all', 'disc CX, CY, R'"
   ${small} ${hybrid} --set "Coupling/PD region=circle 0, 0, 1")
 pdfe_bad_input(hybrid_switch_strain_fraction "Coupling/Switch strain fraction = 1.5: must be < 1"
   ${small} ${hybrid} --set "Coupling/Switch strain fraction=1.5")
+# Coupling/Adaptive (doc/theory.md §17.9)
+pdfe_bad_input(adaptive_without_hybrid "Coupling/Adaptive = true: switching FE cells to PD needs the hybrid: set Coupling/Method = splice"
+  ${small} --set Coupling/Adaptive=true)
+pdfe_bad_input(adaptive_without_fracture "Coupling/Adaptive = true: switching is driven by the critical stretch s0: it needs Fracture/Enabled = true"
+  ${small} ${hybrid} --set Coupling/Adaptive=true)
+pdfe_bad_input(adaptive_on_a_ramp "Loading/Protocol = ramp: with Coupling/Adaptive a switch re-solves the state at the same load"
+  ${b2}/b2_coarse.prm --set Solver/Method=adr --set Coupling/Method=splice --set Coupling/Adaptive=true --set Loading/Protocol=ramp)
+pdfe_bad_input(hybrid_region_none_fixed "Coupling/PD region = none: 'none' leaves the body all FE, which cannot crack: set Coupling/Adaptive = true"
+  ${small} ${hybrid} --set "Coupling/PD region=none")
+pdfe_bad_input(hybrid_region_none_and_more "Coupling/PD region = none\; all: 'none' cannot be combined with other parts"
+  ${small} ${hybrid} --set "Coupling/PD region=none\; all")
+pdfe_bad_input(adaptive_stretch_fraction "Coupling/Switch stretch fraction = 0.4: must lie between Switch strain fraction = 0.5 and 1"
+  ${small} ${hybrid} --set "Coupling/Switch stretch fraction=0.4")
+pdfe_bad_input(adaptive_margin "Coupling/Switch margin = 0.2: must be at least 0.5 \\(horizons\\)"
+  ${small} ${hybrid} --set "Coupling/Switch margin=0.2")
 pdfe_bad_input(hybrid_with_cg "Solver/Linear solver = cg-amg: the hybrid matrix is not symmetric"
   ${small} ${hybrid} --set "Solver/Linear solver=cg-amg")
 pdfe_bad_input(hybrid_fracture_implicit "Solver/Method = implicit: fracture in the hybrid is followed by ADR"
@@ -290,6 +307,18 @@ foreach(method adr implicit)
   add_test(NAME cli.restart_matches_uninterrupted_${method}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches.sh ${work}/restart_${method} 7
       $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Solver/Method=${method}" --set "Output/Checkpoint every=2")
+endforeach()
+# the hybrid restarted after bonds broke (B2 coarse, step 11 of 20: 16 bonds):
+# the same rows, the same PD cells and switches (adaptive), bit for bit
+add_test(NAME cli.restart_matches_uninterrupted_hybrid
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches.sh ${work}/restart_hybrid 11
+    $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set Solver/Method=adr --set Coupling/Method=splice
+    --set "Coupling/PD region=box -0.03, -0.012, 0.03, 0.012" --set "Output/Checkpoint every=1")
+foreach(step 9 12)
+  add_test(NAME cli.restart_matches_uninterrupted_adaptive_${step}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches.sh ${work}/restart_adaptive_${step} ${step}
+      $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set Solver/Method=adr --set Coupling/Method=splice
+      --set "Coupling/PD region=none" --set Coupling/Adaptive=true --set "Output/Checkpoint every=1")
 endforeach()
 # a restart inside stable crack growth (B3 coarse, after step 15 of 20, 20
 # bonds broken): the implicit solver's AMG and CHOLMOD factor live for one

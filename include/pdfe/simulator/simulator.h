@@ -173,6 +173,7 @@ namespace pdfe::simulator
       std::vector<std::pair<double, std::string>> frames;
       std::vector<double>      pending_maps;
       unsigned int             last_frame_step = 0;
+      SwitchIndicator          switch_indicator;
     };
     Snapshot snapshot;
     void

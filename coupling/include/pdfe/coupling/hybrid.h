@@ -277,6 +277,7 @@ namespace pdfe::coupling
     std::vector<unsigned int>       nearest_fe;
     std::vector<std::uint8_t>       own_unbreakable; ///< the model's own (its no-fail zones; may be empty)
     std::vector<Switch>             events;
+    bool                            rows_changed = false; ///< bonds removed from the rows since build()
     std::vector<double>             switched_at;
     double                          imbalance       = 0;
     double                          reference_floor = 0;
