@@ -104,14 +104,19 @@ namespace pdfe::io
            const std::string &png,
            const std::string &title,
            const std::string &value_label,
-           const double       value_max)
+           const double       value_max,
+           const bool         zone)
   {
     return run_gnuplot(png, [&](std::ostream &out, const std::string &) {
       out << "set title '" << title << "'\n"
           << "set size ratio -1\nunset key\nset xlabel 'x [m]'\nset ylabel 'y [m]'\n"
           << "set cblabel '" << value_label << "'\nset cbrange [0:" << value_max << "]\n"
-          << "set palette defined (0 '#f7f7f7', 0.25 '#fdd49e', 0.5 '#fc8d59', 0.75 '#d7301f', 1 '#7f0000')\n"
-          << "plot '" << file_name(csv) << "' skip 1 using 1:2:3 with points pt 5 ps 0.35 palette\n";
+          << "set palette defined (0 '#f7f7f7', 0.25 '#fdd49e', 0.5 '#fc8d59', 0.75 '#d7301f', 1 '#7f0000')\n";
+      if (zone)
+        out << "plot '" << file_name(csv) << "' skip 1 using 1:2:($4 > 0 ? $3 : 1/0) with points pt 5 ps 0.35 palette, "
+            << "'' skip 1 using 1:2:($4 > 0 ? 1/0 : 0) with points pt 5 ps 0.35 lc rgb '#9ecae1'\n";
+      else
+        out << "plot '" << file_name(csv) << "' skip 1 using 1:2:3 with points pt 5 ps 0.35 palette\n";
     });
   }
 } // namespace pdfe::io

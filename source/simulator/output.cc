@@ -432,15 +432,23 @@ namespace pdfe::simulator
     table.columns     = {"x", "y", "damage"};
     const auto &x     = model->particles.position;
     const auto damage = pd::damage(model->family, model->bonds);
+    // the hybrid's PD particles (1) and FE cells (0)
+    if (hybrid != nullptr)
+      table.columns.push_back("pd");
     for (unsigned int i = 0; i < model->particles.size(); ++i)
-      table.rows.push_back({x[2 * i], x[2 * i + 1], damage[i]});
+      {
+        table.rows.push_back({x[2 * i], x[2 * i + 1], damage[i]});
+        if (hybrid != nullptr)
+          table.rows.back().push_back(hybrid->pd_flags()[model->particles.cell[i]]);
+      }
     const std::string stem = scene.output.directory + "/damage_map_" + tag;
     table.write_csv(stem + ".csv");
     if (!scene.output.plots)
       return;
     std::ostringstream title;
-    title << "damage, load factor " << row[1] << " (" << body->broken_bonds << " bonds broken)";
-    const std::string why = io::plot_map(stem + ".csv", stem + ".png", title.str(), "damage", 1);
+    title << "damage, load factor " << row[1] << " (" << body->broken_bonds << " bonds broken"
+          << (hybrid != nullptr ? "; blue: FE" : "") << ")";
+    const std::string why = io::plot_map(stem + ".csv", stem + ".png", title.str(), "damage", 1, hybrid != nullptr);
     if (!why.empty())
       pcout << "  (no damage map: " << why << ")\n";
   }

@@ -40,13 +40,16 @@ namespace pdfe::io
 
   /**
    * A map of a particle field: the CSV @p csv has columns x, y, value (one
-   * header line); points coloured by value in [0, @p value_max]. As
-   * plot_csv(): the script is kept, an empty string on success.
+   * header line); points coloured by value in [0, @p value_max]. With
+   * @p zone, a fourth column marks the points that carry the field (1; the
+   * PD particles of a hybrid) and the others (0; its FE cells), drawn in
+   * blue. As plot_csv(): the script is kept, an empty string on success.
    */
   std::string
   plot_map(const std::string &csv,
            const std::string &png,
            const std::string &title,
            const std::string &value_label,
-           double             value_max);
+           double             value_max,
+           bool               zone = false);
 } // namespace pdfe::io

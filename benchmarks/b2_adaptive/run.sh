@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# B2 (the default scene: plate with a hole, brittle, the paper's locally
+# refined mesh, 14,032 cells, m = 3, 20 load steps) all-PD against the
+# adaptive hybrid from an all-FE start (Coupling/Adaptive, doc/theory.md
+# §17.9): ADR with the elastic shortcut off and on; then the sensitivity to
+# alpha (Switch strain fraction) and the margin (Switch margin). One run
+# after the other on the same machine. Builds pdfe (Release) if needed
+# (BUILD=folder, default build/); writes results/<run>/, results/table.md and
+# results/time_vs_pd_cells.png. About 6 minutes on 2 cores.
+set -euo pipefail
+source "$(dirname "$0")/../prepare.sh" '*/summary.json' '*/load_steps.csv' '*/damage_map_final.png' '*.png'
+source "$(dirname "$0")/../adaptive.sh"
+pair b2 "" --set Output/Plots=true
+pair b2_shortcut "" --set Output/Plots=false --set "Loading/Elastic shortcut=true"
+for alpha in 0.3 0.5 0.7; do
+  for margin in 0.5 1 2; do
+    [ $alpha = 0.5 ] && [ $margin = 1 ] && continue
+    adaptive "b2_alpha${alpha}_margin${margin}" b2_pd "" --set Output/Plots=false \
+      --set "Coupling/Switch strain fraction=$alpha" --set "Coupling/Switch margin=$margin"
+  done
+done
+cat "$results/table.md"
+/usr/bin/python3 "$here/../adaptive_plot.py" "$results" || echo "(no plot: $?)"

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# B3 (pre-cracked plate with a hole, models A, B, C: 16,840 / 18,248 / 19,816
+# cells) all-PD against the adaptive hybrid from an all-FE start
+# (Coupling/Adaptive, doc/theory.md §17.9; the cells near the pre-crack
+# switch at the first solve), ADR with the elastic shortcut, one run after the
+# other. Builds pdfe (Release) if needed (BUILD=folder, default build/);
+# writes results/<run>/, results/table.md and the plots. About 15 minutes on 2 cores.
+set -euo pipefail
+source "$(dirname "$0")/../prepare.sh" '*/summary.json' '*/load_steps.csv' '*/damage_map_final.png' '*.png'
+source "$(dirname "$0")/../adaptive.sh"
+for model in a b c; do
+  pair "b3_model_$model" "$root/benchmarks/b3_precracked_hole/b3_model_$model.prm" --set "Loading/Elastic shortcut=true"
+done
+cat "$results/table.md"
+/usr/bin/python3 "$here/../adaptive_plot.py" "$results" || echo "(no plot: $?)"
