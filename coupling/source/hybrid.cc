@@ -1,6 +1,7 @@
 // The scene's PD/FE hybrid (doc/theory.md §17.6): the Coupling subsection,
 // the PD cells of its region, and the quasi-static solver of the hybrid body.
 #include <pdfe/base/exceptions.h>
+#include <pdfe/base/messages.h>
 #include <pdfe/base/parallel.h>
 #include <pdfe/base/point_cloud.h>
 #include <pdfe/base/rigid_pins.h>
@@ -207,6 +208,21 @@ namespace pdfe::coupling
     for (std::size_t c = 0; c < is_pd.size(); ++c)
       switched_at[c] = is_pd[c] ? 0. : -1.;
     partition();
+    if (parameters.adaptive)
+      {
+        // the cells near a pre-crack (a cut bond) start PD, dilated as a switch (doc/theory.md §17.9)
+        std::vector<unsigned int> cut;
+        for (unsigned int i = 0; i < model.particles.size(); ++i)
+          if (const unsigned int c = model.particles.cell[i]; !is_pd[c])
+            for (std::size_t b = model.family.offsets[i]; b < model.family.offsets[i + 1]; ++b)
+              if (!model.bonds.intact[b])
+                {
+                  cut.push_back(c);
+                  break;
+                }
+        if (!cut.empty())
+          grow(dilated(cut), 0);
+      }
     if (initial_pd.empty())
       {
         // the region's checks (doc/theory.md §17.6)
@@ -442,35 +458,39 @@ namespace pdfe::coupling
     return onset;
   }
 
-  void
-  HybridSolver::switch_marked(const Scan &s, const double factor, solvers::StageObserver &observer)
+  std::vector<std::uint8_t>
+  HybridSolver::dilated(const std::vector<unsigned int> &marked) const
   {
     // the dilation (doc/theory.md §17.9): every FE cell within (1 + margin) delta of a marked cell
-    const auto &particles = model.particles;
+    const auto         &particles = model.particles;
     std::vector<double> marked_points;
-    for (const unsigned int c : s.marked)
+    for (const unsigned int c : marked)
       {
         const unsigned int i = particles.particle_of_cell[c];
         marked_points.insert(marked_points.end(), {particles.position[2 * i], particles.position[2 * i + 1]});
       }
     std::vector<std::uint8_t> pd = is_pd;
-    {
-      const PointCloud cloud{marked_points};
-      KdTree           tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-      tree.buildIndex();
-      const double radius = (1 + parameters.switch_margin) * model.family.horizon;
-      for (unsigned int i = 0; i < particles.size(); ++i)
-        if (const unsigned int c = particles.cell[i]; !pd[c])
-          {
-            unsigned int nearest  = 0;
-            double       distance = 0;
-            tree.knnSearch(&particles.position[2 * i], 1, &nearest, &distance);
-            pd[c] = distance <= radius * radius;
-          }
-    }
+    const PointCloud          cloud{marked_points};
+    KdTree                    tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+    tree.buildIndex();
+    const double radius = (1 + parameters.switch_margin) * model.family.horizon;
+    for (unsigned int i = 0; i < particles.size(); ++i)
+      if (const unsigned int c = particles.cell[i]; !pd[c])
+        {
+          unsigned int nearest  = 0;
+          double       distance = 0;
+          tree.knnSearch(&particles.position[2 * i], 1, &nearest, &distance);
+          pd[c] = distance <= radius * radius;
+        }
+    return pd;
+  }
+
+  void
+  HybridSolver::switch_marked(const Scan &s, const double factor, solvers::StageObserver &observer)
+  {
     const unsigned int before = n_pd;
     const auto         start  = std::chrono::steady_clock::now();
-    switch_cells(pd, factor);
+    switch_cells(dilated(s.marked), factor);
     Switch event{factor, static_cast<unsigned int>(s.marked.size()), n_pd - before, n_pd, s.strain, s.stretch};
     events.push_back(event);
     std::ostringstream line;
@@ -484,6 +504,45 @@ namespace pdfe::coupling
 
   void
   HybridSolver::switch_cells(const std::vector<std::uint8_t> &pd, const double factor)
+  {
+    grow(pd, factor);
+    // the state: a new real particle takes its ghost value N U, an FE unknown
+    // its old value at the same support point (else the nearest particle's)
+    const auto                                                      &particles = model.particles;
+    const auto                                                       old       = std::move(splice);
+    const std::vector<double>                                        old_q     = q;
+    const std::vector<double>                                        u         = old->particle_displacement(old_q);
+    std::map<std::tuple<double, double, unsigned int>, unsigned int> old_fe;
+    for (unsigned int r = 0; r < old->n_fe_unknowns(); ++r)
+      old_fe.emplace(std::make_tuple(old->unknown_point(r)[0], old->unknown_point(r)[1], old->unknown_component(r)), r);
+    build();
+    const PointCloud cloud{particles.position};
+    KdTree           tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+    tree.buildIndex();
+    for (unsigned int r = 0; r < splice->n_fe_unknowns(); ++r)
+      {
+        const auto        &x = splice->unknown_point(r);
+        const unsigned int k = splice->unknown_component(r);
+        if (const auto found = old_fe.find(std::make_tuple(x[0], x[1], k)); found != old_fe.end())
+          q[r] = old_q[found->second];
+        else
+          {
+            unsigned int nearest  = 0;
+            double       distance = 0;
+            const double point[2] = {x[0], x[1]};
+            tree.knnSearch(point, 1, &nearest, &distance);
+            q[r] = u[2 * nearest + k];
+          }
+      }
+    for (unsigned int i = 0; i < particles.size(); ++i)
+      for (unsigned int k = 0; k < 2; ++k)
+        if (const unsigned int r = splice->particle_unknown(i, k); r < splice->n_unknowns())
+          q[r] = u[2 * i + k];
+    unit_q.clear(); // the linear response of the old partition
+  }
+
+  void
+  HybridSolver::grow(const std::vector<std::uint8_t> &pd, const double factor)
   {
     AssertThrow(pd.size() == is_pd.size(), dealii::ExcMessage("hybrid: one PD flag per active cell"));
     const auto &particles = model.particles;
@@ -561,39 +620,6 @@ namespace pdfe::coupling
     for (unsigned int c = 0; c < n; ++c)
       if (is_pd[c] && !old_pd[c])
         switched_at[c] = factor;
-
-    // the state: a new real particle takes its ghost value N U, an FE unknown
-    // its old value at the same support point (else the nearest particle's)
-    const auto                                                     old     = std::move(splice);
-    const std::vector<double>                                      old_q   = q;
-    const std::vector<double>                                      u       = old->particle_displacement(old_q);
-    std::map<std::tuple<double, double, unsigned int>, unsigned int> old_fe;
-    for (unsigned int r = 0; r < old->n_fe_unknowns(); ++r)
-      old_fe.emplace(std::make_tuple(old->unknown_point(r)[0], old->unknown_point(r)[1], old->unknown_component(r)), r);
-    build();
-    const PointCloud cloud{particles.position};
-    KdTree           tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-    tree.buildIndex();
-    for (unsigned int r = 0; r < splice->n_fe_unknowns(); ++r)
-      {
-        const auto        &x = splice->unknown_point(r);
-        const unsigned int k = splice->unknown_component(r);
-        if (const auto found = old_fe.find(std::make_tuple(x[0], x[1], k)); found != old_fe.end())
-          q[r] = old_q[found->second];
-        else
-          {
-            unsigned int nearest  = 0;
-            double       distance = 0;
-            const double point[2] = {x[0], x[1]};
-            tree.knnSearch(point, 1, &nearest, &distance);
-            q[r] = u[2 * nearest + k];
-          }
-      }
-    for (unsigned int i = 0; i < particles.size(); ++i)
-      for (unsigned int k = 0; k < 2; ++k)
-        if (const unsigned int r = splice->particle_unknown(i, k); r < splice->n_unknowns())
-          q[r] = u[2 * i + k];
-    unit_q.clear(); // the linear response of the old partition
   }
 
   void
@@ -793,7 +819,16 @@ namespace pdfe::coupling
       }
     else
       {
-        q                        = splice->solve(h.f, h.held, h.values);
+        try
+          {
+            q = splice->solve(h.f, h.held, h.values);
+          }
+        catch (const dealii::ExceptionBase &e)
+          {
+            // UMFPACK on a singular matrix: a piece that nothing holds
+            throw NumericalFailure("hybrid: UMFPACK could not solve the system (" + library_message(e) +
+                                   "): a piece of the body that nothing holds?");
+          }
         result.linear_iterations = 1;
       }
     if (!std::all_of(q.begin(), q.end(), [](const double v) { return std::isfinite(v); }))
@@ -1040,20 +1075,29 @@ namespace pdfe::coupling
         // mark in the breaking phase, for a switch between two relaxations
         const bool adaptive = parameters.adaptive && body.breaking;
         Scan       pending;
-        const auto breaking = [&](const unsigned int it, const double factor, const double residual) {
+        unsigned int breaking_iterations = 0; // of the stage, over the relaxations a switch restarts
+        const auto   breaking = [&](unsigned int, const double factor, const double residual) {
           if (stop_requested())
             {
               r.stopped = true;
               return Next::stop;
             }
-          r.factor = factor;
+          r.factor       = factor;
+          const auto it  = breaking_iterations++;
           if (adaptive)
             {
               // before any bond breaks: the bonds near the FE cells every
-              // iteration, the FE strain every 100
+              // iteration, the FE strain every 10
               pending = scan(q, it % 10 == 0);
               if (!pending.marked.empty())
-                return Next::stop;
+                {
+                  // no switch once the body has come apart: that is its failure
+                  bool load_changed = false;
+                  if (unchecked && !body.check_pieces(factor, load_changed))
+                    pending.marked.clear();
+                  checked = true, unchecked = false, last_check = it;
+                  return Next::stop;
+                }
             }
           std::size_t found = 0;
           const std::string too_near = break_bonds(body, found);

@@ -114,7 +114,7 @@ namespace pdfe::io
           << "set palette defined (0 '#f7f7f7', 0.25 '#fdd49e', 0.5 '#fc8d59', 0.75 '#d7301f', 1 '#7f0000')\n";
       if (zone)
         out << "plot '" << file_name(csv) << "' skip 1 using 1:2:($4 > 0 ? $3 : 1/0) with points pt 5 ps 0.35 palette, "
-            << "'' skip 1 using 1:2:($4 > 0 ? 1/0 : 0) with points pt 5 ps 0.35 lc rgb '#9ecae1'\n";
+            << "'' skip 1 using 1:($4 > 0 ? 1/0 : $2) with points pt 5 ps 0.35 lc rgb '#9ecae1'\n";
       else
         out << "plot '" << file_name(csv) << "' skip 1 using 1:2:3 with points pt 5 ps 0.35 palette\n";
     });

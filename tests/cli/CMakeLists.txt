@@ -140,6 +140,11 @@ add_test(NAME cli.elastic_shortcut_hybrid
 add_test(NAME cli.hybrid_b2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hybrid_b2.sh $<TARGET_FILE:pdfe> ${work})
 # B2 coarse as the adaptive hybrid from an all-FE start, against all-PD
 add_test(NAME cli.adaptive_b2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/adaptive_b2.sh $<TARGET_FILE:pdfe> ${work})
+# its switches, crack and fields do not depend on the number of threads
+add_test(NAME cli.adaptive_same_fields_for_1_and_2_threads
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_fields_for_threads.sh ${work}/adaptive_threads $<TARGET_FILE:pdfe>
+    ${b2}/b2_coarse.prm --set Solver/Method=adr --set Coupling/Method=splice --set "Coupling/PD region=none"
+    --set Coupling/Adaptive=true --set Output/Plots=false)
 # a band |y| <= 9 mm leaves the crack's bonds within 2 delta = 7.3 mm of the
 # FE cells: the run ends with a numerical failure naming the particle and the cell
 add_test(NAME cli.hybrid_crack_too_near_fe
@@ -380,6 +385,12 @@ pdfe_robustness(sent_traction specimen_failed
 pdfe_robustness(sent_displacement done "fracture_work<0.01;fracture_work>0.0011"
   "fracture_work<0.01;fracture_work>0.0011;iterations<500")
 pdfe_robustness(piece_comes_loose specimen_failed "pieces>0" "pieces>0")
+# the adaptive hybrid from an all-FE start on the displacement-controlled
+# cases, the pre-crack's cells PD from the start: the fracture work of PD everywhere
+foreach(case sent_displacement l_panel_clamped_disp)
+  add_test(NAME cli.robustness.${case}_adaptive
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/adaptive_vs_pd.sh $<TARGET_FILE:pdfe> ${work} ${case}_adaptive ${robust}/${case}.prm)
+endforeach()
 pdfe_bad_input(robustness_precrack_cuts_free_body "Fracture/Pre-cracks: the pre-cracks cut the body into 2 pieces"
   ${robust}/precrack_cuts_free_body.prm)
 

@@ -250,6 +250,18 @@ namespace pdfe::coupling
     Scan
     scan(const std::vector<double> &state, bool fe_strain) const;
 
+    /// The PD cells with every FE cell within (1 + margin) delta of a cell of @p marked.
+    std::vector<std::uint8_t>
+    dilated(const std::vector<unsigned int> &marked) const;
+
+    /**
+     * Makes the cells of @p pd PD as well, and fills the FE islands and
+     * slivers (doc/theory.md §17.9): the flags, the partition and the switch
+     * factors, not the system.
+     */
+    void
+    grow(const std::vector<std::uint8_t> &pd, double factor);
+
     /// The marked cells of @p s switched (dilated, filled), at @p factor, and the event logged to @p observer.
     void
     switch_marked(const Scan &s, double factor, solvers::StageObserver &observer);
