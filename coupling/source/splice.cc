@@ -4,6 +4,7 @@
 #include <pdfe/base/exceptions.h>
 #include <pdfe/base/point_cloud.h>
 #include <pdfe/coupling/splice.h>
+#include <pdfe/fe/fe_values.h>
 
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/dofs/dof_handler.h>
@@ -180,14 +181,14 @@ namespace pdfe::coupling
     for (const auto &cell : dofs.active_cell_iterators())
       cell->set_active_fe_index(has_fe[cell->active_cell_index()] ? 0 : 1);
     dofs.distribute_dofs(fe_collection);
-    dealii::DoFTools::make_hanging_node_constraints(dofs, hanging);
-    hanging.close();
-
-    // DoF classes, support points, components, boundary
     const unsigned int                dpc = fe.n_dofs_per_cell();
     const dealii::MappingQ<2>         mapping(fe_degree);
     const auto                        unit_points = fe.get_unit_support_points();
     std::vector<dealii::types::global_dof_index> local(dpc);
+    dealii::DoFTools::make_hanging_node_constraints(dofs, hanging);
+    hanging.close();
+
+    // DoF classes, support points, components, boundary
     const auto                        n_dofs = dofs.n_dofs();
     std::vector<std::uint8_t>         of_fe_cell(n_dofs, 0), boundary_dof(n_dofs, 0);
     std::vector<dealii::Point<2>>     support(n_dofs);
@@ -284,23 +285,23 @@ namespace pdfe::coupling
     // FE rows: the FE cells and the layer, rows by the hanging nodes only, columns fully expanded
     const double E = elasticity.youngs_modulus, nu = elasticity.poissons_ratio;
     const double lambda = E * nu / (1 - nu * nu), mu = E / (2 * (1 + nu)); // plane stress
-    dealii::FEValues<2> fe_values(mapping, fe, dealii::QGauss<2>(fe_degree + 1),
-                                  dealii::update_gradients | dealii::update_JxW_values);
+    auto fe_values = std::make_unique<dealii::FEValues<2>>(mapping, fe, dealii::QGauss<2>(fe_degree + 1),
+                                                           dealii::update_gradients | dealii::update_JxW_values);
     const dealii::FEValuesExtractors::Vector displacement(0);
     std::vector<dealii::SymmetricTensor<2, 2>> eps(dpc);
     for (const auto &cell : dofs.active_cell_iterators())
       if (cell->active_fe_index() == 0)
         {
-          fe_values.reinit(cell);
+          fe::reinit_afresh(fe_values, cell);
           dealii::FullMatrix<double> k_cell(dpc, dpc);
-          for (const unsigned int q : fe_values.quadrature_point_indices())
+          for (const unsigned int q : fe_values->quadrature_point_indices())
             {
               for (unsigned int a = 0; a < dpc; ++a)
-                eps[a] = fe_values[displacement].symmetric_gradient(a, q);
+                eps[a] = (*fe_values)[displacement].symmetric_gradient(a, q);
               for (unsigned int a = 0; a < dpc; ++a)
                 for (unsigned int b = 0; b < dpc; ++b)
                   k_cell(a, b) += (lambda * dealii::trace(eps[a]) * dealii::trace(eps[b]) + 2 * mu * (eps[a] * eps[b])) *
-                                  elasticity.thickness * fe_values.JxW(q);
+                                  elasticity.thickness * fe_values->JxW(q);
             }
           cell->get_dof_indices(local);
           for (unsigned int a = 0; a < dpc; ++a)
@@ -448,14 +449,15 @@ namespace pdfe::coupling
   {
     const auto                &fe = fe_collection[0];
     const dealii::MappingQ<2>  mapping(fe.degree);
-    dealii::FEValues<2>        values(mapping, fe, dealii::Quadrature<2>(unit_points), dealii::update_gradients);
+    auto values = std::make_unique<dealii::FEValues<2>>(mapping, fe, dealii::Quadrature<2>(unit_points),
+                                                        dealii::update_gradients);
     const dealii::FEValuesExtractors::Vector     displacement(0);
     std::vector<dealii::types::global_dof_index> local(fe.n_dofs_per_cell());
     std::vector<double>                          cell_values(fe.n_dofs_per_cell());
     for (const auto &cell : dofs.active_cell_iterators())
       if (!is_pd[cell->active_cell_index()])
         {
-          values.reinit(cell);
+          fe::reinit_afresh(values, cell);
           cell->get_dof_indices(local);
           for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
             {
@@ -467,7 +469,7 @@ namespace pdfe::coupling
             {
               dealii::SymmetricTensor<2, 2> eps;
               for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
-                eps += cell_values[a] * values[displacement].symmetric_gradient(a, p);
+                eps += cell_values[a] * (*values)[displacement].symmetric_gradient(a, p);
               visit(cell->active_cell_index(), eps);
             }
         }

@@ -6,6 +6,7 @@
 #include <pdfe/base/rigid_pins.h>
 #include <pdfe/base/stop_signal.h>
 #include <pdfe/fe/elasticity.h>
+#include <pdfe/fe/fe_values.h>
 #include <pdfe/fe/mesh_copy.h>
 
 #include <deal.II/base/geometry_info.h>
@@ -185,34 +186,23 @@ namespace pdfe::fe
     }
 
     /**
-     * One thread's FEValues and work arrays for the cell matrices. With one
-     * thread, and only then, deal.II's FEValues reuses the previous cell's
-     * Jacobians on a translated cell (CellSimilarity, with MappingQ(1)),
-     * which changes the last bits; the worker then computes the cell again
-     * with a fresh FEValues (reset()), so that the matrix is the same for
-     * any number of threads.
+     * One thread's FEValues (reinitialised by reinit_afresh(), so that the
+     * matrix is the same for any number of threads) and work arrays for the
+     * cell matrices.
      */
     struct AssemblyScratch
     {
       AssemblyScratch(const Mapping<2> &mapping, const FiniteElement<2> &fe, const Quadrature<2> &quadrature)
         : mapping(mapping)
         , quadrature(quadrature)
+        , fe_values(std::make_unique<FEValues<2>>(mapping, fe, quadrature, update_gradients | update_JxW_values))
         , strain(fe.n_dofs_per_cell())
         , sigma(fe.n_dofs_per_cell())
-      {
-        reset(fe);
-      }
+      {}
       // WorkStream copies the scratch for each thread; FEValues is not copyable
       AssemblyScratch(const AssemblyScratch &other)
         : AssemblyScratch(other.mapping, other.fe_values->get_fe(), other.quadrature)
       {}
-
-      void
-      reset(const FiniteElement<2> &fe)
-      {
-        fe_values = std::make_unique<FEValues<2>>(mapping, fe, quadrature,
-                                                  update_gradients | update_JxW_values);
-      }
 
       const Mapping<2>                  &mapping;
       const Quadrature<2>                quadrature;
@@ -476,14 +466,7 @@ namespace pdfe::fe
     // threads (doc/theory.md §7, §15).
     const auto local_matrix = [&](const DoFHandler<2>::active_cell_iterator &cell,
                                   AssemblyScratch &scratch, CellMatrix &local) {
-      scratch.fe_values->reinit(cell);
-      if (const auto similarity = scratch.fe_values->get_cell_similarity();
-          similarity == CellSimilarity::translation ||
-          similarity == CellSimilarity::inverted_translation)
-        {
-          scratch.reset(fe);
-          scratch.fe_values->reinit(cell);
-        }
+      reinit_afresh(scratch.fe_values, cell);
       const FEValues<2> &fe_values = *scratch.fe_values;
       const unsigned int n = fe_values.dofs_per_cell;
       local.matrix         = 0;

@@ -6,6 +6,7 @@
 #include <pdfe/io/files.h>
 #include <pdfe/io/tables.h>
 #include <pdfe/coupling/hybrid.h>
+#include <pdfe/fe/fe_values.h>
 #include <pdfe/simulator/simulator.h>
 
 #include <deal.II/base/data_out_base.h>
@@ -230,15 +231,15 @@ namespace pdfe::simulator
             if (pd_nodal_displacement.size() > 0)
               {
                 const auto &q1 = vector_averaging->dof_handler();
-                dealii::FEValues<2> values(vector_averaging->mapping(), q1.get_fe(), dealii::QMidpoint<2>(),
-                                           dealii::update_gradients);
+                auto values = std::make_unique<dealii::FEValues<2>>(vector_averaging->mapping(), q1.get_fe(),
+                                                                    dealii::QMidpoint<2>(), dealii::update_gradients);
                 const dealii::FEValuesExtractors::Vector u(0);
                 std::vector<dealii::SymmetricTensor<2, 2>> eps(1);
                 for (const auto &cell : q1.active_cell_iterators())
                   if (const auto k = cell->active_cell_index(); kind[k] >= 2)
                     {
-                      values.reinit(cell);
-                      values[u].get_function_symmetric_gradients(pd_nodal_displacement, eps);
+                      fe::reinit_afresh(values, cell);
+                      (*values)[u].get_function_symmetric_gradients(pd_nodal_displacement, eps);
                       strain[k] = eps[0];
                     }
               }

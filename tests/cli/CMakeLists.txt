@@ -140,9 +140,14 @@ add_test(NAME cli.elastic_shortcut_hybrid
 add_test(NAME cli.hybrid_b2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hybrid_b2.sh $<TARGET_FILE:pdfe> ${work})
 # B2 coarse as the adaptive hybrid from an all-FE start, against all-PD
 add_test(NAME cli.adaptive_b2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/adaptive_b2.sh $<TARGET_FILE:pdfe> ${work})
-# its switches, crack and fields do not depend on the number of threads
-add_test(NAME cli.adaptive_same_fields_for_1_and_2_threads
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_fields_for_threads.sh ${work}/adaptive_threads $<TARGET_FILE:pdfe>
+# its switches, crack, load history and frames do not depend on the number
+# of threads. Not fields.vtu: its PD stresses are computed by deal.II's
+# DataOut, whose FEValues reuse a translated cell's gradients with one thread
+# only; on this mesh one value of pd_sigma_xy of 3,472 then differs in its
+# last float bit (doc/theory.md §15)
+add_test(NAME cli.adaptive_same_state_for_1_and_2_threads
+  COMMAND ${CMAKE_COMMAND} -E env "SAME_FILES=load_steps.csv damage_map_final.csv crack_path.csv"
+    ${CMAKE_CURRENT_SOURCE_DIR}/same_fields_for_threads.sh ${work}/adaptive_threads $<TARGET_FILE:pdfe>
     ${b2}/b2_coarse.prm --set Solver/Method=adr --set Coupling/Method=splice --set "Coupling/PD region=none"
     --set Coupling/Adaptive=true --set Output/Plots=false)
 # a band |y| <= 9 mm leaves the crack's bonds within 2 delta = 7.3 mm of the
