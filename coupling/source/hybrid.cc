@@ -356,8 +356,11 @@ namespace pdfe::coupling
   HybridSolver::build()
   {
     rows_changed = false;
-    splice       = std::make_unique<SpliceSystem>(tria, model.particles, model.family, w, is_pd, parameters.fe_degree,
-                                            elasticity);
+    // the cells' FE matrices and strains are computed once, for all the systems of an adaptive run
+    if (!cell_cache)
+      cell_cache = std::make_shared<SpliceSystem::CellCache>();
+    splice = std::make_unique<SpliceSystem>(tria, model.particles, model.family, w, is_pd, parameters.fe_degree,
+                                            elasticity, SpliceSystem::Variant::splice, cell_cache);
     fe_traction = splice->traction_force(loads.tractions);
     q.assign(splice->n_unknowns(), 0.);
     // ADR's density: a quarter of each row's absolute sum (Gershgorin, doc/theory.md §5)

@@ -135,10 +135,14 @@ namespace pdfe::coupling
                              const std::vector<std::uint8_t> &is_pd_,
                              const unsigned int               fe_degree,
                              const Elasticity                &elasticity,
-                             const Variant                    variant)
-    : is_pd(is_pd_)
+                             const Variant                    variant,
+                             std::shared_ptr<CellCache>       cache_)
+    : cache(cache_ ? std::move(cache_) : std::make_shared<CellCache>())
+    , is_pd(is_pd_)
     , thickness(elasticity.thickness)
   {
+    cache->stiffness.resize(tria.n_active_cells());
+    cache->strain.resize(tria.n_active_cells());
     AssertThrow(fe_degree == 1 || fe_degree == 2, dealii::ExcMessage("SpliceSystem: FE degree 1 or 2"));
     AssertThrow(is_pd.size() == tria.n_active_cells(), dealii::ExcMessage("SpliceSystem: one flag per cell"));
     const unsigned int n_particles = particles.size();
@@ -292,16 +296,21 @@ namespace pdfe::coupling
     for (const auto &cell : dofs.active_cell_iterators())
       if (cell->active_fe_index() == 0)
         {
-          fe::reinit_afresh(fe_values, cell);
-          dealii::FullMatrix<double> k_cell(dpc, dpc);
-          for (const unsigned int q : fe_values->quadrature_point_indices())
+          dealii::FullMatrix<double> &k_cell = cache->stiffness[cell->active_cell_index()];
+          if (k_cell.m() == 0)
             {
-              for (unsigned int a = 0; a < dpc; ++a)
-                eps[a] = (*fe_values)[displacement].symmetric_gradient(a, q);
-              for (unsigned int a = 0; a < dpc; ++a)
-                for (unsigned int b = 0; b < dpc; ++b)
-                  k_cell(a, b) += (lambda * dealii::trace(eps[a]) * dealii::trace(eps[b]) + 2 * mu * (eps[a] * eps[b])) *
-                                  elasticity.thickness * fe_values->JxW(q);
+              fe::reinit_afresh(fe_values, cell);
+              k_cell.reinit(dpc, dpc);
+              for (const unsigned int q : fe_values->quadrature_point_indices())
+                {
+                  for (unsigned int a = 0; a < dpc; ++a)
+                    eps[a] = (*fe_values)[displacement].symmetric_gradient(a, q);
+                  for (unsigned int a = 0; a < dpc; ++a)
+                    for (unsigned int b = 0; b < dpc; ++b)
+                      k_cell(a, b) += (lambda * dealii::trace(eps[a]) * dealii::trace(eps[b]) +
+                                       2 * mu * (eps[a] * eps[b])) *
+                                      elasticity.thickness * fe_values->JxW(q);
+                }
             }
           cell->get_dof_indices(local);
           for (unsigned int a = 0; a < dpc; ++a)
@@ -443,34 +452,45 @@ namespace pdfe::coupling
 
   void
   SpliceSystem::for_each_fe_strain(
-    const std::vector<double>                                                           &q,
-    const std::vector<dealii::Point<2>>                                                 &unit_points,
-    const std::function<void(unsigned int cell, const dealii::SymmetricTensor<2, 2> &)> &visit) const
+    const std::vector<double>                                                                             &q,
+    const std::function<void(unsigned int cell, unsigned int point, const dealii::SymmetricTensor<2, 2> &)> &visit) const
   {
-    const auto                &fe = fe_collection[0];
-    const dealii::MappingQ<2>  mapping(fe.degree);
-    auto values = std::make_unique<dealii::FEValues<2>>(mapping, fe, dealii::Quadrature<2>(unit_points),
-                                                        dealii::update_gradients);
+    const auto        &fe  = fe_collection[0];
+    const unsigned int dpc = fe.n_dofs_per_cell();
+    std::vector<dealii::Point<2>> points = dealii::QGauss<2>(fe.degree + 1).get_points();
+    points.emplace_back(0.5, 0.5);
+    const dealii::MappingQ<2>                    mapping(fe.degree);
+    std::unique_ptr<dealii::FEValues<2>>         values;
     const dealii::FEValuesExtractors::Vector     displacement(0);
-    std::vector<dealii::types::global_dof_index> local(fe.n_dofs_per_cell());
-    std::vector<double>                          cell_values(fe.n_dofs_per_cell());
+    std::vector<dealii::types::global_dof_index> local(dpc);
+    std::vector<double>                          cell_values(dpc);
     for (const auto &cell : dofs.active_cell_iterators())
-      if (!is_pd[cell->active_cell_index()])
+      if (const unsigned int c = cell->active_cell_index(); !is_pd[c])
         {
-          fe::reinit_afresh(values, cell);
+          auto &strain = cache->strain[c];
+          if (strain.empty())
+            {
+              if (!values)
+                values = std::make_unique<dealii::FEValues<2>>(mapping, fe, dealii::Quadrature<2>(points),
+                                                               dealii::update_gradients);
+              fe::reinit_afresh(values, cell);
+              for (unsigned int p = 0; p < points.size(); ++p)
+                for (unsigned int a = 0; a < dpc; ++a)
+                  strain.push_back((*values)[displacement].symmetric_gradient(a, p));
+            }
           cell->get_dof_indices(local);
-          for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
+          for (unsigned int a = 0; a < dpc; ++a)
             {
               cell_values[a] = 0;
               for (const auto &[s, beta] : dof_expansion[local[a]])
                 cell_values[a] += beta * q[s];
             }
-          for (unsigned int p = 0; p < unit_points.size(); ++p)
+          for (unsigned int p = 0; p < points.size(); ++p)
             {
               dealii::SymmetricTensor<2, 2> eps;
-              for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
-                eps += cell_values[a] * (*values)[displacement].symmetric_gradient(a, p);
-              visit(cell->active_cell_index(), eps);
+              for (unsigned int a = 0; a < dpc; ++a)
+                eps += cell_values[a] * strain[p * dpc + a];
+              visit(c, p, eps);
             }
         }
   }
@@ -478,19 +498,21 @@ namespace pdfe::coupling
   std::vector<dealii::SymmetricTensor<2, 2>>
   SpliceSystem::fe_strain(const std::vector<double> &q) const
   {
+    // at the centre, the last point
     std::vector<dealii::SymmetricTensor<2, 2>> strain(is_pd.size());
-    for_each_fe_strain(q, {dealii::Point<2>(0.5, 0.5)},
-                       [&](const unsigned int c, const dealii::SymmetricTensor<2, 2> &eps) { strain[c] = eps; });
+    const unsigned int centre = dealii::QGauss<2>(fe_collection[0].degree + 1).size();
+    for_each_fe_strain(q, [&](const unsigned int c, const unsigned int p, const dealii::SymmetricTensor<2, 2> &eps) {
+      if (p == centre)
+        strain[c] = eps;
+    });
     return strain;
   }
 
   std::vector<double>
   SpliceSystem::fe_principal_strain(const std::vector<double> &q) const
   {
-    std::vector<dealii::Point<2>> points = dealii::QGauss<2>(fe_collection[0].degree + 1).get_points();
-    points.emplace_back(0.5, 0.5);
     std::vector<double> largest(is_pd.size(), 0.);
-    for_each_fe_strain(q, points, [&](const unsigned int c, const dealii::SymmetricTensor<2, 2> &eps) {
+    for_each_fe_strain(q, [&](const unsigned int c, unsigned int, const dealii::SymmetricTensor<2, 2> &eps) {
       const double e1 = (eps[0][0] + eps[1][1]) / 2 + std::hypot((eps[0][0] - eps[1][1]) / 2, eps[0][1]);
       largest[c]      = std::max(largest[c], e1);
     });

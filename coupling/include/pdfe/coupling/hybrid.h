@@ -277,6 +277,7 @@ namespace pdfe::coupling
     std::vector<double>             w; ///< pair stiffness of each family entry
     unsigned int                    n_pd = 0;
     std::unique_ptr<SpliceSystem>   splice;
+    std::shared_ptr<SpliceSystem::CellCache> cell_cache;
     std::vector<double>             fe_traction; ///< at load factor 1
     std::vector<double>             q;           ///< the hybrid unknowns
     std::vector<double>             unit_q;      ///< linear_response(): q at load factor 1

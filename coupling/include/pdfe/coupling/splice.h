@@ -10,12 +10,14 @@
 #include <deal.II/hp/fe_collection.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/grid/tria.h>
+#include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/sparsity_pattern.h>
 #include <deal.II/lac/vector.h>
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -49,6 +51,18 @@ namespace pdfe::coupling
   class SpliceSystem
   {
   public:
+    /**
+     * Per active cell, what depends on its geometry only: the FE cell
+     * matrix, and the strain of each shape function at the Gauss points of
+     * degree p + 1 and the centre. Filled as cells are FE or layer cells;
+     * shared by the systems an adaptive hybrid rebuilds on one mesh.
+     */
+    struct CellCache
+    {
+      std::vector<dealii::FullMatrix<double>>                 stiffness; ///< empty: not computed
+      std::vector<std::vector<dealii::SymmetricTensor<2, 2>>> strain;    ///< [point * dofs per cell + dof]
+    };
+
     enum class Variant
     {
       splice,
@@ -67,6 +81,7 @@ namespace pdfe::coupling
      * @param pair_stiffness w_ij of each family entry (ImplicitSolver::pair_stiffness), 0 for a broken bond
      * @param is_pd per active cell index: 1 for a PD cell
      * @param fe_degree 1 or 2
+     * @param cache the cell data of earlier systems on @p tria with the same degree and material (null: none)
      */
     SpliceSystem(const dealii::Triangulation<2> &tria,
                  const pd::Particles            &particles,
@@ -75,7 +90,8 @@ namespace pdfe::coupling
                  const std::vector<std::uint8_t> &is_pd,
                  unsigned int                    fe_degree,
                  const Elasticity               &elasticity,
-                 Variant                         variant = Variant::splice);
+                 Variant                         variant = Variant::splice,
+                 std::shared_ptr<CellCache>      cache   = {});
 
     /// All unknowns: the FE ones first, then 2 per real particle.
     unsigned int
@@ -204,11 +220,14 @@ namespace pdfe::coupling
     particle_displacement(const std::vector<double> &q) const;
 
   private:
-    /// @p visit(cell, strain) for the FE field of @p q at each of @p unit_points of every FE cell.
+    /**
+     * @p visit(cell, point, strain) for the FE field of @p q at the Gauss
+     * points of degree p + 1 and (the last point) the centre of every FE cell.
+     */
     void
-    for_each_fe_strain(const std::vector<double>                                                           &q,
-                       const std::vector<dealii::Point<2>>                                                 &unit_points,
-                       const std::function<void(unsigned int cell, const dealii::SymmetricTensor<2, 2> &)> &visit) const;
+    for_each_fe_strain(
+      const std::vector<double>                                                                             &q,
+      const std::function<void(unsigned int cell, unsigned int point, const dealii::SymmetricTensor<2, 2> &)> &visit) const;
 
     static constexpr unsigned int invalid = static_cast<unsigned int>(-1);
 
@@ -216,6 +235,7 @@ namespace pdfe::coupling
     Expansion
     rows_of(dealii::types::global_dof_index d) const;
 
+    std::shared_ptr<CellCache>        cache;
     std::vector<std::uint8_t>         is_pd;
     double                            thickness = 0;
     dealii::hp::FECollection<2>       fe_collection;
