@@ -38,7 +38,7 @@ row() {
       -v pf="$pd_final" -v pm="$pd_mean" -v t="$(v "$out" wall_seconds)" -v t0="$(v "$reference" wall_seconds)" 'BEGIN {
     pdc = c == "" ? "all " cells : sprintf("%d (%.1f %%)", c, 100 * pf)
     printf "| %s | %s | %.3g | %.1f .. %.1f | %.2f | %.3g | %d | %s | %s | %s | %s | %.2f | %.2f |\n", o, s, l, 1e3 * x0, 1e3 * x1,
-      1e3 * dc, 1e3 * w, b, f == "" ? "—" : f, n == "" ? "—" : n, pdc, pm == "" ? "—" : sprintf("%.1f %%", 100 * pm), t, t0 / t
+      1e3 * dc, 1e3 * w, b, f == "" ? "—" : sprintf("%.3g", f), n == "" ? "—" : n, pdc, pm == "" ? "—" : sprintf("%.1f %%", 100 * pm), t, t0 / t
   }' >> "$results/table.md"
 }
 pair() {

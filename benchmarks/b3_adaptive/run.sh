@@ -4,11 +4,12 @@
 # (Coupling/Adaptive, doc/theory.md §17.9; the cells near the pre-crack
 # switch at the first solve), ADR with the elastic shortcut, one run after the
 # other. Builds pdfe (Release) if needed (BUILD=folder, default build/);
-# writes results/<run>/, results/table.md and the plots. About 15 minutes on 2 cores.
+# writes results/<run>/, results/table.md and the plots. Model A only unless
+# MODELS="a b c"; about 6 minutes per model on 2 cores.
 set -euo pipefail
 source "$(dirname "$0")/../prepare.sh" '*/summary.json' '*/load_steps.csv' '*/damage_map_final.png' '*.png'
 source "$(dirname "$0")/../adaptive.sh"
-for model in a b c; do
+for model in ${MODELS:-a}; do
   pair "b3_model_$model" "$root/benchmarks/b3_precracked_hole/b3_model_$model.prm" --set "Loading/Elastic shortcut=true"
 done
 cat "$results/table.md"

@@ -23,7 +23,9 @@ namespace pdfe::coupling
    * body, one for a roller) are pinned at FE unknowns (or particles when
    * there is no FE cell) by rigid_motion_pins(); a free body's rigid motion
    * is removed from the result. The pins' reaction over the load is the
-   * momentum imbalance.
+   * momentum imbalance. With Coupling/Adaptive the PD region grows during
+   * the run (doc/theory.md §17.9): the model stays, the splice system is
+   * rebuilt on the new partition.
    */
   class HybridSolver : public solvers::QuasiStaticSolver
   {
