@@ -4,8 +4,8 @@
     benchmarks/adaptive_plot.py RESULTS
 
 Reads RESULTS/<run>/summary.json and load_steps.csv of every run; writes
-RESULTS/time_vs_pd_cells.png (wall time against the PD cells at the end:
-all-PD runs at the cell count) and RESULTS/pd_cells_vs_load.png (the PD cells
+RESULTS/time_vs_pd_cells.png (wall time against the PD cells at the last
+equilibrium: all-PD runs at the cell count) and RESULTS/pd_cells_vs_load.png (the PD cells
 of every adaptive run over the load factor).
 """
 import csv
@@ -28,11 +28,16 @@ def main():
         sys.exit("no runs in " + str(results))
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for name, s in runs.items():
-        cells = s.get("pd_cells_final", s.get("n_cells"))
         adaptive = "pd_cells_final" in s
+        cells = s.get("n_cells")
+        if adaptive:
+            # at the last equilibrium: the step where the crack runs marks every cell it reaches
+            with open(results / name / "load_steps.csv") as f:
+                rows = [r for r in csv.DictReader(f) if r["equilibrium"] == "1"]
+            cells = float(rows[-1]["pd_cells"]) if rows else s["pd_cells_final"]
         ax.plot(cells, s["wall_seconds"], "o" if adaptive else "s", color="C1" if adaptive else "C0")
         ax.annotate(name, (cells, s["wall_seconds"]), fontsize=7, xytext=(3, 3), textcoords="offset points")
-    ax.set_xlabel("PD cells at the end (all-PD: every cell)")
+    ax.set_xlabel("PD cells at the last equilibrium (all-PD: every cell)")
     ax.set_ylabel("wall time [s]")
     ax.set_title("time against PD particles (squares: all-PD, circles: adaptive)")
     ax.grid(alpha=0.3)
