@@ -26,5 +26,11 @@ for alpha in 0.3 0.5 0.7; do
       --set "Coupling/Switch strain fraction=$alpha" --set "Coupling/Switch margin=$margin"
   done
 done
+# Coupling/Refinement levels (doc/theory.md §17.10): from the level-3 mesh
+# without the band (2,560 cells), the switching cells refined twice to the
+# paper's band cells, with the paper's horizon (all-PD's)
+adaptive b2_refined_L2 b2_pd "" --set Output/Plots=false --set "Mesh/Global refinements=3" \
+  --set "Mesh/Local refinement/Levels=0" --set "Coupling/Refinement levels=2" \
+  --set "Peridynamics/Horizon=$(value b2_pd horizon)"
 cat "$results/table.md"
 /usr/bin/python3 "$here/../adaptive_plot.py" "$results" || echo "(no plot: $?)"

@@ -76,6 +76,10 @@ namespace pdfe::coupling
     prm.declare_entry("Switch margin", "1", dealii::Patterns::Anything(),
                       "With Adaptive: the FE cells within (1 + margin) delta of a marked cell switch with it; "
                       "margin in horizons, at least 0.5 (doc/theory.md §17.9).");
+    prm.declare_entry("Refinement levels", "0", dealii::Patterns::Anything(),
+                      "With Adaptive: the cells that switch, and the FE cells within 2 delta + h of them, are "
+                      "first refined this many times (hanging nodes), 0 to 6; the horizon is then m times the "
+                      "largest cell's spacing refined as often (doc/theory.md §17.10).");
     prm.leave_subsection();
   }
 
@@ -144,6 +148,14 @@ namespace pdfe::coupling
     if (switch_margin < 0.5)
       entries.fail("Switch margin", "must be at least 0.5 (horizons): a thinner dilation leaves the marked cells' "
                                     "families with ghosts");
+    const long levels = entries.get_integer("Refinement levels", 0);
+    if (levels > 6)
+      entries.fail("Refinement levels", "must be at most 6: each level quarters the cells it refines, and 6 levels "
+                                        "make 4096 cells of one");
+    refinement_levels = static_cast<unsigned int>(levels);
+    if (refinement_levels > 0 && !adaptive)
+      entries.fail("Refinement levels", "refines the cells an adaptive hybrid switches: it needs Coupling/Adaptive = "
+                                        "true (Mesh/Refine refines a fixed region)");
     const bool none = std::any_of(pd_region.begin(), pd_region.end(),
                                   [](const Region &r) { return r.shape == Region::Shape::none; });
     if (none && pd_region.size() > 1)
@@ -186,7 +198,8 @@ namespace pdfe::coupling
                              const scene::Material          &material,
                              const solvers::Parameters      &solver_,
                              const Parameters               &parameters_,
-                             std::vector<std::uint8_t>       initial_pd)
+                             std::vector<std::uint8_t>       initial_pd,
+                             std::vector<std::uint8_t>       resolved_)
     : tria(tria_)
     , model(model_)
     , loads(loads_)
@@ -196,8 +209,11 @@ namespace pdfe::coupling
     , method(solver_.method)
     , is_pd(initial_pd.empty() ? pd_cells(tria_, parameters_) : initial_pd)
     , own_unbreakable(model_.unbreakable)
+    , resolved(std::move(resolved_))
   {
     AssertThrow(is_pd.size() == tria.n_active_cells(), dealii::ExcMessage("hybrid: one PD flag per active cell"));
+    AssertThrow(resolved.empty() || resolved.size() == is_pd.size(),
+                dealii::ExcMessage("hybrid: one resolution flag per active cell"));
     n_pd = static_cast<unsigned int>(std::count(is_pd.begin(), is_pd.end(), 1));
     if (n_pd == 0 && !parameters.adaptive)
       throw InputError(parameters.region_origin + ": the PD region holds no cell barycentre of the mesh");
@@ -222,6 +238,7 @@ namespace pdfe::coupling
                 }
         if (!cut.empty())
           grow(dilated(cut), 0);
+        find_refinement();
       }
     if (initial_pd.empty())
       {
@@ -288,6 +305,11 @@ namespace pdfe::coupling
           model.unbreakable[i] = 1;
           of_fe.push_back(i);
         }
+    // the FE cells are one continuum whatever their bonds (an FE cell coarser than the horizon has none)
+    std::vector<std::uint8_t> is_fe(is_pd.size());
+    for (std::size_t c = 0; c < is_pd.size(); ++c)
+      is_fe[c] = !is_pd[c];
+    model.links = pd::fe_links(tria, particles, is_fe);
 
     // per real particle: the nearest FE cell's particle and the distance to it
     depth.assign(n_particles, std::numeric_limits<double>::infinity());
@@ -493,15 +515,22 @@ namespace pdfe::coupling
   {
     const unsigned int before = n_pd;
     const auto         start  = std::chrono::steady_clock::now();
-    switch_cells(dilated(s.marked), factor);
-    Switch event{factor, static_cast<unsigned int>(s.marked.size()), n_pd - before, n_pd, s.strain, s.stretch};
+    grow(dilated(s.marked), factor);
+    find_refinement();
+    const auto refined = static_cast<unsigned int>(std::count(refine.begin(), refine.end(), 1));
+    if (refined == 0)
+      rebuild();
+    Switch event{factor, static_cast<unsigned int>(s.marked.size()), n_pd - before, n_pd, s.strain, s.stretch, refined};
     events.push_back(event);
     std::ostringstream line;
     line << "switch at load factor " << factor << ": " << event.marked << " FE cells marked (FE strain up to "
          << std::setprecision(3) << s.strain << " s0, stretch near the FE cells up to " << s.stretch << " s0), "
-         << event.switched << " cells switched to PD, now " << n_pd << " PD cells of " << tria.n_active_cells()
-         << " (" << splice->n_unknowns() << " unknowns), rebuilt in "
-         << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s";
+         << event.switched << " cells switched to PD, now " << n_pd << " PD cells of " << tria.n_active_cells();
+    if (refined > 0)
+      line << "; " << refined << " cells to refine " << parameters.refinement_levels << " times first";
+    else
+      line << " (" << splice->n_unknowns() << " unknowns), rebuilt in "
+           << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s";
     observer.note(line.str());
   }
 
@@ -509,6 +538,59 @@ namespace pdfe::coupling
   HybridSolver::switch_cells(const std::vector<std::uint8_t> &pd, const double factor)
   {
     grow(pd, factor);
+    rebuild();
+  }
+
+  void
+  HybridSolver::find_refinement()
+  {
+    // doc/theory.md §17.10: the PD cells and the FE cells within 2 delta + h
+    // of a PD particle (their ghosts and the ghosts' families) at the PD resolution
+    refine.clear();
+    if (resolved.empty() || std::all_of(resolved.begin(), resolved.end(), [](const std::uint8_t r) { return r == 1; }))
+      return;
+    const auto               &particles = model.particles;
+    std::vector<unsigned int> of_pd;
+    for (unsigned int i = 0; i < particles.size(); ++i)
+      if (is_pd[particles.cell[i]])
+        of_pd.push_back(i);
+    if (of_pd.empty())
+      return;
+    const PointCloud cloud{particles.position, &of_pd};
+    KdTree           tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+    tree.buildIndex();
+    std::vector<std::uint8_t> flags(is_pd.size(), 0);
+    bool                      any = false;
+    for (const auto &cell : tria.active_cell_iterators())
+      if (const unsigned int c = cell->active_cell_index(); !resolved[c])
+        {
+          const unsigned int i        = particles.particle_of_cell[c];
+          unsigned int       nearest  = 0;
+          double             distance = 0;
+          tree.knnSearch(&particles.position[2 * i], 1, &nearest, &distance);
+          const double reach = 2 * model.family.horizon + cell->diameter();
+          flags[c]           = is_pd[c] || distance <= reach * reach;
+          any                = any || flags[c];
+        }
+    if (any)
+      refine = std::move(flags);
+  }
+
+  void
+  HybridSolver::continue_from(const std::vector<double> &switch_factors, const std::vector<Switch> &switches)
+  {
+    AssertThrow(switch_factors.size() == switched_at.size(), dealii::ExcMessage("hybrid: one factor per active cell"));
+    for (std::size_t c = 0; c < switched_at.size(); ++c)
+      if (switch_factors[c] >= 0)
+        switched_at[c] = switch_factors[c];
+    events = switches;
+    if (!events.empty())
+      events.back().pd_cells = n_pd;
+  }
+
+  void
+  HybridSolver::rebuild()
+  {
     // the state: a new real particle takes its ghost value N U, an FE unknown
     // its old value at the same support point (else the nearest particle's)
     const auto                                                      &particles = model.particles;
@@ -642,12 +724,13 @@ namespace pdfe::coupling
   HybridSolver::saved_state() const
   {
     // the floor, per cell the load factor it became PD at (-1: FE), the
-    // switches (6 numbers each), the unknowns
+    // switches (7 numbers each), the unknowns
     std::vector<double> state{reference_floor};
     state.insert(state.end(), switched_at.begin(), switched_at.end());
     state.push_back(static_cast<double>(events.size()));
     for (const Switch &e : events)
-      state.insert(state.end(), {e.factor, double(e.marked), double(e.switched), double(e.pd_cells), e.strain, e.stretch});
+      state.insert(state.end(),
+                   {e.factor, double(e.marked), double(e.switched), double(e.pd_cells), e.strain, e.stretch, double(e.refined)});
     state.insert(state.end(), q.begin(), q.end());
     return state;
   }
@@ -667,12 +750,13 @@ namespace pdfe::coupling
     std::size_t k = 1 + n_cells;
     AssertThrow(state.size() > k, dealii::ExcMessage("hybrid: the checkpoint holds another hybrid system"));
     const auto n_events = static_cast<std::size_t>(state[k++]);
-    AssertThrow(state.size() == k + 6 * n_events + q.size(),
+    AssertThrow(state.size() == k + 7 * n_events + q.size(),
                 dealii::ExcMessage("hybrid: the checkpoint holds another hybrid system"));
     events.clear();
-    for (std::size_t e = 0; e < n_events; ++e, k += 6)
+    for (std::size_t e = 0; e < n_events; ++e, k += 7)
       events.push_back({state[k], static_cast<unsigned int>(state[k + 1]), static_cast<unsigned int>(state[k + 2]),
-                        static_cast<unsigned int>(state[k + 3]), state[k + 4], state[k + 5]});
+                        static_cast<unsigned int>(state[k + 3]), state[k + 4], state[k + 5],
+                        static_cast<unsigned int>(state[k + 6])});
     reference_floor = state[0];
     std::copy(state.begin() + 1, state.begin() + 1 + n_cells, switched_at.begin());
     std::copy(state.begin() + k, state.end(), q.begin());
@@ -1158,6 +1242,11 @@ namespace pdfe::coupling
               if (s.marked.empty())
                 break;
               switch_marked(s, stage.factor, observer);
+              if (!refine.empty())
+                {
+                  r.remesh = true;
+                  return false;
+                }
             }
           std::size_t found = 0;
           r.failure         = break_bonds(body, found);
@@ -1185,6 +1274,12 @@ namespace pdfe::coupling
               break;
             // the crack runs on in the grown PD region, from the state carried over
             switch_marked(pending, r.factor, observer);
+            if (!refine.empty())
+              {
+                r.remesh = true;
+                to_particles(body.free_body, u);
+                return r;
+              }
           }
         to_particles(body.free_body, u);
         if (!r.failure.empty() || body.specimen_failed || r.stopped)

@@ -82,8 +82,9 @@ namespace pdfe::pd
             total += bonds.damage_weight[b];
             intact += bonds.intact[b] * bonds.damage_weight[b];
           }
-        // a particle without any bond has lost all its neighbours: D = 1
-        d[i] = total > 0 ? 1 - intact / total : 1.;
+        // a particle without family members (the FE cell of an adaptive
+        // hybrid coarser than the horizon) has no bond to lose: D = 0
+        d[i] = total > 0 ? 1 - intact / total : 0.;
       }
     return d;
   }

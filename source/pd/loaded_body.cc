@@ -64,7 +64,7 @@ namespace pdfe::pd
   LoadedBody::pieces() const
   {
     unsigned int n   = 0;
-    auto         of  = connected_pieces(model.family, model.bonds.stiffness, n);
+    auto         of  = connected_pieces(model.family, model.bonds.stiffness, n, model.links);
     std::vector<double> force(load.size());
     for (std::size_t d = 0; d < load.size(); ++d)
       force[d] = load[d] * model.particles.volume[d / 2];

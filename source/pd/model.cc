@@ -83,15 +83,49 @@ namespace pdfe::pd
     }
   } // namespace
 
-  Model::Model(const dealii::Triangulation<2> &tria,
-               const scene::Material          &material,
-               const Parameters               &parameters,
-               const FractureParameters       &fracture,
-               const scene::Loads             &loads,
-               std::ostream                   &log)
+  std::vector<std::pair<unsigned int, unsigned int>>
+  fe_links(const dealii::Triangulation<2> &tria, const Particles &particles, const std::vector<std::uint8_t> &fe_cells)
+  {
+    // each flagged cell's particle linked to that of the first flagged cell seen at each of its vertices
+    std::vector<std::pair<unsigned int, unsigned int>> links;
+    if (fe_cells.empty())
+      return links;
+    constexpr unsigned int    none = std::numeric_limits<unsigned int>::max();
+    std::vector<unsigned int> first(tria.n_vertices(), none);
+    for (const auto &cell : tria.active_cell_iterators())
+      if (const unsigned int c = cell->active_cell_index(); fe_cells[c])
+        for (const unsigned int v : cell->vertex_indices())
+          {
+            unsigned int &f = first[cell->vertex_index(v)];
+            if (f == none)
+              f = c;
+            else if (f != c)
+              links.emplace_back(particles.particle_of_cell[f], particles.particle_of_cell[c]);
+          }
+    return links;
+  }
+
+  Model::Model(const dealii::Triangulation<2>  &tria,
+               const scene::Material           &material,
+               const Parameters                &parameters,
+               const FractureParameters        &fracture,
+               const scene::Loads              &loads,
+               std::ostream                    &log,
+               const std::vector<std::uint8_t> &fe_cells)
     : particles(make_particles(tria, material.thickness))
     , constraints(tria, particles, loads.displacements, loads.layer_depth)
   {
+    AssertThrow(fe_cells.empty() || fe_cells.size() == tria.n_active_cells(),
+                dealii::ExcMessage("pd::Model: one FE flag per active cell"));
+    links = fe_links(tria, particles, fe_cells);
+    // the particles of fe_cells need no bond of their own
+    const auto needs_bonds = [&](const std::vector<unsigned int> &list) {
+      std::vector<unsigned int> kept;
+      for (const unsigned int i : list)
+        if (fe_cells.empty() || !fe_cells[particles.cell[i]])
+          kept.push_back(i);
+      return kept;
+    };
     const double dx_r              = particles.reference_spacing();
     const double delta             = parameters.horizon_for(dx_r);
     if (particles.size() < 2)
@@ -116,7 +150,7 @@ namespace pdfe::pd
       }
     bonds             = make_bonds(particles, family, micromodulus, parameters.partial_volume);
 
-    const auto lonely = particles_without_bonds(family, bonds);
+    const auto lonely = needs_bonds(particles_without_bonds(family, bonds));
     if (!lonely.empty())
       {
         std::ostringstream message;
@@ -134,7 +168,7 @@ namespace pdfe::pd
       }
     // a region of particles without shear stiffness is a mechanism (a square
     // lattice at m < 2.51 with the Huang kernel): no solver can relax it
-    const auto soft = particles_without_shear_stiffness(particles, family, bonds);
+    const auto soft = needs_bonds(particles_without_shear_stiffness(particles, family, bonds));
     if (soft.size() > particles.size() / 100)
       {
         std::ostringstream message;
@@ -215,7 +249,7 @@ namespace pdfe::pd
         total += std::abs(force[d]);
       }
     unsigned int n      = 0;
-    auto         of     = connected_pieces(family, bonds.stiffness, n);
+    auto         of     = connected_pieces(family, bonds.stiffness, n, links);
     const Pieces pieces = describe_pieces(particles, std::move(of), n, held, force);
     for (unsigned int k = 0; k < pieces.size(); ++k)
       {

@@ -344,6 +344,10 @@ namespace pdfe::scene
         if (scene.coupling.adaptive && !scene.fracture.enabled)
           refuse("Coupling", "Adaptive",
                  "switching is driven by the critical stretch s0: it needs Fracture/Enabled = true");
+        if (scene.coupling.refinement_levels > 0 && scene.peridynamics.correction == "tensor+consistent")
+          refuse("Peridynamics", "Stiffness correction",
+                 "with Coupling/Refinement levels the cells outside the refined zone are coarser than the horizon, "
+                 "where 'tensor+consistent' has no consistent weights: use 'tensor'");
         if (scene.coupling.adaptive && scene.loading.protocol == "ramp")
           refuse("Loading", "Protocol",
                  "with Coupling/Adaptive a switch re-solves the state at the same load, which a ramp, raising the "

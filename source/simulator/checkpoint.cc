@@ -12,6 +12,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <set>
 #include <sstream>
 
 namespace pdfe::simulator
@@ -19,7 +20,7 @@ namespace pdfe::simulator
   namespace
   {
     /// The format of checkpoint.h5; a file of another version is refused.
-    constexpr int checkpoint_version = 2;
+    constexpr int checkpoint_version = 3;
 
     template <typename T>
     void
@@ -48,6 +49,40 @@ namespace pdfe::simulator
       return s;
     }
 
+    /**
+     * @p read on the checkpoint @p path; what it throws, or a file HDF5
+     * cannot read, as an InputError once the file is closed (deal.II aborts
+     * the program when an open HDF5 file is destroyed by an exception).
+     */
+    template <typename Read>
+    void
+    with_checkpoint(const std::string &path, const Read &read)
+    {
+      std::string problem;
+      try
+        {
+          const dealii::HDF5::File file(path, dealii::HDF5::File::FileAccessMode::open);
+          try
+            {
+              read(file);
+            }
+          catch (const InputError &e)
+            {
+              problem = e.what();
+            }
+          catch (const std::exception &)
+            {
+              problem = path + ": not a readable pdfe checkpoint";
+            }
+        }
+      catch (const std::exception &)
+        {
+          problem = path + ": not a readable pdfe checkpoint";
+        }
+      if (!problem.empty())
+        throw InputError(problem);
+    }
+
     std::vector<std::string>
     lines(const std::string &text)
     {
@@ -67,8 +102,21 @@ namespace pdfe::simulator
     {
       dealii::HDF5::File file(path + ".tmp", dealii::HDF5::File::FileAccessMode::create);
       file.set_attribute("version", checkpoint_version);
-      file.set_attribute("n_particles", model->particles.size());
-      file.set_attribute("n_entries", static_cast<unsigned int>(model->family.n_entries()));
+      file.set_attribute("n_particles", s.n_particles);
+      file.set_attribute("n_entries", s.n_entries);
+      // the refinements of Coupling/Refinement levels: per refinement its cell count, then the cells
+      std::vector<unsigned int> refined;
+      for (unsigned int k = 0; k < s.n_refinements; ++k)
+        {
+          refined.push_back(static_cast<unsigned int>(refinements[k].size()));
+          for (const auto &id : refinements[k])
+            {
+              const auto binary = id.to_binary<2>();
+              refined.insert(refined.end(), binary.begin(), binary.end());
+            }
+        }
+      file.set_attribute("refinements", s.n_refinements);
+      write_vector(file, "refined cells", refined);
       file.set_attribute("next_stage", s.next_stage);
       file.set_attribute("iterations", s.iterations);
       file.set_attribute("linear_iterations", s.linear_iterations);
@@ -108,6 +156,66 @@ namespace pdfe::simulator
   }
 
   void
+  Simulator::replay_refinements(std::vector<std::uint8_t> &pd)
+  {
+    // before the model: the mesh as the checkpoint's model had it, and with
+    // Adaptive its PD cells (the hybrid starts with them)
+    const std::string path    = restart_folder + "/checkpoint.h5";
+    const std::size_t initial = refinements.size(); // made by the mesh set-up
+    if (!std::filesystem::is_regular_file(path))
+      return; // read_checkpoint() says so
+    with_checkpoint(path, [&](const dealii::HDF5::File &file) {
+        if (file.get_attribute<int>("version") != checkpoint_version)
+          throw InputError(path + ": a checkpoint of another pdfe version");
+        const auto         n       = file.get_attribute<unsigned int>("refinements");
+        const auto         refined = read_vector<unsigned int>(file, "refined cells");
+        std::size_t        k       = 0;
+        for (unsigned int round = 0; round < n; ++round)
+          {
+            if (k >= refined.size() || k + 1 + 4 * std::size_t(refined[k]) > refined.size())
+              throw InputError(path + ": not a readable pdfe checkpoint");
+            std::vector<dealii::CellId> ids;
+            for (unsigned int c = 0; c < refined[k]; ++c)
+              {
+                dealii::CellId::binary_type binary;
+                std::copy_n(refined.begin() + static_cast<std::ptrdiff_t>(k + 1 + 4 * c), 4, binary.begin());
+                ids.emplace_back(binary);
+              }
+            k += 1 + 4 * std::size_t(refined[k]);
+            // the first ones the mesh set-up made again (near the pre-cracks)
+            if (round < refinements.size())
+              {
+                if (ids != refinements[round])
+                  throw InputError(path + ": the checkpoint is of another mesh than " + restart_folder +
+                                   "/parameters.prm builds");
+                continue;
+              }
+            std::set<dealii::CellId> active;
+            for (const auto &cell : tria.active_cell_iterators())
+              active.insert(cell->id());
+            for (const auto &id : ids)
+              if (active.count(id) == 0)
+                throw InputError(path + ": the checkpoint is of another mesh than " + restart_folder +
+                                 "/parameters.prm builds");
+            refine_once(ids);
+          }
+        if (scene.coupling.adaptive)
+          {
+            // the solver state: the floor, then per cell the factor it became PD at (-1: FE)
+            const auto state = read_vector<double>(file, "solver_state");
+            if (state.size() < 1 + tria.n_active_cells())
+              throw InputError(path + ": the checkpoint holds another hybrid system");
+            pd.resize(tria.n_active_cells());
+            for (unsigned int c = 0; c < pd.size(); ++c)
+              pd[c] = state[1 + c] >= 0;
+          }
+    });
+    if (refinements.size() > initial)
+      pcout << "  restart: " << refinements.size() - initial << " refinements replayed, "
+            << tria.n_active_cells() << " cells\n";
+  }
+
+  void
   Simulator::read_checkpoint()
   {
     const std::string path = restart_folder + "/checkpoint.h5";
@@ -116,9 +224,7 @@ namespace pdfe::simulator
                        "Output/Checkpoint every > 0)");
     if (!model)
       throw InputError("--restart " + restart_folder + ": the scene has no PD model to continue");
-    try
-      {
-        const dealii::HDF5::File file(path, dealii::HDF5::File::FileAccessMode::open);
+    with_checkpoint(path, [&](const dealii::HDF5::File &file) {
         if (file.get_attribute<int>("version") != checkpoint_version)
           throw InputError(path + ": a checkpoint of another pdfe version");
         if (file.get_attribute<unsigned int>("n_particles") != model->particles.size() ||
@@ -172,15 +278,7 @@ namespace pdfe::simulator
                 broken.push_back(b);
             solver->bonds_broken(broken);
           }
-      }
-    catch (const InputError &)
-      {
-        throw;
-      }
-    catch (const std::exception &e)
-      {
-        throw InputError(path + ": not a readable pdfe checkpoint");
-      }
+    });
     if (displacement.size() != 2 * model->particles.size() || body->load.size() != displacement.size())
       throw InputError(path + ": the checkpoint's fields do not match the model");
     pcout << "  restart: " << history.rows.size() << " states, continuing with step " << next_stage + 1 << "\n";

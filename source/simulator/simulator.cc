@@ -17,6 +17,7 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
+#include <map>
 #include <ostream>
 #include <sstream>
 
@@ -126,9 +127,12 @@ namespace pdfe::simulator
     try
       {
         make_mesh();
+        std::vector<std::uint8_t> restart_pd;
+        if (!restart_folder.empty() && scene.peridynamics.enabled)
+          replay_refinements(restart_pd);
         check_scene_on_mesh();
         if (scene.peridynamics.enabled)
-          setup_peridynamics();
+          setup_peridynamics(restart_pd);
         if (!restart_folder.empty())
           read_checkpoint();
       }
@@ -237,57 +241,97 @@ namespace pdfe::simulator
           << (tria.has_hanging_nodes() ? ", hanging nodes" : "") << "\n";
     summary.set("scene", scene.name);
     summary.set("n_cells", tria.n_active_cells());
+    for (const auto &cell : tria.active_cell_iterators())
+      initial_cells.insert(cell->id());
+    pd_parameters = scene.peridynamics;
+    if (const unsigned int levels = scene.coupling.refinement_levels; levels > 0 && pd_parameters.horizon == 0)
+      {
+        // the horizon of the largest cell refined Refinement levels times (doc/theory.md §17.10)
+        pd_parameters.horizon        = pd_parameters.horizon_factor * std::sqrt(largest / M_PI) / std::pow(2., levels);
+        pd_parameters.horizon_origin = scene.peridynamics.horizon_origin + " (with Coupling/Refinement levels = " +
+                                       std::to_string(levels) + ": of the largest cell refined as often)";
+      }
+    refine_near_pre_cracks();
   }
 
   void
-  Simulator::setup_peridynamics()
+  Simulator::build_model(const std::vector<std::uint8_t> &initial_pd, std::ostream &model_log)
   {
-    dealii::TimerOutput::Scope t(timer, "PD set-up");
-    model = std::make_unique<pd::Model>(tria, scene.material, scene.peridynamics, scene.fracture, scene.loads,
-                                        pcout.get_stream());
+    hybrid                 = nullptr;
+    solver.reset();
+    postprocessors.clear();
+    body.reset();
+    const auto resolved = resolved_cells();
+    std::vector<std::uint8_t> coarse;  // the cells that stay FE: coarser than the PD resolution
+    for (const auto r : resolved)
+      coarse.push_back(!r);
+    model = std::make_unique<pd::Model>(tria, scene.material, pd_parameters, scene.fracture, scene.loads, model_log,
+                                        coarse);
     body  = std::make_unique<pd::LoadedBody>(*model, scene.fracture.enabled, scene.loads.pure_traction());
     if (scene.coupling.method == coupling::Parameters::Method::splice)
       {
         auto splice = std::make_unique<coupling::HybridSolver>(tria, *model, scene.loads, scene.material, scene.solver,
-                                                             scene.coupling);
+                                                             scene.coupling, initial_pd, resolved);
         hybrid      = splice.get();
-        const auto &system = splice->system();
-        pcout << "  coupling: splice, " << splice->n_pd_cells() << " PD cells and "
-              << tria.n_active_cells() - splice->n_pd_cells() << " FE cells (Q" << scene.coupling.fe_degree << ", "
+        solver      = std::move(splice);
+      }
+    else
+      solver = solvers::make_solver(*model, scene.solver, scene.loading);
+    postprocessors = postprocess::make_postprocessors({scene, tria, *model});
+    displacement.assign(2 * model->particles.size(), 0.);
+    // PD fields to the vertices (doc/theory.md §8), for the fields and the frames
+    vector_averaging = std::make_unique<coupling::NodeAveraging>(tria, 2);
+    scalar_averaging = std::make_unique<coupling::NodeAveraging>(tria, 1);
+  }
+
+  void
+  Simulator::setup_peridynamics(const std::vector<std::uint8_t> &initial_pd)
+  {
+    dealii::TimerOutput::Scope t(timer, "PD set-up");
+    build_model(initial_pd, pcout.get_stream());
+    // Coupling/Refinement levels: the PD cells near the pre-cracks refined first (doc/theory.md §17.10)
+    while (hybrid != nullptr && !hybrid->refinement().empty())
+      remesh();
+    if (hybrid != nullptr)
+      {
+        const auto &system = hybrid->system();
+        pcout << "  coupling: splice, " << hybrid->n_pd_cells() << " PD cells and "
+              << tria.n_active_cells() - hybrid->n_pd_cells() << " FE cells (Q" << scene.coupling.fe_degree << ", "
               << system.n_fe_unknowns() << " FE unknowns), " << system.n_ghosts() << " ghost particles, "
               << system.n_layer_cells() << " layer cells\n";
         if (scene.coupling.adaptive)
           pcout << "  coupling: adaptive, alpha = " << scene.coupling.switch_strain_fraction
                 << ", beta = " << scene.coupling.switch_stretch_fraction << ", dilation radius (1 + "
                 << scene.coupling.switch_margin << ") delta = " << (1 + scene.coupling.switch_margin) * model->family.horizon
-                << " m\n";
+                << " m"
+                << (scene.coupling.refinement_levels > 0 ?
+                      ", switching cells refined " + std::to_string(scene.coupling.refinement_levels) + " times" :
+                      std::string())
+                << "\n";
         summary.set("coupling", "splice");
         summary.set("coupling_adaptive", scene.coupling.adaptive);
-        summary.set("pd_cells", splice->n_pd_cells());
-        summary.set("fe_cells", static_cast<unsigned int>(tria.n_active_cells() - splice->n_pd_cells()));
+        summary.set("coupling_refinement_levels", scene.coupling.refinement_levels);
+        summary.set("pd_cells", hybrid->n_pd_cells());
+        summary.set("fe_cells", static_cast<unsigned int>(tria.n_active_cells() - hybrid->n_pd_cells()));
         summary.set("coupling_fe_degree", scene.coupling.fe_degree);
         summary.set("ghost_particles", system.n_ghosts());
         summary.set("hybrid_unknowns", system.n_unknowns());
-        solver = std::move(splice);
       }
-    else
-      solver = solvers::make_solver(*model, scene.solver, scene.loading);
-    postprocessors = postprocess::make_postprocessors({scene, tria, *model});
     history.columns = {"step", "load_factor", "iterations", "equilibrium"};
     for (const auto &p : postprocessors)
       for (const auto &c : p->columns())
         history.columns.push_back(c);
     if (hybrid != nullptr)
       history.columns.push_back("pd_cells");
-    displacement.assign(2 * model->particles.size(), 0.);
-    // PD fields to the vertices (doc/theory.md §8), for the fields and the frames
-    vector_averaging = std::make_unique<coupling::NodeAveraging>(tria, 2);
-    scalar_averaging = std::make_unique<coupling::NodeAveraging>(tria, 1);
+    if (scene.coupling.adaptive)
+      history.columns.push_back("particles");
     pending_maps = scene.output.damage_maps;
     std::sort(pending_maps.begin(), pending_maps.end());
 
     const auto  &prm  = scene.peridynamics;
-    const double dx_r = model->particles.reference_spacing();
+    // with Coupling/Refinement levels the spacing of the refined cells (doc/theory.md §17.10)
+    const double dx_r = scene.coupling.refinement_levels > 0 ? model->family.horizon / prm.horizon_factor :
+                                                               model->particles.reference_spacing();
     summary.set("n_particles", model->particles.size());
     summary.set("n_bonds", static_cast<unsigned long>(model->family.n_entries() / 2));
     summary.set("horizon", model->family.horizon);
@@ -390,12 +434,24 @@ namespace pdfe::simulator
           solver->scale_state(stages[k].factor / history.rows.back()[1], displacement);
         progress.begin(stages[k], first);
         phase = "load step " + std::to_string(k + 1) + " of " + std::to_string(stages.size());
-        const auto r = solver->run_stage(stages[k], *body, displacement, progress);
-        totals.iterations += r.iterations;
-        totals.linear_iterations += r.linear_iterations;
-        totals.setup_seconds += r.setup_seconds;
-        totals.solve_seconds += r.solve_seconds;
-        totals.bond_evaluations += r.bond_evaluations;
+        solvers::StageResult r;
+        for (;;)
+          {
+            r = solver->run_stage(stages[k], *body, displacement, progress);
+            totals.iterations += r.iterations;
+            totals.linear_iterations += r.linear_iterations;
+            totals.setup_seconds += r.setup_seconds;
+            totals.solve_seconds += r.solve_seconds;
+            totals.bond_evaluations += r.bond_evaluations;
+            if (!r.remesh)
+              break;
+            // Coupling/Refinement levels: the switching cells refined (until the
+            // hybrid on the refined mesh asks for no more), the stage run again
+            // (doc/theory.md §17.10)
+            do
+              remesh();
+            while (!hybrid->refinement().empty());
+          }
         totals.last = r.last;
         record_state(r.factor, totals.iterations, r.equilibrium);
         print_step(k, r.factor,
@@ -464,11 +520,29 @@ namespace pdfe::simulator
     const unsigned int cells  = tria.n_active_cells();
     double             mean   = 0; // the PD fraction averaged over the recorded states
     const auto         column = std::find(history.columns.begin(), history.columns.end(), "pd_cells") - history.columns.begin();
+    const auto         count  = std::find(history.columns.begin(), history.columns.end(), "particles") - history.columns.begin();
     for (const auto &row : history.rows)
-      mean += row[column] / cells;
+      mean += row[column] / row[count];  // one particle per cell
     if (!history.rows.empty())
       mean /= history.rows.size();
+    unsigned int refined = 0, remeshes = 0;
+    for (const auto &e : events)
+      {
+        refined += e.refined;
+        remeshes += e.refined > 0;
+      }
+    // the hybrid as it ends (a restarted run starts with the checkpoint's PD cells)
+    summary.set("pd_cells", hybrid->n_pd_cells());
+    summary.set("fe_cells", static_cast<unsigned int>(cells - hybrid->n_pd_cells()));
+    summary.set("ghost_particles", hybrid->system().n_ghosts());
+    summary.set("hybrid_unknowns", hybrid->system().n_unknowns());
     summary.set("switch_events", static_cast<unsigned int>(events.size()));
+    summary.set("refining_switches", remeshes);
+    summary.set("cells_refined", refined);
+    // (with Coupling/Refinement levels the model as it ends)
+    summary.set("n_cells", cells);
+    summary.set("n_particles", model->particles.size());
+    summary.set("n_bonds", static_cast<unsigned long>(model->family.n_entries() / 2));
     summary.set("pd_cells_final", hybrid->n_pd_cells());
     summary.set("pd_fraction_final", double(hybrid->n_pd_cells()) / cells);
     summary.set("pd_fraction_mean", mean);
@@ -476,7 +550,217 @@ namespace pdfe::simulator
       summary.set("first_switch_load_factor", events.front().factor);
     pcout << "  coupling: " << events.size() << " switches, " << hybrid->n_pd_cells() << " of " << cells
           << " cells PD at the end (" << std::setprecision(3) << 100. * hybrid->n_pd_cells() / cells
-          << " %, averaged over the states " << 100 * mean << " %)" << std::setprecision(6) << "\n";
+          << " %, averaged over the states " << 100 * mean << " %)" << std::setprecision(6);
+    if (remeshes > 0)
+      pcout << "; " << remeshes << " refinements of " << refined << " cells, each " << scene.coupling.refinement_levels
+            << " times, " << model->particles.size() << " particles at the end";
+    pcout << "\n";
+  }
+
+  unsigned int
+  Simulator::refinements_of(dealii::Triangulation<2>::cell_iterator cell) const
+  {
+    unsigned int n = 0;
+    while (initial_cells.count(cell->id()) == 0)
+      {
+        AssertThrow(cell->level() > 0, dealii::ExcMessage("refinements_of: a cell not from the mesh as built"));
+        cell = cell->parent();
+        ++n;
+      }
+    return n;
+  }
+
+  std::vector<std::uint8_t>
+  Simulator::resolved_cells() const
+  {
+    std::vector<std::uint8_t> resolved;
+    if (scene.coupling.refinement_levels == 0)
+      return resolved;
+    resolved.resize(tria.n_active_cells());
+    for (const auto &cell : tria.active_cell_iterators())
+      resolved[cell->active_cell_index()] = refinements_of(cell) >= scene.coupling.refinement_levels;
+    return resolved;
+  }
+
+  void
+  Simulator::refine_once(const std::vector<dealii::CellId> &ids)
+  {
+    for (const auto &id : ids)
+      tria.create_cell_iterator(id)->set_refine_flag();
+    // (deal.II refines neighbours as well where a face would get a second hanging node)
+    tria.execute_coarsening_and_refinement();
+    refinements.push_back(ids);
+  }
+
+  void
+  Simulator::refine_near_pre_cracks()
+  {
+    // doc/theory.md §17.10: the cells within (3 + margin) delta + h of a
+    // pre-crack, which the cut bonds make PD (a cut bond's cells, dilated),
+    // with their ghosts; a pre-crack must cut bonds of the refined cells
+    const unsigned int levels = scene.coupling.refinement_levels;
+    if (levels == 0 || scene.fracture.pre_cracks.empty())
+      return;
+    const double reach = (3 + scene.coupling.switch_margin) * pd_parameters.horizon;
+    const auto   distance_to_cracks = [&](const dealii::Point<2> &x) {
+      double d = std::numeric_limits<double>::max();
+      for (const auto &crack : scene.fracture.pre_cracks)
+        for (std::size_t k = 0; k + 1 < crack.size(); ++k)
+          {
+            const dealii::Tensor<1, 2> a = crack[k + 1] - crack[k];
+            const double t = std::clamp((x - crack[k]) * a / std::max(a.norm_square(), 1e-300), 0., 1.);
+            d              = std::min(d, (x - (crack[k] + t * a)).norm());
+          }
+      return d;
+    };
+    const unsigned int before = tria.n_active_cells();
+    for (unsigned int round = 0; round < levels; ++round)
+      {
+        std::vector<dealii::CellId> ids;
+        for (const auto &cell : tria.active_cell_iterators())
+          if (refinements_of(cell) < levels && distance_to_cracks(cell->barycenter()) <= reach + cell->diameter())
+            ids.push_back(cell->id());
+        if (ids.empty())
+          break;
+        refine_once(ids);
+      }
+    pcout << "  coupling: the cells within " << reach << " m of the pre-cracks refined " << levels << " times: "
+          << before << " -> " << tria.n_active_cells() << " cells\n";
+  }
+
+  void
+  Simulator::remesh()
+  {
+    dealii::TimerOutput::Scope t(timer, "remesh");
+    const auto start = std::chrono::steady_clock::now();
+    // what the run holds, by cell: the PD flags and switch factors, the load
+    // and displacement of each particle, the broken bonds and the crack's as
+    // pairs of cells
+    const unsigned int          n_old = tria.n_active_cells();
+    std::vector<dealii::CellId> old_id(n_old);
+    for (const auto &cell : tria.active_cell_iterators())
+      old_id[cell->active_cell_index()] = cell->id();
+    std::map<dealii::CellId, unsigned int> old_cell;
+    for (unsigned int c = 0; c < n_old; ++c)
+      old_cell.emplace(old_id[c], c);
+    const auto  request   = hybrid->refinement();
+    const auto  old_pd    = hybrid->pd_flags();
+    const auto  old_since = hybrid->switch_factors();
+    const auto  events    = hybrid->switches();
+    const auto  old_load  = body->load;
+    const auto  old_u     = displacement;
+    const auto &particles = model->particles;
+    const auto &family    = model->family;
+    using Pair            = std::pair<dealii::CellId, dealii::CellId>;
+    const auto pair_of    = [&](const std::size_t b) {
+      return Pair(old_id[particles.cell[family.owner(b)]], old_id[particles.cell[family.neighbours[b]]]);
+    };
+    std::vector<Pair> broken, crack;
+    for (std::size_t b = 0; b < model->bonds.intact.size(); ++b)
+      if (!model->bonds.intact[b])
+        broken.push_back(pair_of(b));
+    for (const std::size_t b : body->crack_bonds)
+      crack.push_back(pair_of(b));
+    const auto broken_bonds      = body->broken_bonds;
+    const auto dissipated_energy = body->dissipated_energy;
+    const auto fracture_work     = body->fracture_work;
+    const auto n_pieces          = body->n_pieces;
+    std::vector<std::size_t> old_particle(n_old);
+    for (unsigned int c = 0; c < n_old; ++c)
+      old_particle[c] = particles.particle_of_cell[c];
+
+    // the requested cells refined until each has the PD resolution
+    std::set<dealii::CellId> requested;
+    for (unsigned int c = 0; c < n_old; ++c)
+      if (request[c])
+        requested.insert(old_id[c]);
+    // the cell of the old mesh that @p cell is or lies in
+    const auto old_ancestor = [&](dealii::Triangulation<2>::cell_iterator cell) {
+      while (old_cell.count(cell->id()) == 0 && cell->level() > 0)
+        cell = cell->parent();
+      const auto found = old_cell.find(cell->id());
+      return found == old_cell.end() ? n_old : found->second;
+    };
+    for (unsigned int round = 0; round < scene.coupling.refinement_levels; ++round)
+      {
+        std::vector<dealii::CellId> ids;
+        for (const auto &cell : tria.active_cell_iterators())
+          if (const unsigned int c = old_ancestor(cell);
+              c < n_old && requested.count(old_id[c]) > 0 && refinements_of(cell) < scene.coupling.refinement_levels)
+            ids.push_back(cell->id());
+        if (ids.empty())
+          break;
+        refine_once(ids);
+      }
+
+    // the model and hybrid anew, the cells' state carried over: a cell of the
+    // old mesh keeps its particle's values, a refined one takes its parent's
+    std::vector<std::uint8_t> pd(tria.n_active_cells());
+    std::vector<double>       since(tria.n_active_cells());
+    std::vector<unsigned int> from(tria.n_active_cells());
+    std::map<dealii::CellId, unsigned int> new_cell;
+    std::vector<dealii::CellId>            new_id(tria.n_active_cells());
+    for (const auto &cell : tria.active_cell_iterators())
+      {
+        const unsigned int c = cell->active_cell_index();
+        new_id[c]            = cell->id();
+        from[c]              = old_ancestor(cell);
+        AssertThrow(from[c] < n_old, dealii::ExcMessage("remesh: a cell outside the old mesh"));
+        pd[c]    = old_pd[from[c]];
+        since[c] = old_since[from[c]];
+        new_cell.emplace(cell->id(), c);
+      }
+    std::ostringstream model_log;
+    build_model(pd, model_log);
+    auto &hybrid_solver = dynamic_cast<coupling::HybridSolver &>(*solver);
+    hybrid_solver.continue_from(since, events);
+    const auto &m = *model;
+    for (unsigned int i = 0; i < m.particles.size(); ++i)
+      {
+        const unsigned int c = m.particles.cell[i];
+        const std::size_t  j = old_particle[from[c]];
+        for (unsigned int k = 0; k < 2; ++k)
+          displacement[2 * i + k] = old_u[2 * j + k];
+        // (debris lost its load; a refined cell takes the load of the new mesh)
+        if (old_id[from[c]] == new_id[c])
+          for (unsigned int k = 0; k < 2; ++k)
+            body->load[2 * i + k] = old_load[2 * j + k];
+      }
+    // the entry (i, j) of a pair of cells (none: a refined cell's, which was FE and never broke)
+    const auto entry_of = [&](const Pair &p) {
+      const auto a = new_cell.find(p.first), b = new_cell.find(p.second);
+      if (a == new_cell.end() || b == new_cell.end())
+        return std::numeric_limits<std::size_t>::max();
+      const unsigned int i = m.particles.particle_of_cell[a->second], j = m.particles.particle_of_cell[b->second];
+      const auto first = m.family.neighbours.begin() + static_cast<std::ptrdiff_t>(m.family.offsets[i]);
+      const auto last  = m.family.neighbours.begin() + static_cast<std::ptrdiff_t>(m.family.offsets[i + 1]);
+      const auto found = std::find(first, last, j);
+      AssertThrow(found != last, dealii::ExcMessage("remesh: a bond of the old model is not in the new one"));
+      return static_cast<std::size_t>(found - m.family.neighbours.begin());
+    };
+    std::vector<std::size_t> entries;
+    for (const auto &p : broken)
+      if (const std::size_t b = entry_of(p); b != std::numeric_limits<std::size_t>::max())
+        {
+          pd::break_bond(model->bonds, b);
+          entries.push_back(b);
+        }
+    for (const auto &p : crack)
+      {
+        const std::size_t b = entry_of(p);
+        AssertThrow(b != std::numeric_limits<std::size_t>::max(), dealii::ExcMessage("remesh: a crack bond was lost"));
+        // as the entry (i, j) with i < j
+        body->crack_bonds.push_back(m.family.owner(b) < m.family.neighbours[b] ? b : m.reverse[b]);
+      }
+    body->broken_bonds      = broken_bonds;
+    body->dissipated_energy = dissipated_energy;
+    body->fracture_work     = fracture_work;
+    body->n_pieces          = n_pieces;
+    solver->bonds_broken(entries);
+    pcout << "    refined: " << n_old << " -> " << tria.n_active_cells() << " cells (" << m.particles.size()
+          << " particles, " << m.family.n_entries() / 2 << " bonds), " << hybrid->n_pd_cells() << " PD cells, "
+          << hybrid->system().n_unknowns() << " hybrid unknowns, in " << std::setprecision(3)
+          << seconds_since(start) << " s" << std::setprecision(6) << std::endl;
   }
 
   unsigned int
@@ -557,6 +841,8 @@ namespace pdfe::simulator
         row.push_back(v);
     if (hybrid != nullptr)
       row.push_back(hybrid->n_pd_cells());
+    if (scene.coupling.adaptive)
+      row.push_back(model->particles.size());
     history.rows.push_back(row);
   }
 
@@ -581,6 +867,9 @@ namespace pdfe::simulator
     s.pending_maps      = pending_maps;
     s.last_frame_step   = last_frame_step;
     s.switch_indicator  = switch_indicator;
+    s.n_particles       = model->particles.size();
+    s.n_entries         = static_cast<unsigned int>(model->family.n_entries());
+    s.n_refinements     = static_cast<unsigned int>(refinements.size());
     s.broken_entries.clear();
     const auto &intact = model->bonds.intact;
     for (std::size_t b = 0; b < intact.size(); ++b)

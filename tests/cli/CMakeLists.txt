@@ -140,6 +140,9 @@ add_test(NAME cli.elastic_shortcut_hybrid
 add_test(NAME cli.hybrid_b2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hybrid_b2.sh $<TARGET_FILE:pdfe> ${work})
 # B2 coarse as the adaptive hybrid from an all-FE start, against all-PD
 add_test(NAME cli.adaptive_b2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/adaptive_b2.sh $<TARGET_FILE:pdfe> ${work})
+# the same from the mesh without its band, the switching cells refined once
+# (Coupling/Refinement levels, doc/theory.md §17.10), against all-PD at that resolution
+add_test(NAME cli.adaptive_b2_refined COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/adaptive_b2.sh $<TARGET_FILE:pdfe> ${work} refined)
 # its switches, crack, load history and frames do not depend on the number
 # of threads. Not fields.vtu: its PD stresses are computed by deal.II's
 # DataOut, whose FEValues reuse a translated cell's gradients with one thread
@@ -195,6 +198,15 @@ pdfe_bad_input(adaptive_stretch_fraction "Coupling/Switch stretch fraction = 0.4
   ${small} ${hybrid} --set "Coupling/Switch stretch fraction=0.4")
 pdfe_bad_input(adaptive_margin "Coupling/Switch margin = 0.2: must be at least 0.5 \\(horizons\\)"
   ${small} ${hybrid} --set "Coupling/Switch margin=0.2")
+pdfe_bad_input(adaptive_refinement_without_adaptive "Coupling/Refinement levels = 1: refines the cells an adaptive hybrid switches: it needs Coupling/Adaptive = true"
+  ${small} ${hybrid} --set "Coupling/Refinement levels=1")
+pdfe_bad_input(adaptive_refinement_levels "Coupling/Refinement levels = 7: must be at most 6"
+  ${small} ${hybrid} --set Coupling/Adaptive=true --set "Coupling/Refinement levels=7")
+pdfe_bad_input(adaptive_refinement_negative "Coupling/Refinement levels = -1: "
+  ${small} ${hybrid} --set Coupling/Adaptive=true --set "Coupling/Refinement levels=-1")
+pdfe_bad_input(adaptive_refinement_consistent "Peridynamics/Stiffness correction = tensor\\+consistent: with Coupling/Refinement levels"
+  ${b2}/b2_coarse.prm --set Solver/Method=adr --set Coupling/Method=splice --set Coupling/Adaptive=true
+  --set "Coupling/Refinement levels=1" --set "Peridynamics/Stiffness correction=tensor+consistent" --set "Peridynamics/Horizon factor=4")
 pdfe_bad_input(hybrid_with_cg "Solver/Linear solver = cg-amg: the hybrid matrix is not symmetric"
   ${small} ${hybrid} --set "Solver/Linear solver=cg-amg")
 pdfe_bad_input(hybrid_fracture_implicit "Solver/Method = implicit: fracture in the hybrid is followed by ADR"
@@ -329,6 +341,16 @@ foreach(step 9 12)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches.sh ${work}/restart_adaptive_${step} ${step}
       $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set Solver/Method=adr --set Coupling/Method=splice
       --set "Coupling/PD region=none" --set Coupling/Adaptive=true --set "Output/Checkpoint every=1")
+endforeach()
+# the adaptive hybrid that refines its switching cells, restarted after the
+# first refinement (step 5) and after the second (step 8)
+foreach(step 5 8)
+  add_test(NAME cli.restart_matches_uninterrupted_adaptive_refined_${step}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches.sh ${work}/restart_adaptive_refined_${step} ${step}
+      $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set Solver/Method=adr --set Coupling/Method=splice
+      --set "Coupling/PD region=none" --set Coupling/Adaptive=true --set "Mesh/Local refinement/Levels=0"
+      --set "Coupling/Refinement levels=1" --set "Peridynamics/Horizon=0.0036645188392719153"
+      --set "Output/Checkpoint every=1")
 endforeach()
 # a restart inside stable crack growth (B3 coarse, after step 15 of 20, 20
 # bonds broken): the implicit solver's AMG and CHOLMOD factor live for one

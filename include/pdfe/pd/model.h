@@ -12,10 +12,21 @@
 
 #include <deal.II/grid/tria.h>
 
+#include <cstdint>
 #include <iosfwd>
+#include <utility>
+#include <vector>
 
 namespace pdfe::pd
 {
+  /**
+   * Per cell of @p fe_cells (1: flagged; empty: none), the pairs of particles
+   * of flagged cells that share a vertex, enough to join each connected set
+   * of them in one piece (Model::links).
+   */
+  std::vector<std::pair<unsigned int, unsigned int>>
+  fe_links(const dealii::Triangulation<2> &tria, const Particles &particles, const std::vector<std::uint8_t> &fe_cells);
+
   /**
    * The PD model of a scene on its mesh: particles at the barycentres, their
    * families, the (corrected) bonds, the body force of the tractions and the
@@ -29,12 +40,20 @@ namespace pdfe::pd
   class Model
   {
   public:
-    Model(const dealii::Triangulation<2> &tria,
-          const scene::Material          &material,
-          const Parameters               &parameters,
-          const FractureParameters       &fracture,
-          const scene::Loads             &loads,
-          std::ostream                   &log);
+    /**
+     * @param fe_cells per active cell, 1 for a cell that stays FE in a
+     *   hybrid whatever happens (an adaptive hybrid's cells coarser than its
+     *   PD resolution, doc/theory.md §17.10): its particle may have no bond,
+     *   and it is in one piece with the others of them that share a vertex
+     *   with it (links). Empty: none.
+     */
+    Model(const dealii::Triangulation<2>  &tria,
+          const scene::Material           &material,
+          const Parameters                &parameters,
+          const FractureParameters        &fracture,
+          const scene::Loads              &loads,
+          std::ostream                    &log,
+          const std::vector<std::uint8_t> &fe_cells = {});
     Model(const Model &) = delete;
     Model &
     operator=(const Model &) = delete;
@@ -52,6 +71,8 @@ namespace pdfe::pd
     std::vector<unsigned int> reverse;      ///< the family entry (j, i) of each (i, j)
     std::vector<std::uint8_t> unbreakable;  ///< per particle: in a no-fail zone (empty: none)
     std::size_t               n_precut = 0; ///< bonds (pairs) cut by the pre-cracks
+    /// pairs of particles in one piece whatever their bonds (the FE cells of a hybrid sharing a vertex)
+    std::vector<std::pair<unsigned int, unsigned int>> links;
 
   private:
     /// InputError when the pre-cracks cut off a loaded piece that nothing holds.

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <utility>
 #include <vector>
 
 namespace pdfe::pd
@@ -37,16 +38,31 @@ namespace pdfe::pd
 
   /**
    * The connected components of the particles under the bonds with
-   * @p weight[b] > 0 (a bond stiffness or pair stiffness), as a piece number
-   * per particle; @p n_pieces receives their number.
+   * @p weight[b] > 0 (a bond stiffness or pair stiffness) and the @p links
+   * (pairs of particles joined whatever their bonds: the FE cells of a
+   * hybrid), as a piece number per particle; @p n_pieces receives their number.
    */
   template <typename Weights>
   std::vector<unsigned int>
-  connected_pieces(const Family &family, const Weights &weight, unsigned int &n_pieces)
+  connected_pieces(const Family                                          &family,
+                   const Weights                                         &weight,
+                   unsigned int                                          &n_pieces,
+                   const std::vector<std::pair<unsigned int, unsigned int>> &links = {})
   {
     constexpr unsigned int    none = std::numeric_limits<unsigned int>::max();
     const unsigned int        n    = family.n_particles();
     std::vector<unsigned int> piece(n, none), stack;
+    // the links as an adjacency list
+    std::vector<unsigned int> link_offsets(n + 1, 0), linked(2 * links.size());
+    for (const auto &[i, j] : links)
+      ++link_offsets[i + 1], ++link_offsets[j + 1];
+    for (unsigned int i = 0; i < n; ++i)
+      link_offsets[i + 1] += link_offsets[i];
+    {
+      std::vector<unsigned int> next(link_offsets.begin(), link_offsets.end() - 1);
+      for (const auto &[i, j] : links)
+        linked[next[i]++] = j, linked[next[j]++] = i;
+    }
     n_pieces = 0;
     for (unsigned int seed = 0; seed < n; ++seed)
       if (piece[seed] == none)
@@ -62,6 +78,12 @@ namespace pdfe::pd
                   {
                     piece[family.neighbours[b]] = n_pieces;
                     stack.push_back(family.neighbours[b]);
+                  }
+              for (unsigned int k = link_offsets[i]; k < link_offsets[i + 1]; ++k)
+                if (piece[linked[k]] == none)
+                  {
+                    piece[linked[k]] = n_pieces;
+                    stack.push_back(linked[k]);
                   }
             }
           ++n_pieces;

@@ -13,11 +13,13 @@
 #include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/timer.h>
+#include <deal.II/grid/cell_id.h>
 #include <deal.II/grid/tria.h>
 
 #include <chrono>
 #include <iosfwd>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -76,8 +78,36 @@ namespace pdfe::simulator
     /// The checks of the scene that need the mesh (source/simulator/checks.cc); sets edge_profiles.
     void
     check_scene_on_mesh();
+    /// The model and its solver, logged; @p initial_pd as for coupling::HybridSolver (a restart's PD cells).
     void
-    setup_peridynamics();
+    setup_peridynamics(const std::vector<std::uint8_t> &initial_pd = {});
+    /**
+     * The model, the loaded body, the solver, the postprocessors and the
+     * node averaging on the mesh as it is; @p model_log receives the model's
+     * lines.
+     */
+    void
+    build_model(const std::vector<std::uint8_t> &initial_pd, std::ostream &model_log);
+
+    // Coupling/Refinement levels (doc/theory.md §17.10)
+    /// The times @p cell was refined since the mesh was built.
+    unsigned int
+    refinements_of(dealii::Triangulation<2>::cell_iterator cell) const;
+    /// Per active cell: refined Coupling/Refinement levels times (empty without refinement).
+    std::vector<std::uint8_t>
+    resolved_cells() const;
+    /// Refines the cells @p ids once (recorded for a restart).
+    void
+    refine_once(const std::vector<dealii::CellId> &ids);
+    /// The cells near the pre-cracks refined, before the model: a pre-crack must cut bonds.
+    void
+    refine_near_pre_cracks();
+    /// The hybrid's refinement() carried out, and the model and hybrid made anew on the refined mesh with the state.
+    void
+    remesh();
+    /// A restart: the checkpoint's refinements replayed; its PD cells (with Adaptive) to @p pd.
+    void
+    replay_refinements(std::vector<std::uint8_t> &pd);
     void
     prepare_output_folder();
     void
@@ -143,6 +173,10 @@ namespace pdfe::simulator
     const std::chrono::steady_clock::time_point start;
     dealii::TimerOutput                         timer;
     dealii::Triangulation<2>                    tria;
+    /// the PD parameters of the model (with Coupling/Refinement levels: the horizon of the refined cells)
+    pd::Parameters                              pd_parameters;
+    std::set<dealii::CellId>                    initial_cells;  ///< the active cells of the mesh as built
+    std::vector<std::vector<dealii::CellId>>    refinements;    ///< the cells refined, per refinement
 
     // peridynamics and its load protocol
     std::unique_ptr<pd::Model>                              model;
@@ -168,6 +202,7 @@ namespace pdfe::simulator
       std::size_t              broken_bonds = 0;
       double                   dissipated_energy = 0, fracture_work = 0;
       unsigned int             n_pieces = 1, next_stage = 0, iterations = 0, linear_iterations = 0;
+      unsigned int             n_particles = 0, n_entries = 0, n_refinements = 0;  ///< of the model it holds
       double                   bond_evaluations = 0;
       io::Table                history;
       std::vector<std::pair<double, std::string>> frames;

@@ -42,6 +42,8 @@ namespace pdfe::solvers
     bool         equilibrium = false;
     bool         stopped     = false;  ///< by a stop request (SIGINT, SIGTERM)
     std::string  failure;  ///< a numerical failure, one line; empty when none
+    /// the stage stopped for the mesh to be refined, then run again (coupling::HybridSolver::refinement())
+    bool         remesh = false;
     Result       last;     ///< the last solve
     // the stage's totals
     double       setup_seconds = 0, solve_seconds = 0, bond_evaluations = 0;

@@ -34,7 +34,9 @@ namespace pdfe::coupling
      * Marks the particles of FE cells unbreakable in @p model. The PD cells
      * are those of the region of @p parameters, or, when @p initial_pd is
      * not empty, its cells (per active cell, 1 for PD; the region's checks
-     * are then skipped).
+     * are then skipped). @p resolved: per active cell, 1 when the cell has
+     * the PD resolution (with Coupling/Refinement levels: refined that many
+     * times, doc/theory.md §17.10); empty: every cell has it.
      */
     HybridSolver(const dealii::Triangulation<2> &tria,
                  pd::Model                      &model,
@@ -42,7 +44,8 @@ namespace pdfe::coupling
                  const scene::Material          &material,
                  const solvers::Parameters      &solver,
                  const Parameters               &parameters,
-                 std::vector<std::uint8_t>       initial_pd = {});
+                 std::vector<std::uint8_t>       initial_pd = {},
+                 std::vector<std::uint8_t>       resolved   = {});
 
     /**
      * The hybrid body with the PD body force @p body_force (2 per particle;
@@ -126,6 +129,7 @@ namespace pdfe::coupling
       unsigned int pd_cells = 0; ///< PD cells after it
       double       strain   = 0; ///< the largest FE strain / s0 (C10)
       double       stretch  = 0; ///< the largest stretch / s0 of a bond within 2 delta of the FE cells (C11)
+      unsigned int refined  = 0; ///< cells refined for it (Coupling/Refinement levels)
     };
     const std::vector<Switch> &
     switches() const
@@ -156,6 +160,28 @@ namespace pdfe::coupling
      */
     void
     switch_cells(const std::vector<std::uint8_t> &pd, double factor);
+
+    /**
+     * Per active cell, 1 for a cell to refine before the PD region can grow
+     * (doc/theory.md §17.10): a PD cell without the PD resolution, or an FE
+     * cell without it within 2 delta + h of a PD particle. Empty: none.
+     * After run_stage() with StageResult::remesh, or after the constructor,
+     * the driver refines them and makes the hybrid anew on the refined mesh
+     * (with continue_from()).
+     */
+    const std::vector<std::uint8_t> &
+    refinement() const
+    {
+      return refine;
+    }
+
+    /**
+     * The switch history of the hybrid this one replaces on a refined mesh:
+     * per active cell the load factor it became PD at (-1: FE; a cell PD
+     * here keeps its own when it is -1 there), and the switches.
+     */
+    void
+    continue_from(const std::vector<double> &switch_factors, const std::vector<Switch> &switches);
 
   private:
     /// The unknowns held at a load factor, with their values, and the loads.
@@ -264,9 +290,21 @@ namespace pdfe::coupling
     void
     grow(const std::vector<std::uint8_t> &pd, double factor);
 
-    /// The marked cells of @p s switched (dilated, filled), at @p factor, and the event logged to @p observer.
+    /**
+     * The marked cells of @p s switched (dilated, filled), at @p factor, and
+     * the event logged to @p observer; when they need refining first, only
+     * the flags and refinement(), not the system.
+     */
     void
     switch_marked(const Scan &s, double factor, solvers::StageObserver &observer);
+
+    /// Sets refinement() for the PD flags as they are.
+    void
+    find_refinement();
+
+    /// The splice system rebuilt for the PD flags as they are, the state carried over (doc/theory.md §17.9).
+    void
+    rebuild();
 
     const dealii::Triangulation<2> &tria;
     pd::Model                      &model;
@@ -292,6 +330,8 @@ namespace pdfe::coupling
     std::vector<unsigned int>       nearest_fe;
     std::vector<std::uint8_t>       own_unbreakable; ///< the model's own (its no-fail zones; may be empty)
     std::vector<Switch>             events;
+    std::vector<std::uint8_t>       resolved; ///< per active cell: has the PD resolution (empty: all)
+    std::vector<std::uint8_t>       refine;   ///< refinement()
     bool                            rows_changed = false; ///< bonds removed from the rows since build()
     std::vector<double>             switched_at;
     double                          imbalance       = 0;

@@ -52,6 +52,8 @@ namespace pdfe::coupling
     bool                adaptive = false;
     double              switch_stretch_fraction = 0.8; ///< beta of doc/theory.md §17.9
     double              switch_margin = 1;             ///< the dilation's margin, in horizons
+    /// the times a switching cell is refined first (doc/theory.md §17.10)
+    unsigned int        refinement_levels = 0;
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);
