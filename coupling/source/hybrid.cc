@@ -25,6 +25,7 @@
 #include <iomanip>
 #include <sstream>
 #include <tuple>
+#include <utility>
 
 namespace pdfe::coupling
 {
@@ -589,6 +590,36 @@ namespace pdfe::coupling
   }
 
   void
+  HybridSolver::start_from(const std::vector<double>                                                    &u,
+                           const std::function<bool(const dealii::Point<2> &, unsigned int, double &)> &fe_value,
+                           const bool                                                                   breaking)
+  {
+    const auto &particles = model.particles;
+    AssertThrow(u.size() == 2 * particles.size(), dealii::ExcMessage("hybrid: 2 displacements per particle"));
+    const PointCloud cloud{particles.position};
+    KdTree           tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+    tree.buildIndex();
+    for (unsigned int r = 0; r < splice->n_fe_unknowns(); ++r)
+      {
+        const auto        &x = splice->unknown_point(r);
+        const unsigned int k = splice->unknown_component(r);
+        if (!fe_value(x, k, q[r]))
+          {
+            unsigned int nearest  = 0;
+            double       distance = 0;
+            const double point[2] = {x[0], x[1]};
+            tree.knnSearch(point, 1, &nearest, &distance);
+            q[r] = u[2 * nearest + k];
+          }
+      }
+    for (unsigned int i = 0; i < particles.size(); ++i)
+      for (unsigned int k = 0; k < 2; ++k)
+        if (const unsigned int r = splice->particle_unknown(i, k); r < splice->n_unknowns())
+          q[r] = u[2 * i + k];
+    interrupted = breaking;
+  }
+
+  void
   HybridSolver::rebuild()
   {
     // the state: a new real particle takes its ghost value N U, an FE unknown
@@ -1133,6 +1164,8 @@ namespace pdfe::coupling
             to_particles(body.free_body, u);
             return r;
           }
+        // after a refinement while bonds broke: the relaxation goes on from the state carried over
+        const bool resume = std::exchange(interrupted, false);
         // the rows assembled anew when bonds broke in an earlier stage: a run
         // restarted at a stage (its checkpoint) then has the same matrix
         if (rows_changed)
@@ -1261,7 +1294,7 @@ namespace pdfe::coupling
             }
           return true;
         };
-        if (!stage.ramp() && body.breaking && !settle())
+        if (!stage.ramp() && body.breaking && !resume && !settle())
           {
             to_particles(body.free_body, u);
             return r;
@@ -1276,7 +1309,8 @@ namespace pdfe::coupling
             switch_marked(pending, r.factor, observer);
             if (!refine.empty())
               {
-                r.remesh = true;
+                r.remesh    = true;
+                interrupted = true;
                 to_particles(body.free_body, u);
                 return r;
               }

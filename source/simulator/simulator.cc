@@ -648,7 +648,8 @@ namespace pdfe::simulator
     const auto  old_since = hybrid->switch_factors();
     const auto  events    = hybrid->switches();
     const auto  old_load  = body->load;
-    const auto  old_u     = displacement;
+    // (the hybrid's own, with the rigid motion that displacement has not for a free body)
+    const auto  old_u     = hybrid->system().particle_displacement(hybrid->unknowns());
     const auto &particles = model->particles;
     const auto &family    = model->family;
     using Pair            = std::pair<dealii::CellId, dealii::CellId>;
@@ -668,6 +669,26 @@ namespace pdfe::simulator
     std::vector<std::size_t> old_particle(n_old);
     for (unsigned int c = 0; c < n_old; ++c)
       old_particle[c] = particles.particle_of_cell[c];
+    // the FE field at the vertices (the Q1 values of the FE unknowns there), to interpolate on the refined cells
+    const bool breaking = hybrid->interrupted_while_breaking();
+    using Key           = std::pair<double, double>;
+    const auto vertex_keys = [&]() {
+      std::map<Key, unsigned int> at;
+      const auto                 &vertices = tria.get_vertices();
+      for (unsigned int v = 0; v < vertices.size(); ++v)
+        if (tria.get_used_vertices()[v])
+          at.emplace(Key(vertices[v][0], vertices[v][1]), v);
+      return at;
+    };
+    constexpr double    unknown = std::numeric_limits<double>::quiet_NaN();
+    std::vector<double> at_vertex(2 * tria.n_vertices(), unknown);
+    {
+      const auto  at     = vertex_keys();
+      const auto &system = hybrid->system();
+      for (unsigned int r = 0; r < system.n_fe_unknowns(); ++r)
+        if (const auto v = at.find(Key(system.unknown_point(r)[0], system.unknown_point(r)[1])); v != at.end())
+          at_vertex[2 * v->second + system.unknown_component(r)] = hybrid->unknowns()[r];
+    }
 
     // the requested cells refined until each has the PD resolution
     std::set<dealii::CellId> requested;
@@ -693,8 +714,32 @@ namespace pdfe::simulator
         refine_once(ids);
       }
 
+    // the new vertices: a line's midpoint takes the mean of its ends, a
+    // cell's centre that of its four vertices (Q1; the cells level by level)
+    at_vertex.resize(2 * tria.n_vertices(), unknown);
+    const auto mean_of = [&](const unsigned int v, const std::vector<unsigned int> &from_vertices) {
+      for (unsigned int k = 0; k < 2; ++k)
+        if (std::isnan(at_vertex[2 * v + k]))
+          {
+            double sum = 0;
+            for (const unsigned int w : from_vertices)
+              sum += at_vertex[2 * w + k];
+            at_vertex[2 * v + k] = sum / from_vertices.size();
+          }
+    };
+    for (const auto &cell : tria.cell_iterators())
+      if (cell->has_children())
+        {
+          for (const unsigned int f : cell->face_indices())
+            if (const auto face = cell->face(f); face->has_children())
+              mean_of(face->child(0)->vertex_index(1), {face->vertex_index(0), face->vertex_index(1)});
+          mean_of(cell->child(0)->vertex_index(3),
+                  {cell->vertex_index(0), cell->vertex_index(1), cell->vertex_index(2), cell->vertex_index(3)});
+        }
+
     // the model and hybrid anew, the cells' state carried over: a cell of the
-    // old mesh keeps its particle's values, a refined one takes its parent's
+    // old mesh keeps its particle's values, a refined one takes the FE field
+    // at its centre (else its parent's particle's)
     std::vector<std::uint8_t> pd(tria.n_active_cells());
     std::vector<double>       since(tria.n_active_cells());
     std::vector<unsigned int> from(tria.n_active_cells());
@@ -721,6 +766,18 @@ namespace pdfe::simulator
         const std::size_t  j = old_particle[from[c]];
         for (unsigned int k = 0; k < 2; ++k)
           displacement[2 * i + k] = old_u[2 * j + k];
+        if (old_id[from[c]] != new_id[c])
+          {
+            const auto cell = tria.create_cell_iterator(new_id[c]);
+            for (unsigned int k = 0; k < 2; ++k)
+              {
+                double sum = 0;
+                for (const unsigned int v : cell->vertex_indices())
+                  sum += at_vertex[2 * cell->vertex_index(v) + k];
+                if (!std::isnan(sum))
+                  displacement[2 * i + k] = sum / 4;
+              }
+          }
         // (debris lost its load; a refined cell takes the load of the new mesh)
         if (old_id[from[c]] == new_id[c])
           for (unsigned int k = 0; k < 2; ++k)
@@ -757,6 +814,17 @@ namespace pdfe::simulator
     body->fracture_work     = fracture_work;
     body->n_pieces          = n_pieces;
     solver->bonds_broken(entries);
+    const auto at = vertex_keys();
+    hybrid_solver.start_from(
+      displacement,
+      [&](const dealii::Point<2> &x, const unsigned int k, double &value) {
+        const auto v = at.find(Key(x[0], x[1]));
+        if (v == at.end() || std::isnan(at_vertex[2 * v->second + k]))
+          return false;
+        value = at_vertex[2 * v->second + k];
+        return true;
+      },
+      breaking);
     pcout << "    refined: " << n_old << " -> " << tria.n_active_cells() << " cells (" << m.particles.size()
           << " particles, " << m.family.n_entries() / 2 << " bonds), " << hybrid->n_pd_cells() << " PD cells, "
           << hybrid->system().n_unknowns() << " hybrid unknowns, in " << std::setprecision(3)

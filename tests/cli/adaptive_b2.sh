@@ -66,13 +66,7 @@ fi
 for f in "$a"/frames/*.vtu; do
   grep -q 'Name="model"' "$f" || { echo "$f has no model field"; exit 1; }
 done
-# (refined: a known defect, doc/theory.md §17.10: in the failing step, after a
-# refinement the stage starts again from a linear solve of the nearly
-# separated plate, which breaks bonds of two cells at the top right corner,
-# 1-1.5 mm from the edges; the cells within 2.5 mm of the edges are left out
-# there until the stage resumes its relaxation instead)
-awk -F, -v edge="$([ "$mode" = refined ] && echo 0.0225 || echo 1)" 'NR > 1 && $3 >= 0.5 { n++
-    if (($2 > 0.002 || $2 < -0.002) && $1 < edge && $1 > -edge && $2 < edge && $2 > -edge) off++ }
+awk -F, 'NR > 1 && $3 >= 0.5 { n++; if ($2 > 0.002 || $2 < -0.002) off++ }
   END { printf "%d cells with damage >= 1/2, %d of them beyond |y| = 2 mm\n", n, off; exit n == 0 || off > 0 }' \
   "$a/damage_map_final.csv" || exit 1
 awk -v l0="$(value $pd largest_equilibrium_load_factor)" -v l1="$(value $a largest_equilibrium_load_factor)" \

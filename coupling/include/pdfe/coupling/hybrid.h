@@ -183,6 +183,26 @@ namespace pdfe::coupling
     void
     continue_from(const std::vector<double> &switch_factors, const std::vector<Switch> &switches);
 
+    /// The last run_stage() stopped for refinement() while bonds broke (or start_from() said so).
+    bool
+    interrupted_while_breaking() const
+    {
+      return interrupted;
+    }
+
+    /**
+     * The unknowns from the state of the hybrid this one replaces: a real
+     * particle's from @p u (2 per particle), an FE unknown's from
+     * @p fe_value(point, component, value) where it has one (else the
+     * nearest particle's). With @p breaking the next run_stage() goes on
+     * relaxing and breaking from this state instead of solving the step
+     * again (doc/theory.md §17.10).
+     */
+    void
+    start_from(const std::vector<double>                                                    &u,
+               const std::function<bool(const dealii::Point<2> &, unsigned int, double &)> &fe_value,
+               bool                                                                         breaking);
+
   private:
     /// The unknowns held at a load factor, with their values, and the loads.
     struct Held
@@ -332,6 +352,7 @@ namespace pdfe::coupling
     std::vector<Switch>             events;
     std::vector<std::uint8_t>       resolved; ///< per active cell: has the PD resolution (empty: all)
     std::vector<std::uint8_t>       refine;   ///< refinement()
+    bool                            interrupted = false; ///< interrupted_while_breaking()
     bool                            rows_changed = false; ///< bonds removed from the rows since build()
     std::vector<double>             switched_at;
     double                          imbalance       = 0;
