@@ -318,15 +318,11 @@ namespace pdfe::coupling
     near_fe.assign(n_particles, invalid);
     if (of_fe.empty())
       return;
-    const PointCloud cloud{particles.position, &of_fe};
-    KdTree           tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-    tree.buildIndex();
+    const NearestPoint nearest_point(particles.position, &of_fe);
     for (unsigned int i = 0; i < n_particles; ++i)
       if (is_pd[particles.cell[i]])
         {
-          unsigned int nearest  = 0;
-          double       distance = 0;
-          tree.knnSearch(&particles.position[2 * i], 1, &nearest, &distance);
+          const auto [nearest, distance] = nearest_point(&particles.position[2 * i]);
           depth[i]      = std::sqrt(distance);
           nearest_fe[i] = of_fe[nearest];
           // the damage clearance (doc/theory.md §17.7): within 2 delta of an FE cell
@@ -354,17 +350,13 @@ namespace pdfe::coupling
             const auto c = cell->face(f)->center();
             face_point.insert(face_point.end(), {c[0], c[1]});
           }
-    const PointCloud faces{face_point};
-    KdTree           tree(2, faces, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-    tree.buildIndex();
+    const NearestPoint nearest_point(face_point);
     const double delta = model.family.horizon;
     for (unsigned int i = 0; i < particles.size(); ++i)
       if (is_pd[particles.cell[i]] && depth[i] < delta)
         {
           const double *x   = &particles.position[2 * i];
-          unsigned int  b   = 0;
-          double        d_b = 0;
-          tree.knnSearch(x, 1, &b, &d_b);
+          const auto [b, d_b] = nearest_point(x);
           const double *y = &face_point[2 * b], *z = &particles.position[2 * nearest_fe[i]];
           const double  across = std::sqrt(d_b) + depth[i];
           // on the far side: the boundary and the FE cell more than 120 degrees apart as seen from x
@@ -451,16 +443,12 @@ namespace pdfe::coupling
     if (!near_points.empty())
       {
         // the FE cells within 2 delta of a triggering particle
-        const PointCloud cloud{near_points};
-        KdTree           tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-        tree.buildIndex();
+        const NearestPoint nearest_point(near_points);
         const double radius = 2 * model.family.horizon;
         for (unsigned int i = 0; i < particles.size(); ++i)
           if (const unsigned int c = particles.cell[i]; !is_pd[c] && !mark[c])
             {
-              unsigned int nearest  = 0;
-              double       distance = 0;
-              tree.knnSearch(&particles.position[2 * i], 1, &nearest, &distance);
+              const auto [nearest, distance] = nearest_point(&particles.position[2 * i]);
               mark[c] = distance <= radius * radius;
             }
       }
@@ -496,16 +484,12 @@ namespace pdfe::coupling
         marked_points.insert(marked_points.end(), {particles.position[2 * i], particles.position[2 * i + 1]});
       }
     std::vector<std::uint8_t> pd = is_pd;
-    const PointCloud          cloud{marked_points};
-    KdTree                    tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-    tree.buildIndex();
+    const NearestPoint nearest_point(marked_points);
     const double radius = (1 + parameters.switch_margin) * model.family.horizon;
     for (unsigned int i = 0; i < particles.size(); ++i)
       if (const unsigned int c = particles.cell[i]; !pd[c])
         {
-          unsigned int nearest  = 0;
-          double       distance = 0;
-          tree.knnSearch(&particles.position[2 * i], 1, &nearest, &distance);
+          const auto [nearest, distance] = nearest_point(&particles.position[2 * i]);
           pd[c] = distance <= radius * radius;
         }
     return pd;
@@ -557,18 +541,14 @@ namespace pdfe::coupling
         of_pd.push_back(i);
     if (of_pd.empty())
       return;
-    const PointCloud cloud{particles.position, &of_pd};
-    KdTree           tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-    tree.buildIndex();
+    const NearestPoint nearest_point(particles.position, &of_pd);
     std::vector<std::uint8_t> flags(is_pd.size(), 0);
     bool                      any = false;
     for (const auto &cell : tria.active_cell_iterators())
       if (const unsigned int c = cell->active_cell_index(); !resolved[c])
         {
           const unsigned int i        = particles.particle_of_cell[c];
-          unsigned int       nearest  = 0;
-          double             distance = 0;
-          tree.knnSearch(&particles.position[2 * i], 1, &nearest, &distance);
+          const auto [nearest, distance] = nearest_point(&particles.position[2 * i]);
           const double reach = 2 * model.family.horizon + cell->diameter();
           flags[c]           = is_pd[c] || distance <= reach * reach;
           any                = any || flags[c];
@@ -596,19 +576,15 @@ namespace pdfe::coupling
   {
     const auto &particles = model.particles;
     AssertThrow(u.size() == 2 * particles.size(), dealii::ExcMessage("hybrid: 2 displacements per particle"));
-    const PointCloud cloud{particles.position};
-    KdTree           tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-    tree.buildIndex();
+    const NearestPoint nearest_point(particles.position);
     for (unsigned int r = 0; r < splice->n_fe_unknowns(); ++r)
       {
         const auto        &x = splice->unknown_point(r);
         const unsigned int k = splice->unknown_component(r);
         if (!fe_value(x, k, q[r]))
           {
-            unsigned int nearest  = 0;
-            double       distance = 0;
             const double point[2] = {x[0], x[1]};
-            tree.knnSearch(point, 1, &nearest, &distance);
+            const auto [nearest, distance] = nearest_point(point);
             q[r] = u[2 * nearest + k];
           }
       }
@@ -632,9 +608,7 @@ namespace pdfe::coupling
     for (unsigned int r = 0; r < old->n_fe_unknowns(); ++r)
       old_fe.emplace(std::make_tuple(old->unknown_point(r)[0], old->unknown_point(r)[1], old->unknown_component(r)), r);
     build();
-    const PointCloud cloud{particles.position};
-    KdTree           tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-    tree.buildIndex();
+    const NearestPoint nearest_point(particles.position);
     for (unsigned int r = 0; r < splice->n_fe_unknowns(); ++r)
       {
         const auto        &x = splice->unknown_point(r);
@@ -643,10 +617,8 @@ namespace pdfe::coupling
           q[r] = old_q[found->second];
         else
           {
-            unsigned int nearest  = 0;
-            double       distance = 0;
             const double point[2] = {x[0], x[1]};
-            tree.knnSearch(point, 1, &nearest, &distance);
+            const auto [nearest, distance] = nearest_point(point);
             q[r] = u[2 * nearest + k];
           }
       }
@@ -703,15 +675,11 @@ namespace pdfe::coupling
             for (unsigned int i = 0; i < particles.size(); ++i)
               if (is_pd[particles.cell[i]])
                 of_pd.push_back(i);
-            const PointCloud cloud{particles.position, &of_pd};
-            KdTree           tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-            tree.buildIndex();
+            const NearestPoint nearest_point(particles.position, &of_pd);
             for (unsigned int i = 0; i < particles.size(); ++i)
               if (const unsigned int c = particles.cell[i]; !is_pd[c])
                 {
-                  unsigned int nearest  = 0;
-                  double       distance = 0;
-                  tree.knnSearch(&particles.position[2 * i], 1, &nearest, &distance);
+                  const auto [nearest, distance] = nearest_point(&particles.position[2 * i]);
                   double &d = island_depth[find(c)];
                   d         = std::max(d, std::sqrt(distance));
                 }

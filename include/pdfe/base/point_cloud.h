@@ -34,4 +34,38 @@ namespace pdfe
   /// A 2D k-d tree over a PointCloud; its indices count the cloud's points.
   using KdTree =
     nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointCloud>, PointCloud, 2, unsigned int>;
+
+  /// The nearest of a set of points (as PointCloud: all, or those of a subset) to a query point, by a k-d tree.
+  class NearestPoint
+  {
+  public:
+    /// @p position must outlive this; the set must not be empty.
+    explicit NearestPoint(const std::vector<double> &position, const std::vector<unsigned int> *subset = nullptr)
+      : cloud{position, subset}
+      , tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16))
+    {
+      tree.buildIndex();
+    }
+    NearestPoint(const NearestPoint &) = delete;
+    NearestPoint &
+    operator=(const NearestPoint &) = delete;
+
+    struct Found
+    {
+      unsigned int index;            ///< of the point in the set (counting the subset's points)
+      double       squared_distance; ///< to it
+    };
+    /// The nearest point to (@p x[0], @p x[1]).
+    Found
+    operator()(const double *x) const
+    {
+      Found found{0, 0};
+      tree.knnSearch(x, 1, &found.index, &found.squared_distance);
+      return found;
+    }
+
+  private:
+    const PointCloud cloud;
+    KdTree           tree;
+  };
 } // namespace pdfe
