@@ -12,5 +12,11 @@ source "$(dirname "$0")/../adaptive.sh"
 for model in ${MODELS:-a}; do
   pair "b3_model_$model" "$root/benchmarks/b3_precracked_hole/b3_model_$model.prm" --set "Loading/Elastic shortcut=true"
 done
+# Coupling/Refinement levels (doc/theory.md §17.10): model A from the coarse
+# mesh of the ctest (coarse_a.msh, 2,780 cells, 1.5 mm in the crack region),
+# switching cells refined once (0.75 mm), with model A's horizon
+adaptive b3_model_a_refined_L1 b3_model_a_pd "$root/benchmarks/b3_precracked_hole/b3_model_a.prm" \
+  --set "Loading/Elastic shortcut=true" --set "Mesh/File=meshes/coarse_a.msh" --set "Coupling/Refinement levels=1" \
+  --set "Peridynamics/Horizon=$(value b3_model_a_pd horizon)"
 cat "$results/table.md"
 /usr/bin/python3 "$here/../adaptive_plot.py" "$results" || echo "(no plot: $?)"
