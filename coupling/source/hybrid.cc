@@ -574,8 +574,16 @@ namespace pdfe::coupling
                            const std::function<bool(const dealii::Point<2> &, unsigned int, double &)> &fe_value,
                            const bool                                                                   breaking)
   {
-    const auto &particles = model.particles;
-    AssertThrow(u.size() == 2 * particles.size(), dealii::ExcMessage("hybrid: 2 displacements per particle"));
+    AssertThrow(u.size() == 2 * model.particles.size(), dealii::ExcMessage("hybrid: 2 displacements per particle"));
+    set_unknowns(u, fe_value);
+    interrupted = breaking;
+  }
+
+  void
+  HybridSolver::set_unknowns(const std::vector<double>                                                    &u,
+                             const std::function<bool(const dealii::Point<2> &, unsigned int, double &)> &fe_value)
+  {
+    const auto        &particles = model.particles;
     const NearestPoint nearest_point(particles.position);
     for (unsigned int r = 0; r < splice->n_fe_unknowns(); ++r)
       {
@@ -592,7 +600,6 @@ namespace pdfe::coupling
       for (unsigned int k = 0; k < 2; ++k)
         if (const unsigned int r = splice->particle_unknown(i, k); r < splice->n_unknowns())
           q[r] = u[2 * i + k];
-    interrupted = breaking;
   }
 
   void
@@ -600,32 +607,20 @@ namespace pdfe::coupling
   {
     // the state: a new real particle takes its ghost value N U, an FE unknown
     // its old value at the same support point (else the nearest particle's)
-    const auto                                                      &particles = model.particles;
-    const auto                                                       old       = std::move(splice);
-    const std::vector<double>                                        old_q     = q;
-    const std::vector<double>                                        u         = old->particle_displacement(old_q);
+    const auto                                                       old   = std::move(splice);
+    const std::vector<double>                                        old_q = q;
     std::map<std::tuple<double, double, unsigned int>, unsigned int> old_fe;
     for (unsigned int r = 0; r < old->n_fe_unknowns(); ++r)
       old_fe.emplace(std::make_tuple(old->unknown_point(r)[0], old->unknown_point(r)[1], old->unknown_component(r)), r);
     build();
-    const NearestPoint nearest_point(particles.position);
-    for (unsigned int r = 0; r < splice->n_fe_unknowns(); ++r)
-      {
-        const auto        &x = splice->unknown_point(r);
-        const unsigned int k = splice->unknown_component(r);
-        if (const auto found = old_fe.find(std::make_tuple(x[0], x[1], k)); found != old_fe.end())
-          q[r] = old_q[found->second];
-        else
-          {
-            const double point[2] = {x[0], x[1]};
-            const auto [nearest, distance] = nearest_point(point);
-            q[r] = u[2 * nearest + k];
-          }
-      }
-    for (unsigned int i = 0; i < particles.size(); ++i)
-      for (unsigned int k = 0; k < 2; ++k)
-        if (const unsigned int r = splice->particle_unknown(i, k); r < splice->n_unknowns())
-          q[r] = u[2 * i + k];
+    set_unknowns(old->particle_displacement(old_q),
+                 [&](const dealii::Point<2> &x, const unsigned int k, double &value) {
+                   const auto found = old_fe.find(std::make_tuple(x[0], x[1], k));
+                   if (found == old_fe.end())
+                     return false;
+                   value = old_q[found->second];
+                   return true;
+                 });
     unit_q.clear(); // the linear response of the old partition
   }
 

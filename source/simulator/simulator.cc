@@ -691,10 +691,6 @@ namespace pdfe::simulator
     }
 
     // the requested cells refined until each has the PD resolution
-    std::set<dealii::CellId> requested;
-    for (unsigned int c = 0; c < n_old; ++c)
-      if (request[c])
-        requested.insert(old_id[c]);
     // the cell of the old mesh that @p cell is or lies in
     const auto old_ancestor = [&](dealii::Triangulation<2>::cell_iterator cell) {
       while (old_cell.count(cell->id()) == 0 && cell->level() > 0)
@@ -707,7 +703,7 @@ namespace pdfe::simulator
         std::vector<dealii::CellId> ids;
         for (const auto &cell : tria.active_cell_iterators())
           if (const unsigned int c = old_ancestor(cell);
-              c < n_old && requested.count(old_id[c]) > 0 && refinements_of(cell) < scene.coupling.refinement_levels)
+              c < n_old && request[c] && refinements_of(cell) < scene.coupling.refinement_levels)
             ids.push_back(cell->id());
         if (ids.empty())
           break;

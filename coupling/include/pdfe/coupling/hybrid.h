@@ -326,6 +326,15 @@ namespace pdfe::coupling
     void
     rebuild();
 
+    /**
+     * q from a particle field @p u (2 per particle): the real particles' from
+     * @p u, an FE unknown's from @p fe_value(point, component, value) where it
+     * has one, else the nearest particle's.
+     */
+    void
+    set_unknowns(const std::vector<double>                                                    &u,
+                 const std::function<bool(const dealii::Point<2> &, unsigned int, double &)> &fe_value);
+
     const dealii::Triangulation<2> &tria;
     pd::Model                      &model;
     const scene::Loads             &loads;
