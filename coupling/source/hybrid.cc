@@ -906,9 +906,11 @@ namespace pdfe::coupling
           }
         catch (const dealii::ExceptionBase &e)
           {
-            // UMFPACK on a singular matrix: a piece that nothing holds
-            throw NumericalFailure("hybrid: UMFPACK could not solve the system (" + library_message(e) +
-                                   "): a piece of the body that nothing holds?");
+            // UMFPACK on a singular matrix: a piece that nothing holds; its
+            // first sentence names the routine and status, the rest is advice
+            const std::string message = library_message(e);
+            throw NumericalFailure("hybrid: UMFPACK could not solve the system (" +
+                                   message.substr(0, message.find(". ")) + "): a piece of the body that nothing holds?");
           }
         result.linear_iterations = 1;
       }
@@ -1257,6 +1259,60 @@ namespace pdfe::coupling
             }
           return true;
         };
+        // ADR that has not converged while bonds break (doc/theory.md §17.7):
+        // the rows are linear, so the equilibrium with the bonds as they are
+        // is one linear solve. If it has one, the bonds above s0 there break
+        // and ADR goes on from it (true); if the system is singular or its
+        // solution leaves the body, the cracked body is a mechanism of the
+        // linearised hybrid that ADR drifts along, and the specimen has failed
+        // (false, as the failure of a body without broken bonds)
+        const auto stalled = [&]() {
+          const unsigned int iterations = r.last.iterations;
+          std::string        singular;
+          try
+            {
+              accumulate(linear_solve(held_at(stage.factor, body.load,
+                                              {model.constraints.dofs(), body.held_values(stage.factor)})));
+              double largest = 0;
+              for (const double value : q)
+                largest = std::max(largest, std::abs(value));
+              if (const double size = model.particles.diameter(); largest > size)
+                singular = "its solution reaches " + std::to_string(largest) + " m, more than the body's size " +
+                           std::to_string(size) + " m";
+            }
+          catch (const NumericalFailure &failure)
+            {
+              singular = failure.what();
+            }
+          if (singular.empty())
+            {
+              std::size_t found = 0;
+              const auto  too_near = break_bonds(body, found);
+              broken_in_stage += found;
+              observer.progress(breaking_iterations, broken_in_stage, stage.factor, r.last.residual);
+              bool load_changed = false;
+              if (!too_near.empty())
+                {
+                  if (body.check_pieces(stage.factor, load_changed))
+                    r.failure = too_near;
+                  return false;
+                }
+              return found == 0 || body.check_pieces(stage.factor, load_changed);
+            }
+          r.last.converged = false;
+          const std::string what = "hybrid ADR did not converge within " + std::to_string(iterations) +
+                                   " iterations at load factor " + std::to_string(stage.factor) +
+                                   ", and the linearised system with the bonds as they are has no bounded solution (" +
+                                   singular + ")";
+          if (body.broken_bonds > 0)
+            {
+              body.specimen_failure = "the cracked body is a mechanism under the load: " + what + ": the specimen has failed";
+              body.specimen_failed  = true;
+            }
+          else
+            r.failure = what;
+          return false;
+        };
         if (!stage.ramp() && body.breaking && !resume && !settle())
           {
             to_particles(body.free_body, u);
@@ -1267,7 +1323,11 @@ namespace pdfe::coupling
             pending.marked.clear();
             accumulate(relax(body, factor_of, stage.factor, body.breaking ? AfterIteration(breaking) : AfterIteration(quiet)));
             if (pending.marked.empty())
-              break;
+              {
+                if (r.last.converged || r.last.stopped || !body.breaking || !stalled())
+                  break;
+                continue;
+              }
             // the crack runs on in the grown PD region, from the state carried over
             switch_marked(pending, r.factor, observer);
             if (!refine.empty())

@@ -418,6 +418,19 @@ foreach(case sent_displacement l_panel_clamped_disp)
   add_test(NAME cli.robustness.${case}_adaptive
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/adaptive_vs_pd.sh $<TARGET_FILE:pdfe> ${work} ${case}_adaptive ${robust}/${case}.prm)
 endforeach()
+# the L-panel on rollers, adaptive from an all-FE start with the switching
+# cells refined once: its cracked leg is a mechanism of the linearised hybrid
+# that ADR drifts along without converging; the linear solve with the bonds
+# as they are finds the system singular, so the specimen has failed (doc/theory.md
+# §17.7). Before that check it ended as a numerical failure (exit 1) after
+# the iteration limit (a lower limit here keeps the test short). Measured:
+# last equilibrium 0.60, 850 broken bonds, fracture work 7.0 mJ (G0 L t 5.5 mJ)
+set(out ${work}/out_robust_l_panel_roller_adaptive_refined)
+add_test(NAME cli.robustness.l_panel_roller_adaptive_refined
+  COMMAND sh -c "\"$0\" \"$@\" > ${out}.log 2>&1; s=$?; tail -3 ${out}.log; test $s -eq 0 && grep -q 'the cracked body is a mechanism under the load: hybrid ADR did not converge' ${out}.log && ${check_end} ${out} specimen_failed 1 && cmake -DSUMMARY=${out}/summary.json \"-DCHECKS=fracture_work<0.0165;fracture_work>0.0018;largest_equilibrium_load_factor>0.5;largest_equilibrium_load_factor<0.7\" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.cmake"
+    $<TARGET_FILE:pdfe> ${robust}/l_panel_roller.prm --set Solver/Method=adr --set Coupling/Method=splice
+    --set "Coupling/PD region=none" --set Coupling/Adaptive=true --set "Coupling/Refinement levels=1"
+    --set "Solver/Maximum iterations=20000" --output ${out})
 pdfe_bad_input(robustness_precrack_cuts_free_body "Fracture/Pre-cracks: the pre-cracks cut the body into 2 pieces"
   ${robust}/precrack_cuts_free_body.prm)
 
