@@ -434,8 +434,10 @@ namespace pdfe::coupling
               const double       dy = particles.position[2 * j + 1] - particles.position[2 * i + 1];
               const double       l  = model.bonds.length[b];
               const double stretch = (dx * (u[2 * j] - u[2 * i]) + dy * (u[2 * j + 1] - u[2 * i + 1])) / (l * l);
-              result.stretch = std::max(result.stretch, stretch / s0);
-              trigger        = trigger || stretch >= parameters.switch_stretch_fraction * s0;
+              // against the bond's own s* (doc/theory.md §3.3)
+              const double s_star = model.law.critical[b];
+              result.stretch      = std::max(result.stretch, stretch / s_star);
+              trigger             = trigger || stretch >= parameters.switch_stretch_fraction * s_star;
             }
           if (trigger)
             near_points.insert(near_points.end(), {particles.position[2 * i], particles.position[2 * i + 1]});

@@ -79,8 +79,11 @@ namespace pdfe::pd
         double intact = 0, total = 0;
         for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
           {
+            double left = bonds.intact[b];
+            if (!bonds.kappa.empty() && bonds.undamaged_stiffness[b] > 0)
+              left = static_cast<double>(bonds.stiffness[b]) / bonds.undamaged_stiffness[b];
             total += bonds.damage_weight[b];
-            intact += bonds.intact[b] * bonds.damage_weight[b];
+            intact += left * bonds.damage_weight[b];
           }
         // a particle without family members (the FE cell of an adaptive
         // hybrid coarser than the horizon) has no bond to lose: D = 0

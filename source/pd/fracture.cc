@@ -89,24 +89,94 @@ namespace pdfe::pd
     return n;
   }
 
+  BondLaw
+  BondLaw::brittle(const double critical_stretch, const std::size_t n_entries)
+  {
+    BondLaw law;
+    law.critical.assign(n_entries, critical_stretch);
+    return law;
+  }
+
+  double
+  BondLaw::integrity(const std::size_t b, const double kappa) const
+  {
+    const double s_p = peak(b), s_f = final(b);
+    if (kappa <= s_p)
+      return 1;
+    if (kappa >= s_f)
+      return 0;
+    return s_p / kappa * (s_f - kappa) / (s_f - s_p);
+  }
+
+  double
+  BondLaw::dissipation(const std::size_t b, const double kappa) const
+  {
+    const double s_p = peak(b), s_f = final(b);
+    if (kappa >= s_f)
+      return s_p * s_f / 2;
+    if (kappa <= s_p)
+      return 0;
+    return s_p * s_f * (kappa - s_p) / (2 * (s_f - s_p));
+  }
+
+  std::vector<double>
+  discrete_critical_stretch(const Particles                 &particles,
+                            const Family                    &family,
+                            const Bonds                     &bonds,
+                            const std::vector<unsigned int> &reverse,
+                            const double                     fracture_energy,
+                            const double                     continuum)
+  {
+    const std::size_t   n = family.n_particles();
+    const auto         &v = particles.volume;
+    std::vector<double> squared(n);
+    parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i)
+        {
+          // Gamma_i, its bonds summed in family order
+          double gamma = 0;
+          for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+            {
+              const unsigned int j = family.neighbours[b];
+              const double       k = (v[i] * bonds.stiffness[b] + v[j] * bonds.stiffness[reverse[b]]) / 2;
+              const double       l = bonds.length[b];
+              gamma += k * l * l * l / M_PI;  // (1/2) K l^2 (2 / pi) l
+            }
+          gamma /= 2 * v[i];
+          squared[i] = gamma > 0 ? fracture_energy / gamma : continuum * continuum;
+        }
+    });
+    std::vector<double> critical(family.n_entries());
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+        {
+          // the same operations from both ends: s*_ij == s*_ji bitwise
+          const unsigned int j = family.neighbours[b];
+          const double       a = squared[std::min<std::size_t>(i, j)], c = squared[std::max<std::size_t>(i, j)];
+          critical[b]          = std::sqrt((a + c) / 2);
+        }
+    return critical;
+  }
+
   Breakage
   break_overstretched(const Particles                 &particles,
                       const Family                    &family,
                       const std::vector<unsigned int> &reverse,
                       const std::vector<double>       &u,
-                      const double                     critical_stretch,
+                      const BondLaw                   &law,
                       const std::vector<std::uint8_t> &unbreakable,
                       Bonds                           &bonds,
-                      std::vector<std::size_t>        &broken_entries,
+                      std::vector<std::size_t>        &changed_entries,
                       const std::size_t                max_count,
                       const Kinematics                 kinematics)
   {
-    // The candidates (s > s0, i < j) in parallel, per fixed block of
-    // particles; then broken in a fixed order (the largest stretch first,
-    // ties by entry): the same bonds for any number of threads.
-    constexpr std::size_t block    = 1024;
-    const std::size_t     n        = family.n_particles();
-    const std::size_t     n_blocks = (n + block - 1) / block;
+    // The candidates (i < j) in parallel, per fixed block of particles; then
+    // changed in a fixed order (the largest stretch first, ties by entry):
+    // the same bonds for any number of threads.
+    const bool            softening = law.kind == BondLaw::Kind::bilinear;
+    constexpr std::size_t block     = 1024;
+    const std::size_t     n         = family.n_particles();
+    const std::size_t     n_blocks  = (n + block - 1) / block;
     std::vector<std::vector<std::pair<double, std::size_t>>> found(n_blocks);
     parallel::for_each_range(n_blocks, [&](const std::size_t first, const std::size_t last) {
       for (std::size_t k = first; k < last; ++k)
@@ -120,7 +190,7 @@ namespace pdfe::pd
                   (!unbreakable.empty() && (unbreakable[i] || unbreakable[j])))
                 continue;
               const double s = stretch(kinematics, particles, family, bonds, u, i, b);
-              if (s > critical_stretch)
+              if (s > (softening ? std::max(law.peak(b), bonds.kappa[b]) : law.critical[b]))
                 found[k].emplace_back(s, b);
             }
     }, 1);
@@ -137,21 +207,47 @@ namespace pdfe::pd
       }
 
     Breakage breakage;
-    broken_entries.clear();
+    changed_entries.clear();
     for (const auto &[s, b] : candidates)
       {
         const unsigned int i = family.owner(b), j = family.neighbours[b];
         const std::size_t  r = reverse[b];
-        const double       e = s * bonds.length[b], e0 = critical_stretch * bonds.length[b];
-        breakage.energy += pair_energy(particles, bonds, i, j, b, r, e);
-        breakage.fracture_work += pair_energy(particles, bonds, i, j, b, r, e0);
-        if (bonds.stiffness[b] > 0 || bonds.stiffness[r] > 0)
-          breakage.carrying.push_back(b);
+        changed_entries.push_back(b);
+        changed_entries.push_back(r);
+        if (softening)
+          {
+            // kappa rises to s: the envelope's energy between the old and the
+            // new kappa is dissipated (K l^2 per unit of dissipation())
+            const double before = law.dissipation(b, std::max(law.peak(b), bonds.kappa[b]));
+            const double scale =
+              (particles.volume[i] * bonds.undamaged_stiffness[b] + particles.volume[j] * bonds.undamaged_stiffness[r]) / 2 *
+              bonds.length[b] * bonds.length[b];
+            const double dissipated = scale * (law.dissipation(b, s) - before);
+            breakage.energy += dissipated;
+            breakage.fracture_work += dissipated;
+            bonds.kappa[b] = bonds.kappa[r] = s;
+            if (s < law.final(b))
+              {
+                const double left   = law.integrity(b, s);
+                bonds.stiffness[b] = static_cast<float>(left * bonds.undamaged_stiffness[b]);
+                bonds.stiffness[r] = static_cast<float>(left * bonds.undamaged_stiffness[r]);
+                breakage.n_softened += bonds.undamaged_stiffness[b] > 0 || bonds.undamaged_stiffness[r] > 0;
+                continue;
+              }
+            if (bonds.undamaged_stiffness[b] > 0 || bonds.undamaged_stiffness[r] > 0)
+              breakage.carrying.push_back(b);
+          }
+        else
+          {
+            const double e = s * bonds.length[b], e0 = law.critical[b] * bonds.length[b];
+            breakage.energy += pair_energy(particles, bonds, i, j, b, r, e);
+            breakage.fracture_work += pair_energy(particles, bonds, i, j, b, r, e0);
+            if (bonds.stiffness[b] > 0 || bonds.stiffness[r] > 0)
+              breakage.carrying.push_back(b);
+          }
         breakage.n_broken = breakage.carrying.size();
         break_bond(bonds, b);
         break_bond(bonds, r);
-        broken_entries.push_back(b);
-        broken_entries.push_back(r);
       }
     return breakage;
   }
@@ -161,7 +257,7 @@ namespace pdfe::pd
                         const Family                    &family,
                         const Bonds                     &bonds,
                         const std::vector<double>       &u,
-                        const double                     critical_stretch,
+                        const BondLaw                   &law,
                         const std::vector<std::uint8_t> &unbreakable,
                         const Kinematics                 kinematics)
   {
@@ -174,7 +270,7 @@ namespace pdfe::pd
           if (j < i || !bonds.intact[b] ||
               (!unbreakable.empty() && (unbreakable[i] || unbreakable[j])))
             continue;
-          const double ratio = stretch(kinematics, particles, family, bonds, u, i, b) / critical_stretch;
+          const double ratio = stretch(kinematics, particles, family, bonds, u, i, b) / law.peak(b);
           if (ratio > worst.first)
             worst = {ratio, b};
         }

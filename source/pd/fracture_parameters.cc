@@ -10,10 +10,22 @@ namespace pdfe::pd
     prm.declare_entry("Enabled", "false", Patterns::Bool(),
                       "Bonds break for ever when their stretch exceeds the critical "
                       "stretch s0 (tension only), from Material/Fracture energy.");
-    prm.declare_entry("Critical stretch", "exact", Patterns::Selection("exact|paper"),
+    prm.declare_entry("Critical stretch", "exact", Patterns::Selection("exact|paper|discrete"),
                       "exact = s0 from the closed form of the kernel in use; paper = the "
                       "paper's rounded constant G0 = 8 E delta s0^2 / (5 pi) (Huang kernel, "
-                      "s0 1.3 % larger).");
+                      "s0 1.3 % larger); discrete = per bond, calibrated on the bonds each "
+                      "particle has (after the stiffness correction) so that a straight crack "
+                      "costs G0, averaged over its position and direction (doc/theory.md §3.3).");
+    prm.declare_entry("Bond law", "brittle", Patterns::Selection("brittle|bilinear"),
+                      "brittle = full force up to the critical stretch s*, none after; "
+                      "bilinear = linear softening from the peak s_p to s_f, with the "
+                      "fracture energy of the brittle bond (doc/theory.md §3.2; ADR only).");
+    prm.declare_entry("Softening ratio", "0.5", Patterns::Double(),
+                      "Bilinear bonds: alpha in (0, 1), s_p = alpha s*, s_f = s* / alpha. A "
+                      "discretisation parameter: the fracture energy does not depend on it.");
+    prm.declare_entry("Tensile strength", "0", Patterns::Double(0),
+                      "Bilinear bonds: f_t [Pa] > 0 sets s_p = f_t / E (instead of the "
+                      "softening ratio) and s_f = s*^2 / s_p; it must give s_p below every s*.");
     prm.declare_entry("Pre-cracks", "", Patterns::Anything(),
                       "Pre-existing cracks: polylines 'x0, y0; x1, y1; ...' [m], several "
                       "separated by '|'. Every bond whose reference segment crosses one "
@@ -33,7 +45,16 @@ namespace pdfe::pd
     using scene::trim;
     entries.enter_subsection("Fracture");
     enabled                = entries.get_bool("Enabled");
-    paper_critical_stretch = entries.get("Critical stretch") == "paper";
+    critical_stretch = enum_value<CriticalStretch>(entries.get("Critical stretch"));
+    bilinear         = entries.get("Bond law") == "bilinear";
+    softening_ratio  = entries.get_double("Softening ratio");
+    tensile_strength = entries.get_double("Tensile strength");
+    if (bilinear && !(softening_ratio > 0 && softening_ratio < 1))
+      entries.fail("Softening ratio", "must lie in (0, 1): s_p = alpha s* below s*, s_f = s* / alpha above");
+    if (!bilinear && softening_ratio != 0.5)
+      entries.fail("Softening ratio", "applies to Bond law = bilinear only");
+    if (!bilinear && tensile_strength > 0)
+      entries.fail("Tensile strength", "applies to Bond law = bilinear only");
 
     pre_cracks.clear();
     const std::string cracks = trim(entries.get("Pre-cracks"));

@@ -51,7 +51,7 @@ namespace pdfe::pd
     if (!breaking)
       return 0;
     auto      &m      = model;
-    const auto broken = break_overstretched(m.particles, m.family, m.reverse, u, m.critical_stretch,
+    const auto broken = break_overstretched(m.particles, m.family, m.reverse, u, m.law,
                                             m.unbreakable, m.bonds, last_broken, max_count, kinematics);
     broken_bonds += broken.n_broken;
     crack_bonds.insert(crack_bonds.end(), broken.carrying.begin(), broken.carrying.end());

@@ -3,9 +3,11 @@
 #include <pdfe/mesh/mesh.h>
 #include <pdfe/pd/model.h>
 #include <pdfe/pd/pieces.h>
+#include <pdfe/scene/entries.h>
 
 #include <deal.II/grid/grid_tools.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -192,8 +194,25 @@ namespace pdfe::pd
           << (correction.n_limited > 0 ? ", limited at " + std::to_string(correction.n_limited) + " particles" : "")
           << "\n";
 
-    critical_stretch = micromodulus.critical_stretch(material.fracture_energy, fracture.paper_critical_stretch);
+    const bool paper = fracture.critical_stretch == CriticalStretch::paper;
+    critical_stretch = micromodulus.critical_stretch(material.fracture_energy, paper);
     reverse          = reverse_entries(family);
+    if (fracture.enabled)
+      {
+        // the bond law (doc/theory.md §3.2, §3.3), on the corrected bonds before the pre-cracks
+        law = BondLaw::brittle(critical_stretch, family.n_entries());
+        if (fracture.critical_stretch == CriticalStretch::discrete)
+          law.critical = discrete_critical_stretch(particles, family, bonds, reverse, material.fracture_energy,
+                                                   critical_stretch);
+        if (fracture.bilinear)
+          {
+            law.kind            = BondLaw::Kind::bilinear;
+            law.softening_ratio = fracture.softening_ratio;
+            law.peak_stretch    = fracture.tensile_strength / material.youngs_modulus;
+            bonds.kappa.assign(family.n_entries(), 0.);
+            bonds.undamaged_stiffness = bonds.stiffness;
+          }
+      }
     if (!fracture.no_fail_zones.empty())
       {
         unbreakable.assign(particles.size(), 0);
@@ -218,8 +237,28 @@ namespace pdfe::pd
         log << "  pre-cracks: " << fracture.pre_cracks.size() << " polylines cut " << n_precut << " bonds\n";
       }
     if (fracture.enabled)
-      log << "  fracture: critical stretch s0 = " << critical_stretch << " (G0 = " << material.fracture_energy
-          << " J/m^2" << (fracture.paper_critical_stretch ? ", the paper's constant" : "") << ")\n";
+      {
+        log << "  fracture: critical stretch s0 = " << critical_stretch << " (G0 = " << material.fracture_energy
+            << " J/m^2" << (paper ? ", the paper's constant" : "") << ")\n";
+        const auto [low, high] = std::minmax_element(law.critical.begin(), law.critical.end());
+        if (fracture.critical_stretch == CriticalStretch::discrete && low != law.critical.end())
+          log << "  fracture: discrete calibration, s* = " << *low << " .. " << *high << " (" << *low / critical_stretch
+              << " .. " << *high / critical_stretch << " s0)\n";
+        if (fracture.bilinear)
+          {
+            if (law.peak_stretch > 0 && low != law.critical.end() && law.peak_stretch >= *low)
+              throw InputError("Fracture/Tensile strength = " + scene::to_text(fracture.tensile_strength) +
+                               " Pa gives s_p = f_t / E = " + scene::to_text(law.peak_stretch) +
+                               ", not below the smallest critical stretch s* = " + scene::to_text(*low) +
+                               ": the bond would break before it softens; use a lower strength, at most " +
+                               scene::to_text(*low * material.youngs_modulus) + " Pa, or the softening ratio");
+            log << "  fracture: bilinear bonds, "
+                << (law.peak_stretch > 0 ? "s_p = f_t / E = " + scene::to_text(law.peak_stretch) + ", s_f = s*^2 / s_p" :
+                                           "s_p = " + scene::to_text(law.softening_ratio) + " s*, s_f = s* / " +
+                                             scene::to_text(law.softening_ratio))
+                << "\n";
+          }
+      }
 
     body_force  = traction_body_force(tria, particles, loads.tractions);
     if (n_precut > 0)

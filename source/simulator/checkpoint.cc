@@ -20,7 +20,7 @@ namespace pdfe::simulator
   namespace
   {
     /// The format of checkpoint.h5; a file of another version is refused.
-    constexpr int checkpoint_version = 3;
+    constexpr int checkpoint_version = 4;
 
     template <typename T>
     void
@@ -130,6 +130,7 @@ namespace pdfe::simulator
       write_vector(file, "load", s.load);
       write_vector(file, "solver_state", s.solver_state);
       write_vector(file, "broken_entries", std::vector<unsigned int>(s.broken_entries.begin(), s.broken_entries.end()));
+      write_vector(file, "kappa", s.kappa);
       write_vector(file, "crack_bonds", std::vector<unsigned int>(s.crack_bonds.begin(), s.crack_bonds.end()));
       file.set_attribute("history columns", join(s.history.columns));
       std::vector<double> rows;
@@ -240,6 +241,18 @@ namespace pdfe::simulator
         body->load        = read_vector<double>(file, "load");
         for (const unsigned int b : read_vector<unsigned int>(file, "broken_entries"))
           pd::break_bond(model->bonds, b);
+        // softening bonds (doc/theory.md §3.2): kappa, and the stiffness it leaves
+        auto &bonds = model->bonds;
+        if (const auto kappa = read_vector<double>(file, "kappa"); kappa.size() != bonds.kappa.size())
+          throw InputError(path + ": the checkpoint is of another bond law than " + restart_folder + "/parameters.prm sets");
+        else if (!kappa.empty())
+          {
+            bonds.kappa = kappa;
+            for (std::size_t b = 0; b < kappa.size(); ++b)
+              if (bonds.intact[b] && kappa[b] > 0)
+                bonds.stiffness[b] =
+                  static_cast<float>(model->law.integrity(b, kappa[b]) * bonds.undamaged_stiffness[b]);
+          }
         const auto crack  = read_vector<unsigned int>(file, "crack_bonds");
         body->crack_bonds.assign(crack.begin(), crack.end());
         body->broken_bonds      = file.get_attribute<unsigned int>("broken_bonds");

@@ -863,7 +863,7 @@ namespace pdfe::simulator
     std::vector<double> unit;
     solver->elastic_state(1, unit);
     const auto  &m     = *model;
-    const double ratio = pd::largest_stretch_ratio(m.particles, m.family, m.bonds, unit, m.critical_stretch,
+    const double ratio = pd::largest_stretch_ratio(m.particles, m.family, m.bonds, unit, m.law,
                                                    m.unbreakable, pd::Kinematics::linearized)
                            .first;
     // the steps below the first bond's s0 by a margin, for what the
@@ -934,6 +934,7 @@ namespace pdfe::simulator
     s.n_particles       = model->particles.size();
     s.n_entries         = static_cast<unsigned int>(model->family.n_entries());
     s.n_refinements     = static_cast<unsigned int>(refinements.size());
+    s.kappa = model->bonds.kappa;
     s.broken_entries.clear();
     const auto &intact = model->bonds.intact;
     for (std::size_t b = 0; b < intact.size(); ++b)

@@ -930,7 +930,7 @@ namespace pdfe::solvers
         if (scalable && batch > 0)
           {
             // the damaged body's capacity: s / s0 scales with the load
-            const double ratio    = pd::largest_stretch_ratio(particles, family, bonds, u, m.critical_stretch,
+            const double ratio    = pd::largest_stretch_ratio(particles, family, bonds, u, m.law,
                                                               m.unbreakable, pd::Kinematics::linearized)
                                    .first;
             const double capacity = ratio > 0 ? factor / ratio : std::numeric_limits<double>::infinity();

@@ -617,3 +617,24 @@ add_test(NAME cli.solver_figures_over_the_whole_protocol
 # the inputs the fuzz test found (tests/data/fuzz/findings/README.md), kept as a regression test
 add_test(NAME cli.fuzz_findings COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_findings.sh $<TARGET_FILE:pdfe> ${work})
 set_tests_properties(cli.fuzz_findings PROPERTIES TIMEOUT 600)
+
+# --- the bond law (issue "calibrated quasi-brittle bond", doc/theory.md §3.2, §3.3) ---
+set(b5 ${PROJECT_SOURCE_DIR}/benchmarks/b5_griffith)
+set(bilinear --set "Fracture/Bond law=bilinear" --set "Fracture/Critical stretch=discrete")
+pdfe_bad_input(bilinear_implicit "Fracture/Bond law = bilinear: bilinear bonds are followed by ADR \\(Solver/Method = adr\\)"
+  ${b5}/b5_coarse.prm ${bilinear} --set Solver/Method=implicit)
+pdfe_bad_input(bilinear_hybrid "Fracture/Bond law = bilinear: bilinear bonds are followed by all-PD ADR; the PD/FE hybrid"
+  ${b5}/b5_coarse.prm ${bilinear} --set Coupling/Method=splice)
+pdfe_bad_input(softening_ratio_one "Fracture/Softening ratio = 1: must lie in \\(0, 1\\)"
+  ${b5}/b5_coarse.prm ${bilinear} --set "Fracture/Softening ratio=1")
+pdfe_bad_input(softening_ratio_negative "Fracture/Softening ratio = -0.5: must lie in \\(0, 1\\)"
+  ${b5}/b5_coarse.prm ${bilinear} --set "Fracture/Softening ratio=-0.5")
+pdfe_bad_input(softening_ratio_brittle "Fracture/Softening ratio = 0.3: applies to Bond law = bilinear only"
+  ${b5}/b5_coarse.prm --set "Fracture/Softening ratio=0.3")
+pdfe_bad_input(tensile_strength_brittle "Fracture/Tensile strength = 3e6: applies to Bond law = bilinear only"
+  ${b5}/b5_coarse.prm --set "Fracture/Tensile strength=3e6")
+# s_p = f_t / E = 1.67e-2 above every s* (about 1e-3): the bond would break before it softens
+pdfe_bad_input(tensile_strength_too_high "Fracture/Tensile strength = 5e\\+08 Pa gives s_p = f_t / E = 0.0166667, not below the smallest critical stretch"
+  ${b5}/b5_coarse.prm ${bilinear} --set "Fracture/Tensile strength=5e8")
+pdfe_bad_input(bond_law_typo "Fracture/Bond law"
+  ${b5}/b5_coarse.prm --set "Fracture/Bond law=bilinaer")

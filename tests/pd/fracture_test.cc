@@ -37,6 +37,7 @@ namespace
     pd::Bonds     bonds;
     double        s0 = 0;
     double        h  = 0;
+    pd::BondLaw   law;  ///< brittle at s0
 
     unsigned int
     size() const
@@ -74,6 +75,7 @@ namespace
     const pd::Micromodulus c("huang", E, thickness, delta);
     body.bonds = pd::make_bonds(body.particles, body.family, c, pd::PartialVolume::paper);
     body.s0    = c.critical_stretch(G0);
+    body.law   = pd::BondLaw::brittle(body.s0, body.family.n_entries());
     return body;
   }
 
@@ -226,7 +228,7 @@ TEST(Fracture, BondBreaksExactlyAtCriticalStretchAndNeverHeals)
   {
     pd::Bonds bonds = base.bonds;
     const auto b    = pd::break_overstretched(base.particles, family, reverse, stretched((1 - 1e-9) * s0),
-                                              s0, no_mask, bonds, broken);
+                                              base.law, no_mask, bonds, broken);
     EXPECT_EQ(b.n_broken, 0u);
     EXPECT_EQ(b.energy, 0.);
     EXPECT_TRUE(broken.empty());
@@ -258,7 +260,7 @@ TEST(Fracture, BondBreaksExactlyAtCriticalStretchAndNeverHeals)
   ASSERT_GT(expected_pairs, 0u);
   ASSERT_LT(expected_pairs, family.n_entries() / 2);
 
-  const auto first = pd::break_overstretched(base.particles, family, reverse, stretched(eps), s0, no_mask,
+  const auto first = pd::break_overstretched(base.particles, family, reverse, stretched(eps), base.law, no_mask,
                                              bonds, broken);
   // every over-stretched pair breaks; only the force-carrying ones count
   ASSERT_LT(expected_carrying, expected_pairs);
@@ -279,14 +281,14 @@ TEST(Fracture, BondBreaksExactlyAtCriticalStretchAndNeverHeals)
   // back to the reference state: no healing, nothing new
   const pd::Bonds after_first = bonds;
   const auto      unloaded    = pd::break_overstretched(base.particles, family, reverse,
-                                                        std::vector<double>(2 * base.size(), 0.), s0,
+                                                        std::vector<double>(2 * base.size(), 0.), base.law,
                                                         no_mask, bonds, broken);
   EXPECT_EQ(unloaded.n_broken, 0u);
   EXPECT_TRUE(broken.empty());
   EXPECT_EQ(bonds.intact, after_first.intact);
   EXPECT_EQ(bonds.stiffness, after_first.stiffness);
   // reloading does not break the broken bonds a second time
-  const auto reloaded = pd::break_overstretched(base.particles, family, reverse, stretched(eps), s0,
+  const auto reloaded = pd::break_overstretched(base.particles, family, reverse, stretched(eps), base.law,
                                                 no_mask, bonds, broken);
   EXPECT_EQ(reloaded.n_broken, 0u);
   EXPECT_EQ(reloaded.energy, 0.);
@@ -296,7 +298,7 @@ TEST(Fracture, BondBreaksExactlyAtCriticalStretchAndNeverHeals)
   for (const double c : {-10 * s0, -1000 * s0, -0.5, -0.9})
     {
       pd::Bonds  fresh = base.bonds;
-      const auto b     = pd::break_overstretched(base.particles, family, reverse, stretched(c), s0,
+      const auto b     = pd::break_overstretched(base.particles, family, reverse, stretched(c), base.law,
                                                  no_mask, fresh, broken);
       EXPECT_EQ(b.n_broken, 0u) << "eps = " << c;
       EXPECT_EQ(std::count(fresh.intact.begin(), fresh.intact.end(), 0), 0) << "eps = " << c;
@@ -307,7 +309,7 @@ TEST(Fracture, BondBreaksExactlyAtCriticalStretchAndNeverHeals)
     const auto u     = displacement(base, [](const double x, const double y) {
       return std::pair(-0.3 * x, -0.3 * y);
     });
-    EXPECT_EQ(pd::break_overstretched(base.particles, family, reverse, u, s0, no_mask, fresh, broken).n_broken,
+    EXPECT_EQ(pd::break_overstretched(base.particles, family, reverse, u, base.law, no_mask, fresh, broken).n_broken,
               0u);
   }
 }
@@ -356,13 +358,13 @@ TEST(Fracture, BreakingEnergyIsTheStrainEnergyOfTheBrokenPairs)
 
   std::vector<std::size_t> broken;
   const auto               breakage =
-    pd::break_overstretched(base.particles, family, reverse, u, s0, {}, bonds, broken);
+    pd::break_overstretched(base.particles, family, reverse, u, base.law, {}, bonds, broken);
   EXPECT_EQ(breakage.n_broken, expected_pairs);
   EXPECT_EQ(std::set<std::size_t>(broken.begin(), broken.end()), expected_entries);
   EXPECT_GT(breakage.energy, 0);
   EXPECT_NEAR(breakage.energy, expected_energy, 1e-12 * expected_energy);
   // the stiffness is read before the bond breaks: a second pass finds nothing
-  const auto again = pd::break_overstretched(base.particles, family, reverse, u, s0, {}, bonds, broken);
+  const auto again = pd::break_overstretched(base.particles, family, reverse, u, base.law, {}, bonds, broken);
   EXPECT_EQ(again.n_broken, 0u);
   EXPECT_EQ(again.energy, 0.);
 }
@@ -526,7 +528,7 @@ TEST(Fracture, UnbreakableParticlesKeepTheirBonds)
 
   pd::Bonds                bonds = base.bonds;
   std::vector<std::size_t> broken;
-  const auto breakage = pd::break_overstretched(base.particles, family, reverse, u, s0, unbreakable, bonds, broken);
+  const auto breakage = pd::break_overstretched(base.particles, family, reverse, u, base.law, unbreakable, bonds, broken);
   std::size_t expected_pairs = 0, expected_all = 0, protected_overstretched = 0;
   for (unsigned int i = 0; i < base.size(); ++i)
     for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
@@ -556,7 +558,7 @@ TEST(Fracture, UnbreakableParticlesKeepTheirBonds)
 
   // without the mask, the protected bonds break as well
   pd::Bonds unmasked = base.bonds;
-  EXPECT_EQ(pd::break_overstretched(base.particles, family, reverse, u, s0, {}, unmasked, broken).n_broken,
+  EXPECT_EQ(pd::break_overstretched(base.particles, family, reverse, u, base.law, {}, unmasked, broken).n_broken,
             expected_pairs + protected_overstretched);
 }
 
@@ -584,7 +586,7 @@ TEST(Fracture, LargestStretchRatioIsTheWorstIntactBreakableBond)
   };
   const auto check = [&](const pd::Bonds &bonds, const std::vector<double> &u,
                          const std::vector<std::uint8_t> &mask, const char *what) {
-    const auto [ratio, b] = pd::largest_stretch_ratio(base.particles, family, bonds, u, s0, mask);
+    const auto [ratio, b] = pd::largest_stretch_ratio(base.particles, family, bonds, u, base.law, mask);
     const double expected = brute(bonds, u, mask, false);
     EXPECT_NEAR(ratio, expected, 1e-12 * std::abs(expected)) << what;
     if (b >= family.n_entries())

@@ -49,6 +49,11 @@ namespace pdfe::pd
     std::vector<float>        stiffness;      ///< mu c g Vc / |xi| [N/m^4]
     std::vector<double>       damage_weight;  ///< beta_ij V_j, the weight in (16) [m^3]
     std::vector<std::uint8_t> intact;         ///< mu_ij: 1 intact, 0 broken for ever
+    /// softening bonds (Fracture/Bond law = bilinear; empty otherwise): the
+    /// largest stretch reached beyond the peak (0 before), and the stiffness
+    /// before any damage, of which the stiffness is the fraction 1 - d
+    std::vector<double> kappa;
+    std::vector<float>  undamaged_stiffness;
   };
 
   /// Breaks bond @p b for ever: mu = 0, no stiffness.
@@ -77,7 +82,11 @@ namespace pdfe::pd
                  const Bonds               &bonds,
                  const std::vector<double> &displacement);
 
-  /// Damage (16): D_i = 1 - sum_j mu_ij Vc_j / sum_j Vc_j.
+  /**
+   * Damage (16): D_i = 1 - sum_j (1 - d_ij) mu_ij Vc_j / sum_j Vc_j, a
+   * softening bond counted by the fraction of its stiffness it has left
+   * (doc/theory.md §3.2; a bond beyond delta, without stiffness, by mu alone).
+   */
   std::vector<double>
   damage(const Family &family, const Bonds &bonds);
 

@@ -130,46 +130,125 @@ namespace pdfe::pd
     return (particles.volume[i] * bonds.stiffness[b] + particles.volume[j] * bonds.stiffness[r]) * e * e / 4;
   }
 
+  /**
+   * How a bond fails (doc/theory.md §3.2): its critical stretch s* (per
+   * family entry: the continuum s0, or the discrete calibration of §3.3) and
+   * the law. Brittle: the bond carries its full force up to s* and none
+   * after. Bilinear: linear up to the peak s_p, then linear softening to
+   * s_f, with damage d(kappa) on the largest stretch kappa reached
+   * (irreversible; secant unloading and reloading, also in compression),
+   * broken for ever at s_f. The area under the envelope, (1/2) s_p s_f per
+   * unit K l^2, is (1/2) s*^2, the brittle bond's fracture energy, for every
+   * s_p: s_p = alpha s*, s_f = s* / alpha from the softening ratio alpha, or
+   * s_p = f_t / E from a tensile strength and s_f = s*^2 / s_p.
+   */
+  struct BondLaw
+  {
+    enum class Kind
+    {
+      brittle,
+      bilinear
+    };
+    Kind                kind            = Kind::brittle;
+    double              softening_ratio = 0.5; ///< alpha (bilinear, without a peak stretch)
+    double              peak_stretch    = 0;   ///< f_t / E; 0: alpha s*
+    std::vector<double> critical;              ///< s* per family entry
+
+    /// The same s* for all @p n_entries entries.
+    static BondLaw
+    brittle(double critical_stretch, std::size_t n_entries);
+
+    /// s_p of entry @p b: where the bond first loses stiffness (brittle: s*).
+    double
+    peak(const std::size_t b) const
+    {
+      return kind == Kind::brittle ? critical[b] : peak_stretch > 0 ? peak_stretch : softening_ratio * critical[b];
+    }
+    /// s_f of entry @p b: where it breaks for ever (brittle: s*).
+    double
+    final(const std::size_t b) const
+    {
+      const double s = critical[b];
+      return kind == Kind::brittle ? s : peak_stretch > 0 ? s * s / peak_stretch : s / softening_ratio;
+    }
+    /// 1 - d(kappa) of entry @p b: the fraction of its stiffness left.
+    double
+    integrity(std::size_t b, double kappa) const;
+    /**
+     * The energy entry @p b has dissipated once its largest stretch is
+     * @p kappa, per unit K l^2 (K the pair stiffness (V_i k_ij + V_j k_ji) / 2):
+     * (1/2) s_p s_f (kappa - s_p) / (s_f - s_p) while it softens, (1/2) s_p s_f
+     * once broken (brittle: (1/2) s*^2 at s*, 0 before).
+     */
+    double
+    dissipation(std::size_t b, double kappa) const;
+  };
+
+  /**
+   * The discrete energy calibration (doc/theory.md §3.3): per family entry
+   * b = (i, j), s*_b = sqrt((s*_i^2 + s*_j^2) / 2) with s*_i = sqrt(G0 / Gamma_i)
+   * and Gamma_i = (1 / (2 V_i)) sum_j (1/2) K_ij l_ij^2 (2 / pi) l_ij over the
+   * particle's force-carrying bonds (K_ij = (V_i k_ij + V_j k_ji) / 2, after
+   * the stiffness correction): the energy per unit area of the bonds that
+   * cross a line, averaged over the lines' positions and directions, is
+   * G0. A particle without a force-carrying bond takes @p continuum (s0).
+   */
+  std::vector<double>
+  discrete_critical_stretch(const Particles                 &particles,
+                            const Family                    &family,
+                            const Bonds                     &bonds,
+                            const std::vector<unsigned int> &reverse,
+                            double                           fracture_energy,
+                            double                           continuum);
+
   /// What one breaking pass did.
   struct Breakage
   {
     /// force-carrying bonds (pairs) broken; the bonds beyond the horizon
     /// that count only in the damage break too, uncounted
     std::size_t n_broken = 0;
-    double      energy   = 0;  ///< their strain energy at breaking [J]
-    /// their strain energy at the critical stretch [J]: the fracture energy
-    /// they dissipate when they break quasi-statically (G0 per crack area)
+    /// pairs that lost stiffness without breaking (bilinear)
+    std::size_t n_softened = 0;
+    /// brittle: the strain energy of the broken pairs at breaking; bilinear:
+    /// the energy dissipated by softening and breaking (the fracture work) [J]
+    double energy = 0;
+    /// the energy the bond law dissipates on the way (brittle: the broken
+    /// pairs' strain energy at s*) [J]: G0 per crack area for a quasi-static crack
     double fracture_work = 0;
     /// the force-carrying pairs broken, as their entry (i, j) with i < j
     std::vector<std::size_t> carrying;
   };
 
   /**
-   * Brittle failure (9): breaks, for ever, every intact bond (including
-   * those beyond delta that only count in the damage) whose stretch exceeds @p critical_stretch (tension only), in both
-   * directions, unless one of its particles is marked in @p unbreakable (may
-   * be empty). The energy of a broken pair is
-   * (V_i k_ij + V_j k_ji) (|y| - |xi|)^2 / 4.
-   * @p broken_entries receives the family entries broken (both directions).
-   * With @p max_count > 0 only the @p max_count most stretched of them break
-   * (sequentially linear analysis, with the linearised stretch of @p kinematics). The same bonds break for any number of
-   * threads.
+   * Failure (9) under @p law: every intact bond (including those beyond delta
+   * that only count in the damage) whose stretch exceeds its s* (brittle) or
+   * the larger of its peak and its kappa (bilinear; tension only) changes,
+   * in both directions, unless one of its particles is marked in
+   * @p unbreakable (may be empty): brittle bonds and bilinear bonds at s_f
+   * break for ever (mu = 0, no stiffness); softening bonds take kappa = s and
+   * the stiffness (1 - d) k. The energy of a broken brittle pair is
+   * (V_i k_ij + V_j k_ji) (|y| - |xi|)^2 / 4. @p changed_entries receives the
+   * family entries whose stiffness changed (both directions). With
+   * @p max_count > 0 only the @p max_count most stretched of them break
+   * (sequentially linear analysis, with the linearised stretch of
+   * @p kinematics; brittle only). The same bonds change for any number of threads.
    */
   Breakage
   break_overstretched(const Particles                 &particles,
                       const Family                    &family,
                       const std::vector<unsigned int> &reverse,
                       const std::vector<double>       &u,
-                      double                           critical_stretch,
+                      const BondLaw                   &law,
                       const std::vector<std::uint8_t> &unbreakable,
                       Bonds                           &bonds,
-                      std::vector<std::size_t>        &broken_entries,
+                      std::vector<std::size_t>        &changed_entries,
                       std::size_t                      max_count  = 0,
                       Kinematics                       kinematics = Kinematics::nonlinear);
 
   /**
-   * The largest s / s0 over the intact breakable bonds, and the entry where
-   * it occurs (sequentially linear analysis breaks the worst bond first).
+   * The largest s / s_p over the intact breakable bonds (s_p: @p law's peak,
+   * where a bond first loses stiffness), and the entry where it occurs
+   * (sequentially linear analysis breaks the worst bond first).
    * Negative when every such bond is compressed; (-infinity, n_entries) when
    * there is none.
    */
@@ -178,7 +257,7 @@ namespace pdfe::pd
                         const Family                    &family,
                         const Bonds                     &bonds,
                         const std::vector<double>       &u,
-                        double                           critical_stretch,
+                        const BondLaw                   &law,
                         const std::vector<std::uint8_t> &unbreakable,
                         Kinematics                       kinematics = Kinematics::nonlinear);
 } // namespace pdfe::pd

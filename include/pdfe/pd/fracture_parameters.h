@@ -1,5 +1,6 @@
 #pragma once
 
+#include <pdfe/base/enum_names.h>
 #include <pdfe/mesh/boundary.h>
 #include <pdfe/pd/fracture.h>
 #include <pdfe/scene/entries.h>
@@ -15,11 +16,22 @@ namespace pdfe::pd
     double                 depth = 0;  ///< [m]
   };
 
-  /// Brittle failure (subsection "Fracture", doc/theory.md §3).
+  /// Where the critical stretch s* comes from (doc/theory.md §3).
+  enum class CriticalStretch
+  {
+    exact,    ///< s0 of the kernel's closed form
+    paper,    ///< the paper's rounded constant
+    discrete  ///< per bond, from the particles' own bonds (§3.3)
+  };
+
+  /// Failure (subsection "Fracture", doc/theory.md §3).
   struct FractureParameters
   {
-    bool                    enabled                = false;
-    bool                    paper_critical_stretch = false;  ///< the paper's rounded constant
+    bool                    enabled          = false;
+    CriticalStretch         critical_stretch = CriticalStretch::exact;
+    bool                    bilinear         = false;  ///< Bond law = bilinear (§3.2)
+    double                  softening_ratio  = 0.5;    ///< alpha
+    double                  tensile_strength = 0;      ///< f_t [Pa]; 0: from alpha
     std::vector<Polyline>   pre_cracks;     ///< cut at set-up, also when breaking is off
     std::vector<NoFailZone> no_fail_zones;
 
@@ -29,3 +41,6 @@ namespace pdfe::pd
     parse_parameters(scene::Entries &entries);
   };
 } // namespace pdfe::pd
+
+PDFE_ENUM_NAMES(pdfe::pd::CriticalStretch, {pdfe::pd::CriticalStretch::exact, "exact"},
+                {pdfe::pd::CriticalStretch::paper, "paper"}, {pdfe::pd::CriticalStretch::discrete, "discrete"})

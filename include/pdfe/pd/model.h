@@ -2,6 +2,7 @@
 
 #include <pdfe/pd/bonds.h>
 #include <pdfe/pd/family.h>
+#include <pdfe/pd/fracture.h>
 #include <pdfe/pd/fracture_parameters.h>
 #include <pdfe/pd/loading.h>
 #include <pdfe/pd/parameters.h>
@@ -67,7 +68,8 @@ namespace pdfe::pd
     DisplacementConstraints  constraints;
 
     // fracture
-    double                    critical_stretch = 0;  ///< s0 of Material/Fracture energy
+    double                    critical_stretch = 0;  ///< s0 of Material/Fracture energy (the continuum's)
+    BondLaw                   law;          ///< how each bond fails (with fracture; doc/theory.md §3.2)
     std::vector<unsigned int> reverse;      ///< the family entry (j, i) of each (i, j)
     std::vector<std::uint8_t> unbreakable;  ///< per particle: in a no-fail zone (empty: none)
     std::size_t               n_precut = 0; ///< bonds (pairs) cut by the pre-cracks

@@ -199,6 +199,7 @@ namespace pdfe::simulator
     {
       std::vector<double>      displacement, load, solver_state;
       std::vector<std::size_t> broken_entries, crack_bonds;
+      std::vector<double>      kappa;  ///< of softening bonds (empty: brittle)
       std::size_t              broken_bonds = 0;
       double                   dissipated_energy = 0, fracture_work = 0;
       unsigned int             n_pieces = 1, next_stage = 0, iterations = 0, linear_iterations = 0;
