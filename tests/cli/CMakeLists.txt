@@ -638,3 +638,7 @@ pdfe_bad_input(tensile_strength_too_high "Fracture/Tensile strength = 5e\\+08 Pa
   ${b5}/b5_coarse.prm ${bilinear} --set "Fracture/Tensile strength=5e8")
 pdfe_bad_input(bond_law_typo "Fracture/Bond law"
   ${b5}/b5_coarse.prm --set "Fracture/Bond law=bilinaer")
+# the energy of a crack that grows quasi-statically, brittle at the discrete
+# s* and bilinear, m = 3, 4: G0 within 5 % (stable_crack_energy.sh)
+add_test(NAME cli.stable_crack_energy
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stable_crack_energy.sh $<TARGET_FILE:pdfe> ${work})
