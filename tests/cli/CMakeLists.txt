@@ -642,3 +642,22 @@ pdfe_bad_input(bond_law_typo "Fracture/Bond law"
 # s* and bilinear, m = 3, 4: G0 within 5 % (stable_crack_energy.sh)
 add_test(NAME cli.stable_crack_energy
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stable_crack_energy.sh $<TARGET_FILE:pdfe> ${work})
+# B5 coarse (60 x 60 cells, m = 3, steps of 0.025 sigma_c): the calibrated
+# bilinear bond starts the crack at the LEFM load within 10 % (measured 0.975;
+# brittle at the continuum s0 1.625, at the discrete s* 1.425), along y = 0
+add_test(NAME cli.b5_bilinear_onset
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_b5_bilinear
+    "status==specimen_failed;largest_equilibrium_load_factor>0.9;largest_equilibrium_load_factor<1.1;crack_deviation<0.003"
+    "load_steps.csv summary.json"
+    $<TARGET_FILE:pdfe> ${b5}/b5_coarse.prm ${bilinear} --set "Loading/Load steps=80" --output ${work}/out_b5_bilinear)
+# a restart in the middle of the softening (step 36 of 80, 0.9 sigma_c: bonds
+# at the tips partly softened, their kappa in the checkpoint) ends as the run
+# without a stop, bit for bit
+add_test(NAME cli.restart_matches_uninterrupted_bilinear
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches.sh ${work}/restart_bilinear 36
+    $<TARGET_FILE:pdfe> ${b5}/b5_coarse.prm ${bilinear} --set "Loading/Load steps=80" --set "Output/Checkpoint every=4")
+# ADR restarted after bonds broke (B2 coarse, step 11 of 20): its densities,
+# from the intact bonds, come from the checkpoint
+add_test(NAME cli.restart_matches_uninterrupted_adr_cracked
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches.sh ${work}/restart_adr_cracked 11
+    $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Solver/Method=adr" --set "Output/Checkpoint every=1")

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <pdfe/base/exceptions.h>
+
 #include <pdfe/pd/bonds.h>
 #include <pdfe/pd/family.h>
 #include <pdfe/pd/force.h>
@@ -143,17 +145,27 @@ namespace pdfe::solvers
     Result
     linear_response(const pd::LoadedBody &body, const Parameters &linear) override;
 
-    /// The convergence reference: the largest reaction met so far.
+    /**
+     * The convergence reference (the largest reaction met so far) and the
+     * densities: they are those of the bonds the run started with, which a
+     * restart after fracture or softening no longer has.
+     */
     std::vector<double>
     saved_state() const override
     {
-      return {reference_floor};
+      std::vector<double> state{reference_floor};
+      state.insert(state.end(), lambda.begin(), lambda.end());
+      return state;
     }
 
     void
     restore_state(const std::vector<double> &state) override
     {
-      reference_floor = state.at(0);
+      if (state.size() != 1 + lambda.size())
+        throw InputError("the checkpoint's ADR state has " + std::to_string(state.size()) + " values, not " +
+                         std::to_string(1 + lambda.size()));
+      reference_floor = state.front();
+      std::copy(state.begin() + 1, state.end(), lambda.begin());
     }
 
     std::string
