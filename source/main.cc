@@ -29,7 +29,8 @@ main(int argc, char **argv)
       sigaddset(&stop_signals, SIGINT);
       sigaddset(&stop_signals, SIGTERM);
       pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
-      dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+      // threads: all cores (deal.II's choice for one process), unless --threads limits them
+      dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, dealii::numbers::invalid_unsigned_int);
       const pdfe::StopSignalGuard              stop_guard;
       pthread_sigmask(SIG_UNBLOCK, &stop_signals, nullptr);
       // the log reaches a file or a pipe as it is written (tail -f, tee)

@@ -661,3 +661,7 @@ add_test(NAME cli.restart_matches_uninterrupted_bilinear
 add_test(NAME cli.restart_matches_uninterrupted_adr_cracked
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches.sh ${work}/restart_adr_cracked 11
     $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Solver/Method=adr" --set "Output/Checkpoint every=1")
+# without --threads pdfe uses every core, as its help says (it used one before 2026-12-21)
+add_test(NAME cli.threads_default_all_cores
+  COMMAND sh -c "$0 \"$@\" > ${work}/out_threads_default.log 2>&1 && grep -q \"\\\"threads\\\": $(nproc)\" ${work}/out_threads_default/summary.json"
+    $<TARGET_FILE:pdfe> ${small} --output ${work}/out_threads_default)
