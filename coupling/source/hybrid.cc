@@ -977,10 +977,7 @@ namespace pdfe::coupling
           throw NumericalFailure("hybrid ADR: a non-finite force in iteration " + std::to_string(it));
         if (it % 100 == 0)
           {
-            double largest = 0;
-            for (const double value : q)
-              largest = std::max(largest, std::abs(value));
-            if (largest > body_size)
+            if (const double largest = largest_unknown(); largest > body_size)
               {
                 std::ostringstream message;
                 message << "hybrid ADR diverged: a displacement reached " << largest << " m, more than the body's size "
@@ -1021,6 +1018,15 @@ namespace pdfe::coupling
     check(h);
     result.seconds = result.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;
+  }
+
+  double
+  HybridSolver::largest_unknown() const
+  {
+    double largest = 0;
+    for (const double value : q)
+      largest = std::max(largest, std::abs(value));
+    return largest;
   }
 
   void
@@ -1275,9 +1281,7 @@ namespace pdfe::coupling
             {
               accumulate(linear_solve(held_at(stage.factor, body.load,
                                               {model.constraints.dofs(), body.held_values(stage.factor)})));
-              double largest = 0;
-              for (const double value : q)
-                largest = std::max(largest, std::abs(value));
+              const double largest = largest_unknown();
               if (const double size = model.particles.diameter(); largest > size)
                 singular = "its solution reaches " + std::to_string(largest) + " m, more than the body's size " +
                            std::to_string(size) + " m";

@@ -256,6 +256,9 @@ namespace pdfe::coupling
     /// The particle displacement of q, without a free body's rigid motion.
     void
     to_particles(bool free_body, std::vector<double> &u) const;
+    /// The largest |q| over the unknowns [m]: a mechanism or a run-away when above the body's size.
+    double
+    largest_unknown() const;
 
     /**
      * Breaks the bonds above s0 under q (real-real only) and removes them
