@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 namespace pdfe::pd
 {
@@ -97,9 +98,45 @@ namespace pdfe::pd
     return law;
   }
 
+  std::pair<std::vector<double>, std::vector<double>>
+  BondLaw::saw_tooth(const double ratio, const unsigned int teeth)
+  {
+    std::vector<double> peaks(teeth), fractions(teeth + 1, 0.);
+    for (unsigned int j = 0; j < teeth; ++j)
+      {
+        const double force = 1 - static_cast<double>(j) / teeth;
+        peaks[j]           = ratio - force * (ratio - 1);
+        fractions[j]       = force / peaks[j];
+      }
+    // the ripple: the peaks after the first raised by one factor
+    const double first = (fractions[0] - fractions[1]) / 2;
+    double       rest  = 0;
+    for (unsigned int j = 1; j < teeth; ++j)
+      rest += (fractions[j] - fractions[j + 1]) * peaks[j] * peaks[j] / 2;
+    const double scale = std::sqrt((ratio / 2 - first) / rest);
+    for (unsigned int j = 1; j < teeth; ++j)
+      peaks[j] *= scale;
+    return {peaks, fractions};
+  }
+
+  BondLaw::Tooth
+  BondLaw::tooth(const std::size_t b, const double kappa) const
+  {
+    const double s_p             = peak(b);
+    const auto [peaks, fractions] = saw_tooth(final(b) / s_p, teeth);
+    Tooth t;
+    while (t.index < teeth && s_p * peaks[t.index] <= kappa)
+      ++t.index;
+    t.peak     = t.index < teeth ? s_p * peaks[t.index] : std::numeric_limits<double>::infinity();
+    t.fraction = fractions[t.index];
+    return t;
+  }
+
   double
   BondLaw::integrity(const std::size_t b, const double kappa) const
   {
+    if (teeth > 0 && kind == Kind::bilinear)
+      return tooth(b, kappa).fraction;
     const double s_p = peak(b), s_f = final(b);
     if (kappa <= s_p)
       return 1;
@@ -112,6 +149,14 @@ namespace pdfe::pd
   BondLaw::dissipation(const std::size_t b, const double kappa) const
   {
     const double s_p = peak(b), s_f = final(b);
+    if (teeth > 0 && kind == Kind::bilinear)
+      {
+        const auto [peaks, fractions] = saw_tooth(s_f / s_p, teeth);
+        double     sum                = 0;
+        for (unsigned int j = 0; j < teeth && s_p * peaks[j] <= kappa; ++j)
+          sum += (fractions[j] - fractions[j + 1]) * (s_p * peaks[j]) * (s_p * peaks[j]) / 2;
+        return sum;
+      }
     if (kappa >= s_f)
       return s_p * s_f / 2;
     if (kappa <= s_p)
@@ -171,13 +216,15 @@ namespace pdfe::pd
                       const Kinematics                 kinematics)
   {
     // The candidates (i < j) in parallel, per fixed block of particles; then
-    // changed in a fixed order (the largest stretch first, ties by entry):
+    // changed in a fixed order (the largest s / threshold first, ties by entry):
     // the same bonds for any number of threads.
     const bool            softening = law.kind == BondLaw::Kind::bilinear;
     constexpr std::size_t block     = 1024;
     const std::size_t     n         = family.n_particles();
     const std::size_t     n_blocks  = (n + block - 1) / block;
-    std::vector<std::vector<std::pair<double, std::size_t>>> found(n_blocks);
+    // (s / threshold, s, entry)
+    using Candidate = std::tuple<double, double, std::size_t>;
+    std::vector<std::vector<Candidate>> found(n_blocks);
     parallel::for_each_range(n_blocks, [&](const std::size_t first, const std::size_t last) {
       for (std::size_t k = first; k < last; ++k)
         for (std::size_t i = k * block; i < std::min(n, (k + 1) * block); ++i)
@@ -190,25 +237,28 @@ namespace pdfe::pd
                   (!unbreakable.empty() && (unbreakable[i] || unbreakable[j])))
                 continue;
               const double s = stretch(kinematics, particles, family, bonds, u, i, b);
-              if (s > (softening ? std::max(law.peak(b), bonds.kappa[b]) : law.critical[b]))
-                found[k].emplace_back(s, b);
+              const double t = law.threshold(b, softening ? bonds.kappa[b] : 0.);
+              if (s > t)
+                found[k].emplace_back(s / t, s, b);
             }
     }, 1);
-    std::vector<std::pair<double, std::size_t>> candidates;
+    std::vector<Candidate> candidates;
     for (const auto &f : found)
       candidates.insert(candidates.end(), f.begin(), f.end());
     if (max_count > 0 && candidates.size() > max_count)
       {
+        // the most over-stretched first: the largest s / threshold, ties by entry
         std::partial_sort(candidates.begin(), candidates.begin() + max_count, candidates.end(),
                           [](const auto &a, const auto &b) {
-                            return a.first > b.first || (a.first == b.first && a.second < b.second);
+                            return std::get<0>(a) > std::get<0>(b) ||
+                                   (std::get<0>(a) == std::get<0>(b) && std::get<2>(a) < std::get<2>(b));
                           });
         candidates.resize(max_count);
       }
 
     Breakage breakage;
     changed_entries.clear();
-    for (const auto &[s, b] : candidates)
+    for (const auto &[ratio, s, b] : candidates)
       {
         const unsigned int i = family.owner(b), j = family.neighbours[b];
         const std::size_t  r = reverse[b];
@@ -216,19 +266,19 @@ namespace pdfe::pd
         changed_entries.push_back(r);
         if (softening)
           {
-            // kappa rises to s: the envelope's energy between the old and the
-            // new kappa is dissipated (K l^2 per unit of dissipation())
-            const double before = law.dissipation(b, std::max(law.peak(b), bonds.kappa[b]));
+            // kappa rises (the envelope: to s; the saw-tooth: past one tooth),
+            // dissipating the law's energy between the old and the new kappa
+            // (K l^2 per unit of dissipation())
+            const double kappa = law.advanced(b, bonds.kappa[b], s);
             const double scale =
               (particles.volume[i] * bonds.undamaged_stiffness[b] + particles.volume[j] * bonds.undamaged_stiffness[r]) / 2 *
               bonds.length[b] * bonds.length[b];
-            const double dissipated = scale * (law.dissipation(b, s) - before);
+            const double dissipated = scale * (law.dissipation(b, kappa) - law.dissipation(b, bonds.kappa[b]));
             breakage.energy += dissipated;
             breakage.fracture_work += dissipated;
-            bonds.kappa[b] = bonds.kappa[r] = s;
-            if (s < law.final(b))
+            bonds.kappa[b] = bonds.kappa[r] = kappa;
+            if (const double left = law.integrity(b, kappa); left > 0)
               {
-                const double left   = law.integrity(b, s);
                 bonds.stiffness[b] = static_cast<float>(left * bonds.undamaged_stiffness[b]);
                 bonds.stiffness[r] = static_cast<float>(left * bonds.undamaged_stiffness[r]);
                 breakage.n_softened += bonds.undamaged_stiffness[b] > 0 || bonds.undamaged_stiffness[r] > 0;
@@ -270,7 +320,8 @@ namespace pdfe::pd
           if (j < i || !bonds.intact[b] ||
               (!unbreakable.empty() && (unbreakable[i] || unbreakable[j])))
             continue;
-          const double ratio = stretch(kinematics, particles, family, bonds, u, i, b) / law.peak(b);
+          const double ratio = stretch(kinematics, particles, family, bonds, u, i, b) /
+                               law.threshold(b, bonds.kappa.empty() ? 0. : bonds.kappa[b]);
           if (ratio > worst.first)
             worst = {ratio, b};
         }

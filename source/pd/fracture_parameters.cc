@@ -19,13 +19,20 @@ namespace pdfe::pd
     prm.declare_entry("Bond law", "brittle", Patterns::Selection("brittle|bilinear"),
                       "brittle = full force up to the critical stretch s*, none after; "
                       "bilinear = linear softening from the peak s_p to s_f, with the "
-                      "fracture energy of the brittle bond (doc/theory.md §3.2; ADR only).");
+                      "fracture energy of the brittle bond (doc/theory.md §3.2; ADR follows the "
+                      "envelope, the implicit solver a saw-tooth of it, see Teeth).");
     prm.declare_entry("Softening ratio", "0.5", Patterns::Double(),
                       "Bilinear bonds: alpha in (0, 1), s_p = alpha s*, s_f = s* / alpha. A "
                       "discretisation parameter: the fracture energy does not depend on it.");
     prm.declare_entry("Tensile strength", "0", Patterns::Double(0),
                       "Bilinear bonds: f_t [Pa] > 0 sets s_p = f_t / E (instead of the "
                       "softening ratio) and s_f = s*^2 / s_p; it must give s_p below every s*.");
+    prm.declare_entry("Teeth", "32", Patterns::Integer(2),
+                      "Bilinear bonds, implicit solver: the number N >= 2 of teeth of the "
+                      "saw-tooth that replaces the softening envelope in the sequentially "
+                      "linear analysis (positive secant stiffnesses, one tooth per change, "
+                      "the envelope's energy; doc/theory.md §3.4). The onset reads about "
+                      "1.5 / N high.");
     prm.declare_entry("Pre-cracks", "", Patterns::Anything(),
                       "Pre-existing cracks: polylines 'x0, y0; x1, y1; ...' [m], several "
                       "separated by '|'. Every bond whose reference segment crosses one "
@@ -55,6 +62,12 @@ namespace pdfe::pd
       entries.fail("Softening ratio", "applies to Bond law = bilinear only");
     if (!bilinear && tensile_strength > 0)
       entries.fail("Tensile strength", "applies to Bond law = bilinear only");
+    const long n_teeth = entries.get_integer("Teeth", 2);
+    if (n_teeth > 1000)
+      entries.fail("Teeth", "must be at most 1000");
+    if (!bilinear && n_teeth != 32)
+      entries.fail("Teeth", "applies to Bond law = bilinear only");
+    teeth = static_cast<unsigned int>(n_teeth);
 
     pre_cracks.clear();
     const std::string cracks = trim(entries.get("Pre-cracks"));

@@ -209,6 +209,7 @@ namespace pdfe::pd
             law.kind            = BondLaw::Kind::bilinear;
             law.softening_ratio = fracture.softening_ratio;
             law.peak_stretch    = fracture.tensile_strength / material.youngs_modulus;
+            law.teeth           = fracture.teeth;
             bonds.kappa.assign(family.n_entries(), 0.);
             bonds.undamaged_stiffness = bonds.stiffness;
           }
@@ -256,6 +257,7 @@ namespace pdfe::pd
                 << (law.peak_stretch > 0 ? "s_p = f_t / E = " + scene::to_text(law.peak_stretch) + ", s_f = s*^2 / s_p" :
                                            "s_p = " + scene::to_text(law.softening_ratio) + " s*, s_f = s* / " +
                                              scene::to_text(law.softening_ratio))
+                << (law.teeth > 0 ? ", a saw-tooth of " + std::to_string(law.teeth) + " teeth" : std::string())
                 << "\n";
           }
       }

@@ -319,15 +319,23 @@ namespace pdfe::scene
                      "the bond-based PD model in plane stress has nu = 1/3 "
                      "(set 0.3333333333333333, or disable Peridynamics for an FE-only scene)");
       }
-    if (scene.fracture.bilinear && (scene.solver.method != "adr" || scene.coupling.method == coupling::Parameters::Method::splice))
+    if (scene.fracture.bilinear && scene.coupling.method == coupling::Parameters::Method::splice)
       {
-        // softening bonds are followed by pdfe's ADR so far (doc/theory.md §3.2)
+        // softening bonds in the hybrid are not done yet (doc/theory.md §3.2)
         entries.enter_subsection("Fracture");
-        entries.fail("Bond law", scene.solver.method != "adr" ?
-                                   "bilinear bonds are followed by ADR (Solver/Method = adr); the implicit solver's "
-                                   "sequentially linear analysis breaks brittle bonds only" :
-                                   "bilinear bonds are followed by all-PD ADR; the PD/FE hybrid (Coupling/Method = "
-                                   "splice) breaks brittle bonds only");
+        entries.fail("Bond law", "bilinear bonds are followed by all-PD ADR and the all-PD implicit solver; the PD/FE "
+                                 "hybrid (Coupling/Method = splice) breaks brittle bonds only");
+      }
+    if (scene.fracture.bilinear && scene.solver.method != "implicit")
+      {
+        // the saw-tooth serves the sequentially linear analysis; ADR follows the envelope
+        if (scene.fracture.teeth != 32)
+          {
+            entries.enter_subsection("Fracture");
+            entries.fail("Teeth", "applies to the implicit solver (Solver/Method = implicit); ADR follows the "
+                                  "softening envelope itself");
+          }
+        scene.fracture.teeth = 0;
       }
     if (scene.coupling.method == coupling::Parameters::Method::splice)
       {

@@ -936,12 +936,16 @@ namespace pdfe::solvers
             const double capacity = ratio > 0 ? factor / ratio : std::numeric_limits<double>::infinity();
             if (start_capacity < 0)
               start_capacity = capacity;
-            if (capacity < std::min(start_capacity, factor) * (1 - 1e-9) && resolve >= 10)
+            // softening bonds: the saw-tooth's drops lower the capacity a
+            // little on the way to an equilibrium, so it must fall clearly
+            // (by 5 %, doc/theory.md §12)
+            const double margin = m.law.kind == pd::BondLaw::Kind::bilinear ? 0.05 : 1e-9;
+            if (capacity < std::min(start_capacity, factor) * (1 - margin) && resolve >= 10)
               {
                 std::ostringstream message;
                 message << "unstable crack growth under load control at load factor " << factor
                         << ": after " << resolve + 1 << " re-solves the damaged body can carry only load factor "
-                        << capacity << " (s0 over its largest stretch), less than at the start of the step ("
+                        << capacity << " (its bonds' thresholds over their largest stretch), less than at the start of the step ("
                         << start_capacity << "): the specimen has failed";
                 body.specimen_failure = message.str();
                 body.specimen_failed  = true;

@@ -621,10 +621,16 @@ set_tests_properties(cli.fuzz_findings PROPERTIES TIMEOUT 600)
 # --- the bond law (issue "calibrated quasi-brittle bond", doc/theory.md §3.2, §3.3) ---
 set(b5 ${PROJECT_SOURCE_DIR}/benchmarks/b5_griffith)
 set(bilinear --set "Fracture/Bond law=bilinear" --set "Fracture/Critical stretch=discrete")
-pdfe_bad_input(bilinear_implicit "Fracture/Bond law = bilinear: bilinear bonds are followed by ADR \\(Solver/Method = adr\\)"
-  ${b5}/b5_coarse.prm ${bilinear} --set Solver/Method=implicit)
-pdfe_bad_input(bilinear_hybrid "Fracture/Bond law = bilinear: bilinear bonds are followed by all-PD ADR; the PD/FE hybrid"
+pdfe_bad_input(bilinear_hybrid "Fracture/Bond law = bilinear: bilinear bonds are followed by all-PD ADR and the all-PD implicit solver; the PD/FE hybrid"
   ${b5}/b5_coarse.prm ${bilinear} --set Coupling/Method=splice)
+pdfe_bad_input(teeth_adr "Fracture/Teeth = 16: applies to the implicit solver \\(Solver/Method = implicit\\); ADR follows"
+  ${b5}/b5_coarse.prm ${bilinear} --set "Fracture/Teeth=16")
+pdfe_bad_input(teeth_brittle "Fracture/Teeth = 16: applies to Bond law = bilinear only"
+  ${b5}/b5_coarse.prm --set Solver/Method=implicit --set "Fracture/Teeth=16")
+pdfe_bad_input(teeth_one "command line \\(--set Fracture/Teeth\\): The string <1> does not match the given pattern <\\[Integer range 2"
+  ${b5}/b5_coarse.prm ${bilinear} --set Solver/Method=implicit --set "Fracture/Teeth=1")
+pdfe_bad_input(teeth_typo "command line \\(--set Fracture/Teeth\\): The string <3x> does not match"
+  ${b5}/b5_coarse.prm ${bilinear} --set Solver/Method=implicit --set "Fracture/Teeth=3x")
 pdfe_bad_input(softening_ratio_one "Fracture/Softening ratio = 1: must lie in \\(0, 1\\)"
   ${b5}/b5_coarse.prm ${bilinear} --set "Fracture/Softening ratio=1")
 pdfe_bad_input(softening_ratio_negative "Fracture/Softening ratio = -0.5: must lie in \\(0, 1\\)"
@@ -650,12 +656,28 @@ add_test(NAME cli.b5_bilinear_onset
     "status==specimen_failed;largest_equilibrium_load_factor>0.9;largest_equilibrium_load_factor<1.1;crack_deviation<0.003"
     "load_steps.csv summary.json"
     $<TARGET_FILE:pdfe> ${b5}/b5_coarse.prm ${bilinear} --set "Loading/Load steps=80" --output ${work}/out_b5_bilinear)
+# the same with the implicit solver's saw-tooth (doc/theory.md §3.4, 32 teeth,
+# CHOLMOD with rank-one downdates): measured 0.85 (64 teeth 0.85, 128 teeth
+# 0.875; ADR at tolerance 1e-8 0.925). On this coarse mesh (a / delta = 2) the
+# softening zone is long against the crack and the onset lies below LEFM;
+# the brittle bond's 1.425-1.625 shows the trapping the saw-tooth removes
+add_test(NAME cli.b5_bilinear_onset_implicit
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_b5_bilinear_implicit
+    "status==specimen_failed;largest_equilibrium_load_factor>0.8;largest_equilibrium_load_factor<1.05;crack_deviation<0.003"
+    "load_steps.csv summary.json"
+    $<TARGET_FILE:pdfe> ${b5}/b5_coarse.prm ${bilinear} --set "Loading/Load steps=80" --set Solver/Method=implicit
+    --set "Solver/Linear solver=direct" --output ${work}/out_b5_bilinear_implicit)
 # a restart in the middle of the softening (step 36 of 80, 0.9 sigma_c: bonds
 # at the tips partly softened, their kappa in the checkpoint) ends as the run
 # without a stop, bit for bit
 add_test(NAME cli.restart_matches_uninterrupted_bilinear
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches.sh ${work}/restart_bilinear 36
     $<TARGET_FILE:pdfe> ${b5}/b5_coarse.prm ${bilinear} --set "Loading/Load steps=80" --set "Output/Checkpoint every=4")
+# the same for the implicit solver's saw-tooth: kappa holds the tooth (doc/theory.md §3.4)
+add_test(NAME cli.restart_matches_uninterrupted_bilinear_implicit
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches.sh ${work}/restart_bilinear_implicit 32
+    $<TARGET_FILE:pdfe> ${b5}/b5_coarse.prm ${bilinear} --set "Loading/Load steps=80" --set Solver/Method=implicit
+    --set "Solver/Linear solver=direct" --set "Output/Checkpoint every=4")
 # ADR restarted after bonds broke (B2 coarse, step 11 of 20): its densities,
 # from the intact bonds, come from the checkpoint
 add_test(NAME cli.restart_matches_uninterrupted_adr_cracked

@@ -8,7 +8,8 @@
 # the pre-crack's 20 mm and the plate's 60 mm), over G0 t must be within 5 %
 # of 1, the tip staying on y = 0; the brittle bond at the continuum s0 costs
 # more than 15 % too much at m = 3 (what the calibration mends). Measured:
-# discrete 0.976 / 0.969, bilinear 0.982 / 0.976, continuum s0 at m = 3 1.28.
+# discrete 0.976 / 0.969, bilinear 0.982 / 0.976, continuum s0 at m = 3 1.28;
+# bilinear with the implicit solver's saw-tooth (32 teeth) at m = 3 0.977.
 set -u
 pdfe=$1 work=$2
 scene=$(dirname "$0")/scenes/wedge_crack.prm
@@ -41,5 +42,8 @@ for m in 3 4; do
   check "discrete_m$m" 0.95 1.05 --set "Peridynamics/Horizon factor=$m"
   check "bilinear_m$m" 0.95 1.05 --set "Peridynamics/Horizon factor=$m" --set "Fracture/Bond law=bilinear"
 done
+# the implicit solver's saw-tooth of the bilinear bond (doc/theory.md §3.4)
+check "bilinear_implicit_m3" 0.95 1.05 --set "Fracture/Bond law=bilinear" --set Solver/Method=implicit \
+  --set "Solver/Linear solver=direct"
 check continuum_m3 1.15 10 --set "Fracture/Critical stretch=exact"
 exit $fail

@@ -182,6 +182,60 @@ TEST(BondLaw, BilinearEnvelopeHasTheBrittleFractureEnergy)
   EXPECT_EQ(brittle.dissipation(0, s_star), s_star * s_star / 2);
 }
 
+TEST(BondLaw, SawToothDissipatesTheEnvelopesEnergyToothByTooth)
+{
+  const double s_star = 1.3e-3;
+  for (const unsigned int teeth : {2u, 8u, 16u, 32u})
+    for (auto law : {bilinear(s_star, 0.5), bilinear(s_star, 0.35), bilinear(s_star, 0.7),
+                     bilinear(s_star, 0.5, 0.4e-3)})
+      {
+        law.teeth        = teeth;
+        const double s_p = law.peak(0), s_f = law.final(0);
+        // a bond stretched monotonically, one tooth per change: the force
+        // d_j s on tooth j from the last peak to its own, then a drop at
+        // constant stretch (no work); the work done, integrated numerically
+        // (Simpson), is what the teeth dissipate once the bond is broken
+        double       kappa = 0, work = 0, last_peak = 0, last_fraction = 2;
+        unsigned int changes = 0;
+        while (law.integrity(0, kappa) > 0)
+          {
+            const double peak = law.threshold(0, kappa), fraction = law.integrity(0, kappa);
+            EXPECT_GT(peak, last_peak) << teeth << " teeth: the peaks rise";
+            EXPECT_LT(fraction, last_fraction) << teeth << " teeth: the secants fall";
+            constexpr int n = 200;
+            const double  h = (peak - last_peak) / n;
+            double        sum = last_peak + peak;
+            for (int k = 1; k < n; ++k)
+              sum += (k % 2 ? 4 : 2) * (last_peak + k * h);
+            work += fraction * sum * h / 3;
+            // the energy of this drop: (1/2) (d_j - d_{j+1}) sigma_j^2
+            const double before = law.dissipation(0, kappa);
+            kappa               = law.advanced(0, kappa, peak * (1 + 1e-9));
+            EXPECT_EQ(kappa, peak) << "one tooth per change, kappa at the peak passed";
+            EXPECT_NEAR(law.dissipation(0, kappa) - before, (fraction - law.integrity(0, kappa)) * peak * peak / 2,
+                        1e-13 * s_star * s_star);
+            last_peak = peak, last_fraction = fraction;
+            ++changes;
+          }
+        EXPECT_EQ(changes, teeth);
+        // the first tooth ends at s_p, the onset of softening
+        EXPECT_NEAR(law.threshold(0, 0), s_p, 1e-18);
+        // the saw-tooth's energy is the envelope's, (1/2) s_p s_f = (1/2) s*^2
+        EXPECT_NEAR(work, s_star * s_star / 2, 1e-12 * s_star * s_star) << teeth << " teeth";
+        EXPECT_NEAR(law.dissipation(0, kappa), s_star * s_star / 2, 1e-12 * s_star * s_star) << teeth << " teeth";
+        // every peak's force within two force drops (s_p / N) of the envelope:
+        // the ripple raises the peaks after the first by 1-4 % at 8-32 teeth
+        double k = 0;
+        for (unsigned int j = 0; j < teeth; ++j)
+          {
+            const double peak = law.threshold(0, k), force = law.integrity(0, k) * peak;
+            EXPECT_NEAR(force, std::max(0., s_p * (s_f - std::min(peak, s_f)) / (s_f - s_p)), 2 * s_p / teeth)
+              << "tooth " << j << " of " << teeth;
+            k = law.advanced(0, k, peak);
+          }
+      }
+}
+
 TEST(BondLaw, SofteningIsIrreversibleWithSecantUnloading)
 {
   Lattice           l   = make_lattice(10, 8, 3, 0, "none");

@@ -6,8 +6,10 @@
 
 #include <deal.II/base/point.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace pdfe::pd
@@ -141,6 +143,14 @@ namespace pdfe::pd
    * unit K l^2, is (1/2) s*^2, the brittle bond's fracture energy, for every
    * s_p: s_p = alpha s*, s_f = s* / alpha from the softening ratio alpha, or
    * s_p = f_t / E from a tensile strength and s_f = s*^2 / s_p.
+   *
+   * With @p teeth > 0 (the implicit solver's sequentially linear analysis,
+   * §3.4) the envelope is replaced by a saw-tooth of positive secant
+   * stiffnesses: tooth j = 0 .. N-1 carries the fraction d_j of the intact
+   * stiffness up to its peak sigma_j, then the bond drops to tooth j + 1
+   * (after the last: broken). kappa is then the peak of the last tooth
+   * passed (0 before the first), and the saw-tooth dissipates exactly the
+   * envelope's (1/2) s_p s_f.
    */
   struct BondLaw
   {
@@ -152,6 +162,7 @@ namespace pdfe::pd
     Kind                kind            = Kind::brittle;
     double              softening_ratio = 0.5; ///< alpha (bilinear, without a peak stretch)
     double              peak_stretch    = 0;   ///< f_t / E; 0: alpha s*
+    unsigned int        teeth           = 0;   ///< bilinear: N teeth of the saw-tooth; 0: the envelope itself
     std::vector<double> critical;              ///< s* per family entry
 
     /// The same s* for all @p n_entries entries.
@@ -164,24 +175,70 @@ namespace pdfe::pd
     {
       return kind == Kind::brittle ? critical[b] : peak_stretch > 0 ? peak_stretch : softening_ratio * critical[b];
     }
-    /// s_f of entry @p b: where it breaks for ever (brittle: s*).
+    /// s_f of entry @p b: where the envelope reaches zero force (brittle: s*).
     double
     final(const std::size_t b) const
     {
       const double s = critical[b];
       return kind == Kind::brittle ? s : peak_stretch > 0 ? s * s / peak_stretch : s / softening_ratio;
     }
-    /// 1 - d(kappa) of entry @p b: the fraction of its stiffness left.
+    /**
+     * The stretch above which entry @p b, with largest stretch @p kappa,
+     * changes next: brittle s*; the envelope max(s_p, kappa); the
+     * saw-tooth the peak of the tooth it is on.
+     */
+    double
+    threshold(const std::size_t b, const double kappa) const
+    {
+      if (kind == Kind::brittle)
+        return critical[b];
+      if (teeth == 0)
+        return std::max(peak(b), kappa);
+      return kappa <= 0 ? peak(b) : tooth(b, kappa).peak;
+    }
+    /**
+     * kappa of entry @p b after a change at the stretch @p s (above
+     * threshold()): the envelope s, the saw-tooth the peak of the tooth it
+     * was on (one tooth per change).
+     */
+    double
+    advanced(const std::size_t b, const double kappa, const double s) const
+    {
+      return teeth == 0 ? s : threshold(b, kappa);
+    }
+    /// 1 - d(kappa) of entry @p b: the fraction of its stiffness left (0: broken).
     double
     integrity(std::size_t b, double kappa) const;
     /**
      * The energy entry @p b has dissipated once its largest stretch is
      * @p kappa, per unit K l^2 (K the pair stiffness (V_i k_ij + V_j k_ji) / 2):
-     * (1/2) s_p s_f (kappa - s_p) / (s_f - s_p) while it softens, (1/2) s_p s_f
-     * once broken (brittle: (1/2) s*^2 at s*, 0 before).
+     * the envelope (1/2) s_p s_f (kappa - s_p) / (s_f - s_p) while it softens,
+     * the saw-tooth sum_{k < j} (1/2) (d_k - d_{k+1}) sigma_k^2 over the teeth
+     * passed; (1/2) s_p s_f once broken (brittle: (1/2) s*^2 at s*, 0 before).
      */
     double
     dissipation(std::size_t b, double kappa) const;
+
+    /// Tooth j of a bond's saw-tooth: its peak and the stiffness fraction on it.
+    struct Tooth
+    {
+      unsigned int index    = 0;
+      double       peak     = 0;  ///< sigma_j
+      double       fraction = 1;  ///< d_j (1 on tooth 0)
+    };
+    /// The tooth entry @p b is on with largest stretch @p kappa (index teeth: broken).
+    Tooth
+    tooth(std::size_t b, double kappa) const;
+    /**
+     * The saw-tooth of N = @p teeth teeth for s_f / s_p = @p ratio, in units of
+     * s_p: peaks sigma_j and fractions d_j (d_N = 0 appended). Equal force drops
+     * F_j = 1 - j / N, peaks on the envelope sigma_j = r - F_j (r - 1), d_j =
+     * F_j / sigma_j; the peaks j >= 1 then raised by one factor so that the
+     * teeth dissipate sum_j (1/2) (d_j - d_{j+1}) sigma_j^2 = r / 2 (the ripple
+     * of Rots' sequentially linear analysis; doc/theory.md §3.4).
+     */
+    static std::pair<std::vector<double>, std::vector<double>>
+    saw_tooth(double ratio, unsigned int teeth);
   };
 
   /**
@@ -221,17 +278,19 @@ namespace pdfe::pd
 
   /**
    * Failure (9) under @p law: every intact bond (including those beyond delta
-   * that only count in the damage) whose stretch exceeds its s* (brittle) or
-   * the larger of its peak and its kappa (bilinear; tension only) changes,
-   * in both directions, unless one of its particles is marked in
-   * @p unbreakable (may be empty): brittle bonds and bilinear bonds at s_f
-   * break for ever (mu = 0, no stiffness); softening bonds take kappa = s and
-   * the stiffness (1 - d) k. The energy of a broken brittle pair is
+   * that only count in the damage) whose stretch exceeds its threshold
+   * (BondLaw::threshold: brittle s*, bilinear the peak, kappa or the tooth's
+   * peak; tension only) changes, in both directions, unless one of its
+   * particles is marked in @p unbreakable (may be empty): brittle bonds and
+   * bilinear bonds at the end of their law break for ever (mu = 0, no
+   * stiffness); softening bonds take kappa = BondLaw::advanced() and the
+   * stiffness (1 - d) k. The energy of a broken brittle pair is
    * (V_i k_ij + V_j k_ji) (|y| - |xi|)^2 / 4. @p changed_entries receives the
    * family entries whose stiffness changed (both directions). With
-   * @p max_count > 0 only the @p max_count most stretched of them break
-   * (sequentially linear analysis, with the linearised stretch of
-   * @p kinematics; brittle only). The same bonds change for any number of threads.
+   * @p max_count > 0 only the @p max_count most over-stretched of them (the
+   * largest stretch over threshold) change (sequentially linear analysis, with
+   * the linearised stretch of @p kinematics; a saw-tooth bond drops one tooth).
+   * The same bonds change for any number of threads.
    */
   Breakage
   break_overstretched(const Particles                 &particles,
@@ -246,9 +305,9 @@ namespace pdfe::pd
                       Kinematics                       kinematics = Kinematics::nonlinear);
 
   /**
-   * The largest s / s_p over the intact breakable bonds (s_p: @p law's peak,
-   * where a bond first loses stiffness), and the entry where it occurs
-   * (sequentially linear analysis breaks the worst bond first).
+   * The largest s / threshold over the intact breakable bonds (BondLaw::threshold:
+   * the stretch at which a bond next changes, with its kappa), and the entry
+   * where it occurs (sequentially linear analysis changes the worst bond first).
    * Negative when every such bond is compressed; (-infinity, n_entries) when
    * there is none.
    */
