@@ -649,16 +649,19 @@ pdfe_bad_input(bond_law_typo "Fracture/Bond law"
 add_test(NAME cli.stable_crack_energy
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stable_crack_energy.sh $<TARGET_FILE:pdfe> ${work})
 # B5 coarse (60 x 60 cells, m = 3, steps of 0.025 sigma_c): the calibrated
-# bilinear bond starts the crack at the LEFM load within 10 % (measured 0.975;
-# brittle at the continuum s0 1.625, at the discrete s* 1.425), along y = 0
+# bilinear bond starts the crack at the LEFM load within 10 % (measured 0.925
+# at ADR tolerance 1e-7 (1e-8 too); brittle at the continuum s0 1.625, at the
+# discrete s* 1.425), along y = 0. At the default 1e-6 ADR reads 0.975: a
+# creeping softening zone passes its convergence test (doc/theory.md §3.2)
 add_test(NAME cli.b5_bilinear_onset
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_b5_bilinear
     "status==specimen_failed;largest_equilibrium_load_factor>0.9;largest_equilibrium_load_factor<1.1;crack_deviation<0.003"
     "load_steps.csv summary.json"
-    $<TARGET_FILE:pdfe> ${b5}/b5_coarse.prm ${bilinear} --set "Loading/Load steps=80" --output ${work}/out_b5_bilinear)
+    $<TARGET_FILE:pdfe> ${b5}/b5_coarse.prm ${bilinear} --set "Loading/Load steps=80" --set "Solver/Tolerance=1e-7"
+    --output ${work}/out_b5_bilinear)
 # the same with the implicit solver's saw-tooth (doc/theory.md §3.4, 32 teeth,
 # CHOLMOD with rank-one downdates): measured 0.85 (64 teeth 0.85, 128 teeth
-# 0.875; ADR at tolerance 1e-8 0.925). On this coarse mesh (a / delta = 2) the
+# 0.875; ADR at tolerance 1e-7 and 1e-8 0.925). On this coarse mesh (a / delta = 2) the
 # softening zone is long against the crack and the onset lies below LEFM;
 # the brittle bond's 1.425-1.625 shows the trapping the saw-tooth removes
 add_test(NAME cli.b5_bilinear_onset_implicit
