@@ -100,14 +100,15 @@ namespace pdfe::solvers
 
     /**
      * Sequentially linear analysis (doc/theory.md §12.2): solve, break the
-     * Loading/Bonds per solve most over-stretched bonds, re-solve, until no
-     * bond is above s0. A particle that hangs as a mechanism is released; a
+     * Loading/Bonds per solve most over-stretched bonds (bilinear bonds: drop
+     * one tooth of their saw-tooth each, §3.4), re-solve, until no bond is
+     * above its threshold. A particle that hangs as a mechanism is released; a
      * loaded piece that is free to move ends the test (specimen failed).
      * Under load control, once the damaged body cannot carry what it carried
-     * when the step began (its capacity, the load factor times s0 over the
-     * largest linearised stretch, falls below that of the step's first
-     * re-solve, after 10 re-solves) the crack grows unstably: the specimen
-     * has failed, at the last equilibrium.
+     * when the step began (its capacity, the load factor over the largest
+     * linearised stretch / threshold, falls below that of the step's first
+     * re-solve, by 5 % for softening bonds, after 10 re-solves) the crack
+     * grows unstably: the specimen has failed, at the last equilibrium.
      */
     StageResult
     run_stage(const LoadStage &stage, pd::LoadedBody &body, std::vector<double> &u,
