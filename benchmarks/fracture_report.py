@@ -11,10 +11,11 @@ results/figures_<case>_<plot>.png (the final damage map, the stress-strain curve
 the crack-tip trajectory), which git keeps (results/<case>/ is ignored).
 """
 import csv
-import json
 import shutil
 import sys
 from pathlib import Path
+
+from run_results import first_break, summary as run_summary
 
 FIELDS = [
     ("status", "exit"), ("seconds", "wall [s]"), ("solver", "solver"),
@@ -45,20 +46,15 @@ def main():
     with open(results / "runs.csv") as f:
         for run in csv.DictReader(f):
             case = run["case"]
-            summary_file = results / case / "summary.json"
-            summary = json.loads(summary_file.read_text()) if summary_file.exists() else {}
+            summary = run_summary(results / case) if (results / case / "summary.json").exists() else {}
             row = {"case": case, "status": run["status"], "seconds": float(run["seconds"])}
             for key, _ in FIELDS:
                 if key in summary:
                     row[key] = summary[key]
             row["failure"] = summary.get("failure", "")
-            history = results / case / "load_steps.csv"
-            if history.exists():
-                with open(history) as h:
-                    for state in csv.DictReader(h):
-                        if float(state["broken_bonds"]) > 0:
-                            row["first_break"] = float(state["load_factor"])
-                            break
+            if (results / case / "load_steps.csv").exists():
+                if (first := first_break(results / case)) is not None:
+                    row["first_break"] = first
             log = results / f"{case}.log"
             if not summary and log.exists():
                 lines = log.read_text().strip().splitlines()

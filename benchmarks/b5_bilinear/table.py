@@ -12,9 +12,11 @@ extent reached), the crack deviation, ADR iterations or SLA solves, wall
 time and its ratio to the brittle bond's with the same solver and mesh.
 """
 import csv
-import json
 import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from run_results import first_break, summary as run_summary  # noqa: E402
 
 G0, THICKNESS, PRECRACK = 30.0, 1e-3, 0.02
 
@@ -35,14 +37,12 @@ def main():
         brittle = seconds.get((run["cells"], run["m"], run["solver"], "brittle"))
         folder = results / run["case"]
         try:
-            summary = json.loads((folder / "summary.json").read_text())
-            with open(folder / "load_steps.csv") as g:
-                steps = list(csv.DictReader(g))
+            summary = run_summary(folder)
+            first = first_break(folder)
         except (OSError, ValueError):
             lines.append(f"| {run['cells']}² | {run['m']} | {run['solver']} | {law} | exit {run['status']} |"
                          + " |" * 8)
             continue
-        first = next((float(s["load_factor"]) for s in steps if float(s["broken_bonds"]) > 0), None)
         extent = summary.get("crack_x_max", 0) - summary.get("crack_x_min", 0)
         grown = extent - PRECRACK
         work = summary.get("fracture_work", 0) / (G0 * THICKNESS * grown) if grown > 1e-3 else None

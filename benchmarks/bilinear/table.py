@@ -14,10 +14,12 @@ each pre-crack tip, measured from the pre-crack's direction (MTS: -53.1
 degrees); ADR iterations or SLA solves, and the wall time.
 """
 import csv
-import json
 import math
 import sys
 from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+from run_results import first_break, summary as run_summary  # noqa: E402
 
 G0, THICKNESS = 30.0, 1e-3
 # the inclined pre-crack (inclined_45.prm): centre, half length, angle
@@ -66,7 +68,7 @@ def main():
     for run in runs:
         if run["scene"] in ("b2", "b3", "b4"):
             try:
-                summary = json.loads((results / run["case"] / "summary.json").read_text())
+                summary = run_summary(results / run["case"])
             except (OSError, ValueError):
                 regression.append(f"| {run['scene']} | {run['law']} | {run['solver']} | exit {run['status']} |" + " |" * 8)
                 continue
@@ -83,13 +85,11 @@ def main():
         folder = results / run["case"]
         head = f"| {run['scene']} | {run['m']} | {run['law']} | {run['solver']} |"
         try:
-            summary = json.loads((folder / "summary.json").read_text())
-            with open(folder / "load_steps.csv") as g:
-                steps = list(csv.DictReader(g))
+            summary = run_summary(folder)
+            first = first_break(folder)
         except (OSError, ValueError):
             lines.append(head + f" exit {run['status']} |" + " |" * 5)
             continue
-        first = next((float(s["load_factor"]) for s in steps if float(s["broken_bonds"]) > 0), None)
         if run["scene"] == "inclined":
             angles = kink(folder, summary["horizon"])
             third = " / ".join("—" if a is None else f"{a:.0f}" for a in angles)
