@@ -70,8 +70,12 @@ target_include_directories(pdfe_core PUBLIC
   ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/coupling/include)
 target_link_libraries(pdfe_core PUBLIC pdfe_dependencies)
 # -fPIC for every target: the executables reuse the shared library's precompiled header
+# -ffp-contract=off: GCC fuses a * b + c into one FMA where it chooses, and it
+# chooses differently in different inlined copies of the same source (a TBB
+# body run by the calling thread and by a worker), which made block sums
+# depend on the thread that ran them (doc/theory.md §15)
 target_compile_options(pdfe_core PUBLIC ${PDFE_WARNINGS} -fPIC
-  -fopenmp-simd -fno-math-errno $<$<CONFIG:Release>:-O3> $<$<BOOL:${PDFE_NATIVE}>:-march=native>)
+  -fopenmp-simd -fno-math-errno -ffp-contract=off $<$<CONFIG:Release>:-O3> $<$<BOOL:${PDFE_NATIVE}>:-march=native>)
 target_compile_definitions(pdfe_core PUBLIC
   PDFE_GNUPLOT="${GNUPLOT_EXECUTABLE}"
   PDFE_VERSION="${PROJECT_VERSION}"

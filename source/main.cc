@@ -37,9 +37,10 @@ main(int argc, char **argv)
       std::cout << std::unitbuf;
       const int status = pdfe::simulator::run_command_line(std::vector<std::string>(argv + 1, argv + argc),
                                                            MPI_COMM_WORLD, std::cout, std::cerr);
-      // the run has ended well: a signal from now on (while MPI finalises)
-      // stays pending, so that it cannot turn the status into a kill
-      pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+      // the run has ended and written everything: a signal from now on (while
+      // MPI finalises, in any thread) cannot turn the status into a kill
+      // (before: exit 143 for a SIGTERM that came in the last milliseconds)
+      pdfe::ignore_stop_signals();
       return status;
     }
   catch (const std::exception &e)

@@ -11,6 +11,9 @@ namespace pdfe
     std::atomic<int> received_signal{0};
     static_assert(std::atomic<int>::is_always_lock_free);
 
+    /// after ignore_stop_signals(): no guard gives the signals their old handlers back
+    std::atomic<bool> ignoring{false};
+
     void
     on_stop_signal(const int s)
     {
@@ -25,8 +28,18 @@ namespace pdfe
 
   StopSignalGuard::~StopSignalGuard()
   {
+    if (ignoring)
+      return;
     std::signal(SIGINT, old_int);
     std::signal(SIGTERM, old_term);
+  }
+
+  void
+  ignore_stop_signals()
+  {
+    ignoring = true;
+    std::signal(SIGINT, SIG_IGN);
+    std::signal(SIGTERM, SIG_IGN);
   }
 
   bool

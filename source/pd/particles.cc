@@ -1,7 +1,9 @@
 #include <pdfe/base/parallel.h>
 #include <pdfe/pd/particles.h>
 
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/utilities.h>
+#include <deal.II/grid/cell_id.h>
 
 #include <algorithm>
 #include <array>
@@ -25,15 +27,20 @@ namespace pdfe::pd
   }
 
   double
-  Particles::diameter() const
+  Particles::diameter(const unsigned int n_owned, const MPI_Comm communicator) const
   {
     double low[2] = {1e300, 1e300}, high[2] = {-1e300, -1e300};
-    for (std::size_t i = 0; i < size(); ++i)
+    for (std::size_t i = 0; i < std::min(n_owned, size()); ++i)
       for (unsigned int c = 0; c < 2; ++c)
         {
           low[c]  = std::min(low[c], position[2 * i + c]);
           high[c] = std::max(high[c], position[2 * i + c]);
         }
+    for (unsigned int c = 0; c < 2; ++c)  // exact: the same bits for any split
+      {
+        low[c]  = dealii::Utilities::MPI::min(low[c], communicator);
+        high[c] = dealii::Utilities::MPI::max(high[c], communicator);
+      }
     return std::hypot(high[0] - low[0], high[1] - low[1]);
   }
 
@@ -47,47 +54,58 @@ namespace pdfe::pd
     return worst;
   }
 
-  std::vector<unsigned int>
-  hilbert_order(const std::vector<double> &points)
+  HilbertSquare
+  HilbertSquare::around(const std::vector<double> &points, const MPI_Comm communicator)
   {
-    const std::size_t n = points.size() / 2;
-    double            low[2]  = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
-    double            high[2] = {-low[0], -low[1]};
-    for (std::size_t i = 0; i < n; ++i)
+    double low[2]  = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max()};
+    double high[2] = {-low[0], -low[1]};
+    for (std::size_t i = 0; i < points.size() / 2; ++i)
       for (unsigned int d = 0; d < 2; ++d)
         {
           low[d]  = std::min(low[d], points[2 * i + d]);
           high[d] = std::max(high[d], points[2 * i + d]);
         }
-    // deal.II's curve on a square 2^16 x 2^16 grid over the bounding box: the
-    // order of pdfe's former hand-written curve, particle for particle. Not
-    // deal.II's floating-point overload: it scales each axis to its own extent,
-    // which loses locality on elongated domains (an 8:1 strip, 80,000
-    // particles, m = 3: 17.2 instead of 14.2 cache lines of positions per
-    // family, median |i - j| 40 instead of 13; equal on square domains), and
-    // its other order breaks other ones of the bonds that reach the critical
-    // stretch at once (cli.b2_coarse_crack_on_y0_implicit and
-    // cli.dissipated_energy_of_a_straight_crack then fail).
-    constexpr int           bits  = 16;
-    constexpr std::uint32_t cells = 1u << bits;
-    const double            side  = std::max({high[0] - low[0], high[1] - low[1], 1e-300});
+    HilbertSquare square;
+    for (unsigned int d = 0; d < 2; ++d)  // min and max are exact: any split of the points gives these bits
+      {
+        square.low[d] = dealii::Utilities::MPI::min(low[d], communicator);
+        high[d]       = dealii::Utilities::MPI::max(high[d], communicator);
+      }
+    square.side = std::max({high[0] - square.low[0], high[1] - square.low[1], 1e-300});
+    return square;
+  }
+
+  std::vector<std::uint64_t>
+  hilbert_keys(const std::vector<double> &points, const HilbertSquare &square)
+  {
+    // deal.II's curve on a square 2^32 x 2^32 grid. Not deal.II's
+    // floating-point overload: it scales each axis to its own extent, which
+    // loses locality on elongated domains (an 8:1 strip, 80,000 particles,
+    // m = 3: 17.2 instead of 14.2 cache lines of positions per family,
+    // median |i - j| 40 instead of 13; equal on square domains). The curve
+    // is nested and the scaling a power of two, so points apart on the
+    // former 2^16 grid keep that grid's order (tests/pd).
+    constexpr int           bits  = 32;
+    constexpr double        cells = 4294967296.;  // 2^32
+    const std::size_t       n     = points.size() / 2;
     std::vector<std::array<std::uint64_t, 2>> grid(n);
     for (std::size_t i = 0; i < n; ++i)
       for (unsigned int d = 0; d < 2; ++d)
-        grid[i][d] = std::min<std::uint32_t>(cells - 1, (points[2 * i + d] - low[d]) / side * cells);
-    const auto index = dealii::Utilities::inverse_Hilbert_space_filling_curve<2>(grid, bits);
-    std::vector<unsigned int> order(n);
-    std::iota(order.begin(), order.end(), 0u);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](const unsigned int a, const unsigned int b) { return index[a] < index[b]; });
-    return order;
+        grid[i][d] = std::min<std::uint64_t>((std::uint64_t(1) << bits) - 1,
+                                             static_cast<std::uint64_t>((points[2 * i + d] - square.low[d]) / square.side * cells));
+    const auto                 index = dealii::Utilities::inverse_Hilbert_space_filling_curve<2>(grid, bits);
+    std::vector<std::uint64_t> keys(n);
+    for (std::size_t i = 0; i < n; ++i)
+      keys[i] = dealii::Utilities::pack_integers<2>(index[i], bits);
+    return keys;
   }
 
   Particles
   make_particles(const dealii::Triangulation<2> &tria, const double thickness)
   {
-    const unsigned int  n = tria.n_active_cells();
-    std::vector<double> centroid(2 * n);
+    const unsigned int          n = tria.n_active_cells();
+    std::vector<double>         centroid(2 * n);
+    std::vector<dealii::CellId> id(n);
     for (const auto &cell : tria.active_cell_iterators())
       {
         // the area centroid, not the vertex average cell->center(): the two
@@ -95,10 +113,17 @@ namespace pdfe::pd
         const dealii::Point<2> c = cell->barycenter();
         centroid[2 * cell->active_cell_index()]     = c[0];
         centroid[2 * cell->active_cell_index() + 1] = c[1];
+        id[cell->active_cell_index()]               = cell->id();
       }
+    // the global ids (doc/theory.md §18.1): Hilbert keys, ties by CellId
+    const auto keys = hilbert_keys(centroid, HilbertSquare::around(centroid, MPI_COMM_SELF));
     Particles p;
     p.thickness = thickness;
-    p.cell      = hilbert_order(centroid);
+    p.cell.resize(n);
+    std::iota(p.cell.begin(), p.cell.end(), 0u);
+    std::sort(p.cell.begin(), p.cell.end(), [&](const unsigned int a, const unsigned int b) {
+      return keys[a] != keys[b] ? keys[a] < keys[b] : id[a] < id[b];
+    });
     p.particle_of_cell.resize(n);
     p.position.resize(2 * n);
     p.area.resize(n);
@@ -118,23 +143,29 @@ namespace pdfe::pd
     return p;
   }
 
-  RigidModes::RigidModes(const Particles &particles)
+  RigidModes::RigidModes(const Particles &particles, const unsigned int n_owned, const MPI_Comm communicator)
     : position(particles.position)
     , volume(particles.volume)
   {
-    const std::size_t n = particles.size();
-    const auto        m = parallel::sum<3>(n, [&](const std::size_t i, std::array<double, 3> &s) {
-      s[0] += volume[i];
-      s[1] += volume[i] * position[2 * i];
-      s[2] += volume[i] * position[2 * i + 1];
-    });
+    const std::size_t n = std::min(n_owned, particles.size());
+    const auto        m = parallel::sum<3>(
+      n,
+      [&](const std::size_t i, std::array<double, 3> &s) {
+        s[0] += volume[i];
+        s[1] += volume[i] * position[2 * i];
+        s[2] += volume[i] * position[2 * i + 1];
+      },
+      communicator);
     total_volume = m[0];
     centre[0]    = m[1] / m[0];
     centre[1]    = m[2] / m[0];
-    polar_moment = parallel::sum<1>(n, [&](const std::size_t i, std::array<double, 1> &s) {
-      const double rx = position[2 * i] - centre[0], ry = position[2 * i + 1] - centre[1];
-      s[0] += volume[i] * (rx * rx + ry * ry);
-    })[0];
+    polar_moment = parallel::sum<1>(
+      n,
+      [&](const std::size_t i, std::array<double, 1> &s) {
+        const double rx = position[2 * i] - centre[0], ry = position[2 * i + 1] - centre[1];
+        s[0] += volume[i] * (rx * rx + ry * ry);
+      },
+      communicator)[0];
   }
 
   RigidMotion

@@ -1,9 +1,15 @@
 #include <pdfe/base/exceptions.h>
 #include <pdfe/base/parallel.h>
 #include <pdfe/base/stop_signal.h>
+#include <pdfe/pd/distributed.h>
 #include <pdfe/solvers/adr.h>
 
+#include <deal.II/base/mpi.h>
+
 #include <algorithm>
+#include <array>
+#include <cstdint>
+#include <limits>
 #include <chrono>
 #include <cmath>
 #include <iomanip>
@@ -12,6 +18,40 @@
 
 namespace pdfe::solvers
 {
+  namespace
+  {
+    /// A candidate of a global selection: the largest value, ties by the lowest global id, with its owner's data.
+    struct Pick
+    {
+      double                value = -std::numeric_limits<double>::infinity();
+      std::uint64_t         gid   = std::numeric_limits<std::uint64_t>::max();
+      std::array<double, 3> payload{};
+
+      bool
+      valid() const
+      {
+        return gid != std::numeric_limits<std::uint64_t>::max();
+      }
+    };
+
+    /// The best of every rank's @p mine (doc/theory.md §18.2: the same pick for any split).
+    Pick
+    best_over_ranks(const Pick &mine, const MPI_Comm communicator)
+    {
+      int ranks = 1;
+      MPI_Comm_size(communicator, &ranks);
+      if (ranks == 1)
+        return mine;
+      std::vector<Pick> all(ranks);
+      MPI_Allgather(&mine, sizeof(Pick), MPI_BYTE, all.data(), sizeof(Pick), MPI_BYTE, communicator);
+      Pick best;
+      for (const Pick &p : all)
+        if (p.valid() && (!best.valid() || p.value > best.value || (p.value == best.value && p.gid < best.gid)))
+          best = p;
+      return best;
+    }
+  } // namespace
+
   AdrSolver::AdrSolver(const pd::Particles &particles_,
                        const pd::Family    &family_,
                        const pd::Bonds     &bonds_,
@@ -21,10 +61,37 @@ namespace pdfe::solvers
     , family(family_)
     , bonds(bonds_)
     , parameters(parameters_)
-    , lambda(particles_.size())
+    , lambda(family_.n_particles())
     , kernel(family_, bonds_)
   {
-    const unsigned int n = particles.size();
+    set_densities(peak_micromodulus);
+  }
+
+  AdrSolver::AdrSolver(const pd::Model &model, const Parameters &parameters_, const Loading &)
+    : AdrSolver(model.particles, model.family, model.bonds, parameters_, model.peak_micromodulus)
+  {}
+
+  AdrSolver::AdrSolver(const pd::LocalParticles &local_, const pd::Bonds &bonds_, const Parameters &parameters_,
+                       const double peak_micromodulus, const pd::Halo &halo_)
+    : particles(local_.particles)
+    , family(local_.family)
+    , bonds(bonds_)
+    , parameters(parameters_)
+    , lambda(local_.family.n_particles())
+    , kernel(local_.family, bonds_)
+    , local(&local_)
+    , halo(&halo_)
+  {
+    if (parameters.density == FictitiousDensity::paper)
+      throw InputError("Solver/Fictitious density = paper: its spacing is the largest cell's over all ranks, "
+                       "which the distributed ADR does not gather yet; use the default (gershgorin)");
+    set_densities(peak_micromodulus);
+  }
+
+  void
+  AdrSolver::set_densities(const double peak_micromodulus)
+  {
+    const unsigned int n = family.n_particles();
     if (parameters.density == FictitiousDensity::paper)
       {
         // (19): lambda = 1/4 dt^2 pi delta^2 t C / dx_r
@@ -54,16 +121,25 @@ namespace pdfe::solvers
         }
     });
     // a particle without bonds (rejected at set-up, possible after fracture)
-    // keeps a finite density
-    const double largest = *std::max_element(lambda.begin(), lambda.end());
+    // keeps a finite density: the largest, over all ranks
+    const double largest = dealii::Utilities::MPI::max(
+      lambda.empty() ? 0. : *std::max_element(lambda.begin(), lambda.end()), communicator());
     for (auto &l : lambda)
       if (!(l > 0))
         l = largest > 0 ? largest : 1.;
   }
 
-  AdrSolver::AdrSolver(const pd::Model &model, const Parameters &parameters_, const Loading &)
-    : AdrSolver(model.particles, model.family, model.bonds, parameters_, model.peak_micromodulus)
-  {}
+  MPI_Comm
+  AdrSolver::communicator() const
+  {
+    return halo != nullptr ? halo->communicator() : MPI_COMM_SELF;
+  }
+
+  std::uint64_t
+  AdrSolver::gid(const std::size_t i) const
+  {
+    return local != nullptr ? local->gid(static_cast<unsigned int>(i)) : i;
+  }
 
   Result
   AdrSolver::solve(const std::vector<double> &body_force,
@@ -112,9 +188,15 @@ namespace pdfe::solvers
                      const IterationControl    *control)
   {
     const auto        start  = std::chrono::steady_clock::now();
-    const std::size_t n      = particles.size();
+    const std::size_t n      = family.n_particles();  // the rows: all particles, or this rank's
     const std::size_t n_dofs = 2 * n;
     const auto       &x      = particles.position;
+    const MPI_Comm    comm   = communicator();
+    if (u.size() != 2 * particles.size())
+      throw std::logic_error("AdrSolver: " + std::to_string(u.size()) + " displacements for " +
+                             std::to_string(particles.size()) + " particles");
+    if (halo != nullptr && control != nullptr)
+      throw std::logic_error("AdrSolver: the distributed ADR has no load protocol yet");
 
     std::vector<std::uint8_t> is_free(n_dofs, 1);
     for (std::size_t k = 0; k < fixed.dofs.size(); ++k)
@@ -122,17 +204,26 @@ namespace pdfe::solvers
         is_free[fixed.dofs[k]] = 0;
         u[fixed.dofs[k]]       = fixed.values[k];
       }
-    std::vector<double> p(n_dofs), v(n_dofs, 0.), f(n_dofs), f_old(n_dofs);
+    std::vector<double> p(u.size()), v(n_dofs, 0.), f(n_dofs), f_old(n_dofs);
     for (std::size_t d = 0; d < n_dofs; ++d)
       p[d] = x[d] + u[d];
-    const pd::RigidModes modes(particles);
+    // the ghosts' positions: x + their owners' u, the same operation, so the owners' bits
+    const auto update_ghosts = [&] {
+      if (halo == nullptr)
+        return;
+      halo->update_ghosts(u, 2);
+      for (std::size_t d = n_dofs; d < u.size(); ++d)
+        p[d] = x[d] + u[d];
+    };
+    const pd::RigidModes modes(particles, n, comm);
     std::vector<double>  inverse_lambda(n);
     for (std::size_t i = 0; i < n; ++i)
       inverse_lambda[i] = 1 / lambda[i];
     // ||F_ext||^2 over the free degrees of freedom at load factor 1
-    double body_force_norm_1 = std::sqrt(parallel::sum<1>(n_dofs, [&](const std::size_t d, std::array<double, 1> &acc) {
-      acc[0] += is_free[d] * body_force_1[d] * body_force_1[d];
-    })[0]);
+    double body_force_norm_1 = std::sqrt(parallel::sum<1>(
+      n_dofs,
+      [&](const std::size_t d, std::array<double, 1> &acc) { acc[0] += is_free[d] * body_force_1[d] * body_force_1[d]; },
+      comm)[0]);
     // under a protocol, b = factor x b_1 and the held values follow the factor
     std::vector<double>  scaled_body_force;
     double               factor = 1, body_force_norm = body_force_norm_1;
@@ -140,13 +231,14 @@ namespace pdfe::solvers
     const std::vector<double> &body_force = control ? scaled_body_force : body_force_1;
 
     // the divergence guard: no displacement may exceed the body's size
-    const double body_size = particles.diameter();
+    const double body_size = particles.diameter(n, comm);
 
     Result result;
     // no load at all: the equilibrium is u = 0 exactly (the forces of u = 0
     // are round-off, which no relative tolerance can tell from a residual)
-    const auto all_zero = [](const std::vector<double> &values) {
-      return std::all_of(values.begin(), values.end(), [](const double value) { return value == 0; });
+    const auto all_zero = [&](const std::vector<double> &values) {
+      const bool any = std::any_of(values.begin(), values.end(), [](const double value) { return value != 0; });
+      return !dealii::Utilities::MPI::logical_or(any, comm);
     };
     if (body_force_norm_1 == 0 && all_zero(control ? control->fixed_values(control->final_factor) : fixed.values))
       {
@@ -178,6 +270,7 @@ namespace pdfe::solvers
               }
           }
         // F = internal + body force density
+        update_ghosts();
         kernel.compute(p, body_force, f);
         result.bond_evaluations += static_cast<double>(family.n_entries());
         // Without supports, the part of F along the rigid modes is the
@@ -187,9 +280,12 @@ namespace pdfe::solvers
         pd::RigidMotion reaction;
         if (remove_rigid_modes)
           {
-            const auto m = parallel::sum<3>(n, [&](const std::size_t i, std::array<double, 3> &acc) {
-              modes.add_moments(i, f[2 * i], f[2 * i + 1], acc.data());
-            });
+            const auto m = parallel::sum<3>(
+              n,
+              [&](const std::size_t i, std::array<double, 3> &acc) {
+                modes.add_moments(i, f[2 * i], f[2 * i + 1], acc.data());
+              },
+              comm);
             reaction = modes.motion(m.data());
           }
 
@@ -211,7 +307,7 @@ namespace pdfe::solvers
                 acc[2] += u[d] * u[d] * (f_old[d] - total) * inverse_lambda[i] / v[d];
               acc[3] += u[d] * u[d];
             }
-        });
+        }, comm);
         const double residual_norm = std::sqrt(s[0]);
         result.reference           = std::max(body_force_norm, std::sqrt(s[1]));
         if (control)
@@ -225,35 +321,46 @@ namespace pdfe::solvers
 
         if (!std::isfinite(residual_norm))
           {
-            std::size_t bad = 0;
-            while (bad < n_dofs && std::isfinite(u[bad]) && std::isfinite(f[bad]))
-              ++bad;
+            // the first non-finite degree of freedom, by global id
+            Pick bad;
+            for (std::size_t d = 0; d < n_dofs; ++d)
+              if (!std::isfinite(u[d]) || !std::isfinite(f[d]))
+                {
+                  const std::uint64_t dof = 2 * gid(d / 2) + d % 2;
+                  bad = {-static_cast<double>(dof), dof, {std::isfinite(u[d]) ? 0. : 1., x[d - d % 2], x[d - d % 2 + 1]}};
+                  break;
+                }
+            bad = best_over_ranks(bad, comm);
             std::ostringstream message;
-            if (bad < n_dofs)
-              message << "ADR: non-finite " << (!std::isfinite(u[bad]) ? "displacement" : "force") << " at particle "
-                      << bad / 2 << " (x = " << x[2 * (bad / 2)] << ", y = " << x[2 * (bad / 2) + 1]
-                      << ") in iteration " << it;
+            if (bad.valid())
+              message << "ADR: non-finite " << (bad.payload[0] == 1 ? "displacement" : "force") << " at particle "
+                      << bad.gid / 2 << " (x = " << bad.payload[1] << ", y = " << bad.payload[2] << ") in iteration "
+                      << it;
             else
               {
                 // every entry finite, their sum of squares not
-                std::size_t largest = 0;
-                for (std::size_t d = 1; d < n_dofs; ++d)
-                  if (std::abs(f[d]) > std::abs(f[largest]))
-                    largest = d;
+                Pick largest;
+                for (std::size_t d = 0; d < n_dofs; ++d)
+                  if (std::abs(f[d]) > largest.value)
+                    largest = {std::abs(f[d]), 2 * gid(d / 2) + d % 2, {f[d], 0., 0.}};
+                largest = best_over_ranks(largest, comm);
                 message << "ADR: the residual norm overflows in iteration " << it << " (the largest force density, "
-                        << f[largest] << " N/m^3, at particle " << largest / 2 << ")";
+                        << largest.payload[0] << " N/m^3, at particle " << largest.gid / 2 << ")";
               }
             throw NumericalFailure(message.str());
           }
         if (it % 100 == 0)
           {
-            const unsigned int worst = pd::farthest_moved(particles, u);
-            const double largest = std::hypot(u[2 * worst], u[2 * worst + 1]);
-            if (largest > body_size)
+            Pick worst;
+            for (std::size_t i = 0; i < n; ++i)
+              if (const double moved = std::hypot(u[2 * i], u[2 * i + 1]); moved > worst.value)
+                worst = {moved, gid(i), {x[2 * i], x[2 * i + 1], 0.}};
+            worst = best_over_ranks(worst, comm);
+            if (worst.value > body_size)
               {
                 std::ostringstream message;
-                message << "ADR diverged: the displacement of particle " << worst << " (x = " << x[2 * worst]
-                        << ", y = " << x[2 * worst + 1] << ") reached " << largest << " m, more than the body's size "
+                message << "ADR diverged: the displacement of particle " << worst.gid << " (x = " << worst.payload[0]
+                        << ", y = " << worst.payload[1] << ") reached " << worst.value << " m, more than the body's size "
                         << body_size << " m, in iteration " << it << " (residual " << result.residual
                         << "): a mechanism, a loaded piece without support, or a load beyond what the "
                            "body can carry";
@@ -286,7 +393,7 @@ namespace pdfe::solvers
               modes.add_moments(i, u[2 * i], u[2 * i + 1], acc.data());
               modes.add_moments(i, v[2 * i], v[2 * i + 1], acc.data() + 3);
             }
-        });
+        }, comm);
         const pd::RigidMotion drift_u = modes.motion(m.data()), drift_v = modes.motion(m.data() + 3);
         parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
           for (std::size_t i = begin; i < end; ++i)

@@ -263,12 +263,17 @@ endforeach()
 # energy at s0) within 10 %. dissipated_energy, their energy at the moment
 # they broke, is larger where the crack runs unstably (measured 1.13e-3 J,
 # +26 %): the released elastic energy overshoots the bonds ahead. The strip
-# (a square grid) separates with max damage 0.72, yet its crack path (the
+# (a square grid) separates with max damage 0.72-0.85, yet its crack path (the
 # broken short bonds, doc/theory.md §13) runs from the notch tip at x = 10 mm
-# to the edge at 40 mm on y = 0, and so does its tip.
+# to the edge at 40 mm on y = 0, and so does its tip. Separated means: at the
+# end the strip carries less than 0.1 % of its peak stress. Not "two pieces":
+# a ligament of a few bonds may stay, hinged so that the opening turns
+# rather than stretches them (with the arithmetic of doc/theory.md §18.2 it
+# does: 0.03 % of the peak stress, one piece; before, its last bond broke).
 add_test(NAME cli.dissipated_energy_of_a_straight_crack
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_straight_crack
-    "converged==true;fracture_work>8.1e-4;fracture_work<9.9e-4;pieces>1;crack_x_min<0.011;crack_x_max>0.039;crack_tip_x>0.039;crack_tip_y<0.001;crack_tip_y>-0.001"
+  COMMAND sh -c "$0 \"$@\" > /dev/null && ${CMAKE_CURRENT_SOURCE_DIR}/check_csv.sh '{ s = $col[\"stress\"]; if (s > peak) peak = s; last = s } END { print \"final stress\", last, \"Pa, peak\", peak, \"Pa\"; exit !(peak > 0 && last < 1e-3 * peak) }' ${work}/out_straight_crack/load_steps.csv"
+    ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_straight_crack
+    "converged==true;fracture_work>8.1e-4;fracture_work<9.9e-4;crack_x_min<0.011;crack_x_max>0.039;crack_tip_x>0.039;crack_tip_y<0.001;crack_tip_y>-0.001"
     "load_steps.csv summary.json"
     $<TARGET_FILE:pdfe> ${scenes}/straight_crack.prm --output ${work}/out_straight_crack)
 
@@ -276,12 +281,19 @@ add_test(NAME cli.dissipated_energy_of_a_straight_crack
 
 # until the distributed version: one line and exit 2 under mpirun -np 2, no
 # two processes racing on the same files
-find_program(MPIRUN_EXECUTABLE NAMES mpirun mpiexec)
-if(MPIRUN_EXECUTABLE)
-  # (mpirun adds its own lines about the exit status: pdfe's are counted)
-  add_test(NAME cli.bad_input.mpirun_np_2
-    COMMAND sh -c "rm -rf ${work}/out_mpirun; ${MPIRUN_EXECUTABLE} --allow-run-as-root --oversubscribe -np 2 $<TARGET_FILE:pdfe> ${small} --output ${work}/out_mpirun > /dev/null 2> ${work}/out_mpirun.err; s=$?; grep pdfe: ${work}/out_mpirun.err; test $s -eq 2 && test $(grep -c pdfe: ${work}/out_mpirun.err) -eq 1 && grep -q 'pdfe: error: mpirun -np 2: this pdfe runs on one MPI process' ${work}/out_mpirun.err && test ! -e ${work}/out_mpirun")
-endif()
+# (mpirun adds its own lines about the exit status: pdfe's are counted)
+add_test(NAME cli.bad_input.mpirun=2
+  COMMAND sh -c "rm -rf ${work}/out_mpirun; ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 $<TARGET_FILE:pdfe> ${small} --output ${work}/out_mpirun > /dev/null 2> ${work}/out_mpirun.err; s=$?; grep pdfe: ${work}/out_mpirun.err; test $s -eq 2 && test $(grep -c pdfe: ${work}/out_mpirun.err) -eq 1 && grep -q 'pdfe: error: mpirun -np 2: this pdfe runs on one MPI process' ${work}/out_mpirun.err && test ! -e ${work}/out_mpirun")
+set_tests_properties(cli.bad_input.mpirun=2 PROPERTIES PROCESSORS 2 ENVIRONMENT "${PDFE_MPI_ENVIRONMENT}")
+
+# the distributed ADR (doc/theory.md §18.5) on B1 at level 3 (3,496 particles,
+# tensor correction, pure traction): the same bits of u for 1 rank x 2
+# threads, 2 ranks x 1 thread and 3 ranks x 1 thread after 400 iterations
+add_test(NAME cli.same_adr_for_threads_and_ranks
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_adr_for_ranks.sh ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:pdfe_adr_ranks>
+    ${CMAKE_SOURCE_DIR}/benchmarks/b1_plate_hole_elastic/b1_locally_refined.prm --set "Mesh/Global refinements=3"
+    --iterations 400)
+set_tests_properties(cli.same_adr_for_threads_and_ranks PROPERTIES PROCESSORS 2 ENVIRONMENT "${PDFE_MPI_ENVIRONMENT}")
 
 # a pre-crack that cuts a pure-traction body in two is refused at set-up
 pdfe_bad_input(precrack_cuts_free_body "Fracture/Pre-cracks: the pre-cracks cut the body into 2 pieces"
@@ -330,12 +342,12 @@ foreach(method adr implicit)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches.sh ${work}/restart_${method} 7
       $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Solver/Method=${method}" --set "Output/Checkpoint every=2")
 endforeach()
-# the hybrid restarted after bonds broke (B2 coarse, step 11 of 20: 16 bonds):
+# the hybrid restarted after bonds broke (B2 coarse, step 11 of 20: 38 bonds):
 # the same rows, the same PD cells and switches (adaptive), bit for bit
 add_test(NAME cli.restart_matches_uninterrupted_hybrid
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches.sh ${work}/restart_hybrid 11
     $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set Solver/Method=adr --set Coupling/Method=splice
-    --set "Coupling/PD region=box -0.03, -0.012, 0.03, 0.012" --set "Output/Checkpoint every=1")
+    --set "Coupling/PD region=box -0.03, -0.015, 0.03, 0.015" --set "Output/Checkpoint every=1")
 foreach(step 9 12)
   add_test(NAME cli.restart_matches_uninterrupted_adaptive_${step}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches.sh ${work}/restart_adaptive_${step} ${step}
@@ -650,14 +662,15 @@ add_test(NAME cli.stable_crack_energy
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/stable_crack_energy.sh $<TARGET_FILE:pdfe> ${work})
 # B5 coarse (60 x 60 cells, m = 3, steps of 0.025 sigma_c): the calibrated
 # bilinear bond starts the crack at the LEFM load within 10 % (measured 0.925
-# at ADR tolerance 1e-7 (1e-8 too); brittle at the continuum s0 1.625, at the
-# discrete s* 1.425), along y = 0. At the default 1e-6 ADR reads 0.975: a
-# creeping softening zone passes its convergence test (doc/theory.md §3.2)
+# at ADR tolerance 1e-8; brittle at the continuum s0 1.625, at the discrete
+# s* 1.425), along y = 0. Looser tolerances depend on round-off: 1e-6 reads
+# 0.975 (a creeping softening zone passes the convergence test, doc/theory.md
+# §3.2), 1e-7 read 0.925 and, since the sums are exact (§18.2), 0.875
 add_test(NAME cli.b5_bilinear_onset
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_b5_bilinear
     "status==specimen_failed;largest_equilibrium_load_factor>0.9;largest_equilibrium_load_factor<1.1;crack_deviation<0.003"
     "load_steps.csv summary.json"
-    $<TARGET_FILE:pdfe> ${b5}/b5_coarse.prm ${bilinear} --set "Loading/Load steps=80" --set "Solver/Tolerance=1e-7"
+    $<TARGET_FILE:pdfe> ${b5}/b5_coarse.prm ${bilinear} --set "Loading/Load steps=80" --set "Solver/Tolerance=1e-8"
     --output ${work}/out_b5_bilinear)
 # the same with the implicit solver's saw-tooth (doc/theory.md §3.4, 32 teeth,
 # CHOLMOD with rank-one downdates): measured 0.85 (64 teeth 0.85, 128 teeth

@@ -1,8 +1,10 @@
 #!/bin/sh
 # hybrid_b2.sh PDFE WORK: B2-H coarse (b2_coarse.prm: 868 cells, m = 3, 20
-# load steps, ADR): the splice hybrid with a fixed PD band |y| <= 12 mm (FE
-# outside; 2 delta = 7.3 mm of clearance between the crack and the FE cells)
-# against all-PD on the same mesh. Passes when the hybrid's cracks run along
+# load steps, ADR): the splice hybrid with a fixed PD band |y| <= 15 mm (FE
+# outside; 2 delta = 7.3 mm) against all-PD on the same mesh. (With 12 mm,
+# since the sums are exact (doc/theory.md §18.2), the failing step's
+# unstable run branches to y = -8.1 mm, within 2 delta of an FE cell, and
+# the run ends on that guard.) Passes when the hybrid's cracks run along
 # y = 0 to both side edges (|x| > 20 mm of 25 mm), its last equilibrium load
 # equals all-PD's or is one step (0.05) off, its crack deviation (26) is
 # within 0.15 mm of all-PD's, its fracture work within 5 % of all-PD's, and
@@ -29,7 +31,7 @@ run() {
 run all_pd
 run all_pd_3e-7 --set Solver/Tolerance=3e-7
 run all_pd_1e-7 --set Solver/Tolerance=1e-7
-run hybrid --set Coupling/Method=splice --set "Coupling/PD region=box -0.03, -0.012, 0.03, 0.012"
+run hybrid --set Coupling/Method=splice --set "Coupling/PD region=box -0.03, -0.015, 0.03, 0.015"
 pd=$work/out_hybrid_b2_all_pd h=$work/out_hybrid_b2_hybrid
 # the switching indicator (doc/theory.md §17.8) is evaluated and reported
 [ -n "$(value $h fe_switch_indicator_max)" ] || { echo "no fe_switch_indicator_max in the hybrid's summary"; exit 1; }

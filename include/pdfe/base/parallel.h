@@ -1,5 +1,7 @@
 #pragma once
 
+#include <pdfe/base/exact_sum.h>
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -24,18 +26,21 @@ namespace pdfe::parallel
                       });
   }
 
-  /// Items per block of a deterministic reduction; independent of the threads.
-  constexpr std::size_t reduction_block = 2048;
+  /// Items per block of a deterministic reduction: independent of the
+  /// threads, and a divisor of the MPI ranges' alignment (doc/theory.md §18.2).
+  constexpr std::size_t reduction_block = 256;
 
   /**
    * Deterministic sums of N quantities over i in [0, n): `add(i, sums)` adds
    * item i's terms to `sums`. Blocks of fixed size are summed in parallel,
-   * then the block sums in block order, so the result is bitwise the same for
-   * any number of threads.
+   * item by item, then the block sums exactly (ExactSum) and rounded once,
+   * over all ranks of @p communicator. The result depends only on the set of
+   * block sums: bitwise the same for any number of threads, and for any
+   * number of ranks whose ranges start at multiples of reduction_block.
    */
   template <std::size_t N, typename Add>
   std::array<double, N>
-  sum(const std::size_t n, const Add &add)
+  sum(const std::size_t n, const Add &add, const MPI_Comm communicator = MPI_COMM_SELF)
   {
     const std::size_t                  n_blocks = (n + reduction_block - 1) / reduction_block;
     std::vector<std::array<double, N>> partial(n_blocks);
@@ -51,10 +56,17 @@ namespace pdfe::parallel
                             partial[b] = s;
                           }
                       });
-    std::array<double, N> total{};
+    std::array<ExactSum, N> exact;
     for (const auto &s : partial)
       for (std::size_t k = 0; k < N; ++k)
-        total[k] += s[k];
+        exact[k].add(s[k]);
+    int ranks = 1;
+    MPI_Comm_size(communicator, &ranks);
+    if (ranks > 1)
+      ExactSum::all_reduce(exact.data(), N, communicator);
+    std::array<double, N> total;
+    for (std::size_t k = 0; k < N; ++k)
+      total[k] = exact[k].value();
     return total;
   }
 } // namespace pdfe::parallel

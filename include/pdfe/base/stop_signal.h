@@ -25,6 +25,15 @@ namespace pdfe
     void (*old_term)(int);
   };
 
+  /**
+   * From now on SIGINT and SIGTERM are ignored, also after the guards are
+   * gone: for a program whose run has ended and written everything, so that
+   * a late signal (while MPI finalises, or static objects are destroyed)
+   * cannot turn its exit status into a kill.
+   */
+  void
+  ignore_stop_signals();
+
   /// True once SIGINT or SIGTERM arrived under a StopSignalGuard.
   bool
   stop_requested();

@@ -2,6 +2,9 @@
 
 #include <deal.II/grid/tria.h>
 
+#include <mpi.h>
+
+#include <cstdint>
 #include <vector>
 
 namespace pdfe::pd
@@ -39,24 +42,38 @@ namespace pdfe::pd
 
     /// The diagonal of the particles' bounding box [m]: no displacement of a
     /// converging solution may exceed it (the solvers' divergence guard).
+    /// Distributed: of the first @p n_owned particles of every rank of @p communicator.
     double
-    diameter() const;
+    diameter(unsigned int n_owned = static_cast<unsigned int>(-1), MPI_Comm communicator = MPI_COMM_SELF) const;
   };
 
   /// The particle that moved farthest under the displacement @p u (2 per particle).
   unsigned int
   farthest_moved(const Particles &particles, const std::vector<double> &u);
 
-  /// One particle per active cell of @p tria, at `cell->barycenter()`, in Hilbert order.
+  /// One particle per active cell of @p tria, at `cell->barycenter()`, in Hilbert order (ties by CellId).
   Particles
   make_particles(const dealii::Triangulation<2> &tria, double thickness);
 
+  /// The square over which particles are numbered: the points' bounding box, widened to its longer side.
+  struct HilbertSquare
+  {
+    double low[2] = {0, 0};
+    double side   = 1;
+
+    /// Around @p points (2 per point) of all ranks of @p communicator: the same bits for any split of them.
+    static HilbertSquare
+    around(const std::vector<double> &points, MPI_Comm communicator);
+  };
+
   /**
-   * The order of @p points (2 per point) along a Hilbert curve through their
-   * bounding box: order[k] is the k-th point. Ties keep the input order.
+   * The Hilbert key of each of @p points (2 per point) on a 2^32 x 2^32 grid
+   * over @p square. The particles are numbered by (key, CellId) (doc/theory.md
+   * §18.1): a function of each cell alone once the square is known, so that
+   * ranks that hold different cells number them as one.
    */
-  std::vector<unsigned int>
-  hilbert_order(const std::vector<double> &points);
+  std::vector<std::uint64_t>
+  hilbert_keys(const std::vector<double> &points, const HilbertSquare &square);
 
   /// A small rigid motion u(x) = translation + rotation e_z x (x - centre).
   struct RigidMotion
@@ -83,7 +100,10 @@ namespace pdfe::pd
   class RigidModes
   {
   public:
-    explicit RigidModes(const Particles &particles);
+    /// Distributed: of the first @p n_owned particles of every rank of @p communicator.
+    explicit RigidModes(const Particles &particles,
+                        unsigned int     n_owned      = static_cast<unsigned int>(-1),
+                        MPI_Comm         communicator = MPI_COMM_SELF);
 
     /// Adds particle @p i's terms of the three sums for the value (u0, u1).
     void

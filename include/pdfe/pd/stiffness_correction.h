@@ -10,6 +10,8 @@
 
 namespace pdfe::pd
 {
+  class Halo;
+
   /// What a correction did.
   struct CorrectionReport
   {
@@ -33,27 +35,36 @@ namespace pdfe::pd
      * The factor g_ij of every family entry (aligned with Family::neighbours,
      * the same for (i, j) and (j, i)); empty: the bonds stay as they are.
      * A correction that limits its fit counts the particles in
-     * @p report.n_limited.
+     * @p report.n_limited (its own rows).
+     *
+     * On one of several MPI ranks (doc/theory.md §18.3) @p family holds the
+     * rows of the owned particles, @p particles the owned particles and then
+     * the ghosts, and @p halo copies per-particle values to the ghosts; a
+     * correction that combines values of both ends of a bond must send its
+     * per-particle values through it. Serial: @p halo is null.
      */
     virtual std::vector<double>
     bond_factors(const Particles  &particles,
                  const Family     &family,
                  double            youngs_modulus,
                  const Bonds      &bonds,
-                 CorrectionReport &report) const = 0;
+                 CorrectionReport &report,
+                 const Halo       *halo) const = 0;
   };
 
   /// The stiffness corrections by name (Peridynamics/Stiffness correction).
   using StiffnessCorrectionRegistry = Registry<StiffnessCorrection>;
 
   /// Scales every bond's stiffness by the factors of the correction named
-  /// @p correction (a name in StiffnessCorrectionRegistry).
+  /// @p correction (a name in StiffnessCorrectionRegistry); with a @p halo,
+  /// the rows of this rank, and the report over all ranks.
   CorrectionReport
   apply_stiffness_correction(const std::string &correction,
                              const Particles   &particles,
                              const Family      &family,
                              double             youngs_modulus,
-                             Bonds             &bonds);
+                             Bonds             &bonds,
+                             const Halo        *halo = nullptr);
 } // namespace pdfe::pd
 
 PDFE_DECLARE_REGISTRY(pdfe::Registry<pdfe::pd::StiffnessCorrection>)

@@ -56,7 +56,7 @@ namespace pdfe::simulator
   public:
     /**
      * @param communicator the processes of the run (one, until the
-     *   distributed version: see doc/theory.md §15)
+     *   distributed version: see doc/theory.md §18)
      * @param log progress and results; @p err the line that says how a run that did not end well ended
      * @param restart a folder with a checkpoint.h5 to continue from (empty: start anew)
      * @param stop_after stop as a stop request would after this load step (0: never)

@@ -10,10 +10,18 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <iosfwd>
+#include <mpi.h>
 #include <string>
 #include <vector>
+
+namespace pdfe::pd
+{
+  struct LocalParticles;
+  class Halo;
+} // namespace pdfe::pd
 
 namespace pdfe::solvers
 {
@@ -59,6 +67,18 @@ namespace pdfe::solvers
 
     /// On the PD model @p model (the registry's constructor).
     AdrSolver(const pd::Model &model, const Parameters &parameters, const Loading &loading);
+
+    /**
+     * ADR on one rank's share of a distributed model (doc/theory.md §18.5):
+     * the rows of @p local, the ghosts' displacements brought by @p halo
+     * before every force evaluation, every sum, extremum and guard over all
+     * ranks. solve() (without a protocol) is then collective; its
+     * displacement holds the owned particles, then the ghosts (2 each), and
+     * its fixed degrees of freedom are local ones of owned particles. The
+     * owned displacements are bitwise those of the serial run.
+     */
+    AdrSolver(const pd::LocalParticles &local, const pd::Bonds &bonds, const Parameters &parameters,
+              double peak_micromodulus, const pd::Halo &halo);
 
     /**
      * Relaxes @p displacement (2 per particle; the start value, overwritten
@@ -181,6 +201,20 @@ namespace pdfe::solvers
     const Parameters     parameters;
     std::vector<double>  lambda;
     pd::ForceKernel      kernel;
+    /// distributed: this rank's share and its halo (null: serial)
+    const pd::LocalParticles *local = nullptr;
+    const pd::Halo           *halo  = nullptr;
+
+    MPI_Comm
+    communicator() const;
+
+    /// The global id of row @p i (serial: i).
+    std::uint64_t
+    gid(std::size_t i) const;
+
+    /// The fictitious densities lambda (doc/theory.md §5.1) of the rows.
+    void
+    set_densities(double peak_micromodulus);
     /**
      * The smallest reference of the convergence test under a protocol: the
      * largest met so far, so that a crack that unloads the body does not

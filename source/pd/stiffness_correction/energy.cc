@@ -1,5 +1,6 @@
 // The energy correction of Madenci & Oterkus (doc/theory.md §2).
 #include <pdfe/base/parallel.h>
+#include <pdfe/pd/distributed.h>
 #include <pdfe/pd/stiffness_correction.h>
 
 #include <array>
@@ -23,22 +24,26 @@ namespace pdfe::pd
                    const Family    &family,
                    const double     youngs_modulus,
                    const Bonds     &bonds,
-                   CorrectionReport &) const override
+                   CorrectionReport &,
+                   const Halo       *halo) const override
       {
         constexpr double   strain      = 1e-3;
         constexpr double   nu          = 1. / 3.;
         const double       w_continuum = youngs_modulus * strain * strain / (2 * (1 - nu * nu));
-        const unsigned int n           = particles.size();
+        const unsigned int n           = family.n_particles();  // rows; then the ghosts, if any
+        const unsigned int n_local     = particles.size();
         std::array<std::vector<double>, 2> g;
         for (unsigned int a = 0; a < 2; ++a)
           {
-            std::vector<double> u(2 * n, 0.);
-            for (unsigned int i = 0; i < n; ++i)
+            std::vector<double> u(2 * n_local, 0.);
+            for (unsigned int i = 0; i < n_local; ++i)
               u[2 * i + a] = strain * particles.position[2 * i + a];
             const auto w = energy_density(particles, family, bonds, u);
-            g[a].resize(n);
+            g[a].resize(n_local);
             for (unsigned int i = 0; i < n; ++i)
               g[a][i] = w[i] > 0 ? w_continuum / w[i] : 1.;
+            if (halo != nullptr)
+              halo->update_ghosts(g[a]);
           }
 
         std::vector<double> factor(family.n_entries());

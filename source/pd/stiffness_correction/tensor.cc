@@ -1,5 +1,6 @@
 // The tensor correction: per particle, the whole elastic tensor of the continuum.
 #include <pdfe/base/parallel.h>
+#include <pdfe/pd/distributed.h>
 #include <pdfe/pd/stiffness_correction.h>
 
 // 5x5 matrices gain nothing from SIMD, and Eigen's AVX-512 code trips GCC 12's
@@ -66,14 +67,15 @@ namespace pdfe::pd
                    const Family     &family,
                    const double      youngs_modulus,
                    const Bonds      &bonds,
-                   CorrectionReport &report) const override
+                   CorrectionReport &report,
+                   const Halo       *halo) const override
       {
         // softest and stiffest bond factor, relative to the scalar factor
         constexpr double   floor = 0.25, cap = 4;
         const double       target = 6 * youngs_modulus;
-        const unsigned int n      = particles.size();
+        const unsigned int n      = family.n_particles();  // rows; then the ghosts, if any
         const auto        &x      = particles.position;
-        std::vector<std::array<double, 5>> coefficients(n);
+        std::vector<std::array<double, 5>> coefficients(particles.size());
         std::vector<std::uint8_t>          limited(n, 0);
 
         parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
@@ -127,6 +129,15 @@ namespace pdfe::pd
             }
         });
         report.n_limited = std::count(limited.begin(), limited.end(), 1);
+        if (halo != nullptr)
+          {
+            std::vector<double> flat(5 * coefficients.size());
+            for (std::size_t i = 0; i < n; ++i)
+              std::copy(coefficients[i].begin(), coefficients[i].end(), flat.begin() + 5 * i);
+            halo->update_ghosts(flat, 5);
+            for (std::size_t i = n; i < coefficients.size(); ++i)
+              std::copy(flat.begin() + 5 * i, flat.begin() + 5 * i + 5, coefficients[i].begin());
+          }
 
         std::vector<double> factor(family.n_entries());
         parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {

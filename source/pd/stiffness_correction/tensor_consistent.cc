@@ -46,8 +46,13 @@ namespace pdfe::pd
                    const Family     &family,
                    const double      youngs_modulus,
                    const Bonds      &bonds,
-                   CorrectionReport &report) const override
+                   CorrectionReport &report,
+                   const Halo       *halo) const override
       {
+        if (halo != nullptr)
+          throw InputError("Peridynamics/Stiffness correction = tensor+consistent: its bond weights solve one "
+                           "system over all particles, which pdfe does not distribute yet; use 'tensor' on "
+                           "several MPI ranks");
         const double m = family.horizon / particles.reference_spacing();
         if (m < 4 - 1e-9)
           {
@@ -57,7 +62,8 @@ namespace pdfe::pd
             throw InputError(message.str());
           }
         std::vector<double> factor =
-          StiffnessCorrectionRegistry::create("tensor")->bond_factors(particles, family, youngs_modulus, bonds, report);
+          StiffnessCorrectionRegistry::create("tensor")->bond_factors(particles, family, youngs_modulus, bonds, report,
+                                                                    nullptr);
         const unsigned int n = particles.size();
         const auto        &x = particles.position;
         const auto        &v = particles.volume;

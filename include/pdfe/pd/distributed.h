@@ -1,0 +1,122 @@
+#pragma once
+
+#include <pdfe/pd/family.h>
+#include <pdfe/pd/particles.h>
+
+#include <deal.II/base/partitioner.h>
+
+#include <mpi.h>
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <vector>
+
+namespace pdfe::pd
+{
+  /**
+   * Contiguous ranges of global particle ids (gids, the serial Hilbert
+   * numbering), one per MPI rank: rank r owns [first[r], first[r + 1])
+   * (doc/theory.md §18.1).
+   */
+  struct Ranges
+  {
+    std::vector<std::uint64_t> first;  ///< P + 1 cut points, first[0] = 0, first[P] = N
+
+    /// Cuts [0, @p n) into @p ranks ranges at multiples of @p block
+    /// (parallel::reduction_block), as even as the block allows.
+    static Ranges
+    aligned(std::uint64_t n, unsigned int ranks, std::uint64_t block);
+
+    unsigned int
+    n_ranks() const
+    {
+      return static_cast<unsigned int>(first.size() - 1);
+    }
+    /// The rank that owns @p gid.
+    unsigned int
+    owner(std::uint64_t gid) const;
+  };
+
+  /**
+   * One rank's share of the particles: the owned ones, local 0 ... n_owned - 1
+   * (gid = first_owned + local), then the ghosts, n_owned ... in gid order:
+   * every non-owned particle in an owned particle's family (a delta-wide
+   * layer, not deal.II's one cell). `particles` holds positions, areas,
+   * volumes and radii of both (the ghosts' bitwise their owners'), `cell`
+   * only for the owned ones; `family` has the rows of the owned particles,
+   * as local indices in the order of the neighbours' gids, so that every row
+   * is the serial row.
+   */
+  struct LocalParticles
+  {
+    Particles                  particles;
+    Family                     family;
+    std::uint64_t              first_owned = 0;
+    unsigned int               n_owned     = 0;
+    std::vector<std::uint64_t> ghost_gid;  ///< sorted
+
+    unsigned int
+    n_ghosts() const
+    {
+      return static_cast<unsigned int>(ghost_gid.size());
+    }
+    /// The gid of local particle @p l.
+    std::uint64_t
+    gid(const unsigned int l) const
+    {
+      return l < n_owned ? first_owned + l : ghost_gid[l - n_owned];
+    }
+  };
+
+  /**
+   * The local particles and families of this rank of @p communicator from the
+   * particles it owns (@p owned: the gids [first_owned, first_owned +
+   * owned.size()) in order, as make_particles numbers them) for the horizon
+   * @p horizon. Ghosts are found from the ranks' bounding boxes
+   * (Utilities::MPI::all_gather) and shipped once (Utilities::MPI::some_to_some):
+   * any particle within delta + R_max of an owned one. Collective.
+   */
+  LocalParticles
+  distribute(const Particles &owned, std::uint64_t first_owned, double horizon, MPI_Comm communicator);
+
+  /**
+   * The particle halo: copies values per particle from their owners to the
+   * ghosts (deal.II's Utilities::MPI::Partitioner over the indices
+   * k gid + c for k values per particle): the ghosts' values are byte copies.
+   * A halo of one rank (serial) has no ghosts and copies nothing.
+   */
+  class Halo
+  {
+  public:
+    Halo(const LocalParticles &local, MPI_Comm communicator);
+
+    /// @p values: @p components per local particle, owned then ghosts; the
+    /// ghosts' are overwritten. Collective.
+    void
+    update_ghosts(std::vector<double> &values, unsigned int components = 1) const;
+
+    MPI_Comm
+    communicator() const
+    {
+      return comm;
+    }
+
+    /// The ranks this one receives ghosts from.
+    unsigned int
+    n_source_ranks() const;
+
+  private:
+    const dealii::Utilities::MPI::Partitioner &
+    partitioner(unsigned int components) const;
+
+    MPI_Comm                   comm;
+    std::uint64_t              n_global, first_owned;
+    unsigned int               n_owned;
+    std::vector<std::uint64_t> ghost_gid;
+    /// by values per particle, made on first use (collectively: every rank
+    /// asks for the same counts in the same order)
+    mutable std::map<unsigned int, std::unique_ptr<dealii::Utilities::MPI::Partitioner>> partitioners;
+    mutable std::vector<double>                                                         buffer;
+  };
+} // namespace pdfe::pd

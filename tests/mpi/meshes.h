@@ -1,0 +1,60 @@
+#pragma once
+// Meshes and particle slices of the MPI unit tests: every rank builds the
+// same serial mesh and particles, and takes its range of them.
+#include <pdfe/pd/particles.h>
+
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/tria.h>
+
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+
+namespace pdfe::test
+{
+  /// Whether @p n doubles at @p a and @p b have the same bits (none: true; memcmp may not see a null pointer).
+  inline bool
+  same_bits(const double *a, const double *b, const std::size_t n)
+  {
+    return n == 0 || std::memcmp(a, b, n * sizeof(double)) == 0;
+  }
+
+  /// The particles [first, last) of @p all.
+  inline pd::Particles
+  slice(const pd::Particles &all, const std::uint64_t first, const std::uint64_t last)
+  {
+    pd::Particles p;
+    p.thickness = all.thickness;
+    p.cell.assign(all.cell.begin() + first, all.cell.begin() + last);
+    p.position.assign(all.position.begin() + 2 * first, all.position.begin() + 2 * last);
+    p.area.assign(all.area.begin() + first, all.area.begin() + last);
+    p.volume.assign(all.volume.begin() + first, all.volume.begin() + last);
+    p.radius.assign(all.radius.begin() + first, all.radius.begin() + last);
+    return p;
+  }
+
+  /// A plate with a hole, refined towards the hole and distorted: irregular cells of several sizes.
+  inline void
+  plate_with_hole(dealii::Triangulation<2> &tria)
+  {
+    dealii::GridGenerator::hyper_cube_with_cylindrical_hole(tria, 0.25, 1.0);
+    tria.refine_global(3);
+    for (const auto &cell : tria.active_cell_iterators())
+      if (cell->center().norm() < 0.5)
+        cell->set_refine_flag();
+    tria.execute_coarsening_and_refinement();
+    dealii::GridTools::distort_random(0.2, tria, true);
+  }
+
+  /// The 3 x 2 mm rectangle of tests/data (Gmsh), refined three times.
+  inline void
+  gmsh_rectangle(dealii::Triangulation<2> &tria)
+  {
+    dealii::GridIn<2> in(tria);
+    std::ifstream     file(PDFE_TEST_DATA "/rectangle_3x2_mm.msh");
+    in.read_msh(file);
+    tria.refine_global(3);
+  }
+} // namespace pdfe::test
