@@ -13,7 +13,10 @@ bin=$build/benchmarks/pdfe_adr_ranks
 level=${LEVEL:-6} iterations=${ITERATIONS:-2000} repeat=${REPEAT:-3}
 scene=$here/../b1_plate_hole_elastic/b1_locally_refined.prm
 [ -x "$bin" ] || { echo "run.sh: no $bin (build first: make build)"; exit 1; }
+# binding none: Open MPI binds each rank to one core by default, which would
+# put 1 rank x 2 threads on one core
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+export OMPI_MCA_hwloc_base_binding_policy=none
 mkdir -p "$here/results"
 csv=$here/results/p1_adr.csv
 echo "ranks,threads,particles,iterations,ghosts,messages,setup_s,solve_s,ms_per_iteration,peak_mib_per_rank,fingerprint" > "$csv"
