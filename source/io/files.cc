@@ -88,8 +88,15 @@ namespace pdfe::io
     while (first.parent_path() != existing)
       first = first.parent_path();
     if (!fs::create_directory(first, ec))
-      throw InputError(origin + ": output directory '" + p.string() + "' cannot be created (" + ec.message() +
-                       ")");
+      {
+        // another process made it meanwhile (two runs checking the same
+        // folder at once): it exists, and it is theirs to keep
+        std::error_code exists;
+        if (!ec && fs::is_directory(first, exists))
+          return;
+        throw InputError(origin + ": output directory '" + p.string() + "' cannot be created (" + ec.message() +
+                         ")");
+      }
     fs::remove(first, ec);
   }
 

@@ -4,11 +4,15 @@
 
 #include <gtest/gtest.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <string>
+#include <thread>
 
 namespace
 {
@@ -106,4 +110,30 @@ TEST(PlotCsv, AFullDiskLeavesNoPlot)
   EXPECT_NE(why, "");
   EXPECT_FALSE(fs::exists(folder + "/t.png"));
   EXPECT_FALSE(fs::exists(folder + "/t.png.tmp"));
+}
+
+// two runs that check the same new output folder at once: neither fails
+// (before: "cannot be created (Success)" when the other had just made it)
+TEST(Files, TwoChecksOfOneNewOutputFolderAtOnceBothPass)
+{
+  const std::string folder = "/tmp/pdfe_files_test_race_" + std::to_string(::getpid());
+  std::atomic<int>  failures{0};
+  for (int trial = 0; trial < 200; ++trial)
+    {
+      const auto check = [&] {
+        try
+          {
+            pdfe::io::check_output_directory(folder, "test");
+          }
+        catch (const std::exception &)
+          {
+            ++failures;
+          }
+      };
+      std::thread a(check), b(check);
+      a.join();
+      b.join();
+      std::filesystem::remove(folder);
+    }
+  EXPECT_EQ(failures, 0);
 }
