@@ -65,9 +65,11 @@ namespace pdfe::io
     return fs::absolute(fs::path(path)).lexically_normal().string();
   }
 
-  void
-  check_output_directory(const std::string &directory, const std::string &origin)
+  namespace
   {
+    void
+    check_output_directory_once(const std::string &directory, const std::string &origin)
+    {
     fs::path        p = fs::absolute(fs::path(directory)).lexically_normal();
     std::error_code ec;
     if (fs::exists(p, ec) && !fs::is_directory(p, ec))
@@ -87,17 +89,43 @@ namespace pdfe::io
     fs::path first = p;
     while (first.parent_path() != existing)
       first = first.parent_path();
-    if (!fs::create_directory(first, ec))
+    // two runs may check the same folder at once: the other may have made it
+    // (then it exists, and it is theirs to keep) or made and removed it
+    // again between our two looks (then try once more)
+    for (int attempt = 0;; ++attempt)
       {
-        // another process made it meanwhile (two runs checking the same
-        // folder at once): it exists, and it is theirs to keep
+        if (fs::create_directory(first, ec))
+          {
+            fs::remove(first, ec);
+            return;
+          }
         std::error_code exists;
         if (!ec && fs::is_directory(first, exists))
           return;
-        throw InputError(origin + ": output directory '" + p.string() + "' cannot be created (" + ec.message() +
-                         ")");
+        if (ec || attempt == 100)
+          throw InputError(origin + ": output directory '" + p.string() + "' cannot be created (" +
+                           (ec ? ec.message() : std::string("it comes and goes")) + ")");
       }
-    fs::remove(first, ec);
+    }
+  } // namespace
+
+  void
+  check_output_directory(const std::string &directory, const std::string &origin)
+  {
+    // two runs may check the same new folder at once, each making and
+    // removing it: what one sees can change between two of its looks, so a
+    // failed check is tried again before it counts
+    for (int attempt = 0;; ++attempt)
+      try
+        {
+          check_output_directory_once(directory, origin);
+          return;
+        }
+      catch (const InputError &)
+        {
+          if (attempt == 20)
+            throw;
+        }
   }
 
   void
