@@ -73,13 +73,7 @@ main(int argc, char **argv)
       const pd::Micromodulus     c(s.peridynamics.micromodulus, s.material.youngs_modulus, s.material.thickness, delta);
       const auto                 ranges = pd::Ranges::aligned(all.size(), np, parallel::reduction_block);
       const std::uint64_t        first = ranges.first[rank], last = ranges.first[rank + 1];
-      pd::Particles              owned;
-      owned.thickness = all.thickness;
-      owned.cell.assign(all.cell.begin() + first, all.cell.begin() + last);
-      owned.position.assign(all.position.begin() + 2 * first, all.position.begin() + 2 * last);
-      owned.area.assign(all.area.begin() + first, all.area.begin() + last);
-      owned.volume.assign(all.volume.begin() + first, all.volume.begin() + last);
-      owned.radius.assign(all.radius.begin() + first, all.radius.begin() + last);
+      const pd::Particles        owned = pd::particle_range(all, first, last);
       const double mesh_seconds = seconds_since(start);
 
       const auto               set_up = Clock::now();

@@ -32,6 +32,19 @@ namespace pdfe::pd
     return static_cast<unsigned int>(std::upper_bound(first.begin(), first.end(), gid) - first.begin() - 1);
   }
 
+  Particles
+  particle_range(const Particles &all, const std::uint64_t first, const std::uint64_t last)
+  {
+    Particles p;
+    p.thickness = all.thickness;
+    p.cell.assign(all.cell.begin() + first, all.cell.begin() + last);
+    p.position.assign(all.position.begin() + 2 * first, all.position.begin() + 2 * last);
+    p.area.assign(all.area.begin() + first, all.area.begin() + last);
+    p.volume.assign(all.volume.begin() + first, all.volume.begin() + last);
+    p.radius.assign(all.radius.begin() + first, all.radius.begin() + last);
+    return p;
+  }
+
   namespace
   {
     /// What a rank sends of a particle that may be another rank's ghost.

@@ -73,7 +73,7 @@ namespace
                                                   pdfe::parallel::reduction_block);
     const unsigned int  rank  = dealii::Utilities::MPI::this_mpi_process(world);
     const std::uint64_t first = ranges.first[rank], last = ranges.first[rank + 1];
-    local = pdfe::pd::distribute(pdfe::test::slice(all, first, last), first, delta, world);
+    local = pdfe::pd::distribute(pdfe::pd::particle_range(all, first, last), first, delta, world);
     const pdfe::pd::Halo halo(local, world);
     pdfe::pd::Bonds      local_bonds = pdfe::pd::make_bonds(local.particles, local.family, c, pdfe::pd::PartialVolume::paper);
     pdfe::pd::apply_stiffness_correction("tensor", local.particles, local.family, E, local_bonds, &halo);

@@ -31,7 +31,7 @@ namespace
     const pdfe::pd::Family    serial = pdfe::pd::build_family(all, delta);
     const std::uint64_t       first = ranges.first[rank], last = ranges.first[rank + 1];
 
-    const pdfe::pd::LocalParticles local = pdfe::pd::distribute(pdfe::test::slice(all, first, last), first, delta, world);
+    const pdfe::pd::LocalParticles local = pdfe::pd::distribute(pdfe::pd::particle_range(all, first, last), first, delta, world);
     EXPECT_EQ(local.n_owned, last - first) << what;
     EXPECT_EQ(local.family.n_particles(), last - first) << what;
     std::set<std::uint64_t> referenced;

@@ -21,20 +21,6 @@ namespace pdfe::test
     return n == 0 || std::memcmp(a, b, n * sizeof(double)) == 0;
   }
 
-  /// The particles [first, last) of @p all.
-  inline pd::Particles
-  slice(const pd::Particles &all, const std::uint64_t first, const std::uint64_t last)
-  {
-    pd::Particles p;
-    p.thickness = all.thickness;
-    p.cell.assign(all.cell.begin() + first, all.cell.begin() + last);
-    p.position.assign(all.position.begin() + 2 * first, all.position.begin() + 2 * last);
-    p.area.assign(all.area.begin() + first, all.area.begin() + last);
-    p.volume.assign(all.volume.begin() + first, all.volume.begin() + last);
-    p.radius.assign(all.radius.begin() + first, all.radius.begin() + last);
-    return p;
-  }
-
   /// A plate with a hole, refined towards the hole and distorted: irregular cells of several sizes.
   inline void
   plate_with_hole(dealii::Triangulation<2> &tria)

@@ -69,6 +69,10 @@ namespace pdfe::pd
     }
   };
 
+  /// The particles [@p first, @p last) of @p all (a rank's range of the serial particles), with their cells.
+  Particles
+  particle_range(const Particles &all, std::uint64_t first, std::uint64_t last);
+
   /**
    * The local particles and families of this rank of @p communicator from the
    * particles it owns (@p owned: the gids [first_owned, first_owned +
