@@ -11,6 +11,9 @@ namespace pdfe
     std::atomic<int> received_signal{0};
     static_assert(std::atomic<int>::is_always_lock_free);
 
+    /// the ranks that stop together (MPI_COMM_NULL: this process alone)
+    MPI_Comm shared_with = MPI_COMM_NULL;
+
     /// after ignore_stop_signals(): no guard gives the signals their old handlers back
     std::atomic<bool> ignoring{false};
 
@@ -45,7 +48,30 @@ namespace pdfe
   bool
   stop_requested()
   {
+    if (shared_with == MPI_COMM_NULL)
+      return received_signal != 0;
+    // the signal of any rank (SIGTERM over SIGINT), taken as this one's
+    const int mine = received_signal;
+    int       any  = 0;
+    MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, shared_with);
+    if (any != 0 && mine == 0)
+      received_signal = any;
+    return any != 0;
+  }
+
+  bool
+  stop_signal_received()
+  {
     return received_signal != 0;
+  }
+
+  void
+  share_stop_requests(const MPI_Comm communicator)
+  {
+    int ranks = 1;
+    if (communicator != MPI_COMM_NULL)
+      MPI_Comm_size(communicator, &ranks);
+    shared_with = ranks > 1 ? communicator : MPI_COMM_NULL;
   }
 
   void

@@ -178,7 +178,7 @@ namespace pdfe::mesh
       const auto      deadline  = std::chrono::steady_clock::now() + std::chrono::duration<double>(20 + 2 * megabytes);
       std::string     why;
       bool            finished = false;
-      while (!finished && std::chrono::steady_clock::now() < deadline && !stop_requested())
+      while (!finished && std::chrono::steady_clock::now() < deadline && !stop_signal_received())
         {
           pollfd ready{channel[0], POLLIN, 0};
           if (poll(&ready, 1, 100) <= 0)

@@ -97,6 +97,12 @@ namespace pdfe::simulator
   void
   Simulator::write_checkpoint() const
   {
+    on_writer([&] { write_checkpoint_file(); });
+  }
+
+  void
+  Simulator::write_checkpoint_file() const
+  {
     const auto       &s    = snapshot;
     const std::string path = scene.output.directory + "/checkpoint.h5";
     {
@@ -281,7 +287,7 @@ namespace pdfe::simulator
         // are now; the hybrid takes its PD cells and state, then its rows
         // lose the broken bonds
         if (hybrid == nullptr)
-          solver = solvers::make_solver(*model, scene.solver, scene.loading);
+          solver = make_pd_solver();
         solver->restore_state(read_vector<double>(file, "solver_state"));
         if (hybrid != nullptr)
           {

@@ -1,5 +1,6 @@
 #include <pdfe/base/exceptions.h>
 #include <pdfe/base/messages.h>
+#include <pdfe/base/stop_signal.h>
 #include <pdfe/scene/scene.h>
 #include <pdfe/simulator/command_line.h>
 #include <pdfe/simulator/simulator.h>
@@ -91,10 +92,6 @@ namespace pdfe::simulator
     int
     run(const Arguments &args, const MPI_Comm communicator, std::ostream &out, std::ostream &err)
     {
-      // one process until the distributed version
-      if (dealii::Utilities::MPI::n_mpi_processes(communicator) > 1)
-        throw InputError("mpirun -np " + std::to_string(dealii::Utilities::MPI::n_mpi_processes(communicator)) +
-                         ": this pdfe runs on one MPI process; start it without mpirun (threads: --threads N)");
       if (args.print_parameters && !args.scene_file.empty())
         {
           out << scene::read_scene(args.scene_file, args.overrides, args.output_directory).effective_parameters;
@@ -121,7 +118,19 @@ namespace pdfe::simulator
                                    scene::read_scene(args.scene_file, args.overrides, args.output_directory) :
                                    scene::read_scene(args.restart + "/parameters.prm", args.overrides, args.restart);
 
-      // build, solve, compare, write
+      // build, solve, compare, write; under mpirun every rank runs the scene
+      // step for step (doc/theory.md §18.6), and a stop request anywhere stops all
+      const struct SharedStops
+      {
+        explicit SharedStops(const MPI_Comm c)
+        {
+          share_stop_requests(c);
+        }
+        ~SharedStops()
+        {
+          share_stop_requests(MPI_COMM_NULL);
+        }
+      } shared_stops(communicator);
       Simulator simulator(scene, communicator, out, err, args.restart, args.stop_after);
       return simulator.run();
     }
@@ -131,16 +140,18 @@ namespace pdfe::simulator
   run_command_line(const std::vector<std::string> &arguments, const MPI_Comm communicator, std::ostream &out,
                    std::ostream &err)
   {
-    const bool root = dealii::Utilities::MPI::this_mpi_process(communicator) == 0;
+    // under mpirun, rank 0 prints (every rank reads, checks and runs the same)
+    const bool   root = dealii::Utilities::MPI::this_mpi_process(communicator) == 0;
+    std::ostream silent(nullptr);
+    std::ostream &log = root ? out : silent, &errors = root ? err : silent;
     try
       {
-        const auto args = parse_arguments(arguments, out);
-        return args ? run(*args, communicator, out, err) : 0;
+        const auto args = parse_arguments(arguments, log);
+        return args ? run(*args, communicator, log, errors) : 0;
       }
     catch (const InputError &e)
       {
-        if (root)
-          err << "pdfe: error: " << one_line(e.what()) << std::endl;
+        errors << "pdfe: error: " << one_line(e.what()) << std::endl;
         return 2;
       }
     catch (const std::exception &e)

@@ -115,6 +115,19 @@ namespace pdfe::simulator
       return name.rfind("damage_map_", 0) == 0 || name.rfind("profile_", 0) == 0;
     }
 
+    /// Rank 0's @p code and @p text to every rank of @p communicator.
+    void
+    broadcast_from_writer(int &code, std::string &text, const MPI_Comm communicator)
+    {
+      if (dealii::Utilities::MPI::n_mpi_processes(communicator) == 1)
+        return;
+      unsigned long long length = text.size();
+      MPI_Bcast(&code, 1, MPI_INT, 0, communicator);
+      MPI_Bcast(&length, 1, MPI_UNSIGNED_LONG_LONG, 0, communicator);
+      text.resize(length);
+      MPI_Bcast(text.data(), static_cast<int>(length), MPI_CHAR, 0, communicator);
+    }
+
     /// An exclusive lock on the output folder: the open descriptor that holds it.
     int
     lock_folder(const std::string &folder)
@@ -151,8 +164,55 @@ namespace pdfe::simulator
     folder_ready = true;
   }
 
+  bool
+  Simulator::writer() const
+  {
+    return dealii::Utilities::MPI::this_mpi_process(communicator) == 0;
+  }
+
+  void
+  Simulator::on_writer(const std::function<void()> &write) const
+  {
+    if (dealii::Utilities::MPI::n_mpi_processes(communicator) == 1)
+      {
+        write();
+        return;
+      }
+    // what went wrong on the writer: 0 nothing, 1 bad input, 2 anything else
+    std::pair<int, std::string> failure{0, ""};
+    if (writer())
+      try
+        {
+          write();
+        }
+      catch (const InputError &e)
+        {
+          failure = {1, e.what()};
+        }
+      catch (const std::exception &e)
+        {
+          failure = {2, e.what()};
+        }
+    broadcast_from_writer(failure.first, failure.second, communicator);
+    if (failure.first == 1)
+      throw InputError(failure.second);
+    if (failure.first == 2)
+      throw std::runtime_error(failure.second);
+  }
+
   void
   Simulator::write_results()
+  {
+    // on the writer, which tells every rank how it went
+    if (writer())
+      write_result_files();
+    int code = static_cast<int>(status);
+    broadcast_from_writer(code, exit_reason, communicator);
+    status = static_cast<Status>(code);
+  }
+
+  void
+  Simulator::write_result_files()
   {
     dealii::TimerOutput::Scope t(timer, "output");
     // each part on its own, so that one failure (a full disk) does not cost the others
@@ -373,6 +433,12 @@ namespace pdfe::simulator
 
   void
   Simulator::write_frame(const bool last)
+  {
+    on_writer([&] { write_frame_files(last); });
+  }
+
+  void
+  Simulator::write_frame_files(const bool last)
   {
     const auto        &row     = history.rows.back();
     const unsigned int step    = static_cast<unsigned int>(row[0]);

@@ -5,8 +5,11 @@
 #include <pdfe/coupling/hybrid.h>
 #include <pdfe/io/files.h>
 #include <pdfe/mesh/mesh.h>
+#include <pdfe/base/parallel.h>
+#include <pdfe/pd/distributed.h>
 #include <pdfe/pd/fracture.h>
 #include <pdfe/simulator/simulator.h>
+#include <pdfe/solvers/adr.h>
 
 #include <deal.II/base/multithread_info.h>
 #include <deal.II/grid/grid_tools.h>
@@ -143,7 +146,7 @@ namespace pdfe::simulator
         err << "pdfe: " << e.what() << " while reading the mesh; nothing was written" << std::endl;
         return 3;
       }
-    prepare_output_folder();
+    on_writer([&] { prepare_output_folder(); });
     try
       {
         throw_if_stop_requested();
@@ -276,12 +279,24 @@ namespace pdfe::simulator
         solver      = std::move(splice);
       }
     else
-      solver = solvers::make_solver(*model, scene.solver, scene.loading);
+      solver = make_pd_solver();
     postprocessors = postprocess::make_postprocessors({scene, tria, *model});
     displacement.assign(2 * model->particles.size(), 0.);
     // PD fields to the vertices (doc/theory.md §8), for the fields and the frames
     vector_averaging = std::make_unique<coupling::NodeAveraging>(tria, 2);
     scalar_averaging = std::make_unique<coupling::NodeAveraging>(tria, 1);
+  }
+
+  std::unique_ptr<solvers::QuasiStaticSolver>
+  Simulator::make_pd_solver() const
+  {
+    const unsigned int ranks = dealii::Utilities::MPI::n_mpi_processes(communicator);
+    if (ranks == 1 || scene.solver.method != "adr")
+      return solvers::make_solver(*model, scene.solver, scene.loading);
+    // doc/theory.md §18.6: the iterations on the ranks' shares, the model whole on each
+    return std::make_unique<solvers::AdrSolver>(
+      *model, scene.solver, pd::Ranges::aligned(model->particles.size(), ranks, parallel::reduction_block),
+      communicator);
   }
 
   void

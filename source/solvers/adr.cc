@@ -50,7 +50,83 @@ namespace pdfe::solvers
           best = p;
       return best;
     }
+    /// The entries [first, last) of every per-entry array of @p bonds.
+    pd::Bonds
+    slice(const pd::Bonds &bonds, const std::size_t first, const std::size_t last)
+    {
+      const auto part = [&](const auto &v) {
+        using V = std::decay_t<decltype(v)>;
+        return v.empty() ? V() : V(v.begin() + first, v.begin() + last);
+      };
+      return {part(bonds.length),        part(bonds.stiffness), part(bonds.damage_weight),
+              part(bonds.intact),        part(bonds.kappa),     part(bonds.undamaged_stiffness)};
+    }
   } // namespace
+
+  /// This rank's share of a model that every rank holds whole (doc/theory.md §18.6).
+  struct AdrSolver::Share
+  {
+    Share(const pd::Model &model_, const pd::Ranges &ranges, const MPI_Comm communicator)
+      : model(model_)
+      , rank(dealii::Utilities::MPI::this_mpi_process(communicator))
+      , first(ranges.first.at(rank))
+      , last(ranges.first.at(rank + 1))
+      , local(pd::distribute(pd::particle_range(model.particles, first, last), first, model.family.horizon,
+                             communicator))
+      , halo(local, communicator)
+      , first_entry(model.family.offsets[first])
+      , last_entry(model.family.offsets[last])
+      , bonds(slice(model.bonds, first_entry, last_entry))
+    {
+      if (ranges.first.back() != model.particles.size() || ranges.n_ranks() != halo_ranks(communicator))
+        throw std::logic_error("AdrSolver: ranges for " + std::to_string(ranges.first.back()) + " particles on " +
+                               std::to_string(ranges.n_ranks()) + " ranks");
+      // the rows are the model's (the same search and criterion), entry for entry
+      if (local.family.n_entries() != last_entry - first_entry)
+        throw std::logic_error("AdrSolver: the rank's families differ from the model's");
+      for (unsigned int r = 0; r < ranges.n_ranks(); ++r)
+        {
+          counts.push_back(static_cast<int>(2 * (ranges.first[r + 1] - ranges.first[r])));
+          starts.push_back(static_cast<int>(2 * ranges.first[r]));
+        }
+    }
+
+    static unsigned int
+    halo_ranks(const MPI_Comm communicator)
+    {
+      return dealii::Utilities::MPI::n_mpi_processes(communicator);
+    }
+
+    /// The local values (owned, then ghosts; @p per_particle each) of the whole @p all.
+    std::vector<double>
+    local_values(const std::vector<double> &all, const unsigned int per_particle) const
+    {
+      std::vector<double> values(all.begin() + per_particle * first, all.begin() + per_particle * last);
+      for (const std::uint64_t g : local.ghost_gid)
+        for (unsigned int c = 0; c < per_particle; ++c)
+          values.push_back(all[per_particle * g + c]);
+      return values;
+    }
+
+    /// The owned displacements of every rank, from @p values (local) into @p all (whole). Collective.
+    void
+    gather(const std::vector<double> &values, std::vector<double> &all) const
+    {
+      MPI_Allgatherv(values.data(), counts[rank], MPI_DOUBLE, all.data(), counts.data(), starts.data(), MPI_DOUBLE,
+                     halo.communicator());
+    }
+
+    const pd::Model         &model;
+    const unsigned int       rank;
+    const std::uint64_t      first, last;
+    const pd::LocalParticles local;
+    const pd::Halo           halo;
+    const std::size_t        first_entry, last_entry;  ///< the model's family entries of the owned rows
+    pd::Bonds                bonds;
+    std::vector<int>         counts, starts;  ///< of the displacements of each rank, for MPI_Allgatherv
+  };
+
+  AdrSolver::~AdrSolver() = default;
 
   AdrSolver::AdrSolver(const pd::Particles &particles_,
                        const pd::Family    &family_,
@@ -86,6 +162,58 @@ namespace pdfe::solvers
       throw InputError("Solver/Fictitious density = paper: its spacing is the largest cell's over all ranks, "
                        "which the distributed ADR does not gather yet; use the default (gershgorin)");
     set_densities(peak_micromodulus);
+  }
+
+  AdrSolver::AdrSolver(const pd::Model &model, const Parameters &parameters_, const pd::Ranges &ranges,
+                       const MPI_Comm communicator_)
+    : share(std::make_unique<Share>(model, ranges, communicator_))
+    , particles(share->local.particles)
+    , family(share->local.family)
+    , bonds(share->bonds)
+    , parameters(parameters_)
+    , lambda(share->local.family.n_particles())
+    , kernel(share->local.family, share->bonds)
+    , local(&share->local)
+    , halo(&share->halo)
+  {
+    if (parameters.density == FictitiousDensity::paper)
+      throw InputError("Solver/Fictitious density = paper: its spacing is the largest cell's over all ranks, "
+                       "which the distributed ADR does not gather yet; use the default (gershgorin) under mpirun");
+    set_densities(model.peak_micromodulus);
+  }
+
+  std::vector<double>
+  AdrSolver::saved_state() const
+  {
+    std::vector<double> state{reference_floor};
+    if (!share)
+      state.insert(state.end(), lambda.begin(), lambda.end());
+    else
+      {
+        // every rank's densities, in gid order (one per particle: half the counts of the displacements)
+        state.resize(1 + share->model.particles.size());
+        std::vector<int> counts = share->counts, starts = share->starts;
+        for (std::size_t r = 0; r < counts.size(); ++r)
+          {
+            counts[r] /= 2;
+            starts[r] /= 2;
+          }
+        MPI_Allgatherv(lambda.data(), counts[share->rank], MPI_DOUBLE, state.data() + 1, counts.data(), starts.data(),
+                       MPI_DOUBLE, share->halo.communicator());
+      }
+    return state;
+  }
+
+  void
+  AdrSolver::restore_state(const std::vector<double> &state)
+  {
+    const std::size_t n = share ? share->model.particles.size() : lambda.size();
+    if (state.size() != 1 + n)
+      throw InputError("the checkpoint's ADR state has " + std::to_string(state.size()) + " values, not " +
+                       std::to_string(1 + n));
+    reference_floor = state.front();
+    const std::size_t first = share ? share->first : 0;
+    std::copy(state.begin() + 1 + first, state.begin() + 1 + first + lambda.size(), lambda.begin());
   }
 
   void
@@ -148,6 +276,8 @@ namespace pdfe::solvers
                    std::vector<double>       &u,
                    std::ostream *)
   {
+    if (share)
+      return solve_share(body_force, fixed, remove_rigid_modes, u, nullptr);
     return iterate(body_force, fixed, remove_rigid_modes, u, nullptr);
   }
 
@@ -159,7 +289,68 @@ namespace pdfe::solvers
                    std::ostream *,
                    const IterationControl    &control)
   {
+    if (share)
+      return solve_share(body_force, fixed, remove_rigid_modes, u, &control);
     return iterate(body_force, fixed, remove_rigid_modes, u, &control);
+  }
+
+  Result
+  AdrSolver::solve_share(const std::vector<double> &body_force_all,
+                         const FixedDofs           &fixed_all,
+                         const bool                 remove_rigid_modes,
+                         std::vector<double>       &u_all,
+                         const IterationControl    *control_all)
+  {
+    const Share        &s  = *share;
+    const std::uint64_t d0 = 2 * s.first, d1 = 2 * s.last;
+    std::vector<double> body_force(body_force_all.begin() + d0, body_force_all.begin() + d1);
+    // the held degrees of freedom of owned particles, and where their values are in the whole list
+    FixedDofs                fixed;
+    std::vector<std::size_t> owned_held;
+    for (std::size_t k = 0; k < fixed_all.dofs.size(); ++k)
+      if (const std::uint64_t d = fixed_all.dofs[k]; d >= d0 && d < d1)
+        {
+          fixed.dofs.push_back(static_cast<unsigned int>(d - d0));
+          fixed.values.push_back(fixed_all.values[k]);
+          owned_held.push_back(k);
+        }
+    IterationControl control;
+    if (control_all != nullptr)
+      {
+        control              = *control_all;
+        control.fixed_values = [&](const double factor) {
+          const std::vector<double> all = control_all->fixed_values(factor);
+          std::vector<double>       values;
+          for (const std::size_t k : owned_held)
+            values.push_back(all[k]);
+          return values;
+        };
+        if (control_all->after_iteration)
+          control.after_iteration = [&](const unsigned int it, const double factor, const double residual,
+                                        const std::vector<double> &u, std::vector<std::size_t> &broken) {
+            // the whole state for the protocol, which breaks the model's bonds alike on every rank
+            s.gather(u, u_all);
+            const auto next = control_all->after_iteration(it, factor, residual, u_all, broken);
+            if (next == IterationControl::Next::reload)
+              body_force.assign(body_force_all.begin() + d0, body_force_all.begin() + d1);
+            return next;
+          };
+      }
+    std::vector<double> u = s.local_values(u_all, 2);
+    Result              result;
+    try
+      {
+        result = iterate(body_force, fixed, remove_rigid_modes, u, control_all != nullptr ? &control : nullptr);
+      }
+    catch (const NumericalFailure &)
+      {
+        // every rank fails in the same iteration (the guards are collective): the state where it failed
+        s.gather(u, u_all);
+        throw;
+      }
+    s.gather(u, u_all);
+    result.bond_evaluations = dealii::Utilities::MPI::sum(result.bond_evaluations, s.halo.communicator());
+    return result;
   }
 
   Result
@@ -176,8 +367,21 @@ namespace pdfe::solvers
   void
   AdrSolver::bonds_broken(const std::vector<std::size_t> &entries)
   {
+    if (!share)
+      {
+        for (const std::size_t b : entries)
+          kernel.update(bonds, b);
+        return;
+      }
+    // entries of the shared model: those of the owned rows, from the model's bonds
     for (const std::size_t b : entries)
-      kernel.update(bonds, b);
+      if (b >= share->first_entry && b < share->last_entry)
+        {
+          const std::size_t l         = b - share->first_entry;
+          share->bonds.stiffness[l]   = share->model.bonds.stiffness[b];
+          share->bonds.intact[l]      = share->model.bonds.intact[b];
+          kernel.update(share->bonds, l);
+        }
   }
 
   Result
@@ -195,8 +399,8 @@ namespace pdfe::solvers
     if (u.size() != 2 * particles.size())
       throw std::logic_error("AdrSolver: " + std::to_string(u.size()) + " displacements for " +
                              std::to_string(particles.size()) + " particles");
-    if (halo != nullptr && control != nullptr)
-      throw std::logic_error("AdrSolver: the distributed ADR has no load protocol yet");
+    if (halo != nullptr && !share && control != nullptr)
+      throw std::logic_error("AdrSolver: the distributed ADR on a rank's share has no load protocol");
 
     std::vector<std::uint8_t> is_free(n_dofs, 1);
     for (std::size_t k = 0; k < fixed.dofs.size(); ++k)
@@ -420,9 +624,12 @@ namespace pdfe::solvers
               }
             if (next == IterationControl::Next::reload)
               {
-                body_force_norm_1 = std::sqrt(parallel::sum<1>(n_dofs, [&](const std::size_t d, std::array<double, 1> &acc) {
-                  acc[0] += is_free[d] * body_force_1[d] * body_force_1[d];
-                })[0]);
+                body_force_norm_1 = std::sqrt(parallel::sum<1>(
+                  n_dofs,
+                  [&](const std::size_t d, std::array<double, 1> &acc) {
+                    acc[0] += is_free[d] * body_force_1[d] * body_force_1[d];
+                  },
+                  comm)[0]);
                 for (std::size_t d = 0; d < n_dofs; ++d)
                   scaled_body_force[d] = factor * body_force_1[d];
                 body_force_norm = factor * body_force_norm_1;

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <mpi.h>
+
 #include <stdexcept>
 #include <string>
 
@@ -34,9 +36,24 @@ namespace pdfe
   void
   ignore_stop_signals();
 
-  /// True once SIGINT or SIGTERM arrived under a StopSignalGuard.
+  /**
+   * True once SIGINT or SIGTERM arrived under a StopSignalGuard; after
+   * share_stop_requests(), once it arrived at any rank of the run. Then a
+   * call is collective: every rank asks at the same point of the run, and all
+   * get the same answer (doc/theory.md §18.6).
+   */
   bool
   stop_requested();
+  /// True once SIGINT or SIGTERM arrived at this process (never collective).
+  bool
+  stop_signal_received();
+  /**
+   * From now on stop_requested() answers for all ranks of @p communicator
+   * (a run that every rank carries out step for step); MPI_COMM_NULL: for
+   * this process alone again, as before MPI_Finalize.
+   */
+  void
+  share_stop_requests(MPI_Comm communicator);
 
   /// Asks to stop as the signal @p signal would (a watchdog in a test, for one).
   void

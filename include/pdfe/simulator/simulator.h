@@ -17,6 +17,7 @@
 #include <deal.II/grid/tria.h>
 
 #include <chrono>
+#include <functional>
 #include <iosfwd>
 #include <memory>
 #include <set>
@@ -88,6 +89,9 @@ namespace pdfe::simulator
      */
     void
     build_model(const std::vector<std::uint8_t> &initial_pd, std::ostream &model_log);
+    /// The PD solver of Solver/Method on the model (not the hybrid's); ADR shared over the ranks (doc/theory.md §18.6).
+    std::unique_ptr<solvers::QuasiStaticSolver>
+    make_pd_solver() const;
 
     // Coupling/Refinement levels (doc/theory.md §17.10)
     /// The times @p cell was refined since the mesh was built.
@@ -141,10 +145,26 @@ namespace pdfe::simulator
     /// A field frame and the damage maps due at the last recorded state.
     void
     write_frame(bool last);
+    /// write_frame() on the writer.
+    void
+    write_frame_files(bool last);
+    /// Whether this rank writes the run's files and messages (rank 0 of the communicator).
+    bool
+    writer() const;
+    /**
+     * Runs @p write on the writer only; what it throws is thrown on every
+     * rank (an InputError as one, anything else as a std::runtime_error with
+     * its message). Collective.
+     */
+    void
+    on_writer(const std::function<void()> &write) const;
     void
     compare_fields();
+    /// Every result file, on the writer; then every rank has its status (collective).
     void
     write_results();
+    void
+    write_result_files();
     /// The time of each part of the run, the largest first, with its share of the wall time.
     void
     print_timing();
@@ -156,9 +176,11 @@ namespace pdfe::simulator
     write_damage_map(const std::string &tag) const;
     void
     write_summary();
-    /// checkpoint.h5: the state after the last completed load stage.
+    /// checkpoint.h5: the state after the last completed load stage (on the writer; collective).
     void
     write_checkpoint() const;
+    void
+    write_checkpoint_file() const;
     void
     read_checkpoint();
 

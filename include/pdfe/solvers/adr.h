@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
+#include <memory>
 #include <mpi.h>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@ namespace pdfe::pd
 {
   struct LocalParticles;
   class Halo;
+  struct Ranges;
 } // namespace pdfe::pd
 
 namespace pdfe::solvers
@@ -79,6 +81,19 @@ namespace pdfe::solvers
      */
     AdrSolver(const pd::LocalParticles &local, const pd::Bonds &bonds, const Parameters &parameters,
               double peak_micromodulus, const pd::Halo &halo);
+    /**
+     * ADR on the PD model @p model that every rank of @p communicator holds
+     * whole (doc/theory.md §18.6): rank r iterates on the particles
+     * [ranges.first[r], ranges.first[r + 1]) with a halo, as the constructor
+     * above. solve() and run_stage() take and give whole vectors, as in
+     * serial, and their results are bitwise serial: the owned displacements
+     * are gathered after the solve, and after every iteration of a protocol
+     * that breaks bonds (which the replicated model then does, the same on
+     * every rank). Collective, as are its solves.
+     */
+    AdrSolver(const pd::Model &model, const Parameters &parameters, const pd::Ranges &ranges,
+              MPI_Comm communicator);
+    ~AdrSolver() override;
 
     /**
      * Relaxes @p displacement (2 per particle; the start value, overwritten
@@ -171,22 +186,11 @@ namespace pdfe::solvers
      * restart after fracture or softening no longer has.
      */
     std::vector<double>
-    saved_state() const override
-    {
-      std::vector<double> state{reference_floor};
-      state.insert(state.end(), lambda.begin(), lambda.end());
-      return state;
-    }
+    saved_state() const override;
 
+    /// Restores saved_state(), also on another number of ranks.
     void
-    restore_state(const std::vector<double> &state) override
-    {
-      if (state.size() != 1 + lambda.size())
-        throw InputError("the checkpoint's ADR state has " + std::to_string(state.size()) + " values, not " +
-                         std::to_string(1 + lambda.size()));
-      reference_floor = state.front();
-      std::copy(state.begin() + 1, state.end(), lambda.begin());
-    }
+    restore_state(const std::vector<double> &state) override;
 
     std::string
     name() const override
@@ -195,6 +199,10 @@ namespace pdfe::solvers
     }
 
   private:
+    /// a shared model's share on this rank (null otherwise); first, as the references below may point into it
+    struct Share;
+    std::unique_ptr<Share> share;
+
     const pd::Particles &particles;
     const pd::Family    &family;
     const pd::Bonds     &bonds;
@@ -230,6 +238,13 @@ namespace pdfe::solvers
     StageResult &
     finish(StageResult &r, const LoadStage &stage) const;
 
+    /// solve() on a shared model: the whole vectors to this rank's share and back.
+    Result
+    solve_share(const std::vector<double> &body_force,
+                const FixedDofs           &fixed,
+                bool                       remove_rigid_modes,
+                std::vector<double>       &displacement,
+                const IterationControl    *control);
     Result
     iterate(const std::vector<double> &body_force,
             const FixedDofs           &fixed,
