@@ -6,6 +6,27 @@
 namespace pdfe
 {
   std::string
+  first_message_over_ranks(const std::string &message, const MPI_Comm communicator)
+  {
+    int ranks = 1, rank = 0;
+    MPI_Comm_size(communicator, &ranks);
+    if (ranks == 1)
+      return message;
+    MPI_Comm_rank(communicator, &rank);
+    const int mine = message.empty() ? ranks : rank;
+    int       first = ranks;
+    MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, communicator);
+    if (first == ranks)
+      return "";
+    std::string text     = message;
+    auto        length   = static_cast<unsigned long long>(text.size());
+    MPI_Bcast(&length, 1, MPI_UNSIGNED_LONG_LONG, first, communicator);
+    text.resize(length);
+    MPI_Bcast(text.data(), static_cast<int>(length), MPI_CHAR, first, communicator);
+    return text;
+  }
+
+  std::string
   one_line(const std::string &text)
   {
     std::vector<std::string> words(1);

@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <random>
 #include <stdexcept>
 #include <string>
 
@@ -23,6 +24,21 @@ namespace pdfe::pd
       r.first[k] = std::min(n, block * ((2 * k * n + block * ranks) / (2 * block * ranks)));
     r.first[0]     = 0;
     r.first[ranks] = n;
+    return r;
+  }
+
+  Ranges
+  Ranges::random(const std::uint64_t n, const unsigned int ranks, const std::uint64_t block, const std::uint64_t seed)
+  {
+    // the engine's raw numbers (its sequence is standard), not a distribution (whose is not)
+    std::mt19937_64     engine(seed);
+    const std::uint64_t blocks = (n + block - 1) / block;
+    Ranges              r;
+    r.first.push_back(0);
+    for (unsigned int k = 1; k < ranks; ++k)
+      r.first.push_back(std::min(n, block * (engine() % (blocks + 1))));
+    std::sort(r.first.begin(), r.first.end());
+    r.first.push_back(n);
     return r;
   }
 

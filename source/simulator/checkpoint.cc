@@ -6,9 +6,11 @@
 // history changed (the broken bonds, the displacement, the load that debris
 // lost, the counters and the history).
 #include <pdfe/base/exceptions.h>
+#include <pdfe/base/messages.h>
 #include <pdfe/simulator/simulator.h>
 
 #include <deal.II/base/hdf5.h>
+#include <deal.II/base/mpi.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -56,29 +58,40 @@ namespace pdfe::simulator
      */
     template <typename Read>
     void
-    with_checkpoint(const std::string &path, const Read &read)
+    with_checkpoint(const std::string &path, const Read &read, const MPI_Comm communicator)
     {
-      std::string problem;
-      try
+      std::string        problem;
+      const unsigned int ranks = dealii::Utilities::MPI::n_mpi_processes(communicator);
+      const unsigned int rank  = dealii::Utilities::MPI::this_mpi_process(communicator);
+      // deal.II opens an HDF5 file to read and write, which HDF5 locks: the ranks one after another
+      for (unsigned int r = 0; r < ranks; ++r)
         {
-          const dealii::HDF5::File file(path, dealii::HDF5::File::FileAccessMode::open);
-          try
-            {
-              read(file);
-            }
-          catch (const InputError &e)
-            {
-              problem = e.what();
-            }
-          catch (const std::exception &)
-            {
-              problem = path + ": not a readable pdfe checkpoint";
-            }
+          if (r == rank)
+            try
+              {
+                const dealii::HDF5::File file(path, dealii::HDF5::File::FileAccessMode::open);
+                try
+                  {
+                    read(file);
+                  }
+                catch (const InputError &e)
+                  {
+                    problem = e.what();
+                  }
+                catch (const std::exception &)
+                  {
+                    problem = path + ": not a readable pdfe checkpoint";
+                  }
+              }
+            catch (const std::exception &)
+              {
+                problem = path + ": not a readable pdfe checkpoint";
+              }
+          if (ranks > 1)
+            MPI_Barrier(communicator);
         }
-      catch (const std::exception &)
-        {
-          problem = path + ": not a readable pdfe checkpoint";
-        }
+      // a checkpoint one rank cannot read stops all
+      problem = first_message_over_ranks(problem, communicator);
       if (!problem.empty())
         throw InputError(problem);
     }
@@ -216,7 +229,7 @@ namespace pdfe::simulator
             for (unsigned int c = 0; c < pd.size(); ++c)
               pd[c] = state[1 + c] >= 0;
           }
-    });
+    }, communicator);
     if (refinements.size() > initial)
       pcout << "  restart: " << refinements.size() - initial << " refinements replayed, "
             << tria.n_active_cells() << " cells\n";
@@ -231,6 +244,7 @@ namespace pdfe::simulator
                        "Output/Checkpoint every > 0)");
     if (!model)
       throw InputError("--restart " + restart_folder + ": the scene has no PD model to continue");
+    std::vector<double> solver_state;
     with_checkpoint(path, [&](const dealii::HDF5::File &file) {
         if (file.get_attribute<int>("version") != checkpoint_version)
           throw InputError(path + ": a checkpoint of another pdfe version");
@@ -283,21 +297,22 @@ namespace pdfe::simulator
           throw InputError(path + ": not a readable pdfe checkpoint");
         switch_indicator = {indicator[0], static_cast<unsigned int>(indicator[1]), indicator[2], indicator[3],
                             static_cast<unsigned int>(indicator[4])};
-        // the solver is made anew: ADR's force kernel from the bonds as they
-        // are now; the hybrid takes its PD cells and state, then its rows
-        // lose the broken bonds
-        if (hybrid == nullptr)
-          solver = make_pd_solver();
-        solver->restore_state(read_vector<double>(file, "solver_state"));
-        if (hybrid != nullptr)
-          {
-            std::vector<std::size_t> broken;
-            for (std::size_t b = 0; b < model->bonds.intact.size(); ++b)
-              if (!model->bonds.intact[b])
-                broken.push_back(b);
-            solver->bonds_broken(broken);
-          }
-    });
+        solver_state = read_vector<double>(file, "solver_state");
+    }, communicator);
+    // the solver is made anew (collectively: after the ranks have read):
+    // ADR's force kernel from the bonds as they are now; the hybrid takes its
+    // PD cells and state, then its rows lose the broken bonds
+    if (hybrid == nullptr)
+      solver = make_pd_solver();
+    solver->restore_state(solver_state);
+    if (hybrid != nullptr)
+      {
+        std::vector<std::size_t> broken;
+        for (std::size_t b = 0; b < model->bonds.intact.size(); ++b)
+          if (!model->bonds.intact[b])
+            broken.push_back(b);
+        solver->bonds_broken(broken);
+      }
     if (displacement.size() != 2 * model->particles.size() || body->load.size() != displacement.size())
       throw InputError(path + ": the checkpoint's fields do not match the model");
     pcout << "  restart: " << history.rows.size() << " states, continuing with step " << next_stage + 1 << "\n";

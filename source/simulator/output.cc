@@ -1,6 +1,7 @@
 // What a run writes: the output folder, fields and frames, damage maps, edge
 // profiles, the load history and the summary; every file whole or not at all.
 #include <pdfe/base/exceptions.h>
+#include <pdfe/base/messages.h>
 #include <pdfe/fe/elasticity.h>
 #include <pdfe/fe/stress_postprocessor.h>
 #include <pdfe/io/files.h>
@@ -115,19 +116,6 @@ namespace pdfe::simulator
       return name.rfind("damage_map_", 0) == 0 || name.rfind("profile_", 0) == 0;
     }
 
-    /// Rank 0's @p code and @p text to every rank of @p communicator.
-    void
-    broadcast_from_writer(int &code, std::string &text, const MPI_Comm communicator)
-    {
-      if (dealii::Utilities::MPI::n_mpi_processes(communicator) == 1)
-        return;
-      unsigned long long length = text.size();
-      MPI_Bcast(&code, 1, MPI_INT, 0, communicator);
-      MPI_Bcast(&length, 1, MPI_UNSIGNED_LONG_LONG, 0, communicator);
-      text.resize(length);
-      MPI_Bcast(text.data(), static_cast<int>(length), MPI_CHAR, 0, communicator);
-    }
-
     /// An exclusive lock on the output folder: the open descriptor that holds it.
     int
     lock_folder(const std::string &folder)
@@ -178,8 +166,8 @@ namespace pdfe::simulator
         write();
         return;
       }
-    // what went wrong on the writer: 0 nothing, 1 bad input, 2 anything else
-    std::pair<int, std::string> failure{0, ""};
+    // what went wrong on the writer: "i" bad input or "e" anything else, then the message
+    std::string failure;
     if (writer())
       try
         {
@@ -187,17 +175,17 @@ namespace pdfe::simulator
         }
       catch (const InputError &e)
         {
-          failure = {1, e.what()};
+          failure = std::string("i") + e.what();
         }
       catch (const std::exception &e)
         {
-          failure = {2, e.what()};
+          failure = std::string("e") + e.what();
         }
-    broadcast_from_writer(failure.first, failure.second, communicator);
-    if (failure.first == 1)
-      throw InputError(failure.second);
-    if (failure.first == 2)
-      throw std::runtime_error(failure.second);
+    failure = first_message_over_ranks(failure, communicator);
+    if (!failure.empty() && failure[0] == 'i')
+      throw InputError(failure.substr(1));
+    if (!failure.empty())
+      throw std::runtime_error(failure.substr(1));
   }
 
   void
@@ -206,9 +194,11 @@ namespace pdfe::simulator
     // on the writer, which tells every rank how it went
     if (writer())
       write_result_files();
-    int code = static_cast<int>(status);
-    broadcast_from_writer(code, exit_reason, communicator);
-    status = static_cast<Status>(code);
+    // (the status as a character before the reason)
+    const std::string end = first_message_over_ranks(
+      writer() ? std::string(1, static_cast<char>('0' + static_cast<int>(status))) + exit_reason : "", communicator);
+    status      = static_cast<Status>(end[0] - '0');
+    exit_reason = end.substr(1);
   }
 
   void
@@ -235,7 +225,7 @@ namespace pdfe::simulator
         attempt("the final frame", [&] {
           if (history.rows.empty())
             record_state(0., totals.iterations, false);
-          write_frame(true);
+          write_frame_files(true);
         });
         attempt("the load history", [&] { history.write_csv(scene.output.directory + "/load_steps.csv"); });
         const postprocess::State last{*body, displacement, history.rows.back()[1]};
@@ -244,7 +234,7 @@ namespace pdfe::simulator
                   [&] { p->write_files(history, last, scene.output.directory, pcout.get_stream()); });
       }
     if (model && status == Status::stopped && scene.output.checkpoint_interval > 0)
-      attempt("the checkpoint", [&] { write_checkpoint(); });
+      attempt("the checkpoint", [&] { write_checkpoint_file(); });
     attempt("the fields", [&] { write_fields(); });
     if (model && pd_nodal_displacement.size() > 0)
       attempt("the edge profiles", [&] { write_edge_profiles(); });

@@ -294,9 +294,16 @@ namespace pdfe::simulator
     if (ranks == 1 || scene.solver.method != "adr")
       return solvers::make_solver(*model, scene.solver, scene.loading);
     // doc/theory.md §18.6: the iterations on the ranks' shares, the model whole on each
-    return std::make_unique<solvers::AdrSolver>(
-      *model, scene.solver, pd::Ranges::aligned(model->particles.size(), ranks, parallel::reduction_block),
-      communicator);
+    const std::uint64_t n      = model->particles.size();
+    const auto          ranges = scene.solver.partition == solvers::Partition::even ?
+                                   pd::Ranges::aligned(n, ranks, parallel::reduction_block) :
+                                   pd::Ranges::random(n, ranks, parallel::reduction_block, scene.solver.partition_seed);
+    auto       adr    = std::make_unique<solvers::AdrSolver>(*model, scene.solver, ranges, communicator);
+    pcout << "  MPI: " << ranks << " ranks, ADR on their ranges of particles (the first at";
+    for (unsigned int r = 0; r < ranks; ++r)
+      pcout << (r == 0 ? " " : ", ") << ranges.first[r];
+    pcout << "), " << adr->n_ghosts() << " ghosts in all; every rank holds the whole model\n";
+    return adr;
   }
 
   void
@@ -1069,6 +1076,7 @@ namespace pdfe::simulator
     if (status == Status::numerical_failure || status == Status::internal_error)
       summary.set("failure", exit_reason);
     summary.set("threads", dealii::MultithreadInfo::n_threads());
+    summary.set("ranks", dealii::Utilities::MPI::n_mpi_processes(communicator));
     summary.set("wall_seconds", seconds_since(start));
     io::write_atomically(scene.output.directory + "/summary.json", [&](std::ostream &out) { out << summary.str(); });
   }

@@ -182,6 +182,12 @@ namespace pdfe::solvers
     set_densities(model.peak_micromodulus);
   }
 
+  std::uint64_t
+  AdrSolver::n_ghosts() const
+  {
+    return local == nullptr ? 0 : dealii::Utilities::MPI::sum<std::uint64_t>(local->n_ghosts(), communicator());
+  }
+
   std::vector<double>
   AdrSolver::saved_state() const
   {

@@ -30,6 +30,12 @@ namespace pdfe::solvers
                       "faster than the mesh, for small and medium meshes). The PD/FE hybrid "
                       "(Coupling/Method = splice): direct = UMFPACK, gmres-amg = GMRES with ML "
                       "(its matrix is not symmetric: cg-amg does not apply, gmres-amg is for it only).");
+    prm.declare_entry("Partition", "even", Patterns::Selection(enum_names<Partition>()),
+                      "Under mpirun, ADR: how the particles, in their Hilbert order, are cut into the "
+                      "ranks' ranges, at multiples of 256 particles: even = as even as that allows; random = "
+                      "at random multiples (seeded by Partition seed), to show that the results do not "
+                      "depend on the partition. Without mpirun: no effect.");
+    prm.declare_entry("Partition seed", "1", Patterns::Integer(0, 2147483647), "The seed of Partition = random.");
     prm.leave_subsection();
   }
 
@@ -44,6 +50,8 @@ namespace pdfe::solvers
     max_iterations    = entries.get_integer("Maximum iterations", 1);
     density           = enum_value<FictitiousDensity>(entries.get("Fictitious density"));
     linear_solver     = enum_value<LinearSolver>(entries.get("Linear solver"));
+    partition         = enum_value<Partition>(entries.get("Partition"));
+    partition_seed    = static_cast<unsigned int>(entries.get_integer("Partition seed", 0));
     entries.leave_subsection();
   }
 

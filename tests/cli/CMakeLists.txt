@@ -279,12 +279,53 @@ add_test(NAME cli.dissipated_energy_of_a_straight_crack
 
 # --- every run ends well (doc/theory.md §13) ---------------------------------
 
-# until the distributed version: one line and exit 2 under mpirun -np 2, no
-# two processes racing on the same files
-# (mpirun adds its own lines about the exit status: pdfe's are counted)
-add_test(NAME cli.bad_input.mpirun=2
-  COMMAND sh -c "rm -rf ${work}/out_mpirun; ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 $<TARGET_FILE:pdfe> ${small} --output ${work}/out_mpirun > /dev/null 2> ${work}/out_mpirun.err; s=$?; grep pdfe: ${work}/out_mpirun.err; test $s -eq 2 && test $(grep -c pdfe: ${work}/out_mpirun.err) -eq 1 && grep -q 'pdfe: error: mpirun -np 2: this pdfe runs on one MPI process' ${work}/out_mpirun.err && test ! -e ${work}/out_mpirun")
-set_tests_properties(cli.bad_input.mpirun=2 PROPERTIES PROCESSORS 2 ENVIRONMENT "${PDFE_MPI_ENVIRONMENT}")
+# --- pdfe under mpirun (doc/theory.md §18.6, MPI.md §13.2) -------------------
+# pdfe_same_for_ranks(NAME PROCESSES ARGS...): pdfe ARGS alone (1 thread) and
+# under mpiexec on each of PROCESSES ("2 3"): the same result files, bytes
+function(pdfe_same_for_ranks name processes)
+  add_test(NAME cli.same_for_ranks.${name}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_results_for_ranks.sh ${work}/ranks_${name} ${MPIEXEC_EXECUTABLE}
+      "${processes}" $<TARGET_FILE:pdfe> ${ARGN} --set Output/Plots=false)
+  set_tests_properties(cli.same_for_ranks.${name} PROPERTIES PROCESSORS 2 ENVIRONMENT "${PDFE_MPI_ENVIRONMENT}")
+endfunction()
+set(b1_levels ${b1}/b1_locally_refined.prm)
+# C1: B1 at level 2 (868 particles, pure traction) with its FE reference
+pdfe_same_for_ranks(c1_b1_level_2 "2 3" ${b1_levels} --set "Mesh/Global refinements=2")
+# C2: level 4 (14,032 particles): the gauge's reductions over ranges of 4,096+
+pdfe_same_for_ranks(c2_b1_level_4 "2 3" ${b1_levels} --set "Mesh/Global refinements=4"
+  --set "FE reference/Enabled=false")
+# C3: B2 coarse in load steps, ADR: bonds break, frames, crack path, damage maps
+pdfe_same_for_ranks(c3_b2_steps "2 3" ${b2}/b2_coarse.prm --set Solver/Method=adr)
+# C4: bonds break in every iteration: H3 at once, H6 on a ramp
+pdfe_same_for_ranks(c4_h3_once "2" ${hard}/h3_load_at_once.prm)
+pdfe_same_for_ranks(c4_h6_ramp "2" ${hard}/h6_fast_rate.prm)
+# C5: H5, a large horizon (m = 6): ghosts from beyond the next rank
+pdfe_same_for_ranks(c5_h5_large_horizon "3" ${hard}/h5_large_horizon.prm)
+# C6: cuts at random multiples of 256 (three seeds) on level 4
+foreach(seed 1 2 3)
+  pdfe_same_for_ranks(c6_random_partition_${seed} "2 3" ${b1_levels} --set "Mesh/Global refinements=4"
+    --set "FE reference/Enabled=false" --set Solver/Partition=random --set "Solver/Partition seed=${seed}")
+endforeach()
+# the implicit solver and the hybrid are not distributed: every rank solves
+# the whole, and the results are the serial ones
+pdfe_same_for_ranks(implicit_b2 "2" ${b2}/b2_coarse.prm --set Solver/Method=implicit)
+pdfe_same_for_ranks(hybrid_b2 "2" ${b2}/b2_coarse.prm --set Solver/Method=adr --set Coupling/Method=splice
+  --set "Coupling/PD region=box -0.03, -0.015, 0.03, 0.015")
+# C11: a checkpoint written at 2 ranks, continued at 3, against one process uninterrupted
+add_test(NAME cli.restart_on_other_ranks
+  COMMAND ${CMAKE_COMMAND} -E env "RESTART_LAUNCHER=${MPIEXEC_EXECUTABLE} -n 3" "LAUNCHER=${MPIEXEC_EXECUTABLE} -n 2"
+    ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches.sh ${work}/restart_ranks 5
+    $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set Solver/Method=adr --set "Output/Checkpoint every=1")
+set_tests_properties(cli.restart_on_other_ranks PROPERTIES PROCESSORS 2 ENVIRONMENT "${PDFE_MPI_ENVIRONMENT}")
+# C12: bad input, no convergence and SIGTERM end as in serial, one message
+foreach(np 2 3)
+  add_test(NAME cli.ends_under_mpirun.mpirun=${np}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ends_under_mpirun.sh ${work}/ends_mpirun_${np} ${MPIEXEC_EXECUTABLE} ${np}
+      $<TARGET_FILE:pdfe> ${scenes}/negative_modulus.prm ${b2}/b2_coarse.prm --set Solver/Method=adr
+      --set Output/Plots=false)
+  set_tests_properties(cli.ends_under_mpirun.mpirun=${np} PROPERTIES PROCESSORS 2
+    ENVIRONMENT "${PDFE_MPI_ENVIRONMENT}")
+endforeach()
 
 # the distributed ADR (doc/theory.md §18.5) on B1 at level 3 (3,496 particles,
 # tensor correction, pure traction): the same bits of u for 1 rank x 2

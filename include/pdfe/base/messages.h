@@ -2,6 +2,8 @@
 
 #include <deal.II/base/exceptions.h>
 
+#include <mpi.h>
+
 #include <iostream>
 #include <sstream>
 #include <streambuf>
@@ -23,6 +25,14 @@ namespace pdfe
    */
   std::string
   one_line(const std::string &text);
+
+  /**
+   * The non-empty @p message of the lowest rank of @p communicator that has
+   * one, on every rank (empty: no rank has one). Collective: a run that every
+   * rank carries out step for step fails on all ranks or on none.
+   */
+  std::string
+  first_message_over_ranks(const std::string &message, MPI_Comm communicator);
 
   /// What a deal.II exception says (its "additional information", not the stack), as one line.
   std::string

@@ -28,6 +28,12 @@ namespace pdfe::pd
     static Ranges
     aligned(std::uint64_t n, unsigned int ranks, std::uint64_t block);
 
+    /// Cuts [0, @p n) into @p ranks ranges at random multiples of @p block
+    /// (ranges may be empty), the same for the same @p seed: a test of
+    /// partition independence (doc/theory.md §18.6).
+    static Ranges
+    random(std::uint64_t n, unsigned int ranks, std::uint64_t block, std::uint64_t seed);
+
     unsigned int
     n_ranks() const
     {

@@ -95,6 +95,10 @@ namespace pdfe::solvers
               MPI_Comm communicator);
     ~AdrSolver() override;
 
+    /// The ghosts of every rank (0 in serial). Collective on a shared model.
+    std::uint64_t
+    n_ghosts() const;
+
     /**
      * Relaxes @p displacement (2 per particle; the start value, overwritten
      * with the result) under the body force density @p body_force and the

@@ -22,6 +22,13 @@ namespace pdfe::solvers
     paper        ///< global (19): 1/4 pi delta^2 t c0 / dx_r
   };
 
+  /// How ADR's particles are cut into the ranks' ranges under mpirun (doc/theory.md §18.6).
+  enum class Partition
+  {
+    even,   ///< as even as blocks of 256 particles allow
+    random  ///< at random multiples of 256 (a test of partition independence)
+  };
+
   /// The quasi-static solver (subsection "Solver").
   struct Parameters
   {
@@ -30,6 +37,8 @@ namespace pdfe::solvers
     unsigned int      max_iterations     = 200000;  ///< ADR iterations
     FictitiousDensity density            = FictitiousDensity::gershgorin;
     LinearSolver      linear_solver      = LinearSolver::cg_amg;
+    Partition         partition          = Partition::even;
+    unsigned int      partition_seed     = 1;
 
     static void
     declare_parameters(dealii::ParameterHandler &prm);
@@ -56,6 +65,8 @@ namespace pdfe::solvers
   };
 } // namespace pdfe::solvers
 
+PDFE_ENUM_NAMES(pdfe::solvers::Partition, {pdfe::solvers::Partition::even, "even"},
+                {pdfe::solvers::Partition::random, "random"})
 PDFE_ENUM_NAMES(pdfe::solvers::LinearSolver, {pdfe::solvers::LinearSolver::cg_amg, "cg-amg"},
                 {pdfe::solvers::LinearSolver::direct, "direct"},
                 {pdfe::solvers::LinearSolver::gmres_amg, "gmres-amg"})
