@@ -1,6 +1,7 @@
 // What a run writes: the output folder, fields and frames, damage maps, edge
 // profiles, the load history and the summary; every file whole or not at all.
 #include <pdfe/base/exceptions.h>
+#include <pdfe/base/memory.h>
 #include <pdfe/base/messages.h>
 #include <pdfe/fe/elasticity.h>
 #include <pdfe/fe/stress_postprocessor.h>
@@ -11,6 +12,7 @@
 #include <pdfe/simulator/simulator.h>
 
 #include <deal.II/base/data_out_base.h>
+#include <deal.II/base/multithread_info.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/numerics/data_out.h>
@@ -116,6 +118,29 @@ namespace pdfe::simulator
       return name.rfind("damage_map_", 0) == 0 || name.rfind("profile_", 0) == 0;
     }
 
+    /**
+     * @p build (DataOut::build_patches) on one thread, cell after cell:
+     * FEValues takes the mapping data of a cell that is a translate of the
+     * one before from that one, and on threads which cell came before
+     * varies, and with it the last bit of a stress (doc/theory.md §18.2).
+     */
+    void
+    in_cell_order(const std::function<void()> &build)
+    {
+      const unsigned int threads = dealii::MultithreadInfo::n_threads();
+      dealii::MultithreadInfo::set_thread_limit(1);
+      try
+        {
+          build();
+        }
+      catch (...)
+        {
+          dealii::MultithreadInfo::set_thread_limit(threads);
+          throw;
+        }
+      dealii::MultithreadInfo::set_thread_limit(threads);
+    }
+
     /// An exclusive lock on the output folder: the open descriptor that holds it.
     int
     lock_folder(const std::string &folder)
@@ -191,6 +216,11 @@ namespace pdfe::simulator
   void
   Simulator::write_results()
   {
+    // the peak resident memory of every rank so far [MiB]
+    const double        peak = status_mib("VmHWM");
+    std::vector<double> peaks(dealii::Utilities::MPI::n_mpi_processes(communicator));
+    MPI_Allgather(&peak, 1, MPI_DOUBLE, peaks.data(), 1, MPI_DOUBLE, communicator);
+    summary.set("peak_memory_mib", peaks);
     // on the writer, which tells every rank how it went
     if (writer())
       write_result_files();
@@ -345,7 +375,7 @@ namespace pdfe::simulator
                                      2, dealii::DataComponentInterpretation::component_is_part_of_vector));
           }
       }
-    pd_out.build_patches();
+    in_cell_order([&] { pd_out.build_patches(); });
     write_field_files(pd_out, folder, "fields", scene.output.hdf5, frames);
 
     if (fe_solver)
@@ -358,7 +388,9 @@ namespace pdfe::simulator
                                std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
                                  2, dealii::DataComponentInterpretation::component_is_part_of_vector));
         fe_out.add_data_vector(fe_solver->solution(), fe_stress);
-        fe_out.build_patches(fe_solver->mapping(), scene.fe_reference.degree, dealii::DataOut<2>::curved_inner_cells);
+        in_cell_order([&] {
+          fe_out.build_patches(fe_solver->mapping(), scene.fe_reference.degree, dealii::DataOut<2>::curved_inner_cells);
+        });
         write_field_files(fe_out, folder, "fe_reference", scene.output.hdf5);
       }
   }
@@ -456,7 +488,7 @@ namespace pdfe::simulator
                             std::vector<std::string>(2, "pd_nodal_displacement"),
                             std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
                               2, dealii::DataComponentInterpretation::component_is_part_of_vector));
-        out.build_patches();
+        in_cell_order([&] { out.build_patches(); });
         set_vtu_flags(out);
         char name[32];
         std::snprintf(name, sizeof(name), "frames/fields_%05u.vtu", step);

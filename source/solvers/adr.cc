@@ -335,7 +335,8 @@ namespace pdfe::solvers
           control.after_iteration = [&](const unsigned int it, const double factor, const double residual,
                                         const std::vector<double> &u, std::vector<std::size_t> &broken) {
             // the whole state for the protocol, which breaks the model's bonds alike on every rank
-            s.gather(u, u_all);
+            if (control_all->hook_reads_state)
+              s.gather(u, u_all);
             const auto next = control_all->after_iteration(it, factor, residual, u_all, broken);
             if (next == IterationControl::Next::reload)
               body_force.assign(body_force_all.begin() + d0, body_force_all.begin() + d1);
@@ -665,6 +666,7 @@ namespace pdfe::solvers
       stage.ramp() ? std::max(1u, static_cast<unsigned int>((stage.factor - stage.start) / stage.ramp_rate / 200)) : 0;
 
     IterationControl control;
+    control.hook_reads_state = body.breaking || every > 0;
     control.final_factor    = stage.factor;
     control.reference_floor = reference_floor;
     control.load_factor     = [&](const unsigned int it) {
@@ -713,6 +715,7 @@ namespace pdfe::solvers
             // values breaks nothing on its way; then the bonds above s0 break
             // and ADR relaxes on, breaking after every iteration
             IterationControl elastic = control;
+            elastic.hook_reads_state = false;
             elastic.after_iteration  = [&](const unsigned int it, const double factor, const double residual,
                                            const std::vector<double> &, std::vector<std::size_t> &) {
               if (stop_requested())

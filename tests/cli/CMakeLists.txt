@@ -94,6 +94,14 @@ add_test(NAME cli.same_fields_for_1_and_2_threads
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_fields_for_threads.sh ${work} $<TARGET_FILE:pdfe>
     ${b1}/b1_irregular_sparse.prm --set "FE reference/Refinements=0" --set "Output/Plots=false")
 
+# B1 locally refined at level 4: many cells are translates of another, and
+# DataOut's FEValues reused the mapping data of whichever came before on its
+# thread (one PD stress in 56,128 differed by one float ulp at 2 threads)
+add_test(NAME cli.same_fields_for_1_and_2_threads_translated_cells
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/same_fields_for_threads.sh ${work}/threads_translated $<TARGET_FILE:pdfe>
+    ${b1}/b1_locally_refined.prm --set "Mesh/Global refinements=4" --set "FE reference/Enabled=false"
+    --set "Output/Plots=false")
+
 # The same coarse B1 with the implicit solver (CG + AMG and the direct
 # solver). Its stiffness takes the symmetric bond weight (V_i k_ij + V_j k_ji)/2
 # where the paper's partial volumes are not symmetric, a slightly different

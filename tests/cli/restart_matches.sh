@@ -22,6 +22,6 @@ tail -2 "$work/restart.log"
 for f in load_steps.csv fields.vtu crack_path.csv damage_map_final.csv $(cd "$work/full" && ls frames/*.vtu); do
   cmp "$work/full/$f" "$work/part/$f" || { echo "$f differs"; exit 1; }
 done
-strip() { grep -vE '"(ranks|wall_seconds|solver_setup_seconds|solver_solve_seconds|bond_evaluations_per_second|fe_seconds|fe_setup_seconds|fe_assembly_seconds|fe_solve_seconds|fe_amg_setup_seconds)"' "$1"; }
+strip() { grep -vE '"(ranks|peak_memory_mib|wall_seconds|solver_setup_seconds|solver_solve_seconds|bond_evaluations_per_second|fe_seconds|fe_setup_seconds|fe_assembly_seconds|fe_solve_seconds|fe_amg_setup_seconds)"' "$1"; }
 diff <(strip "$work/full/summary.json") <(strip "$work/part/summary.json") || { echo "summary.json differs"; exit 1; }
 echo "restart after step $step: the same history, fields, frames and summary ($(wc -l < "$work/full/load_steps.csv") rows)"

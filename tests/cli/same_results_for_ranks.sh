@@ -14,7 +14,7 @@ serial=$?
 [ $serial -le 1 ] || { echo "serial run: exit $serial"; tail -3 "$work/serial.log"; exit 1; }
 [ -s "$work/serial/summary.json" ] || { echo "serial run: no summary.json"; exit 1; }
 files=$(cd "$work/serial" && ls *.vtu *.csv frames/*.vtu 2>/dev/null)
-strip() { grep -vE '"(ranks|wall_seconds|[a-z_]*_seconds|bond_evaluations_per_second)"' "$1"; }
+strip() { grep -vE '"(ranks|peak_memory_mib|wall_seconds|[a-z_]*_seconds|bond_evaluations_per_second)"' "$1"; }
 for np in $nps; do
   "$mpiexec" -n "$np" "$pdfe" "$@" --output "$work/np$np" > "$work/np$np.log" 2>&1
   got=$?

@@ -149,6 +149,12 @@ namespace pdfe::solvers
       std::function<Next(unsigned int n, double t, double residual, const std::vector<double> &u,
                          std::vector<std::size_t> &broken)>
         after_iteration;
+      /**
+       * after_iteration reads u (to break bonds or record a state): on a
+       * shared model the ranks' displacements are then gathered after every
+       * iteration; without, after_iteration gets u as it was at the start.
+       */
+      bool hook_reads_state = true;
     };
 
     /**
