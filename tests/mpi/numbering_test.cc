@@ -9,7 +9,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <set>
 #include <tuple>
+#include <vector>
 
 #include "meshes.h"
 
@@ -79,5 +81,33 @@ TEST(Numbering, RangesAreContiguousAlignedAndCoverAll)
           }
         for (std::uint64_t g : {std::uint64_t(0), n / 2, n - 1})
           EXPECT_TRUE(r.first[r.owner(g)] <= g && g < r.first[r.owner(g) + 1]);
+      }
+}
+
+TEST(Numbering, RandomRangesAreContiguousAlignedAndSeeded)
+{
+  for (const std::uint64_t n : {868ull, 14032ull, 1000ull})
+    for (const unsigned int ranks : {1u, 2u, 3u, 7u})
+      {
+        std::set<std::vector<std::uint64_t>> seen;
+        for (const std::uint64_t seed : {1u, 2u, 3u, 4u, 5u})
+          {
+            const auto r = pdfe::pd::Ranges::random(n, ranks, 256, seed);
+            ASSERT_EQ(r.first.size(), ranks + 1);
+            EXPECT_EQ(r.first.front(), 0u);
+            EXPECT_EQ(r.first.back(), n);
+            for (unsigned int k = 0; k < ranks; ++k)
+              {
+                EXPECT_LE(r.first[k], r.first[k + 1]);
+                EXPECT_TRUE(r.first[k] % 256 == 0 || r.first[k] == n);
+              }
+            EXPECT_EQ(pdfe::pd::Ranges::random(n, ranks, 256, seed).first, r.first) << "not repeatable";
+            seen.insert(r.first);
+          }
+        // one rank has one partition; more have several among five seeds
+        if (ranks == 1)
+          EXPECT_EQ(seen.size(), 1u);
+        else
+          EXPECT_GE(seen.size(), 2u) << n << " particles, " << ranks << " ranks";
       }
 }
