@@ -203,6 +203,48 @@ namespace pdfe::pd
     return critical;
   }
 
+  std::vector<Overstretched>
+  overstretched(const Particles                  &particles,
+                const Family                     &family,
+                const Bonds                      &bonds,
+                const std::vector<double>        &u,
+                const BondLaw                    &law,
+                const std::vector<std::uint8_t>  &unbreakable,
+                const Kinematics                  kinematics,
+                const std::vector<std::uint64_t> &gid,
+                const std::size_t                 first_entry)
+  {
+    // The candidates (i < j) in parallel, per fixed block of particles, then
+    // joined in block order: entry order, for any number of threads.
+    const bool            softening = law.kind == BondLaw::Kind::bilinear;
+    constexpr std::size_t block     = 1024;
+    const std::size_t     n         = family.n_particles();
+    const std::size_t     n_blocks  = (n + block - 1) / block;
+    const auto            global    = [&](const std::size_t l) { return gid.empty() ? l : gid[l]; };
+    std::vector<std::vector<Overstretched>> found(n_blocks);
+    parallel::for_each_range(n_blocks, [&](const std::size_t first, const std::size_t last) {
+      for (std::size_t k = first; k < last; ++k)
+        for (std::size_t i = k * block; i < std::min(n, (k + 1) * block); ++i)
+          for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+            {
+              const unsigned int j = family.neighbours[b];
+              const std::size_t  gi = global(i), gj = global(j);
+              // bonds beyond delta carry no force (Huang) but count in the
+              // damage: they break by their stretch too
+              if (gj < gi || !bonds.intact[b] || (!unbreakable.empty() && (unbreakable[gi] || unbreakable[gj])))
+                continue;
+              const double s = stretch(kinematics, particles, family, bonds, u, static_cast<unsigned int>(i), b);
+              const double t = law.threshold(first_entry + b, softening ? bonds.kappa[b] : 0.);
+              if (s > t)
+                found[k].push_back({s / t, s, first_entry + b});
+            }
+    }, 1);
+    std::vector<Overstretched> candidates;
+    for (const auto &f : found)
+      candidates.insert(candidates.end(), f.begin(), f.end());
+    return candidates;
+  }
+
   Breakage
   break_overstretched(const Particles                 &particles,
                       const Family                    &family,
@@ -215,43 +257,28 @@ namespace pdfe::pd
                       const std::size_t                max_count,
                       const Kinematics                 kinematics)
   {
-    // The candidates (i < j) in parallel, per fixed block of particles; then
-    // changed in a fixed order (the largest s / threshold first, ties by entry):
-    // the same bonds for any number of threads.
-    const bool            softening = law.kind == BondLaw::Kind::bilinear;
-    constexpr std::size_t block     = 1024;
-    const std::size_t     n         = family.n_particles();
-    const std::size_t     n_blocks  = (n + block - 1) / block;
-    // (s / threshold, s, entry)
-    using Candidate = std::tuple<double, double, std::size_t>;
-    std::vector<std::vector<Candidate>> found(n_blocks);
-    parallel::for_each_range(n_blocks, [&](const std::size_t first, const std::size_t last) {
-      for (std::size_t k = first; k < last; ++k)
-        for (std::size_t i = k * block; i < std::min(n, (k + 1) * block); ++i)
-          for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
-            {
-              const unsigned int j = family.neighbours[b];
-              // bonds beyond delta carry no force (Huang) but count in the
-              // damage: they break by their stretch too
-              if (j < i || !bonds.intact[b] ||
-                  (!unbreakable.empty() && (unbreakable[i] || unbreakable[j])))
-                continue;
-              const double s = stretch(kinematics, particles, family, bonds, u, i, b);
-              const double t = law.threshold(b, softening ? bonds.kappa[b] : 0.);
-              if (s > t)
-                found[k].emplace_back(s / t, s, b);
-            }
-    }, 1);
-    std::vector<Candidate> candidates;
-    for (const auto &f : found)
-      candidates.insert(candidates.end(), f.begin(), f.end());
+    return break_bonds(particles, family, reverse, law, overstretched(particles, family, bonds, u, law, unbreakable, kinematics),
+                       bonds, changed_entries, max_count);
+  }
+
+  Breakage
+  break_bonds(const Particles                 &particles,
+              const Family                    &family,
+              const std::vector<unsigned int> &reverse,
+              const BondLaw                   &law,
+              std::vector<Overstretched>       candidates,
+              Bonds                           &bonds,
+              std::vector<std::size_t>        &changed_entries,
+              const std::size_t                max_count)
+  {
+    // changed in a fixed order (the largest s / threshold first, ties by entry)
+    const bool softening = law.kind == BondLaw::Kind::bilinear;
     if (max_count > 0 && candidates.size() > max_count)
       {
         // the most over-stretched first: the largest s / threshold, ties by entry
         std::partial_sort(candidates.begin(), candidates.begin() + max_count, candidates.end(),
-                          [](const auto &a, const auto &b) {
-                            return std::get<0>(a) > std::get<0>(b) ||
-                                   (std::get<0>(a) == std::get<0>(b) && std::get<2>(a) < std::get<2>(b));
+                          [](const Overstretched &a, const Overstretched &b) {
+                            return a.ratio > b.ratio || (a.ratio == b.ratio && a.entry < b.entry);
                           });
         candidates.resize(max_count);
       }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace pdfe::pd
 {
@@ -47,12 +48,25 @@ namespace pdfe::pd
   std::size_t
   LoadedBody::break_bonds(const std::vector<double> &u, const std::size_t max_count, const double energy_scale)
   {
+    if (!breaking)
+      {
+        last_broken.clear();
+        return 0;
+      }
+    return break_bonds(overstretched(model.particles, model.family, model.bonds, u, model.law, model.unbreakable,
+                                     kinematics),
+                       max_count, energy_scale);
+  }
+
+  std::size_t
+  LoadedBody::break_bonds(std::vector<Overstretched> candidates, const std::size_t max_count, const double energy_scale)
+  {
     last_broken.clear();
     if (!breaking)
       return 0;
     auto      &m      = model;
-    const auto broken = break_overstretched(m.particles, m.family, m.reverse, u, m.law,
-                                            m.unbreakable, m.bonds, last_broken, max_count, kinematics);
+    const auto broken = pd::break_bonds(m.particles, m.family, m.reverse, m.law, std::move(candidates), m.bonds,
+                                        last_broken, max_count);
     broken_bonds += broken.n_broken;
     crack_bonds.insert(crack_bonds.end(), broken.carrying.begin(), broken.carrying.end());
     dissipated_energy += energy_scale * broken.energy;

@@ -89,6 +89,32 @@ namespace pdfe::solvers
           counts.push_back(static_cast<int>(2 * (ranges.first[r + 1] - ranges.first[r])));
           starts.push_back(static_cast<int>(2 * ranges.first[r]));
         }
+      for (unsigned int l = 0; l < local.particles.size(); ++l)
+        gid.push_back(local.gid(l));
+    }
+
+    /**
+     * The model's bonds above their threshold under the state u (local), of
+     * every rank, in entry order: each rank searches its rows with the
+     * ghosts' u brought by the halo, and the candidates are gathered in rank
+     * order, which is entry order (doc/theory.md §18.6). Collective.
+     */
+    std::vector<pd::Overstretched>
+    overstretched()
+    {
+      halo.update_ghosts(u, 2);
+      const auto mine = pd::overstretched(local.particles, local.family, bonds, u, model.law, model.unbreakable,
+                                          pd::Kinematics::nonlinear, gid, first_entry);
+      const int  ranks = static_cast<int>(counts.size());
+      const int  bytes = static_cast<int>(mine.size() * sizeof(pd::Overstretched));
+      std::vector<int> sizes(ranks), offsets(ranks + 1, 0);
+      MPI_Allgather(&bytes, 1, MPI_INT, sizes.data(), 1, MPI_INT, halo.communicator());
+      for (int r = 0; r < ranks; ++r)
+        offsets[r + 1] = offsets[r] + sizes[r];
+      std::vector<pd::Overstretched> all(static_cast<std::size_t>(offsets[ranks]) / sizeof(pd::Overstretched));
+      MPI_Allgatherv(mine.data(), bytes, MPI_BYTE, all.data(), sizes.data(), offsets.data(), MPI_BYTE,
+                     halo.communicator());
+      return all;
     }
 
     static unsigned int
@@ -124,6 +150,8 @@ namespace pdfe::solvers
     const std::size_t        first_entry, last_entry;  ///< the model's family entries of the owned rows
     pd::Bonds                bonds;
     std::vector<int>         counts, starts;  ///< of the displacements of each rank, for MPI_Allgatherv
+    std::vector<std::uint64_t> gid;           ///< of the local particles
+    std::vector<double>      u;  ///< the local state of the last or current solve (owned, then ghosts)
   };
 
   AdrSolver::~AdrSolver() = default;
@@ -307,7 +335,7 @@ namespace pdfe::solvers
                          std::vector<double>       &u_all,
                          const IterationControl    *control_all)
   {
-    const Share        &s  = *share;
+    Share              &s  = *share;
     const std::uint64_t d0 = 2 * s.first, d1 = 2 * s.last;
     std::vector<double> body_force(body_force_all.begin() + d0, body_force_all.begin() + d1);
     // the held degrees of freedom of owned particles, and where their values are in the whole list
@@ -334,8 +362,9 @@ namespace pdfe::solvers
         if (control_all->after_iteration)
           control.after_iteration = [&](const unsigned int it, const double factor, const double residual,
                                         const std::vector<double> &u, std::vector<std::size_t> &broken) {
-            // the whole state for the protocol, which breaks the model's bonds alike on every rank
-            if (control_all->hook_reads_state)
+            // the whole state, where the protocol reads it (the model's bonds
+            // break from the ranks' own search: break_bonds())
+            if (!control_all->reads_state || control_all->reads_state(it))
               s.gather(u, u_all);
             const auto next = control_all->after_iteration(it, factor, residual, u_all, broken);
             if (next == IterationControl::Next::reload)
@@ -343,8 +372,9 @@ namespace pdfe::solvers
             return next;
           };
       }
-    std::vector<double> u = s.local_values(u_all, 2);
-    Result              result;
+    std::vector<double> &u = s.u;
+    u                      = s.local_values(u_all, 2);
+    Result               result;
     try
       {
         result = iterate(body_force, fixed, remove_rigid_modes, u, control_all != nullptr ? &control : nullptr);
@@ -387,6 +417,8 @@ namespace pdfe::solvers
           const std::size_t l         = b - share->first_entry;
           share->bonds.stiffness[l]   = share->model.bonds.stiffness[b];
           share->bonds.intact[l]      = share->model.bonds.intact[b];
+          if (!share->bonds.kappa.empty())
+            share->bonds.kappa[l] = share->model.bonds.kappa[b];
           kernel.update(share->bonds, l);
         }
   }
@@ -666,7 +698,7 @@ namespace pdfe::solvers
       stage.ramp() ? std::max(1u, static_cast<unsigned int>((stage.factor - stage.start) / stage.ramp_rate / 200)) : 0;
 
     IterationControl control;
-    control.hook_reads_state = body.breaking || every > 0;
+    control.reads_state = [&](const unsigned int it) { return every > 0 && it % every == 0; };
     control.final_factor    = stage.factor;
     control.reference_floor = reference_floor;
     control.load_factor     = [&](const unsigned int it) {
@@ -681,7 +713,7 @@ namespace pdfe::solvers
           return IterationControl::Next::stop;
         }
       auto              next = IterationControl::Next::go_on;
-      const std::size_t n    = body.break_bonds(u_now, 0);
+      const std::size_t n    = break_bonds(body, u_now);
       broken                 = body.last_broken;
       reached                = factor;
       if (n > 0)
@@ -715,7 +747,7 @@ namespace pdfe::solvers
             // values breaks nothing on its way; then the bonds above s0 break
             // and ADR relaxes on, breaking after every iteration
             IterationControl elastic = control;
-            elastic.hook_reads_state = false;
+            elastic.reads_state      = [](unsigned int) { return false; };
             elastic.after_iteration  = [&](const unsigned int it, const double factor, const double residual,
                                            const std::vector<double> &, std::vector<std::size_t> &) {
               if (stop_requested())
@@ -735,7 +767,7 @@ namespace pdfe::solvers
                 r.last = first;
                 return finish(r, stage);
               }
-            broken_in_stage = body.break_bonds(u, 0);
+            broken_in_stage = break_bonds(body, u);
             bonds_broken(body.last_broken);
             if (body.last_broken.empty())
               {
@@ -766,6 +798,14 @@ namespace pdfe::solvers
       }
     reference_floor = std::max(reference_floor, r.last.reference);
     return finish(r, stage);
+  }
+
+  std::size_t
+  AdrSolver::break_bonds(pd::LoadedBody &body, const std::vector<double> &u) const
+  {
+    if (!share || !body.breaking)
+      return body.break_bonds(u, 0);
+    return body.break_bonds(share->overstretched(), 0);
   }
 
   void

@@ -726,6 +726,9 @@ add_test(NAME cli.b5_bilinear_onset
 # 0.875; ADR at tolerance 1e-7 and 1e-8 0.925). On this coarse mesh (a / delta = 2) the
 # softening zone is long against the crack and the onset lies below LEFM;
 # the brittle bond's 1.425-1.625 shows the trapping the saw-tooth removes
+# softening bonds under mpirun: kappa and the stiffness on every rank's share
+# as on the whole model (B5 coarse, the bilinear law, 40 steps)
+pdfe_same_for_ranks(c4_b5_bilinear "2" ${b5}/b5_coarse.prm ${bilinear} --set "Loading/Load steps=40")
 add_test(NAME cli.b5_bilinear_onset_implicit
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_b5_bilinear_implicit
     "status==specimen_failed;largest_equilibrium_load_factor>0.8;largest_equilibrium_load_factor<1.05;crack_deviation<0.003"

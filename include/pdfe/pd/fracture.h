@@ -304,6 +304,45 @@ namespace pdfe::pd
                       std::size_t                      max_count  = 0,
                       Kinematics                       kinematics = Kinematics::nonlinear);
 
+  /// A bond (i, j) above its threshold (BondLaw::threshold), i < j by global id.
+  struct Overstretched
+  {
+    double      ratio;    ///< s / threshold
+    double      stretch;  ///< s
+    std::size_t entry;    ///< the family entry (i, j) of the whole model
+  };
+
+  /**
+   * The candidates of break_overstretched(): the intact breakable bonds of the
+   * rows of @p family above their threshold under @p u, in entry order. On a
+   * rank's share of the model (doc/theory.md §18.6) @p family, @p bonds and
+   * @p u are the rank's (ghosts' u current), @p gid gives each local
+   * particle's global id and @p first_entry the whole model's entry of local
+   * entry 0 (@p law and the entries returned are the model's, @p unbreakable
+   * by global id); empty and 0: the whole model.
+   */
+  std::vector<Overstretched>
+  overstretched(const Particles                  &particles,
+                const Family                     &family,
+                const Bonds                      &bonds,
+                const std::vector<double>        &u,
+                const BondLaw                    &law,
+                const std::vector<std::uint8_t>  &unbreakable,
+                Kinematics                        kinematics  = Kinematics::nonlinear,
+                const std::vector<std::uint64_t> &gid         = {},
+                std::size_t                       first_entry = 0);
+
+  /// break_overstretched() with the candidates found (overstretched()).
+  Breakage
+  break_bonds(const Particles                 &particles,
+              const Family                    &family,
+              const std::vector<unsigned int> &reverse,
+              const BondLaw                   &law,
+              std::vector<Overstretched>       candidates,
+              Bonds                           &bonds,
+              std::vector<std::size_t>        &changed_entries,
+              std::size_t                      max_count = 0);
+
   /**
    * The largest s / threshold over the intact breakable bonds (BondLaw::threshold:
    * the stretch at which a bond next changes, with its kappa), and the entry

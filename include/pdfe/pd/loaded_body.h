@@ -62,6 +62,9 @@ namespace pdfe::pd
      */
     std::size_t
     break_bonds(const std::vector<double> &u, std::size_t max_count = 0, double energy_scale = 1);
+    /// break_bonds() with the candidates found (pd::overstretched(), on the ranks' shares: doc/theory.md §18.6).
+    std::size_t
+    break_bonds(std::vector<Overstretched> candidates, std::size_t max_count = 0, double energy_scale = 1);
 
     /**
      * After bonds broke: the pieces of the body. A piece that its supports

@@ -150,11 +150,11 @@ namespace pdfe::solvers
                          std::vector<std::size_t> &broken)>
         after_iteration;
       /**
-       * after_iteration reads u (to break bonds or record a state): on a
-       * shared model the ranks' displacements are then gathered after every
-       * iteration; without, after_iteration gets u as it was at the start.
+       * Whether after_iteration reads u after iteration n (to record a
+       * state): on a shared model the ranks' displacements are gathered only
+       * then (otherwise after_iteration sees u as it was). Empty: always.
        */
-      bool hook_reads_state = true;
+      std::function<bool(unsigned int n)> reads_state;
     };
 
     /**
@@ -240,6 +240,12 @@ namespace pdfe::solvers
      */
     double reference_floor = 0;
 
+    /**
+     * body.break_bonds() under @p u; on a shared model from the ranks'
+     * search of their rows in the state of the solve (collective).
+     */
+    std::size_t
+    break_bonds(pd::LoadedBody &body, const std::vector<double> &u) const;
     /// Adds the iterations and times of @p solve to the stage's.
     static void
     accumulate(StageResult &r, const Result &solve);
