@@ -103,18 +103,9 @@ namespace pdfe::solvers
     overstretched()
     {
       halo.update_ghosts(u, 2);
-      const auto mine = pd::overstretched(local.particles, local.family, bonds, u, model.law, model.unbreakable,
-                                          pd::Kinematics::nonlinear, gid, first_entry);
-      const int  ranks = static_cast<int>(counts.size());
-      const int  bytes = static_cast<int>(mine.size() * sizeof(pd::Overstretched));
-      std::vector<int> sizes(ranks), offsets(ranks + 1, 0);
-      MPI_Allgather(&bytes, 1, MPI_INT, sizes.data(), 1, MPI_INT, halo.communicator());
-      for (int r = 0; r < ranks; ++r)
-        offsets[r + 1] = offsets[r] + sizes[r];
-      std::vector<pd::Overstretched> all(static_cast<std::size_t>(offsets[ranks]) / sizeof(pd::Overstretched));
-      MPI_Allgatherv(mine.data(), bytes, MPI_BYTE, all.data(), sizes.data(), offsets.data(), MPI_BYTE,
-                     halo.communicator());
-      return all;
+      return pd::gather_in_rank_order(pd::overstretched(local.particles, local.family, bonds, u, model.law,
+                                                        model.unbreakable, pd::Kinematics::nonlinear, gid, first_entry),
+                                      halo.communicator());
     }
 
     static unsigned int

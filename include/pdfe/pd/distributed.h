@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <type_traits>
 #include <vector>
 
 namespace pdfe::pd
@@ -74,6 +75,31 @@ namespace pdfe::pd
       return l < n_owned ? first_owned + l : ghost_gid[l - n_owned];
     }
   };
+
+  /**
+   * Every rank's @p mine, one after another in rank order, on every rank
+   * (MPI_Allgatherv of the bytes: @p T must be trivially copyable). With
+   * per-rank lists in gid order over contiguous ranges, the result is in gid
+   * order. Collective.
+   */
+  template <typename T>
+  std::vector<T>
+  gather_in_rank_order(const std::vector<T> &mine, const MPI_Comm communicator)
+  {
+    static_assert(std::is_trivially_copyable_v<T>);
+    int ranks = 1;
+    MPI_Comm_size(communicator, &ranks);
+    if (ranks == 1)
+      return mine;
+    const int        bytes = static_cast<int>(mine.size() * sizeof(T));
+    std::vector<int> sizes(ranks), offsets(ranks + 1, 0);
+    MPI_Allgather(&bytes, 1, MPI_INT, sizes.data(), 1, MPI_INT, communicator);
+    for (int r = 0; r < ranks; ++r)
+      offsets[r + 1] = offsets[r] + sizes[r];
+    std::vector<T> all(static_cast<std::size_t>(offsets[ranks]) / sizeof(T));
+    MPI_Allgatherv(mine.data(), bytes, MPI_BYTE, all.data(), sizes.data(), offsets.data(), MPI_BYTE, communicator);
+    return all;
+  }
 
   /// The particles [@p first, @p last) of @p all (a rank's range of the serial particles), with their cells.
   Particles
