@@ -314,6 +314,8 @@ foreach(seed 1 2 3)
   pdfe_same_for_ranks(c6_random_partition_${seed} "2 3" ${b1_levels} --set "Mesh/Global refinements=4"
     --set "FE reference/Enabled=false" --set Solver/Partition=random --set "Solver/Partition seed=${seed}")
 endforeach()
+# C10 in its rank-0 form: HDF5/XDMF output written by rank 0, the serial index
+pdfe_same_for_ranks(c10_hdf5 "2" ${b2}/b2_coarse.prm --set Solver/Method=adr --set Output/Format=hdf5)
 # the implicit solver and the hybrid are not distributed: every rank solves
 # the whole, and the results are the serial ones
 pdfe_same_for_ranks(implicit_b2 "2" ${b2}/b2_coarse.prm --set Solver/Method=implicit)

@@ -3,7 +3,8 @@
 # doc/theory.md §18.6: runs the scene with pdfe alone (one process, one
 # thread), then under MPIEXEC on each NP of the list (one thread per rank).
 # Every result file must be the same bytes: the fields, the FE reference, the
-# load history, the crack path, the damage maps, every frame, the edge
+# load history, the crack path, the damage maps, every frame, the XDMF
+# index (not the HDF5 file: two serial runs already differ in its bytes), the edge
 # profiles; and summary.json the same but for the timings and the ranks.
 set -u
 work=$1 mpiexec=$2 nps=$3 pdfe=$4
@@ -13,7 +14,7 @@ rm -rf "$work" && mkdir -p "$work"
 serial=$?
 [ $serial -le 1 ] || { echo "serial run: exit $serial"; tail -3 "$work/serial.log"; exit 1; }
 [ -s "$work/serial/summary.json" ] || { echo "serial run: no summary.json"; exit 1; }
-files=$(cd "$work/serial" && ls *.vtu *.csv frames/*.vtu 2>/dev/null)
+files=$(cd "$work/serial" && ls *.vtu *.xdmf *.csv frames/*.vtu 2>/dev/null)
 strip() { grep -vE '"(ranks|peak_memory_mib|wall_seconds|[a-z_]*_seconds|bond_evaluations_per_second)"' "$1"; }
 for np in $nps; do
   "$mpiexec" -n "$np" "$pdfe" "$@" --output "$work/np$np" > "$work/np$np.log" 2>&1
