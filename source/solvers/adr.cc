@@ -78,7 +78,7 @@ namespace pdfe::solvers
       , last_entry(model.family.offsets[last])
       , bonds(slice(model.bonds, first_entry, last_entry))
     {
-      if (ranges.first.back() != model.particles.size() || ranges.n_ranks() != halo_ranks(communicator))
+      if (ranges.first.back() != model.particles.size() || ranges.n_ranks() != dealii::Utilities::MPI::n_mpi_processes(communicator))
         throw std::logic_error("AdrSolver: ranges for " + std::to_string(ranges.first.back()) + " particles on " +
                                std::to_string(ranges.n_ranks()) + " ranks");
       // the rows are the model's (the same search and criterion), entry for entry
@@ -108,11 +108,6 @@ namespace pdfe::solvers
                                       halo.communicator());
     }
 
-    static unsigned int
-    halo_ranks(const MPI_Comm communicator)
-    {
-      return dealii::Utilities::MPI::n_mpi_processes(communicator);
-    }
 
     /// The local values (owned, then ghosts; @p per_particle each) of the whole @p all.
     std::vector<double>
@@ -215,16 +210,9 @@ namespace pdfe::solvers
       state.insert(state.end(), lambda.begin(), lambda.end());
     else
       {
-        // every rank's densities, in gid order (one per particle: half the counts of the displacements)
-        state.resize(1 + share->model.particles.size());
-        std::vector<int> counts = share->counts, starts = share->starts;
-        for (std::size_t r = 0; r < counts.size(); ++r)
-          {
-            counts[r] /= 2;
-            starts[r] /= 2;
-          }
-        MPI_Allgatherv(lambda.data(), counts[share->rank], MPI_DOUBLE, state.data() + 1, counts.data(), starts.data(),
-                       MPI_DOUBLE, share->halo.communicator());
+        // every rank's densities, in gid order
+        const auto all = pd::gather_in_rank_order(lambda, share->halo.communicator());
+        state.insert(state.end(), all.begin(), all.end());
       }
     return state;
   }
