@@ -17,14 +17,17 @@
 #pragma GCC diagnostic ignored "-Wnull-dereference"
 #include <deal.II/base/work_stream.h>
 #pragma GCC diagnostic pop
+#include <deal.II/dofs/dof_renumbering.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q_cache.h>
+#include <deal.II/grid/filtered_iterator.h>
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/grid/grid_tools_cache.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/trilinos_precondition.h>
@@ -309,10 +312,12 @@ namespace pdfe::fe
   ElasticitySolver::ElasticitySolver(const Triangulation<2> &mesh,
                                      const Parameters       &parameters,
                                      const scene::Material  &material,
-                                     const scene::Loads     &loads)
+                                     const scene::Loads     &loads,
+                                     const MPI_Comm          communicator)
     : parameters(parameters)
     , material(material)
     , loads(loads)
+    , communicator(communicator)
     , fe(FE_Q<2>(parameters.degree), 2)
     , dofs(tria)
     , system(std::make_shared<LinearSystem>())
@@ -342,8 +347,19 @@ namespace pdfe::fe
   ElasticitySolver::setup_system()
   {
     const auto start = Clock::now();
+    // With more than one rank: subdomains in z-order, and the DoFs numbered
+    // subdomain by subdomain, so that each rank owns a contiguous range
+    const unsigned int ranks = Utilities::MPI::n_mpi_processes(communicator);
+    const unsigned int rank  = Utilities::MPI::this_mpi_process(communicator);
+    if (ranks > 1)
+      GridTools::partition_triangulation_zorder(ranks, tria);
     dofs.distribute_dofs(fe);
+    if (ranks > 1)
+      DoFRenumbering::subdomain_wise(dofs);
     stats.n_dofs = dofs.n_dofs();
+    owned_dofs   = ranks > 1 ? DoFTools::locally_owned_dofs_per_subdomain(dofs)[rank] :
+                               complete_index_set(dofs.n_dofs());
+    stats.n_owned_dofs = owned_dofs.n_elements();
 
     // Hanging nodes first: a boundary DoF is never hanging, and close()
     // resolves hanging nodes whose masters carry prescribed values.
@@ -355,14 +371,51 @@ namespace pdfe::fe
     pin_free_rigid_motions(prescribed);
     constraints.close();
 
-    DynamicSparsityPattern sparsity(dofs.n_dofs());
+    // The rows of the DoFs this rank owns, from its cells and (through
+    // distribute_sparsity_pattern) its neighbours' (step-40). The constraints
+    // above are all of them on every rank, so that every rank can distribute
+    // the whole solution. The rows this rank's cells write to: their DoFs,
+    // and the masters of their hanging DoFs, which may lie on a cell of
+    // another rank.
+    IndexSet relevant(dofs.n_dofs());
+    {
+      std::vector<types::global_dof_index> indices(fe.n_dofs_per_cell()), all;
+      for (const auto &cell : dofs.active_cell_iterators())
+        if (cell->subdomain_id() == rank)
+          {
+            cell->get_dof_indices(indices);
+            for (const auto dof : indices)
+              {
+                all.push_back(dof);
+                if (const auto *masters = constraints.get_constraint_entries(dof))
+                  for (const auto &[master, weight] : *masters)
+                    all.push_back(master);
+              }
+          }
+      std::sort(all.begin(), all.end());
+      all.erase(std::unique(all.begin(), all.end()), all.end());
+      relevant.add_indices(all.begin(), all.end());
+    }
+    DynamicSparsityPattern sparsity(relevant);
     DoFTools::make_sparsity_pattern(dofs, sparsity, constraints,
-                                    /*keep_constrained_dofs=*/false);
-    // Serial: every rank holds the whole system on MPI_COMM_SELF, which is
-    // correct whatever the size of MPI_COMM_WORLD.
-    const IndexSet all_dofs = complete_index_set(dofs.n_dofs());
-    system->matrix.reinit(all_dofs, all_dofs, sparsity, MPI_COMM_SELF);
-    system->rhs.reinit(all_dofs, MPI_COMM_SELF);
+                                    /*keep_constrained_dofs=*/false, rank);
+    SparsityTools::distribute_sparsity_pattern(sparsity, owned_dofs, communicator, relevant);
+    // Only the owned rows go to Trilinos: the entries of other rows are then
+    // sent by Epetra_FECrsMatrix at every rank's compress(). (With the rows
+    // of other ranks in it, deal.II 9.4 builds an export of them that is
+    // collective on the ranks that have such rows only: on 3 ranks, the
+    // first owns all DoFs of its cells, and compress() hung.)
+    DynamicSparsityPattern owned_rows(dofs.n_dofs(), dofs.n_dofs(), owned_dofs);
+    std::vector<types::global_dof_index> columns;
+    for (const auto row : owned_dofs)
+      {
+        columns.clear();
+        for (auto entry = sparsity.begin(row); entry != sparsity.end(row); ++entry)
+          columns.push_back(entry->column());
+        owned_rows.add_entries(row, columns.begin(), columns.end(), /*indices_are_sorted=*/true);
+      }
+    system->matrix.reinit(owned_dofs, owned_dofs, owned_rows, communicator);
+    system->rhs.reinit(owned_dofs, communicator);
     displacement.reinit(dofs.n_dofs());
     stats.setup_seconds += seconds_since(start);
   }
@@ -492,7 +545,10 @@ namespace pdfe::fe
       constraints.distribute_local_to_global(local.matrix, local.rhs, local.dof_indices,
                                              system->matrix, system->rhs);
     };
-    WorkStream::run(dofs.begin_active(), dofs.end(), local_matrix, add_to_global,
+    // this rank's cells; rows of DoFs on a cell of the next rank are sent at compress()
+    using OwnCell = FilteredIterator<DoFHandler<2>::active_cell_iterator>;
+    const IteratorFilters::SubdomainEqualTo own(Utilities::MPI::this_mpi_process(communicator));
+    WorkStream::run(OwnCell(own, dofs.begin_active()), OwnCell(own, dofs.end()), local_matrix, add_to_global,
                     AssemblyScratch(*mapping_q, fe, QGauss<2>(fe.degree + 1)),
                     CellMatrix(fe.n_dofs_per_cell()));
     assemble_tractions();
@@ -514,6 +570,8 @@ namespace pdfe::fe
     for (const auto &load : loads.tractions)
       for (const auto &[cell, face] : load.boundary.select(tria))
         {
+          if (cell->subdomain_id() != Utilities::MPI::this_mpi_process(communicator))
+            continue;
           const auto cell_dofs = dof_cell(dofs, cell);
           face_values.reinit(cell_dofs, face);
           face_rhs = 0;
@@ -537,7 +595,12 @@ namespace pdfe::fe
     // Each support point carries the DoFs 2k (x) and 2k + 1 (y): FESystem
     // numbers the components of a DoF-carrying object consecutively, and a
     // vertex, edge or cell interior of FE_Q(1 or 2) has one support point.
-    std::vector<double> positions(dofs.n_dofs());
+    // Both DoFs of a support point have the same owner (a DoF's owner is a
+    // subdomain of the object that carries it), so the owned ones pair up as well.
+    for (auto range = owned_dofs.begin_intervals(); range != owned_dofs.end_intervals(); ++range)
+      AssertThrow(*range->begin() % 2 == 0 && range->last() % 2 == 1,
+                  ExcMessage("FE reference: a rank owns one DoF of a support point without the other"));
+    std::vector<double> positions(owned_dofs.n_elements());
     FEValues<2> support_points(*mapping_q, fe, Quadrature<2>(fe.get_unit_support_points()),
                                update_quadrature_points);
     std::vector<types::global_dof_index> dof_indices(fe.n_dofs_per_cell());
@@ -549,7 +612,9 @@ namespace pdfe::fe
           {
             const unsigned int component = fe.system_to_component_index(i).first;
             Assert(dof_indices[i] % 2 == component, ExcInternalError());
-            positions[dof_indices[i]] = support_points.quadrature_point(i)[component];
+            if (owned_dofs.is_element(dof_indices[i]))
+              positions[owned_dofs.index_within_set(dof_indices[i])] =
+                support_points.quadrature_point(i)[component];
           }
       }
     return positions;

@@ -370,7 +370,8 @@ namespace pdfe::simulator
   Simulator::solve_fe_reference()
   {
     dealii::TimerOutput::Scope t(timer, "FE reference");
-    fe_solver = std::make_unique<fe::ElasticitySolver>(tria, scene.fe_reference, scene.material, scene.loads);
+    fe_solver =
+      std::make_unique<fe::ElasticitySolver>(tria, scene.fe_reference, scene.material, scene.loads, communicator);
     fe_solver->run();
     const auto &s = fe_solver->statistics();
     pcout << "  FE reference: Q" << scene.fe_reference.degree << ", " << fe_solver->triangulation().n_active_cells()

@@ -297,8 +297,14 @@ function(pdfe_same_for_ranks name processes)
   set_tests_properties(cli.same_for_ranks.${name} PROPERTIES PROCESSORS 2 ENVIRONMENT "${PDFE_MPI_ENVIRONMENT}")
 endfunction()
 set(b1_levels ${b1}/b1_locally_refined.prm)
-# C1: B1 at level 2 (868 particles, pure traction) with its FE reference
-pdfe_same_for_ranks(c1_b1_level_2 "2 3" ${b1_levels} --set "Mesh/Global refinements=2")
+# C1: B1 at level 2 (868 particles, pure traction)
+pdfe_same_for_ranks(c1_b1_level_2 "2 3" ${b1_levels} --set "Mesh/Global refinements=2"
+  --set "FE reference/Enabled=false")
+# C9: the FE reference shared by the ranks, against pdfe alone to the CG tolerance
+add_test(NAME cli.fe_reference_for_ranks
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fe_reference_for_ranks.sh ${work}/fe_reference_for_ranks ${MPIEXEC_EXECUTABLE}
+    "2 3" $<TARGET_FILE:pdfe> ${b1_levels} --set "Mesh/Global refinements=2" --set Output/Plots=false)
+set_tests_properties(cli.fe_reference_for_ranks PROPERTIES PROCESSORS 2 ENVIRONMENT "${PDFE_MPI_ENVIRONMENT}")
 # C2: level 4 (14,032 particles): the gauge's reductions over ranges of 4,096+
 pdfe_same_for_ranks(c2_b1_level_4 "2 3" ${b1_levels} --set "Mesh/Global refinements=4"
   --set "FE reference/Enabled=false")

@@ -5,6 +5,8 @@
 #include <pdfe/scene/loads.h>
 #include <pdfe/scene/material.h>
 
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/point.h>
 #include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/dofs/dof_handler.h>
@@ -56,6 +58,7 @@ namespace pdfe::fe
   struct Statistics
   {
     unsigned int n_dofs        = 0;
+    unsigned int n_owned_dofs  = 0;  ///< the rows of this rank (all of them on one rank)
     unsigned int cg_iterations = 0;
     unsigned int n_pinned_dofs = 0;  ///< pinned against free rigid motions (0 to 3)
     double       setup_seconds     = 0;  ///< mesh copy and refinement, DoFs, constraints, sparsity
@@ -78,8 +81,16 @@ namespace pdfe::fe
    *
    * Stiffness and tractions both scale with the thickness, so for traction
    * loads the displacement does not depend on it. Prescribed displacements
-   * are evaluated at load factor t = 1. The linear system is serial (one
-   * copy per MPI rank, on MPI_COMM_SELF).
+   * are evaluated at load factor t = 1.
+   *
+   * Over the ranks of a communicator (doc/theory.md §18.7) every rank holds
+   * the whole refined copy, which is partitioned in z-order with the DoFs
+   * numbered subdomain by subdomain (what parallel::shared::Triangulation
+   * does, on a serial Triangulation, so that everything after run() stays
+   * serial); a rank assembles its own cells, owns its subdomain's rows, and
+   * CG and ML run over all ranks. Every rank then holds the whole solution.
+   * It agrees with one rank's to the CG tolerance, not bitwise: ML
+   * aggregates per rank, and the sums of CG's dot products change.
    */
   class ElasticitySolver
   {
@@ -90,11 +101,14 @@ namespace pdfe::fe
      * refines the copy `parameters.refinements` times.
      * @param loads tractions and prescribed displacements; their boundary
      *   selectors are applied to the refined copy in run()
+     * @param communicator the ranks that share the linear system (all call
+     *   run() together)
      */
     ElasticitySolver(const dealii::Triangulation<2> &mesh,
                      const Parameters               &parameters,
                      const scene::Material          &material,
-                     const scene::Loads             &loads);
+                     const scene::Loads             &loads,
+                     MPI_Comm                        communicator = MPI_COMM_SELF);
 
     /**
      * setup_system, assemble_system, solve (load factor 1). Throws
@@ -139,7 +153,8 @@ namespace pdfe::fe
     assemble_system();
     void
     solve();
-    /// x_0, y_0, x_1, y_1, ...: the support point of DoFs 2k and 2k + 1.
+    /// x_0, y_0, x_1, y_1, ...: the support point of the k-th pair of
+    /// owned DoFs (2k and 2k + 1 of the owned ones: an x and a y).
     std::vector<double>
     dof_pair_positions() const;
 
@@ -162,10 +177,12 @@ namespace pdfe::fe
     const Parameters               parameters;
     const scene::Material          material;
     const scene::Loads             loads;
+    const MPI_Comm                 communicator;
     dealii::Triangulation<2>       tria;
     dealii::FESystem<2>            fe;
     std::unique_ptr<dealii::MappingQ<2>> mapping_q;
     dealii::DoFHandler<2>          dofs;
+    dealii::IndexSet               owned_dofs;  ///< the rows of this rank
     dealii::AffineConstraints<double> constraints;
     dealii::Vector<double>         displacement;
     Statistics                     stats;
