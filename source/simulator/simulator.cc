@@ -10,6 +10,7 @@
 #include <pdfe/pd/fracture.h>
 #include <pdfe/simulator/simulator.h>
 #include <pdfe/solvers/adr.h>
+#include <pdfe/solvers/implicit.h>
 
 #include <deal.II/base/multithread_info.h>
 #include <deal.II/grid/grid_tools.h>
@@ -291,6 +292,13 @@ namespace pdfe::simulator
   Simulator::make_pd_solver() const
   {
     const unsigned int ranks = dealii::Utilities::MPI::n_mpi_processes(communicator);
+    if (ranks > 1 && scene.solver.method == "implicit")
+      {
+        // doc/theory.md §18.7: CG and AMG over the ranks, the model whole on each
+        pcout << "  MPI: " << ranks << " ranks, the implicit CG over even shares of the particles; "
+              << "every rank holds the whole model\n";
+        return std::make_unique<solvers::ImplicitSolver>(*model, scene.solver, scene.loading, communicator);
+      }
     if (ranks == 1 || scene.solver.method != "adr")
       return solvers::make_solver(*model, scene.solver, scene.loading);
     // doc/theory.md §18.6: the iterations on the ranks' shares, the model whole on each

@@ -5,9 +5,10 @@
 #include <pdfe/base/rigid_mode_amg.h>
 #include <pdfe/base/rigid_pins.h>
 #include <pdfe/base/stop_signal.h>
-#include <pdfe/pd/pieces.h>
 #include <pdfe/base/timing.h>
+#include <pdfe/pd/distributed.h>
 #include <pdfe/pd/fracture.h>
+#include <pdfe/pd/pieces.h>
 #include <pdfe/solvers/implicit.h>
 
 #include <deal.II/lac/solver_control.h>
@@ -77,13 +78,19 @@ namespace pdfe::solvers
       double              solve_seconds = 0;
     };
 
+    /// CG over the ranks of @p communicator, each on the rows of its even share of the particles.
     LinearSolve
     solve_cg_amg(const StiffnessRows &rows, const pd::Particles &particles, const double tolerance,
-                 ImplicitSolver::Preconditioner &cache, const std::vector<double> &start_value)
+                 ImplicitSolver::Preconditioner &cache, const std::vector<double> &start_value,
+                 const MPI_Comm communicator)
     {
-      LinearSolve result;
-      auto        start  = Clock::now();
-      auto        matrix = ImplicitSolver::to_epetra(rows);
+      LinearSolve        result;
+      auto               start = Clock::now();
+      const std::size_t  n     = particles.size();
+      const unsigned int ranks = Utilities::MPI::n_mpi_processes(communicator);
+      const unsigned int rank  = Utilities::MPI::this_mpi_process(communicator);
+      const std::size_t  first = 2 * (n * rank / ranks), last = 2 * (n * (rank + 1) / ranks);
+      auto               matrix = ImplicitSolver::to_epetra(rows, first, last, communicator);
 
       // Smoothed aggregation of the 2 x 2 blocks of each particle, with the
       // exact null space of the PD stiffness: the three rigid-body modes (the
@@ -102,15 +109,18 @@ namespace pdfe::solvers
           cache.amg.reset();
           cache.matrix = std::move(matrix);
           cache.amg    = std::make_unique<TrilinosWrappers::PreconditionAMG>();
-          initialize_rigid_mode_amg(*cache.amg, *cache.matrix, data, particles.position);
+          initialize_rigid_mode_amg(*cache.amg, *cache.matrix, data,
+                                    std::vector<double>(particles.position.begin() + first,
+                                                        particles.position.begin() + last));
           cache.n_rows = rows.n_rows();
         }
       result.setup_seconds = seconds_since(start);
 
       start = Clock::now();
-      const IndexSet                all = complete_index_set(rows.n_rows());
-      TrilinosWrappers::MPI::Vector rhs(all, MPI_COMM_SELF), du(all, MPI_COMM_SELF);
-      for (std::size_t d = 0; d < rows.n_rows(); ++d)
+      IndexSet owned(rows.n_rows());
+      owned.add_range(first, last);
+      TrilinosWrappers::MPI::Vector rhs(owned, communicator), du(owned, communicator);
+      for (std::size_t d = first; d < last; ++d)
         {
           rhs[d] = rows.rhs[d];
           // the previous solution as the start
@@ -144,7 +154,7 @@ namespace pdfe::solvers
       if (rebuild)
         cache.first_iterations = control.last_step();
       result.iterations = control.last_step();
-      result.du.assign(du.begin(), du.end());
+      result.du = pd::gather_in_rank_order(std::vector<double>(du.begin(), du.end()), communicator);
       result.solve_seconds = seconds_since(start);
       return result;
     }
@@ -338,10 +348,14 @@ namespace pdfe::solvers
     , reverse(pd::reverse_entries(family_))
   {}
 
-  ImplicitSolver::ImplicitSolver(const pd::Model &model, const Parameters &parameters_, const Loading &loading_)
+  ImplicitSolver::ImplicitSolver(const pd::Model  &model,
+                                 const Parameters &parameters_,
+                                 const Loading    &loading_,
+                                 const MPI_Comm    communicator_)
     : ImplicitSolver(model.particles, model.family, model.bonds, parameters_)
   {
-    loading = loading_;
+    loading      = loading_;
+    communicator = communicator_;
   }
 
   std::vector<double>
@@ -470,30 +484,70 @@ namespace pdfe::solvers
   }
 
   std::unique_ptr<Epetra_CrsMatrix>
-  ImplicitSolver::to_epetra(const StiffnessRows &rows)
+  ImplicitSolver::to_epetra(const StiffnessRows &rows,
+                            const std::size_t    first,
+                            std::size_t          last,
+                            const MPI_Comm       communicator)
   {
-    // Serial: the column map is the row map, and the compressed rows are
-    // copied into Epetra's own arrays as they are (the EpetraExt way; the
-    // row-by-row insertion searches each row for duplicates).
-    static const Epetra_MpiComm comm(MPI_COMM_SELF);
-    const int                   n   = static_cast<int>(rows.n_rows());
-    const std::size_t           nnz = rows.values.size();
-    AssertThrow(nnz < static_cast<std::size_t>(std::numeric_limits<int>::max()),
+    // The compressed rows copied into Epetra's own arrays (the EpetraExt
+    // way; the row-by-row insertion searches each row for duplicates), with
+    // columns as local indices: the owned rows first, in order, then the
+    // other ranks' columns by increasing global index (one rank: the column
+    // map is the row map).
+    last = std::min(last, rows.n_rows());
+    const Epetra_MpiComm comm(communicator);
+    const std::size_t    n_owned = last - first;
+    const std::size_t    nnz     = rows.offsets[last] - rows.offsets[first];
+    AssertThrow(rows.values.size() < static_cast<std::size_t>(std::numeric_limits<int>::max()),
                 ExcMessage("implicit: more matrix entries than Epetra's int indices hold"));
-    const Epetra_Map map(n, 0, comm);
-    auto             matrix = std::make_unique<Epetra_CrsMatrix>(Copy, map, map, 0);
+    std::vector<int> local(rows.n_rows(), -1), column_gids(n_owned);
+    std::iota(column_gids.begin(), column_gids.end(), static_cast<int>(first));
+    for (std::size_t d = first; d < last; ++d)
+      local[d] = static_cast<int>(d - first);
+    std::vector<int> others;
+    for (std::size_t k = rows.offsets[first]; k < rows.offsets[last]; ++k)
+      if (local[rows.columns[k]] == -1)
+        {
+          local[rows.columns[k]] = -2;  // seen; numbered below
+          others.push_back(static_cast<int>(rows.columns[k]));
+        }
+    std::sort(others.begin(), others.end());
+    for (const int g : others)
+      {
+        local[g] = static_cast<int>(column_gids.size());
+        column_gids.push_back(g);
+      }
+    // contiguous, in rank order: rank r's rows start at the sum of the earlier ranks', first
+    const Epetra_Map row_map(static_cast<int>(rows.n_rows()), static_cast<int>(n_owned), 0, comm);
+    AssertThrow(row_map.MinMyGID() == static_cast<int>(first) || n_owned == 0,
+                ExcMessage("implicit: the ranks' rows are not contiguous in rank order"));
+    const Epetra_Map column_map(-1, static_cast<int>(column_gids.size()), column_gids.data(), 0, comm);
+    auto             matrix = std::make_unique<Epetra_CrsMatrix>(Copy, row_map, column_map, 0);
     matrix->ExpertMakeUniqueCrsGraphData();
     Epetra_IntSerialDenseVector &offsets = matrix->ExpertExtractIndexOffset();
     Epetra_IntSerialDenseVector &columns = matrix->ExpertExtractIndices();
     double                     *&values  = matrix->ExpertExtractValues();
-    offsets.Resize(n + 1);
+    offsets.Resize(static_cast<int>(n_owned) + 1);
     columns.Resize(static_cast<int>(nnz));
     delete[] values;
     values = new double[nnz];
-    std::copy(rows.offsets.begin(), rows.offsets.end(), offsets.Values());
-    std::copy(rows.columns.begin(), rows.columns.end(), columns.Values());
-    std::copy(rows.values.begin(), rows.values.end(), values);
-    AssertThrow(matrix->ExpertStaticFillComplete(map, map) == 0,
+    std::vector<std::pair<int, double>> row;  // an owned row, by local column index
+    for (std::size_t d = first; d < last; ++d)
+      {
+        const std::size_t begin = rows.offsets[d] - rows.offsets[first];
+        offsets[static_cast<int>(d - first)] = static_cast<int>(begin);
+        row.clear();
+        for (std::size_t k = rows.offsets[d]; k < rows.offsets[d + 1]; ++k)
+          row.emplace_back(local[rows.columns[k]], rows.values[k]);
+        std::sort(row.begin(), row.end());
+        for (std::size_t k = 0; k < row.size(); ++k)
+          {
+            columns[static_cast<int>(begin + k)] = row[k].first;
+            values[begin + k]                    = row[k].second;
+          }
+      }
+    offsets[static_cast<int>(n_owned)] = static_cast<int>(nnz);
+    AssertThrow(matrix->ExpertStaticFillComplete(row_map, row_map) == 0,
                 ExcMessage("Epetra_CrsMatrix::ExpertStaticFillComplete failed"));
     return matrix;
   }
@@ -745,7 +799,7 @@ namespace pdfe::solvers
                 if (held[d])
                   start_value[d] = 0; // a held row solves K_dd x = 0
             }
-          linear = solve_cg_amg(rows, particles, parameters.tolerance, preconditioner, start_value);
+          linear = solve_cg_amg(rows, particles, parameters.tolerance, preconditioner, start_value, communicator);
         }
       catch (const NumericalFailure &e)
         {

@@ -300,11 +300,25 @@ set(b1_levels ${b1}/b1_locally_refined.prm)
 # C1: B1 at level 2 (868 particles, pure traction)
 pdfe_same_for_ranks(c1_b1_level_2 "2 3" ${b1_levels} --set "Mesh/Global refinements=2"
   --set "FE reference/Enabled=false")
-# C9: the FE reference shared by the ranks, against pdfe alone to the CG tolerance
-add_test(NAME cli.fe_reference_for_ranks
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fe_reference_for_ranks.sh ${work}/fe_reference_for_ranks ${MPIEXEC_EXECUTABLE}
-    "2 3" $<TARGET_FILE:pdfe> ${b1_levels} --set "Mesh/Global refinements=2" --set Output/Plots=false)
-set_tests_properties(cli.fe_reference_for_ranks PROPERTIES PROCESSORS 2 ENVIRONMENT "${PDFE_MPI_ENVIRONMENT}")
+# C8, C9: the implicit PD solve and the FE reference shared by the ranks (CG
+# + ML), against pdfe alone to the CG tolerance: u within 1e-7 (PD; MPI.md C8)
+# and 1e-8 (FE; C9), the error and the stress concentrations to 6 digits
+add_test(NAME cli.agrees_for_ranks.c8_implicit
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/agrees_for_ranks.sh ${work}/agrees_c8 ${MPIEXEC_EXECUTABLE} "2 3" "pd_|fe_" 1e-7
+    "error_u_rel_l2 stress_concentration_pd stress_concentration_pd_points stress_concentration_fe stress_concentration_fe_points"
+    $<TARGET_FILE:pdfe> ${b1_levels} --set "Mesh/Global refinements=3" --set Solver/Method=implicit
+    --set Solver/Tolerance=1e-10 --set "FE reference/Refinements=0" --set Output/Plots=false)
+add_test(NAME cli.agrees_for_ranks.c9_fe_reference
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/agrees_for_ranks.sh ${work}/agrees_c9 ${MPIEXEC_EXECUTABLE} "2 3" fe_ 1e-8
+    "error_u_rel_l2 stress_concentration_fe stress_concentration_fe_points"
+    $<TARGET_FILE:pdfe> ${b1_levels} --set "Mesh/Global refinements=2" --set Output/Plots=false)
+# C8 with fracture: B2 coarse in the SLA breaks the same bonds (no two
+# candidates are within the CG tolerance of each other there)
+add_test(NAME cli.agrees_for_ranks.c8_implicit_fracture
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/agrees_for_ranks.sh ${work}/agrees_c8_fracture ${MPIEXEC_EXECUTABLE} "2" "pd_" 1e-7
+    "dissipated_energy" $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set Solver/Method=implicit --set Output/Plots=false)
+set_tests_properties(cli.agrees_for_ranks.c8_implicit cli.agrees_for_ranks.c8_implicit_fracture cli.agrees_for_ranks.c9_fe_reference
+  PROPERTIES PROCESSORS 2 ENVIRONMENT "${PDFE_MPI_ENVIRONMENT}")
 # C2: level 4 (14,032 particles): the gauge's reductions over ranges of 4,096+
 pdfe_same_for_ranks(c2_b1_level_4 "2 3" ${b1_levels} --set "Mesh/Global refinements=4"
   --set "FE reference/Enabled=false")
@@ -322,9 +336,8 @@ foreach(seed 1 2 3)
 endforeach()
 # C10 in its rank-0 form: HDF5/XDMF output written by rank 0, the serial index
 pdfe_same_for_ranks(c10_hdf5 "2" ${b2}/b2_coarse.prm --set Solver/Method=adr --set Output/Format=hdf5)
-# the implicit solver and the hybrid are not distributed: every rank solves
-# the whole, and the results are the serial ones
-pdfe_same_for_ranks(implicit_b2 "2" ${b2}/b2_coarse.prm --set Solver/Method=implicit)
+# the hybrid is not distributed: every rank solves the whole, and the results
+# are the serial ones
 pdfe_same_for_ranks(hybrid_b2 "2" ${b2}/b2_coarse.prm --set Solver/Method=adr --set Coupling/Method=splice
   --set "Coupling/PD region=box -0.03, -0.015, 0.03, 0.015")
 # C11: a checkpoint written at 2 ranks, continued at 3, against one process uninterrupted

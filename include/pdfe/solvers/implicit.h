@@ -2,6 +2,7 @@
 
 #include <pdfe/solvers/solver.h>
 
+#include <deal.II/base/mpi.h>
 #include <deal.II/lac/trilinos_precondition.h>
 
 #include <Epetra_CrsMatrix.h>
@@ -52,6 +53,12 @@ namespace pdfe::solvers
    * that rollers leave free), and the rigid motion is removed from u, so the
    * result is in ADR's gauge. Bonds are read at each solve(): breaking bonds
    * between solves needs no update.
+   *
+   * Over the ranks of a communicator (doc/theory.md §18.7) every rank
+   * assembles the whole K, as it holds the whole model; CG and its AMG run
+   * over the ranks, each on the rows of an even share of the particles, and
+   * every rank then takes the whole solution. It agrees with one rank's to
+   * the CG tolerance, not bitwise. The direct solver stays serial on each rank.
    */
   class ImplicitSolver : public QuasiStaticSolver
   {
@@ -74,8 +81,11 @@ namespace pdfe::solvers
                    const pd::Bonds     &bonds,
                    const Parameters    &parameters);
 
-    /// On the PD model @p model (the registry's constructor).
-    ImplicitSolver(const pd::Model &model, const Parameters &parameters, const Loading &loading);
+    /// On the PD model @p model (the registry's constructor), CG over the ranks of @p communicator.
+    ImplicitSolver(const pd::Model &model,
+                   const Parameters &parameters,
+                   const Loading    &loading,
+                   MPI_Comm          communicator = MPI_COMM_SELF);
 
     /**
      * Solves K u = f (see QuasiStaticSolver::solve; @p u needs no start
@@ -145,9 +155,16 @@ namespace pdfe::solvers
              const std::vector<double>       &values,
              const std::vector<double>       &force) const;
 
-    /// K as a Trilinos matrix (serial, on MPI_COMM_SELF).
+    /**
+     * The rows [@p first, @p last) of K as a Trilinos matrix over the ranks of
+     * @p communicator (each rank gives its own contiguous range; the whole by
+     * default, on one rank), its domain and range the rows' map.
+     */
     static std::unique_ptr<Epetra_CrsMatrix>
-    to_epetra(const StiffnessRows &rows);
+    to_epetra(const StiffnessRows &rows,
+              std::size_t          first        = 0,
+              std::size_t          last         = static_cast<std::size_t>(-1),
+              MPI_Comm             communicator = MPI_COMM_SELF);
 
     /// The elastic force f_int = -K u (force units), matrix-free.
     std::vector<double>
@@ -192,6 +209,7 @@ namespace pdfe::solvers
     const pd::Bonds          &bonds;
     const Parameters          parameters;
     Loading                   loading;  ///< the batch and the re-solve limit of the SLA
+    MPI_Comm                  communicator = MPI_COMM_SELF;  ///< the ranks that share CG
     Preconditioner            preconditioner;  ///< CG's AMG, kept within a stage
     std::shared_ptr<DirectFactor> direct;      ///< CHOLMOD's factor, kept within a stage
     unsigned int                  n_factorisations = 0;
