@@ -37,7 +37,8 @@ namespace pdfe::simulator
       "  pdfe                                   run the built-in scene (B2, locally refined, m = 3)\n"
       "  pdfe scene.prm --set \"Peridynamics/Horizon factor=4\" --output /tmp/run4\n"
       "  pdfe --restart /tmp/run4               continue a stopped run from its checkpoint\n"
-      "  mpirun -np 2 pdfe scene.prm            the same results; ADR iterates on 2 ranks (a SIGTERM goes to the ranks)\n"
+      "  mpirun -np 2 pdfe scene.prm            on 2 ranks: ADR's results bit for bit, the FE reference and implicit CG\n"
+      "                                         to their tolerance (a SIGTERM goes to the ranks)\n"
       "  pdfe scene.prm --print-parameters      the scene's effective values, every entry";
 
     /// The command line; nullopt after --help or --version (printed to @p out), InputError on a bad one.
