@@ -78,19 +78,27 @@ namespace pdfe::solvers
       double              solve_seconds = 0;
     };
 
-    /// CG over the ranks of @p communicator, each on the rows of its even share of the particles.
+    /// This rank's even share [first, last) of @p n particles.
+    std::pair<std::size_t, std::size_t>
+    particle_share(const std::size_t n, const MPI_Comm communicator)
+    {
+      const std::size_t ranks = Utilities::MPI::n_mpi_processes(communicator);
+      const std::size_t rank  = Utilities::MPI::this_mpi_process(communicator);
+      return {n * rank / ranks, n * (rank + 1) / ranks};
+    }
+
+    /// CG over the ranks of @p communicator, each on the rows of its even
+    /// share of the particles (the rows of @p rows it needs: the others may be empty).
     LinearSolve
     solve_cg_amg(const StiffnessRows &rows, const pd::Particles &particles, const double tolerance,
                  ImplicitSolver::Preconditioner &cache, const std::vector<double> &start_value,
                  const MPI_Comm communicator)
     {
-      LinearSolve        result;
-      auto               start = Clock::now();
-      const std::size_t  n     = particles.size();
-      const unsigned int ranks = Utilities::MPI::n_mpi_processes(communicator);
-      const unsigned int rank  = Utilities::MPI::this_mpi_process(communicator);
-      const std::size_t  first = 2 * (n * rank / ranks), last = 2 * (n * (rank + 1) / ranks);
-      auto               matrix = ImplicitSolver::to_epetra(rows, first, last, communicator);
+      LinearSolve       result;
+      auto              start = Clock::now();
+      const auto        share = particle_share(particles.size(), communicator);
+      const std::size_t first = 2 * share.first, last = 2 * share.second;
+      auto              matrix = ImplicitSolver::to_epetra(rows, first, last, communicator);
 
       // Smoothed aggregation of the 2 x 2 blocks of each particle, with the
       // exact null space of the PD stiffness: the three rigid-body modes (the
@@ -384,16 +392,20 @@ namespace pdfe::solvers
   StiffnessRows
   ImplicitSolver::assemble(const std::vector<std::uint8_t> &held,
                            const std::vector<double>       &values,
-                           const std::vector<double>       &force) const
+                           const std::vector<double>       &force,
+                           const std::size_t                first,
+                           const std::size_t                last) const
   {
-    return assemble(pair_stiffness(), held, values, force);
+    return assemble(pair_stiffness(), held, values, force, first, std::min<std::size_t>(last, particles.size()));
   }
 
   StiffnessRows
   ImplicitSolver::assemble(const std::vector<double>       &w,
                            const std::vector<std::uint8_t> &held,
                            const std::vector<double>       &values,
-                           const std::vector<double>       &force) const
+                           const std::vector<double>       &force,
+                           const std::size_t                first,
+                           const std::size_t                last) const
   {
     const std::size_t         n      = particles.size();
     const auto               &nb     = family.neighbours;
@@ -401,9 +413,10 @@ namespace pdfe::solvers
     rows.offsets.assign(2 * n + 1, 0);
     rows.rhs.resize(2 * n);
 
-    // row lengths: the diagonal for a held row, else the free columns
-    parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
-      for (std::size_t i = begin; i < end; ++i)
+    // row lengths: the diagonal for a held row, else the free columns (the
+    // rows of particles outside [first, last) stay empty)
+    parallel::for_each_range(last - first, [&](const std::size_t begin, const std::size_t end) {
+      for (std::size_t i = first + begin; i < first + end; ++i)
         {
           std::size_t free_columns = !held[2 * i] + !held[2 * i + 1];
           for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
@@ -417,8 +430,8 @@ namespace pdfe::solvers
     rows.columns.resize(rows.offsets.back());
     rows.values.resize(rows.offsets.back());
 
-    parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
-      for (std::size_t i = begin; i < end; ++i)
+    parallel::for_each_range(last - first, [&](const std::size_t begin, const std::size_t end) {
+      for (std::size_t i = first + begin; i < first + end; ++i)
         {
           // The products e_c e_d before the weight, so that the entries of
           // (i, j) and (j, i) are bitwise the same: e_ji = -e_ij.
@@ -766,23 +779,39 @@ namespace pdfe::solvers
     for (std::size_t d = 0; d < n_dofs; ++d)
       if (!std::isfinite(force[d]) || !std::isfinite(values[d]))
         throw NumericalFailure("implicit: the load is not finite at " + particle_text(particles, d / 2));
-    StiffnessRows rows = assemble(w, held, values, force);
-    // the spring to ground of a particle with collinear bonds: 1e-6 of the
-    // trace of its own 2 x 2 block, on both components
-    const auto diagonal = [&](const std::size_t d) -> double & {
-      const auto first = rows.columns.begin() + rows.offsets[d], last = rows.columns.begin() + rows.offsets[d + 1];
-      return rows.values[std::lower_bound(first, last, static_cast<unsigned int>(d)) - rows.columns.begin()];
+    // The rows of K of the particles [first, last): with CG over more than
+    // one rank, this rank's share (doc/theory.md §18.7); else all of them.
+    // The right-hand side is gathered whole.
+    const bool shared = Utilities::MPI::n_mpi_processes(communicator) > 1 &&
+                        parameters.linear_solver == LinearSolver::cg_amg;
+    const auto assemble_rows = [&](const std::pair<std::size_t, std::size_t> range, const bool gather) {
+      StiffnessRows rows = assemble(w, held, values, force, range.first, range.second);
+      if (gather)
+        rows.rhs = pd::gather_in_rank_order(
+          std::vector<double>(rows.rhs.begin() + 2 * range.first, rows.rhs.begin() + 2 * range.second),
+          communicator);
+      // the spring to ground of a particle with collinear bonds: 1e-6 of the
+      // trace of its own 2 x 2 block, on both components
+      const auto diagonal = [&](const std::size_t d) -> double & {
+        const auto begin = rows.columns.begin() + rows.offsets[d], end = rows.columns.begin() + rows.offsets[d + 1];
+        return rows.values[std::lower_bound(begin, end, static_cast<unsigned int>(d)) - rows.columns.begin()];
+      };
+      for (std::size_t i = range.first; i < range.second; ++i)
+        if (frozen[i] == 2 && !held[2 * i] && !held[2 * i + 1])
+          {
+            const double spring = 1e-6 * (diagonal(2 * i) + diagonal(2 * i + 1));
+            diagonal(2 * i) += spring;
+            diagonal(2 * i + 1) += spring;
+          }
+      return rows;
     };
-    for (std::size_t i = 0; i < particles.size(); ++i)
-      if (frozen[i] == 2 && !held[2 * i] && !held[2 * i + 1])
-        {
-          const double spring = 1e-6 * (diagonal(2 * i) + diagonal(2 * i + 1));
-          diagonal(2 * i) += spring;
-          diagonal(2 * i + 1) += spring;
-        }
-    const double              assembly_seconds = seconds_since(start);
+    const std::pair<std::size_t, std::size_t> all_particles(0, particles.size());
+    StiffnessRows rows =
+      shared ? assemble_rows(particle_share(particles.size(), communicator), true) : assemble_rows(all_particles, false);
+    const std::size_t entries = shared ? Utilities::MPI::sum(rows.columns.size(), communicator) : rows.columns.size();
+    const double      assembly_seconds = seconds_since(start);
     if (log)
-      *log << "  implicit: " << n_dofs << " unknowns, " << rows.columns.size()
+      *log << "  implicit: " << n_dofs << " unknowns, " << entries
            << " matrix entries, " << n_pinned << " pinned against rigid motion; assembled in "
            << assembly_seconds << " s" << std::endl;
 
@@ -807,6 +836,8 @@ namespace pdfe::solvers
           if (log)
             *log << "  (" << e.what() << "; solved directly instead)" << std::endl;
           cg = false;
+          if (shared)
+            rows = assemble_rows(all_particles, false);  // the direct solver is serial on every rank
         }
     bool downdated = false;
     if (!cg)

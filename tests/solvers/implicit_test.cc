@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <grids.h>
 #include <iostream>
 
@@ -183,6 +184,34 @@ TEST(Implicit, StiffnessIsSymmetricForPaperPartialVolumes)
             << max_difference << " (max |K_ij| = " << max_entry << ")" << std::endl;
   // the entries of (i, j) and (j, i) are computed by the same operations
   EXPECT_EQ(max_difference, 0.);
+
+  // a rank's share of the rows (doc/theory.md §18.7, U8): the same bits as in
+  // the whole, right-hand side included, and the rows outside it empty; with
+  // a load and held degrees of freedom
+  std::vector<std::uint8_t> held(n_dofs, 0);
+  std::vector<double>       values(n_dofs, 0.), force(n_dofs);
+  for (std::size_t d = 0; d < n_dofs; ++d)
+    {
+      held[d]   = d % 7 == 0;
+      values[d] = held[d] ? 1e-6 * static_cast<double>(d % 5) : 0.;
+      force[d]  = std::cos(static_cast<double>(d));
+    }
+  const auto        whole = solver.assemble(held, values, force);
+  const std::size_t first = p.size() / 3, last = 2 * p.size() / 3;
+  const auto        part  = solver.assemble(held, values, force, first, last);
+  ASSERT_EQ(part.n_rows(), whole.n_rows());
+  for (std::size_t r = 0; r < whole.n_rows(); ++r)
+    {
+      const bool        mine   = r >= 2 * first && r < 2 * last;
+      const std::size_t length = whole.offsets[r + 1] - whole.offsets[r];
+      ASSERT_EQ(part.offsets[r + 1] - part.offsets[r], mine ? length : 0) << "row " << r;
+      ASSERT_EQ(part.rhs[r], mine ? whole.rhs[r] : 0.) << "row " << r;
+      for (std::size_t k = 0; mine && k < length; ++k)
+        {
+          ASSERT_EQ(part.columns[part.offsets[r] + k], whole.columns[whole.offsets[r] + k]);
+          ASSERT_EQ(std::memcmp(&part.values[part.offsets[r] + k], &whole.values[whole.offsets[r] + k], sizeof(double)), 0);
+        }
+    }
 
   // rigid motions are in the null space; the matrix-free force is -K u
   std::vector<double> rigid(n_dofs), u(n_dofs);

@@ -54,11 +54,12 @@ namespace pdfe::solvers
    * result is in ADR's gauge. Bonds are read at each solve(): breaking bonds
    * between solves needs no update.
    *
-   * Over the ranks of a communicator (doc/theory.md §18.7) every rank
-   * assembles the whole K, as it holds the whole model; CG and its AMG run
-   * over the ranks, each on the rows of an even share of the particles, and
-   * every rank then takes the whole solution. It agrees with one rank's to
-   * the CG tolerance, not bitwise. The direct solver stays serial on each rank.
+   * Over the ranks of a communicator (doc/theory.md §18.7) each rank
+   * assembles the rows of an even share of the particles (the right-hand
+   * side is gathered whole); CG and its AMG run over the ranks on those
+   * rows, and every rank then takes the whole solution. It agrees with one
+   * rank's to the CG tolerance, not bitwise. The direct solver (also the
+   * fallback when CG fails) assembles the whole K on each rank.
    */
   class ImplicitSolver : public QuasiStaticSolver
   {
@@ -148,12 +149,17 @@ namespace pdfe::solvers
      * The rows of K with the degrees of freedom @p held (held[d] != 0)
      * eliminated as in StiffnessRows, right-hand side from the force
      * @p force (force units) and the held values @p values (per degree of
-     * freedom). With nothing held: the whole, singular K.
+     * freedom). With nothing held: the whole, singular K. Only the rows of
+     * the particles [@p first, @p last) are assembled (a rank's share,
+     * doc/theory.md §18.7: the same bits as in the whole); the others are
+     * empty, with right-hand side 0.
      */
     StiffnessRows
     assemble(const std::vector<std::uint8_t> &held,
              const std::vector<double>       &values,
-             const std::vector<double>       &force) const;
+             const std::vector<double>       &force,
+             std::size_t                      first = 0,
+             std::size_t                      last  = static_cast<std::size_t>(-1)) const;
 
     /**
      * The rows [@p first, @p last) of K as a Trilinos matrix over the ranks of
@@ -171,12 +177,15 @@ namespace pdfe::solvers
     internal_force(const std::vector<double> &u) const;
 
   private:
-    /// assemble() with the pair stiffness @p w at hand
+    /// assemble() with the pair stiffness @p w at hand, the rows of the
+    /// particles [@p first, @p last) only (the others empty, their rhs 0)
     StiffnessRows
     assemble(const std::vector<double>       &w,
              const std::vector<std::uint8_t> &held,
              const std::vector<double>       &values,
-             const std::vector<double>       &force) const;
+             const std::vector<double>       &force,
+             std::size_t                      first,
+             std::size_t                      last) const;
 
     /// How the pieces of the body are held in a solve.
     struct Holds
