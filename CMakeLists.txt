@@ -13,6 +13,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(PDFE_NATIVE "Compile for the host CPU (-march=native)" ON)
+option(PDFE_AVX512 "With PDFE_NATIVE: use AVX-512 where the host has it (the AVX-512 force kernel; other last bits than an AVX2 host)" OFF)
 option(PDFE_WERROR "Treat warnings as errors" ON)
 option(PDFE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer (make sanitize)" OFF)
 
@@ -74,8 +75,22 @@ target_link_libraries(pdfe_core PUBLIC pdfe_dependencies)
 # chooses differently in different inlined copies of the same source (a TBB
 # body run by the calling thread and by a worker), which made block sums
 # depend on the thread that ran them (doc/theory.md §15)
+# -mno-avx512f with -march=native unless PDFE_AVX512: with AVX-512 the same
+# source gives other last bits than on an AVX2 host (the AVX-512 force
+# kernel, the vector width of the omp simd reductions): B2 coarse's first
+# load step took 272 ADR iterations against 234, and five tests tuned on the
+# AVX2 host failed (doc/theory.md §15).
+set(PDFE_MARCH)
+if(PDFE_NATIVE)
+  set(PDFE_MARCH -march=native)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-mno-avx512f PDFE_HAS_NO_AVX512)
+  if(PDFE_HAS_NO_AVX512 AND NOT PDFE_AVX512)
+    list(APPEND PDFE_MARCH -mno-avx512f)
+  endif()
+endif()
 target_compile_options(pdfe_core PUBLIC ${PDFE_WARNINGS} -fPIC
-  -fopenmp-simd -fno-math-errno -ffp-contract=off $<$<CONFIG:Release>:-O3> $<$<BOOL:${PDFE_NATIVE}>:-march=native>)
+  -fopenmp-simd -fno-math-errno -ffp-contract=off $<$<CONFIG:Release>:-O3> ${PDFE_MARCH})
 target_compile_definitions(pdfe_core PUBLIC
   PDFE_GNUPLOT="${GNUPLOT_EXECUTABLE}"
   PDFE_VERSION="${PROJECT_VERSION}"
