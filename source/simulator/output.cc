@@ -25,6 +25,7 @@
 #include <cstdio>
 #include <fcntl.h>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <ostream>
 #include <sstream>
@@ -44,22 +45,70 @@ namespace pdfe::simulator
       out.set_flags(flags);
     }
 
-    /// Writes @p data_out as `stem.vtu` + `stem.pvd` (@p series: the frames), or `stem.h5` + `stem.xdmf`.
+    /// Cells per piece of a VTU file (write_vtu_in_pieces); a fixed number, so the bytes do not depend on threads.
+    constexpr unsigned int vtu_piece_cells = 1u << 16;
+
+    /**
+     * @p data_out as one VTU file, its patches built (@p build: a
+     * DataOut::build_patches) and written for at most vtu_piece_cells cells
+     * of @p tria at a time, as consecutive <Piece>s of one UnstructuredGrid:
+     * the patches and the compressed arrays of one piece are held at a time,
+     * not of the whole mesh (doc/theory.md §15, benchmarks/memory). A mesh of
+     * one piece gives deal.II's write_vtu bytes.
+     */
     void
-    write_field_files(dealii::DataOut<2> &data_out, const std::string &folder, const std::string &stem,
+    write_vtu_in_pieces(dealii::DataOut<2> &data_out, const dealii::Triangulation<2> &tria,
+                        const std::function<void()> &build, std::ostream &out)
+    {
+      using cell_iterator = dealii::Triangulation<2>::cell_iterator;
+      std::vector<dealii::Triangulation<2>::active_cell_iterator> first;
+      for (const auto &cell : tria.active_cell_iterators())
+        if (cell->active_cell_index() % vtu_piece_cells == 0)
+          first.push_back(cell);
+      const std::string open = "<UnstructuredGrid>\n", close = "</UnstructuredGrid>";
+      for (std::size_t p = 0; p < first.size(); ++p)
+        {
+          const auto end = p + 1 < first.size() ? first[p + 1] : tria.end_active(tria.n_levels() - 1);
+          data_out.set_cell_selection([&](const dealii::Triangulation<2> &) -> cell_iterator { return first[p]; },
+                                      [&](const dealii::Triangulation<2> &t, const cell_iterator &cell) -> cell_iterator {
+                                        const auto next = std::next(dealii::Triangulation<2>::active_cell_iterator(cell));
+                                        return next == end ? t.end() : cell_iterator(next);
+                                      });
+          build();
+          std::ostringstream piece;
+          data_out.write_vtu(piece);
+          const std::string text  = piece.str();
+          const std::size_t begin = text.find(open), finish = text.rfind(close);
+          if (begin == std::string::npos || finish == std::string::npos)
+            throw std::logic_error("write_vtu_in_pieces: no UnstructuredGrid in deal.II's VTU");
+          // the header and <UnstructuredGrid> from the first piece, the closing tags from the last
+          out << text.substr(p == 0 ? 0 : begin + open.size(),
+                             (p + 1 == first.size() ? text.size() : finish) - (p == 0 ? 0 : begin + open.size()));
+        }
+    }
+
+    /**
+     * Writes `stem.vtu` (in pieces) + `stem.pvd` (@p series: the frames), or
+     * `stem.h5` + `stem.xdmf` (patches of the whole mesh at once), the
+     * patches of @p data_out built by @p build.
+     */
+    void
+    write_field_files(dealii::DataOut<2> &data_out, const dealii::Triangulation<2> &tria,
+                      const std::function<void()> &build, const std::string &folder, const std::string &stem,
                       const bool hdf5, const std::vector<std::pair<double, std::string>> &series = {})
     {
       const std::string base = folder + "/" + stem;
       set_vtu_flags(data_out);
       if (!hdf5)
         {
-          io::write_atomically(base + ".vtu", [&](std::ostream &out) { data_out.write_vtu(out); });
+          io::write_atomically(base + ".vtu", [&](std::ostream &out) { write_vtu_in_pieces(data_out, tria, build, out); });
           io::write_atomically(base + ".pvd", [&](std::ostream &out) {
             dealii::DataOutBase::write_pvd_record(
               out, series.empty() ? std::vector<std::pair<double, std::string>>{{0., stem + ".vtu"}} : series);
           });
           return;
         }
+      build();
       dealii::DataOutBase::DataOutFilter filter(dealii::DataOutBase::DataOutFilterFlags(true, true));
       data_out.write_filtered_data(filter);
       data_out.write_hdf5_parallel(filter, base + ".h5.tmp", MPI_COMM_SELF);
@@ -375,8 +424,8 @@ namespace pdfe::simulator
                                      2, dealii::DataComponentInterpretation::component_is_part_of_vector));
           }
       }
-    in_cell_order([&] { pd_out.build_patches(); });
-    write_field_files(pd_out, folder, "fields", scene.output.hdf5, frames);
+    write_field_files(pd_out, tria, [&] { in_cell_order([&] { pd_out.build_patches(); }); }, folder, "fields",
+                      scene.output.hdf5, frames);
 
     if (fe_solver)
       {
@@ -388,10 +437,11 @@ namespace pdfe::simulator
                                std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
                                  2, dealii::DataComponentInterpretation::component_is_part_of_vector));
         fe_out.add_data_vector(fe_solver->solution(), fe_stress);
-        in_cell_order([&] {
-          fe_out.build_patches(fe_solver->mapping(), scene.fe_reference.degree, dealii::DataOut<2>::curved_inner_cells);
-        });
-        write_field_files(fe_out, folder, "fe_reference", scene.output.hdf5);
+        write_field_files(fe_out, fe_solver->triangulation(), [&] {
+          in_cell_order([&] {
+            fe_out.build_patches(fe_solver->mapping(), scene.fe_reference.degree, dealii::DataOut<2>::curved_inner_cells);
+          });
+        }, folder, "fe_reference", scene.output.hdf5);
       }
   }
 
@@ -488,11 +538,12 @@ namespace pdfe::simulator
                             std::vector<std::string>(2, "pd_nodal_displacement"),
                             std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
                               2, dealii::DataComponentInterpretation::component_is_part_of_vector));
-        in_cell_order([&] { out.build_patches(); });
         set_vtu_flags(out);
         char name[32];
         std::snprintf(name, sizeof(name), "frames/fields_%05u.vtu", step);
-        io::write_atomically(out_dir + "/" + name, [&](std::ostream &o) { out.write_vtu(o); });
+        io::write_atomically(out_dir + "/" + name, [&](std::ostream &o) {
+          write_vtu_in_pieces(out, tria, [&] { in_cell_order([&] { out.build_patches(); }); }, o);
+        });
         frames.emplace_back(factor, name);
         last_frame_step = step;
         // the series so far, so that it is valid whenever the run ends

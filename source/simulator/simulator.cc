@@ -183,6 +183,11 @@ namespace pdfe::simulator
         status      = Status::internal_error;
         exit_reason = one_line(e.what());
       }
+    // the outputs read the model and the snapshot, not the solver: its copy of
+    // the bonds goes before the output's buffers come (benchmarks/memory);
+    // the hybrid's solver holds the FE side the output shows
+    if (hybrid == nullptr)
+      solver.reset();
     write_results();
     print_timing();
     if (status == Status::numerical_failure || status == Status::internal_error)

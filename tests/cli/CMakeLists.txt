@@ -144,6 +144,12 @@ add_test(NAME cli.elastic_shortcut_not_for_ramps
     --set "Loading/Elastic shortcut=true" --set Output/Plots=false --output ${work}/out_shortcut_ramp)
 add_test(NAME cli.elastic_shortcut_hybrid
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/elastic_shortcut.sh $<TARGET_FILE:pdfe> ${work} hybrid ${b2}/b2_coarse.prm)
+# a mesh of more than 65,536 cells: fields.vtu is written in pieces of that
+# many cells (doc/theory.md §15), read back whole and against the edge profile
+add_test(NAME cli.fields_in_pieces
+  COMMAND sh -c "$0 \"$@\" > /dev/null && python3 ${CMAKE_CURRENT_SOURCE_DIR}/vtu_pieces.py ${work}/out_pieces 90000 2"
+    $<TARGET_FILE:pdfe> ${PROJECT_SOURCE_DIR}/benchmarks/memory/square.prm --set "Mesh/Rectangle/Subdivisions=300, 300"
+    --output ${work}/out_pieces)
 # B2-H coarse: fracture in the hybrid (ADR), a fixed PD band |y| <= 12 mm, against all-PD
 add_test(NAME cli.hybrid_b2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hybrid_b2.sh $<TARGET_FILE:pdfe> ${work})
 # B2 coarse as the adaptive hybrid from an all-FE start, against all-PD
