@@ -18,7 +18,6 @@ namespace pdfe::pd
     Bonds               bonds;
     bonds.length.resize(n_entries);
     bonds.stiffness.resize(n_entries);
-    bonds.damage_weight.resize(n_entries);
     bonds.intact.assign(n_entries, 1);
 
     parallel::for_each_range(family.n_particles(), [&](const std::size_t begin,
@@ -36,7 +35,6 @@ namespace pdfe::pd
                 beta_ij :
                 (beta_ij + partial_volume_factor(xi, delta, particles.radius[i])) / 2;
             bonds.length[b]        = xi;
-            bonds.damage_weight[b] = beta_ij * particles.volume[j];
             bonds.stiffness[b] = static_cast<float>(micromodulus(xi) * beta * particles.volume[j] / xi);
           }
     });
@@ -71,7 +69,7 @@ namespace pdfe::pd
   }
 
   std::vector<double>
-  damage(const Family &family, const Bonds &bonds)
+  damage(const Particles &particles, const Family &family, const Bonds &bonds)
   {
     std::vector<double> d(family.n_particles());
     for (unsigned int i = 0; i < d.size(); ++i)
@@ -82,8 +80,9 @@ namespace pdfe::pd
             double left = bonds.intact[b];
             if (!bonds.kappa.empty() && bonds.undamaged_stiffness[b] > 0)
               left = static_cast<double>(bonds.stiffness[b]) / bonds.undamaged_stiffness[b];
-            total += bonds.damage_weight[b];
-            intact += left * bonds.damage_weight[b];
+            const double weight = damage_weight(particles, family, bonds, b);
+            total += weight;
+            intact += left * weight;
           }
         // a particle without family members (the FE cell of an adaptive
         // hybrid coarser than the horizon) has no bond to lose: D = 0

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #if defined(__AVX512F__)
 #  include <immintrin.h>
@@ -13,15 +15,22 @@ namespace pdfe::pd
   ForceKernel::ForceKernel(const Family &family, const Bonds &bonds)
     : n_particles(family.n_particles())
   {
+    // only the force-carrying entries: an entry without stiffness (beyond
+    // the horizon, or broken) adds an exact 0 and never gets stiffness back
+    const auto        carries   = [&](const std::size_t b) { return bonds.stiffness[b] != 0.f; };
     const std::size_t n_slices_ = (n_particles + lanes - 1) / lanes;
     slice_offsets.assign(1, 0);
     width.resize(n_slices_);
-    position.resize(family.n_entries());
     for (std::size_t s = 0; s < n_slices_; ++s)
       {
         unsigned int w = 0;
         for (std::size_t i = s * lanes; i < std::min(n_particles, (s + 1) * lanes); ++i)
-          w = std::max<unsigned int>(w, family.offsets[i + 1] - family.offsets[i]);
+          {
+            unsigned int stored = 0;
+            for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+              stored += carries(b);
+            w = std::max(w, stored);
+          }
         width[s] = w;
         slice_offsets.push_back(slice_offsets.back() + std::size_t(w) * lanes);
       }
@@ -38,16 +47,33 @@ namespace pdfe::pd
               static_cast<unsigned int>(std::min(i, n_particles - 1));
           if (i >= n_particles)
             continue;
+          std::size_t stored = slice_offsets[s] + lane;
           for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
-            {
-              const std::size_t stored =
-                slice_offsets[s] + (b - family.offsets[i]) * lanes + lane;
-              neighbour[stored] = family.neighbours[b];
-              length[stored]    = bonds.length[b];
-              stiffness[stored] = bonds.stiffness[b];
-              position[b]       = static_cast<unsigned int>(stored);
-            }
+            if (carries(b))
+              {
+                neighbour[stored] = family.neighbours[b];
+                length[stored]    = bonds.length[b];
+                stiffness[stored] = bonds.stiffness[b];
+                stored += lanes;
+              }
         }
+  }
+
+  void
+  ForceKernel::update(const Family &family, const Bonds &bonds, const std::size_t b)
+  {
+    // the stored place of entry (i, j): j in the lane of i (a row has each neighbour once)
+    const std::size_t  i = family.owner(b), s = i / lanes;
+    const unsigned int j = family.neighbours[b];
+    for (std::size_t k = slice_offsets[s] + i % lanes; k < slice_offsets[s + 1]; k += lanes)
+      if (neighbour[k] == j)
+        {
+          stiffness[k] = bonds.stiffness[b];
+          return;
+        }
+    if (bonds.stiffness[b] != 0.f)
+      throw std::logic_error("ForceKernel::update: entry " + std::to_string(b) +
+                             " has stiffness but was not stored: stiffness never grows back");
   }
 
 // GCC 12 flags the undefined pass-through operand of its own AVX-512

@@ -196,9 +196,9 @@ namespace pdfe::pd
 
     const bool paper = fracture.critical_stretch == CriticalStretch::paper;
     critical_stretch = micromodulus.critical_stretch(material.fracture_energy, paper);
-    reverse          = reverse_entries(family);
     if (fracture.enabled)
       {
+        reverse = reverse_entries(family);
         // the bond law (doc/theory.md §3.2, §3.3), on the corrected bonds before the pre-cracks
         law = BondLaw::brittle(critical_stretch, family.n_entries());
         if (fracture.critical_stretch == CriticalStretch::discrete)

@@ -145,7 +145,7 @@ namespace pdfe::postprocess
       double
       deviation(const pd::Model &m) const
       {
-        const auto   d        = pd::damage(m.family, m.bonds);
+        const auto   d        = pd::damage(m.particles, m.family, m.bonds);
         double       sum      = 0;
         unsigned int n_damage = 0;
         for (unsigned int i = 0; i < m.particles.size(); ++i)

@@ -23,7 +23,7 @@ namespace pdfe::postprocess
       std::vector<double>
       execute(const State &state) override
       {
-        const auto d = pd::damage(state.body.model.family, state.body.model.bonds);
+        const auto d = pd::damage(state.body.model.particles, state.body.model.family, state.body.model.bonds);
         return {d.empty() ? 0. : *std::max_element(d.begin(), d.end())};
       }
 

@@ -140,7 +140,7 @@ namespace pdfe::simulator
       out.add_data_vector(storage.back(), "pd_u_x", dealii::DataOut<2>::type_cell_data);
       storage.push_back(cell_field(model.particles, u, 2, 1));
       out.add_data_vector(storage.back(), "pd_u_y", dealii::DataOut<2>::type_cell_data);
-      storage.push_back(cell_field(model.particles, pd::damage(model.family, model.bonds), 1, 0));
+      storage.push_back(cell_field(model.particles, pd::damage(model.particles, model.family, model.bonds), 1, 0));
       out.add_data_vector(storage.back(), "pd_damage", dealii::DataOut<2>::type_cell_data);
     }
 
@@ -533,6 +533,7 @@ namespace pdfe::simulator
             out.add_data_vector(storage.back(), "model", dealii::DataOut<2>::type_cell_data);
           }
         // the displacement as a vector at the vertices, for ParaView's Warp By Vector
+        make_node_averaging();
         const auto nodal = vector_averaging->average(displacement, model->particles);
         out.add_data_vector(vector_averaging->dof_handler(), nodal,
                             std::vector<std::string>(2, "pd_nodal_displacement"),
@@ -571,7 +572,7 @@ namespace pdfe::simulator
     io::Table   table;
     table.columns     = {"x", "y", "damage"};
     const auto &x     = model->particles.position;
-    const auto damage = pd::damage(model->family, model->bonds);
+    const auto damage = pd::damage(model->particles, model->family, model->bonds);
     // the hybrid's PD particles (1) and FE cells (0)
     if (hybrid != nullptr)
       table.columns.push_back("pd");

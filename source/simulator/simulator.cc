@@ -165,6 +165,7 @@ namespace pdfe::simulator
             report_switches();
           }
         phase = "the field transfer";
+        release_solver();
         if (status == Status::done || status == Status::specimen_failed)
           compare_fields();
       }
@@ -183,11 +184,7 @@ namespace pdfe::simulator
         status      = Status::internal_error;
         exit_reason = one_line(e.what());
       }
-    // the outputs read the model and the snapshot, not the solver: its copy of
-    // the bonds goes before the output's buffers come (benchmarks/memory);
-    // the hybrid's solver holds the FE side the output shows
-    if (hybrid == nullptr)
-      solver.reset();
+    release_solver();
     write_results();
     print_timing();
     if (status == Status::numerical_failure || status == Status::internal_error)
@@ -250,8 +247,9 @@ namespace pdfe::simulator
           << (tria.has_hanging_nodes() ? ", hanging nodes" : "") << "\n";
     summary.set("scene", scene.name);
     summary.set("n_cells", tria.n_active_cells());
-    for (const auto &cell : tria.active_cell_iterators())
-      initial_cells.insert(cell->id());
+    if (scene.coupling.refinement_levels > 0)
+      for (const auto &cell : tria.active_cell_iterators())
+        initial_cells.insert(cell->id());
     pd_parameters = scene.peridynamics;
     if (const unsigned int levels = scene.coupling.refinement_levels; levels > 0 && pd_parameters.horizon == 0)
       {
@@ -288,9 +286,8 @@ namespace pdfe::simulator
       solver = make_pd_solver();
     postprocessors = postprocess::make_postprocessors({scene, tria, *model});
     displacement.assign(2 * model->particles.size(), 0.);
-    // PD fields to the vertices (doc/theory.md §8), for the fields and the frames
-    vector_averaging = std::make_unique<coupling::NodeAveraging>(tria, 2);
-    scalar_averaging = std::make_unique<coupling::NodeAveraging>(tria, 1);
+    vector_averaging.reset();
+    scalar_averaging.reset();
   }
 
   std::unique_ptr<solvers::QuasiStaticSolver>
@@ -419,7 +416,8 @@ namespace pdfe::simulator
                         write_frame(false);
                       });
     frame_series = scene.fracture.enabled || stages.size() > 1;
-    take_snapshot();
+    if (scene.output.checkpoint_interval > 0)
+      take_snapshot();  // what a stop in the first stage writes
     const unsigned int first = next_stage;  // after a restart, the first stage of this run
     const auto print_step = [&](const unsigned int k, const double factor, const std::string &how) {
       const auto &row = history.rows.back();
@@ -947,6 +945,28 @@ namespace pdfe::simulator
   }
 
   void
+  Simulator::release_solver()
+  {
+    // the field transfer and the outputs read the model and the snapshot,
+    // not the solver: its copy of the bonds goes before their buffers come
+    // (benchmarks/memory); the hybrid's solver holds the FE side they show
+    if (hybrid == nullptr)
+      solver.reset();
+  }
+
+  void
+  Simulator::make_node_averaging()
+  {
+    // PD fields to the vertices (doc/theory.md §8), built when first needed:
+    // by the field transfer or a frame (benchmarks/memory)
+    if (vector_averaging == nullptr)
+      {
+        vector_averaging = std::make_unique<coupling::NodeAveraging>(tria, 2);
+        scalar_averaging = std::make_unique<coupling::NodeAveraging>(tria, 1);
+      }
+  }
+
+  void
   Simulator::take_snapshot()
   {
     auto &s             = snapshot;
@@ -984,8 +1004,9 @@ namespace pdfe::simulator
     dealii::TimerOutput::Scope t(timer, "field transfer");
     if (scene.peridynamics.enabled)
       {
+        make_node_averaging();
         pd_nodal_displacement = vector_averaging->average(displacement, model->particles);
-        pd_nodal_damage = scalar_averaging->average(pd::damage(model->family, model->bonds), model->particles);
+        pd_nodal_damage = scalar_averaging->average(pd::damage(model->particles, model->family, model->bonds), model->particles);
       }
     if (scene.peridynamics.enabled && scene.fe_reference.enabled)
       {

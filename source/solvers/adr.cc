@@ -58,8 +58,8 @@ namespace pdfe::solvers
         using V = std::decay_t<decltype(v)>;
         return v.empty() ? V() : V(v.begin() + first, v.begin() + last);
       };
-      return {part(bonds.length),        part(bonds.stiffness), part(bonds.damage_weight),
-              part(bonds.intact),        part(bonds.kappa),     part(bonds.undamaged_stiffness)};
+      return {part(bonds.length), part(bonds.stiffness),          part(bonds.intact),
+              part(bonds.kappa),  part(bonds.undamaged_stiffness)};
     }
   } // namespace
 
@@ -386,7 +386,7 @@ namespace pdfe::solvers
     if (!share)
       {
         for (const std::size_t b : entries)
-          kernel.update(bonds, b);
+          kernel.update(family, bonds, b);
         return;
       }
     // entries of the shared model: those of the owned rows, from the model's bonds
@@ -398,7 +398,7 @@ namespace pdfe::solvers
           share->bonds.intact[l]      = share->model.bonds.intact[b];
           if (!share->bonds.kappa.empty())
             share->bonds.kappa[l] = share->model.bonds.kappa[b];
-          kernel.update(share->bonds, l);
+          kernel.update(share->local.family, share->bonds, l);
         }
   }
 

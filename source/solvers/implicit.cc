@@ -345,22 +345,31 @@ namespace pdfe::solvers
     }
   } // namespace
 
-  ImplicitSolver::ImplicitSolver(const pd::Particles &particles_,
-                                 const pd::Family    &family_,
-                                 const pd::Bonds     &bonds_,
-                                 const Parameters    &parameters_)
+  ImplicitSolver::ImplicitSolver(const pd::Particles             &particles_,
+                                 const pd::Family                &family_,
+                                 const pd::Bonds                 &bonds_,
+                                 const Parameters                &parameters_,
+                                 const std::vector<unsigned int> &model_reverse)
     : particles(particles_)
     , family(family_)
     , bonds(bonds_)
     , parameters(parameters_)
-    , reverse(pd::reverse_entries(family_))
+    , own_reverse(model_reverse.empty() ? pd::reverse_entries(family_) : std::vector<unsigned int>())
+    , reverse(model_reverse.empty() ? own_reverse : model_reverse)
+  {}
+
+  ImplicitSolver::ImplicitSolver(const pd::Particles &particles_,
+                                 const pd::Family    &family_,
+                                 const pd::Bonds     &bonds_,
+                                 const Parameters    &parameters_)
+    : ImplicitSolver(particles_, family_, bonds_, parameters_, {})
   {}
 
   ImplicitSolver::ImplicitSolver(const pd::Model  &model,
                                  const Parameters &parameters_,
                                  const Loading    &loading_,
                                  const MPI_Comm    communicator_)
-    : ImplicitSolver(model.particles, model.family, model.bonds, parameters_)
+    : ImplicitSolver(model.particles, model.family, model.bonds, parameters_, model.reverse)
   {
     loading      = loading_;
     communicator = communicator_;

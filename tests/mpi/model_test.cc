@@ -80,7 +80,8 @@ TEST(DistributedModel, BondsOfTheOwnedRowsAreTheSerialBits)
                 const std::size_t s = b.serial_entry(i, e);
                 differ += std::memcmp(&b.local_bonds.length[e], &b.bonds.length[s], sizeof(double)) != 0 ||
                           std::memcmp(&b.local_bonds.stiffness[e], &b.bonds.stiffness[s], sizeof(float)) != 0 ||
-                          std::memcmp(&b.local_bonds.damage_weight[e], &b.bonds.damage_weight[s], sizeof(double)) != 0;
+                          pdfe::pd::damage_weight(b.local.particles, b.local.family, b.local_bonds, e) !=
+                            pdfe::pd::damage_weight(b.all, b.family, b.bonds, s);
               }
           EXPECT_EQ(differ, 0u) << what;
           EXPECT_EQ(b.local_report.applied, b.report.applied) << what;

@@ -344,7 +344,7 @@ TEST(BondLaw, SofteningIsIrreversibleWithSecantUnloading)
   EXPECT_NEAR(work, broken_work + softened_work, 1e-9 * work);
 
   // damage counts a softened bond by the stiffness it has lost
-  const auto d = pd::damage(l.family, after_first);
+  const auto d = pd::damage(l.particles, l.family, after_first);
   for (unsigned int i = 0; i < l.particles.size(); ++i)
     {
       double lost = 0, all = 0;
@@ -352,8 +352,8 @@ TEST(BondLaw, SofteningIsIrreversibleWithSecantUnloading)
         {
           const double left =
             after_first.undamaged_stiffness[b] > 0 ? law.integrity(b, after_first.kappa[b]) : 1.;
-          lost += (1 - left) * after_first.damage_weight[b];
-          all += after_first.damage_weight[b];
+          lost += (1 - left) * pdfe::pd::damage_weight(l.particles, l.family, after_first, b);
+          all += pdfe::pd::damage_weight(l.particles, l.family, after_first, b);
         }
       EXPECT_NEAR(d[i], lost / all, 1e-6) << "particle " << i;
     }

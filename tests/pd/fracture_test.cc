@@ -435,7 +435,7 @@ TEST(Fracture, DamageCountsTheBrokenFamilyVolume)
   const double delta  = family.horizon;
 
   // intact: no damage anywhere
-  for (const double d : pd::damage(family, base.bonds))
+  for (const double d : pd::damage(base.particles, family, base.bonds))
     EXPECT_EQ(d, 0.);
 
   // all bonds of one particle broken: damage 1 there, and on each neighbour
@@ -448,7 +448,7 @@ TEST(Fracture, DamageCountsTheBrokenFamilyVolume)
         pd::break_bond(bonds, b);
         pd::break_bond(bonds, entry_of(family, family.neighbours[b], p));
       }
-    const auto d = pd::damage(family, bonds);
+    const auto d = pd::damage(base.particles, family, bonds);
     EXPECT_EQ(d[p], 1.);
     for (unsigned int i = 0; i < base.size(); ++i)
       {
@@ -472,7 +472,7 @@ TEST(Fracture, DamageCountsTheBrokenFamilyVolume)
   const std::vector<pd::Polyline> cracks = {{dealii::Point<2>(xc, -h), dealii::Point<2>(xc, (ny + 1) * h)}};
   pd::Bonds                 bonds = base.bonds;
   ASSERT_GT(pd::cut_bonds(base.particles, family, cracks, bonds), 0u);
-  const auto d = pd::damage(family, bonds);
+  const auto d = pd::damage(base.particles, family, bonds);
   // on both sides, an interior particle next to the crack and one further away
   for (const double x : {xc - 0.5 * h, xc + 0.5 * h, xc - 1.5 * h, xc + 2.5 * h, xc - 6.5 * h})
     {

@@ -47,7 +47,6 @@ namespace pdfe::pd
   {
     std::vector<double>       length;         ///< |xi_ij| [m]
     std::vector<float>        stiffness;      ///< mu c g Vc / |xi| [N/m^4]
-    std::vector<double>       damage_weight;  ///< beta_ij V_j, the weight in (16) [m^3]
     std::vector<std::uint8_t> intact;         ///< mu_ij: 1 intact, 0 broken for ever
     /// softening bonds (Fracture/Bond law = bilinear; empty otherwise): the
     /// largest stretch reached beyond the peak (0 before), and the stiffness
@@ -55,6 +54,18 @@ namespace pdfe::pd
     std::vector<double> kappa;
     std::vector<float>  undamaged_stiffness;
   };
+
+  /**
+   * beta_ij V_j, the weight of family entry @p b (i -> j) in the damage (16)
+   * [m^3]: computed where needed, from the length make_bonds stored, rather
+   * than stored (8 bytes per entry; doc/theory.md §15).
+   */
+  inline double
+  damage_weight(const Particles &particles, const Family &family, const Bonds &bonds, const std::size_t b)
+  {
+    const unsigned int j = family.neighbours[b];
+    return partial_volume_factor(bonds.length[b], family.horizon, particles.radius[j]) * particles.volume[j];
+  }
 
   /// Breaks bond @p b for ever: mu = 0, no stiffness.
   inline void
@@ -88,7 +99,7 @@ namespace pdfe::pd
    * (doc/theory.md §3.2; a bond beyond delta, without stiffness, by mu alone).
    */
   std::vector<double>
-  damage(const Family &family, const Bonds &bonds);
+  damage(const Particles &particles, const Family &family, const Bonds &bonds);
 
   /**
    * Particles whose bonds give them no stiffness against some uniform strain:

@@ -17,7 +17,9 @@ namespace pdfe::pd
    * The bonds are stored in slices of 8 consecutive particles ("SELL-8"):
    * within a slice, bond k of all 8 particles lies side by side, so that one
    * SIMD instruction treats 8 particles at once and each lane sums its own
-   * row in family order; short rows are padded with weightless bonds. Per
+   * row in family order; short rows are padded with weightless bonds. Only
+   * the entries with stiffness are stored (about 72 % of a family with the
+   * Huang micromodulus, which is 0 at the horizon's edge). Per
    * stored bond the kernel reads 16 bytes: the neighbour (4), |xi| in double
    * precision (8; the reference state stays force-free) and the stiffness in
    * single precision (4). With AVX-512, 1/|y| is the hardware estimate
@@ -42,7 +44,7 @@ namespace pdfe::pd
       return slice_offsets.size() - 1;
     }
 
-    /// Stored bonds, padding included.
+    /// Stored bonds (those with stiffness when the kernel was made), padding included.
     std::size_t
     n_stored() const
     {
@@ -70,12 +72,13 @@ namespace pdfe::pd
             const std::vector<double> &body_force,
             std::vector<double>       &force) const;
 
-    /// Copies the stiffness of family entry @p b from @p bonds.
+    /**
+     * Copies the stiffness of family entry @p b of @p family from @p bonds.
+     * An entry stored without stiffness is not stored: its stiffness must
+     * stay 0 (throws std::logic_error otherwise).
+     */
     void
-    update(const Bonds &bonds, std::size_t b)
-    {
-      stiffness[position[b]] = bonds.stiffness[b];
-    }
+    update(const Family &family, const Bonds &bonds, std::size_t b);
 
   private:
     std::size_t               n_particles;
@@ -84,7 +87,6 @@ namespace pdfe::pd
     std::vector<unsigned int> neighbour;
     std::vector<double>       length;
     std::vector<float>        stiffness;
-    std::vector<unsigned int> position;  ///< stored place of each family entry
   };
 
   /**

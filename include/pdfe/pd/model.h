@@ -70,7 +70,7 @@ namespace pdfe::pd
     // fracture
     double                    critical_stretch = 0;  ///< s0 of Material/Fracture energy (the continuum's)
     BondLaw                   law;          ///< how each bond fails (with fracture; doc/theory.md §3.2)
-    std::vector<unsigned int> reverse;      ///< the family entry (j, i) of each (i, j)
+    std::vector<unsigned int> reverse;      ///< the family entry (j, i) of each (i, j); with fracture only
     std::vector<std::uint8_t> unbreakable;  ///< per particle: in a no-fail zone (empty: none)
     std::size_t               n_precut = 0; ///< bonds (pairs) cut by the pre-cracks
     /// pairs of particles in one piece whatever their bonds (the FE cells of a hybrid sharing a vertex)

@@ -236,6 +236,12 @@ namespace pdfe::simulator
     Snapshot snapshot;
     void
     take_snapshot();
+    /// Frees the solver when the load protocol is over (not the hybrid's).
+    void
+    release_solver();
+    /// Makes vector_averaging and scalar_averaging if they are not there.
+    void
+    make_node_averaging();
 
     // FE reference and comparison
     std::unique_ptr<fe::ElasticitySolver>     fe_solver;

@@ -222,6 +222,10 @@ namespace pdfe::solvers
     Preconditioner            preconditioner;  ///< CG's AMG, kept within a stage
     std::shared_ptr<DirectFactor> direct;      ///< CHOLMOD's factor, kept within a stage
     unsigned int                  n_factorisations = 0;
-    std::vector<unsigned int> reverse;  ///< the family entry (j, i) of entry (i, j)
+    std::vector<unsigned int>        own_reverse;  ///< built when the model holds none (no fracture)
+    const std::vector<unsigned int> &reverse;      ///< the family entry (j, i) of entry (i, j)
+
+    ImplicitSolver(const pd::Particles &particles, const pd::Family &family, const pd::Bonds &bonds,
+                   const Parameters &parameters, const std::vector<unsigned int> &model_reverse);
   };
 } // namespace pdfe::solvers
