@@ -296,9 +296,13 @@ namespace pdfe::simulator
     const unsigned int ranks = dealii::Utilities::MPI::n_mpi_processes(communicator);
     if (ranks > 1 && scene.solver.method == "implicit")
       {
-        // doc/theory.md §18.7: CG and AMG over the ranks, the model whole on each
-        pcout << "  MPI: " << ranks << " ranks, the implicit CG over even shares of the particles; "
-              << "every rank holds the whole model\n";
+        // doc/theory.md §18.7: CG and AMG over the ranks, the model whole on each;
+        // the direct solver (CHOLMOD) is serial, the same on every rank
+        pcout << "  MPI: " << ranks << " ranks, "
+              << (scene.solver.linear_solver == solvers::LinearSolver::cg_amg ?
+                    "the implicit CG over even shares of the particles" :
+                    "the implicit direct solver serially on every rank")
+              << "; every rank holds the whole model\n";
         return std::make_unique<solvers::ImplicitSolver>(*model, scene.solver, scene.loading, communicator);
       }
     if (ranks == 1 || scene.solver.method != "adr")

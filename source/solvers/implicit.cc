@@ -87,16 +87,16 @@ namespace pdfe::solvers
       return {n * rank / ranks, n * (rank + 1) / ranks};
     }
 
-    /// CG over the ranks of @p communicator, each on the rows of its even
-    /// share of the particles (the rows of @p rows it needs: the others may be empty).
+    /// CG over the ranks of @p communicator, each on the rows of its
+    /// particles @p share (particle_share; the other rows of @p rows may be empty).
     LinearSolve
-    solve_cg_amg(const StiffnessRows &rows, const pd::Particles &particles, const double tolerance,
+    solve_cg_amg(const StiffnessRows &rows, const pd::Particles &particles,
+                 const std::pair<std::size_t, std::size_t> &share, const double tolerance,
                  ImplicitSolver::Preconditioner &cache, const std::vector<double> &start_value,
                  const MPI_Comm communicator)
     {
       LinearSolve       result;
       auto              start = Clock::now();
-      const auto        share = particle_share(particles.size(), communicator);
       const std::size_t first = 2 * share.first, last = 2 * share.second;
       auto              matrix = ImplicitSolver::to_epetra(rows, first, last, communicator);
 
@@ -815,8 +815,8 @@ namespace pdfe::solvers
       return rows;
     };
     const std::pair<std::size_t, std::size_t> all_particles(0, particles.size());
-    StiffnessRows rows =
-      shared ? assemble_rows(particle_share(particles.size(), communicator), true) : assemble_rows(all_particles, false);
+    const auto    share = particle_share(particles.size(), communicator);  // all_particles on one rank
+    StiffnessRows rows  = shared ? assemble_rows(share, true) : assemble_rows(all_particles, false);
     const std::size_t entries = shared ? Utilities::MPI::sum(rows.columns.size(), communicator) : rows.columns.size();
     const double      assembly_seconds = seconds_since(start);
     if (log)
@@ -837,7 +837,7 @@ namespace pdfe::solvers
                 if (held[d])
                   start_value[d] = 0; // a held row solves K_dd x = 0
             }
-          linear = solve_cg_amg(rows, particles, parameters.tolerance, preconditioner, start_value, communicator);
+          linear = solve_cg_amg(rows, particles, share, parameters.tolerance, preconditioner, start_value, communicator);
         }
       catch (const NumericalFailure &e)
         {
