@@ -121,10 +121,22 @@ main(int argc, char **argv)
           const pd::Bonds  bonds = pd::make_bonds(particles, family, c, pd::PartialVolume::paper);
           const double     entries = static_cast<double>(family.n_entries());
           // what the force kernel reads per family entry: neighbour, length, stiffness
-          const pd::ForceKernel kernel(family, bonds);
+          const pd::ForceKernel kernel(particles, family, bonds);
           const double bytes_per_bond = static_cast<double>(pd::ForceKernel::bytes_per_bond) *
                                         kernel.n_stored() / entries;
           std::vector<double> force(2 * n), no_load(2 * n, 0.);
+          // the ceiling's arrays: what the kernel stores, the entries with stiffness
+          std::vector<unsigned int> stored_neighbour;
+          std::vector<double>       stored_length;
+          std::vector<float>        stored_stiffness;
+          for (unsigned int i = 0; i < n; ++i)
+            for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+              if (bonds.stiffness[b] != 0.f)
+                {
+                  stored_neighbour.push_back(family.neighbours[b]);
+                  stored_length.push_back(pd::reference_length(particles.position, i, family.neighbours[b]));
+                  stored_stiffness.push_back(bonds.stiffness[b]);
+                }
 
           for (const unsigned int threads : {1u, 2u})
             {
@@ -138,10 +150,10 @@ main(int argc, char **argv)
                 // arrays streamed once, p_j gathered, a trivial sum
                 const double ceiling_seconds = time_per_sweep(
                   [&] {
-                    const auto sums = parallel::sum<2>(family.n_entries(), [&](const std::size_t k, std::array<double, 2> &s) {
-                      const unsigned int j = family.neighbours[k];
-                      s[0] += bonds.stiffness[k] * current[2 * j];
-                      s[1] += bonds.length[k] * current[2 * j + 1];
+                    const auto sums = parallel::sum<2>(stored_neighbour.size(), [&](const std::size_t k, std::array<double, 2> &s) {
+                      const unsigned int j = stored_neighbour[k];
+                      s[0] += stored_stiffness[k] * current[2 * j];
+                      s[1] += stored_length[k] * current[2 * j + 1];
                     });
                     force[0] = sums[0] + sums[1];
                   },

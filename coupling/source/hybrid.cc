@@ -432,7 +432,7 @@ namespace pdfe::coupling
               const unsigned int j  = family.neighbours[b];
               const double       dx = particles.position[2 * j] - particles.position[2 * i];
               const double       dy = particles.position[2 * j + 1] - particles.position[2 * i + 1];
-              const double       l  = model.bonds.length[b];
+              const double       l  = pd::reference_length(particles.position, i, j);
               const double stretch = (dx * (u[2 * j] - u[2 * i]) + dy * (u[2 * j + 1] - u[2 * i + 1])) / (l * l);
               // against the bond's own s* (doc/theory.md §3.3)
               const double s_star = model.law.critical[b];

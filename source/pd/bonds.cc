@@ -16,7 +16,6 @@ namespace pdfe::pd
     const double        delta     = family.horizon;
     const auto         &x         = particles.position;
     Bonds               bonds;
-    bonds.length.resize(n_entries);
     bonds.stiffness.resize(n_entries);
     bonds.intact.assign(n_entries, 1);
 
@@ -26,15 +25,13 @@ namespace pdfe::pd
         for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
           {
             const unsigned int j  = family.neighbours[b];
-            const double       xi = std::hypot(x[2 * j] - x[2 * i],
-                                         x[2 * j + 1] - x[2 * i + 1]);
+            const double       xi = reference_length(x, static_cast<unsigned int>(i), j);
             const double beta_ij =
               partial_volume_factor(xi, delta, particles.radius[j]);
             const double beta =
               partial_volume == PartialVolume::paper ?
                 beta_ij :
                 (beta_ij + partial_volume_factor(xi, delta, particles.radius[i])) / 2;
-            bonds.length[b]        = xi;
             bonds.stiffness[b] = static_cast<float>(micromodulus(xi) * beta * particles.volume[j] / xi);
           }
     });
@@ -59,7 +56,7 @@ namespace pdfe::pd
               const unsigned int j = family.neighbours[b];
               const double y0 = x[2 * j] + u[2 * j] - x[2 * i] - u[2 * i];
               const double y1 = x[2 * j + 1] + u[2 * j + 1] - x[2 * i + 1] - u[2 * i + 1];
-              const double e  = std::hypot(y0, y1) - bonds.length[b];
+              const double e  = std::hypot(y0, y1) - reference_length(x, static_cast<unsigned int>(i), j);
               sum += bonds.stiffness[b] * e * e;
             }
           w[i] = sum / 4;
@@ -80,7 +77,7 @@ namespace pdfe::pd
             double left = bonds.intact[b];
             if (!bonds.kappa.empty() && bonds.undamaged_stiffness[b] > 0)
               left = static_cast<double>(bonds.stiffness[b]) / bonds.undamaged_stiffness[b];
-            const double weight = damage_weight(particles, family, bonds, b);
+            const double weight = damage_weight(particles, family, i, b);
             total += weight;
             intact += left * weight;
           }
@@ -105,7 +102,7 @@ namespace pdfe::pd
         for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
           {
             const unsigned int j = family.neighbours[b];
-            const double       l = bonds.length[b];
+            const double       l = reference_length(x, i, j);
             const double       n[3] = {std::pow((x[2 * j] - x[2 * i]) / l, 2),
                                  std::pow((x[2 * j + 1] - x[2 * i + 1]) / l, 2),
                                  (x[2 * j] - x[2 * i]) * (x[2 * j + 1] - x[2 * i + 1]) / (l * l)};

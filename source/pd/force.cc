@@ -12,7 +12,7 @@
 
 namespace pdfe::pd
 {
-  ForceKernel::ForceKernel(const Family &family, const Bonds &bonds)
+  ForceKernel::ForceKernel(const Particles &particles, const Family &family, const Bonds &bonds)
     : n_particles(family.n_particles())
   {
     // only the force-carrying entries: an entry without stiffness (beyond
@@ -52,7 +52,7 @@ namespace pdfe::pd
             if (carries(b))
               {
                 neighbour[stored] = family.neighbours[b];
-                length[stored]    = bonds.length[b];
+                length[stored]    = reference_length(particles.position, static_cast<unsigned int>(i), family.neighbours[b]);
                 stiffness[stored] = bonds.stiffness[b];
                 stored += lanes;
               }
@@ -188,7 +188,7 @@ namespace pdfe::pd
         const double       y0 = x[2 * j] + u[2 * j] - x[2 * i] - u[2 * i];
         const double       y1 = x[2 * j + 1] + u[2 * j + 1] - x[2 * i + 1] - u[2 * i + 1];
         const double       y  = std::hypot(y0, y1);
-        const double       k  = bonds.stiffness[b] * (y - bonds.length[b]) / y;
+        const double       k  = bonds.stiffness[b] * (y - reference_length(x, i, j)) / y;
         f[0] += k * y0;
         f[1] += k * y1;
       }

@@ -184,7 +184,7 @@ namespace pdfe::pd
             {
               const unsigned int j = family.neighbours[b];
               const double       k = (v[i] * bonds.stiffness[b] + v[j] * bonds.stiffness[reverse[b]]) / 2;
-              const double       l = bonds.length[b];
+              const double       l = reference_length(particles.position, static_cast<unsigned int>(i), j);
               gamma += k * l * l * l / M_PI;  // (1/2) K l^2 (2 / pi) l
             }
           gamma /= 2 * v[i];
@@ -233,7 +233,7 @@ namespace pdfe::pd
               // damage: they break by their stretch too
               if (gj < gi || !bonds.intact[b] || (!unbreakable.empty() && (unbreakable[gi] || unbreakable[gj])))
                 continue;
-              const double s = stretch(kinematics, particles, family, bonds, u, static_cast<unsigned int>(i), b);
+              const double s = stretch(kinematics, particles, family, u, static_cast<unsigned int>(i), b);
               const double t = law.threshold(first_entry + b, softening ? bonds.kappa[b] : 0.);
               if (s > t)
                 found[k].push_back({s / t, s, first_entry + b});
@@ -289,6 +289,7 @@ namespace pdfe::pd
       {
         const unsigned int i = family.owner(b), j = family.neighbours[b];
         const std::size_t  r = reverse[b];
+        const double       l = reference_length(particles.position, i, j);
         changed_entries.push_back(b);
         changed_entries.push_back(r);
         if (softening)
@@ -299,7 +300,7 @@ namespace pdfe::pd
             const double kappa = law.advanced(b, bonds.kappa[b], s);
             const double scale =
               (particles.volume[i] * bonds.undamaged_stiffness[b] + particles.volume[j] * bonds.undamaged_stiffness[r]) / 2 *
-              bonds.length[b] * bonds.length[b];
+              l * l;
             const double dissipated = scale * (law.dissipation(b, kappa) - law.dissipation(b, bonds.kappa[b]));
             breakage.energy += dissipated;
             breakage.fracture_work += dissipated;
@@ -316,7 +317,7 @@ namespace pdfe::pd
           }
         else
           {
-            const double e = s * bonds.length[b], e0 = law.critical[b] * bonds.length[b];
+            const double e = s * l, e0 = law.critical[b] * l;
             breakage.energy += pair_energy(particles, bonds, i, j, b, r, e);
             breakage.fracture_work += pair_energy(particles, bonds, i, j, b, r, e0);
             if (bonds.stiffness[b] > 0 || bonds.stiffness[r] > 0)
@@ -347,7 +348,7 @@ namespace pdfe::pd
           if (j < i || !bonds.intact[b] ||
               (!unbreakable.empty() && (unbreakable[i] || unbreakable[j])))
             continue;
-          const double ratio = stretch(kinematics, particles, family, bonds, u, i, b) /
+          const double ratio = stretch(kinematics, particles, family, u, i, b) /
                                law.threshold(b, bonds.kappa.empty() ? 0. : bonds.kappa[b]);
           if (ratio > worst.first)
             worst = {ratio, b};

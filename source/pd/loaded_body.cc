@@ -140,7 +140,8 @@ namespace pdfe::pd
         {
           const unsigned int j = m.family.neighbours[b];
           const std::size_t  r = m.reverse[b];
-          const double       e = stretch(kinematics, m.particles, m.family, m.bonds, u, i, b) * m.bonds.length[b];
+          const double       e = stretch(kinematics, m.particles, m.family, u, i, b) *
+                           reference_length(m.particles.position, i, j);
           dissipated_energy += pair_energy(m.particles, m.bonds, i, j, b, r, e);
           crack_bonds.push_back(i < j ? b : r);
           break_bond(m.bonds, b);
@@ -157,7 +158,7 @@ namespace pdfe::pd
       {
         again = false;
         for (unsigned int i = 0; i < m.particles.size(); ++i)
-          if (!loaded_or_held(i) && bonds_along_one_line(m.particles, m.family, m.bonds, m.bonds.stiffness, i))
+          if (!loaded_or_held(i) && bonds_along_one_line(m.particles, m.family, m.bonds.stiffness, i))
             {
               release(i, u);
               again = true;

@@ -128,14 +128,14 @@ namespace pdfe::postprocess
         const auto shortest = [&](const unsigned int i) {
           double s = std::numeric_limits<double>::max();
           for (std::size_t b = m.family.offsets[i]; b < m.family.offsets[i + 1]; ++b)
-            s = std::min(s, m.bonds.length[b]);
+            s = std::min(s, pd::reference_length(x, i, m.family.neighbours[b]));
           return s;
         };
         for (const std::size_t b : body.crack_bonds)
           {
             const unsigned int i = m.family.owner(b);
             const unsigned int j = m.family.neighbours[b];
-            if (m.bonds.length[b] <= 1.5 * std::min(shortest(i), shortest(j)))
+            if (pd::reference_length(x, i, j) <= 1.5 * std::min(shortest(i), shortest(j)))
               path.emplace_back((x[2 * i] + x[2 * j]) / 2, (x[2 * i + 1] + x[2 * j + 1]) / 2);
           }
         return path;

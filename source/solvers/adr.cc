@@ -58,8 +58,7 @@ namespace pdfe::solvers
         using V = std::decay_t<decltype(v)>;
         return v.empty() ? V() : V(v.begin() + first, v.begin() + last);
       };
-      return {part(bonds.length), part(bonds.stiffness),          part(bonds.intact),
-              part(bonds.kappa),  part(bonds.undamaged_stiffness)};
+      return {part(bonds.stiffness), part(bonds.intact), part(bonds.kappa), part(bonds.undamaged_stiffness)};
     }
   } // namespace
 
@@ -152,7 +151,7 @@ namespace pdfe::solvers
     , bonds(bonds_)
     , parameters(parameters_)
     , lambda(family_.n_particles())
-    , kernel(family_, bonds_)
+    , kernel(particles_, family_, bonds_)
   {
     set_densities(peak_micromodulus);
   }
@@ -168,7 +167,7 @@ namespace pdfe::solvers
     , bonds(bonds_)
     , parameters(parameters_)
     , lambda(local_.family.n_particles())
-    , kernel(local_.family, bonds_)
+    , kernel(local_.particles, local_.family, bonds_)
     , local(&local_)
     , halo(&halo_)
   {
@@ -186,7 +185,7 @@ namespace pdfe::solvers
     , bonds(share->bonds)
     , parameters(parameters_)
     , lambda(share->local.family.n_particles())
-    , kernel(share->local.family, share->bonds)
+    , kernel(share->local.particles, share->local.family, share->bonds)
     , local(&share->local)
     , halo(&share->halo)
   {
@@ -252,8 +251,9 @@ namespace pdfe::solvers
           for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
             {
               const unsigned int j  = family.neighbours[b];
-              const double       ex = std::abs(x[2 * j] - x[2 * i]) / bonds.length[b];
-              const double       ey = std::abs(x[2 * j + 1] - x[2 * i + 1]) / bonds.length[b];
+              const double       l  = pd::reference_length(x, static_cast<unsigned int>(i), j);
+              const double       ex = std::abs(x[2 * j] - x[2 * i]) / l;
+              const double       ey = std::abs(x[2 * j + 1] - x[2 * i + 1]) / l;
               const double       k  = bonds.stiffness[b];
               row[0] += 2 * k * ex * (ex + ey);
               row[1] += 2 * k * ey * (ex + ey);

@@ -58,15 +58,12 @@ namespace pdfe::solvers
 
     /// The unit bond vector e of family entry @p b of particle @p i.
     std::array<double, 2>
-    direction(const pd::Particles &particles,
-              const pd::Family    &family,
-              const pd::Bonds     &bonds,
-              const std::size_t    i,
-              const std::size_t    b)
+    direction(const pd::Particles &particles, const pd::Family &family, const std::size_t i, const std::size_t b)
     {
       const auto        &x = particles.position;
       const unsigned int j = family.neighbours[b];
-      return {(x[2 * j] - x[2 * i]) / bonds.length[b], (x[2 * j + 1] - x[2 * i + 1]) / bonds.length[b]};
+      const double       l = pd::reference_length(x, static_cast<unsigned int>(i), j);
+      return {(x[2 * j] - x[2 * i]) / l, (x[2 * j + 1] - x[2 * i + 1]) / l};
     }
 
     /// One linear solve: the correction du and its cost.
@@ -206,7 +203,7 @@ namespace pdfe::solvers
      */
     bool
     downdate(ImplicitSolver::DirectFactor &f, const std::vector<double> &w, const std::vector<std::uint8_t> &held,
-             const pd::Particles &particles, const pd::Family &family, const pd::Bonds &bonds)
+             const pd::Particles &particles, const pd::Family &family)
     {
       if (!f.L || f.w.size() != w.size() || f.held != held)
         return false;
@@ -240,7 +237,7 @@ namespace pdfe::solvers
           const auto [b, dw]    = fallen[k];
           const std::size_t  i  = family.owner(b);
           const unsigned int j  = family.neighbours[b];
-          const auto         e  = direction(particles, family, bonds, i, b);
+          const auto         e  = direction(particles, family, i, b);
           const double       root = std::sqrt(dw);
           std::vector<std::pair<int, double>> column;
           for (unsigned int c = 0; c < 2; ++c)
@@ -448,7 +445,7 @@ namespace pdfe::solvers
           for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
             if (w[b] > 0)
               {
-                const auto e = direction(particles, family, bonds, i, b);
+                const auto e = direction(particles, family, i, b);
                 diagonal[0][0] += w[b] * (e[0] * e[0]);
                 diagonal[0][1] += w[b] * (e[0] * e[1]);
                 diagonal[1][1] += w[b] * (e[1] * e[1]);
@@ -488,7 +485,7 @@ namespace pdfe::solvers
                         emit(2 * i + 1, diagonal[c][1]);
                         own_done = true;
                       }
-                    const auto e = direction(particles, family, bonds, i, b);
+                    const auto e = direction(particles, family, i, b);
                     emit(2 * j, -w[b] * (e[c] * e[0]));
                     emit(2 * j + 1, -w[b] * (e[c] * e[1]));
                   }
@@ -587,7 +584,7 @@ namespace pdfe::solvers
             if (w[b] > 0)
               {
                 const unsigned int j  = family.neighbours[b];
-                const auto         e  = direction(particles, family, bonds, i, b);
+                const auto         e  = direction(particles, family, i, b);
                 const double       de = e[0] * (u[2 * j] - u[2 * i]) + e[1] * (u[2 * j + 1] - u[2 * i + 1]);
                 sum[0] += w[b] * de * e[0];
                 sum[1] += w[b] * de * e[1];
@@ -678,7 +675,7 @@ namespace pdfe::solvers
       {
         if (holds.frozen[i] || prescribed[2 * i] || prescribed[2 * i + 1])
           continue;
-        if (pd::bonds_along_one_line(particles, family, bonds, w, i))
+        if (pd::bonds_along_one_line(particles, family, w, i))
           holds.frozen[i] = 2;
       }
     return holds;
@@ -856,7 +853,7 @@ namespace pdfe::solvers
           direct = std::make_shared<DirectFactor>();
         const auto   update_start = Clock::now();
         const bool   springs      = std::any_of(frozen.begin(), frozen.end(), [](const auto v) { return v == 2; });
-        downdated = !springs && downdate(*direct, w, held, particles, family, bonds);
+        downdated = !springs && downdate(*direct, w, held, particles, family);
         const double update_seconds = seconds_since(update_start);
         n_factorisations += !downdated;
         linear = solve_direct(rows, *direct, !downdated);

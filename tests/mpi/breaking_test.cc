@@ -76,7 +76,6 @@ namespace
     const std::size_t    e0 = family.offsets[first], e1 = family.offsets[last];
     ASSERT_EQ(local.family.n_entries(), e1 - e0);
     pdfe::pd::Bonds local_bonds;
-    local_bonds.length.assign(bonds.length.begin() + e0, bonds.length.begin() + e1);
     local_bonds.intact.assign(bonds.intact.begin() + e0, bonds.intact.begin() + e1);
     if (!bonds.kappa.empty())
       local_bonds.kappa.assign(bonds.kappa.begin() + e0, bonds.kappa.begin() + e1);

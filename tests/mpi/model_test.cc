@@ -78,10 +78,9 @@ TEST(DistributedModel, BondsOfTheOwnedRowsAreTheSerialBits)
             for (std::size_t e = b.local.family.offsets[i]; e < b.local.family.offsets[i + 1]; ++e)
               {
                 const std::size_t s = b.serial_entry(i, e);
-                differ += std::memcmp(&b.local_bonds.length[e], &b.bonds.length[s], sizeof(double)) != 0 ||
-                          std::memcmp(&b.local_bonds.stiffness[e], &b.bonds.stiffness[s], sizeof(float)) != 0 ||
-                          pdfe::pd::damage_weight(b.local.particles, b.local.family, b.local_bonds, e) !=
-                            pdfe::pd::damage_weight(b.all, b.family, b.bonds, s);
+                differ += std::memcmp(&b.local_bonds.stiffness[e], &b.bonds.stiffness[s], sizeof(float)) != 0 ||
+                          pdfe::pd::damage_weight(b.local.particles, b.local.family, i, e) !=
+                            pdfe::pd::damage_weight(b.all, b.family, b.local.gid(i), s);
               }
           EXPECT_EQ(differ, 0u) << what;
           EXPECT_EQ(b.local_report.applied, b.report.applied) << what;
@@ -105,7 +104,7 @@ TEST(DistributedModel, ForceAtARandomDisplacementIsTheSerialForce)
   for (std::size_t g = 0; g < b.all.size(); ++g)
     for (unsigned int c = 0; c < 2; ++c)
       current[2 * g + c] += u_of(g, c);
-  pdfe::pd::ForceKernel(b.family, b.bonds).compute(current, zero, force);
+  pdfe::pd::ForceKernel(b.all, b.family, b.bonds).compute(current, zero, force);
 
   // the owned displacements, the ghosts' through the halo
   const unsigned int  n_local = b.local.n_owned + b.local.n_ghosts();
@@ -117,6 +116,6 @@ TEST(DistributedModel, ForceAtARandomDisplacementIsTheSerialForce)
   std::vector<double> local_current(2 * n_local), local_zero(2 * n_local, 0.), local_force(2 * n_local);
   for (std::size_t d = 0; d < 2 * n_local; ++d)
     local_current[d] = b.local.particles.position[d] + u[d];
-  pdfe::pd::ForceKernel(b.local.family, b.local_bonds).compute(local_current, local_zero, local_force);
+  pdfe::pd::ForceKernel(b.local.particles, b.local.family, b.local_bonds).compute(local_current, local_zero, local_force);
   EXPECT_TRUE(pdfe::test::same_bits(local_force.data(), force.data() + 2 * b.local.first_owned, 2 * b.local.n_owned));
 }

@@ -98,7 +98,8 @@ namespace
     const unsigned int i = l.family.owner(b), j = l.family.neighbours[b];
     const double       k = (l.particles.volume[i] * l.bonds.stiffness[b] +
                       l.particles.volume[j] * l.bonds.stiffness[l.reverse[b]]) / 2;
-    return k * l.bonds.length[b] * l.bonds.length[b];
+    const double       xi = pdfe::pd::reference_length(l.particles.position, i, j);
+    return k * xi * xi;
   }
 
   /**
@@ -352,8 +353,8 @@ TEST(BondLaw, SofteningIsIrreversibleWithSecantUnloading)
         {
           const double left =
             after_first.undamaged_stiffness[b] > 0 ? law.integrity(b, after_first.kappa[b]) : 1.;
-          lost += (1 - left) * pdfe::pd::damage_weight(l.particles, l.family, after_first, b);
-          all += pdfe::pd::damage_weight(l.particles, l.family, after_first, b);
+          lost += (1 - left) * pdfe::pd::damage_weight(l.particles, l.family, i, b);
+          all += pdfe::pd::damage_weight(l.particles, l.family, i, b);
         }
       EXPECT_NEAR(d[i], lost / all, 1e-6) << "particle " << i;
     }
@@ -373,7 +374,8 @@ TEST(BondLaw, DiscreteCalibrationCostsG0AveragedOverAllLines)
         double        cut = 0, volume = 0;
         for (std::size_t b = 0; b < l.family.n_entries(); ++b)
           if (l.family.owner(b) < l.family.neighbours[b])
-            cut += pair_scale(l, b) * critical[b] * critical[b] / 2 * (2 / M_PI) * l.bonds.length[b];
+            cut += pair_scale(l, b) * critical[b] * critical[b] / 2 * (2 / M_PI) *
+                   pdfe::pd::reference_length(l.particles.position, l.family.owner(b), l.family.neighbours[b]);
         for (const double v : l.particles.volume)
           volume += v;
         EXPECT_NEAR(cut / volume, G0, 1e-12 * G0) << "m = " << m << ", distortion " << distortion;

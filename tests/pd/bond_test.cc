@@ -46,7 +46,7 @@ TEST(Bond, TwoParticleForceMatchesHandFormula)
   const double expected_on_0 = bonds.stiffness[0] * xi * s;
   const std::vector<double> current = {u[0], u[1], 0.003 + u[2], 0.004 + u[3]};
   std::vector<double>       f(4);
-  pd::ForceKernel(family, bonds).compute(current, std::vector<double>(4, 0.), f);
+  pd::ForceKernel(p, family, bonds).compute(current, std::vector<double>(4, 0.), f);
   EXPECT_NEAR(f[0], expected_on_0 * y[0] / l, 1e-10 * std::abs(expected_on_0));
   EXPECT_NEAR(f[1], expected_on_0 * y[1] / l, 1e-10 * std::abs(expected_on_0));
   // the reaction on particle 1 carries V_0 instead of V_1
@@ -66,7 +66,7 @@ TEST(Bond, ReferenceStateIsForceFree)
   const pd::Micromodulus c("huang", 30e9, 1e-3, delta);
   const pd::Bonds        bonds = pd::make_bonds(p, family, c, pd::PartialVolume::paper);
   std::vector<double>    f(2 * p.size());
-  pd::ForceKernel(family, bonds).compute(p.position, std::vector<double>(2 * p.size(), 0.), f);
+  pd::ForceKernel(p, family, bonds).compute(p.position, std::vector<double>(2 * p.size(), 0.), f);
   // one bond's force density at a stretch of 1e-3 is c0 V 1e-3 (7); at rest
   // only round-off remains
   const double scale = c.peak() * p.volume[0] * 1e-3;

@@ -457,12 +457,12 @@ TEST(Fracture, DamageCountsTheBrokenFamilyVolume)
         const std::size_t r = entry_of(family, i, p);
         double            total = 0;
         for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
-          total += beta(bonds.length[b], delta, base.particles.radius[family.neighbours[b]]) *
+          total += beta(pd::reference_length(base.particles.position, i, family.neighbours[b]), delta, base.particles.radius[family.neighbours[b]]) *
                    base.particles.volume[family.neighbours[b]];
         const double expected =
           r == family.n_entries() ?
             0. :
-            beta(bonds.length[r], delta, base.particles.radius[p]) * base.particles.volume[p] / total;
+            beta(pd::reference_length(base.particles.position, i, p), delta, base.particles.radius[p]) * base.particles.volume[p] / total;
         EXPECT_NEAR(d[i], expected, 1e-12) << "particle " << i;
       }
   }

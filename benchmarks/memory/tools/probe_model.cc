@@ -74,10 +74,10 @@ int main(int argc, char **argv)
   const double entries = family.n_entries();
   const pd::Micromodulus c("huang", 30e9, 1e-3, delta);
   pd::Bonds bonds = pd::make_bonds(particles, family, c, pd::PartialVolume::paper);
-  step("Bonds (length, stiffness, damage_weight, intact)", n);
+  step("Bonds (stiffness, intact)", n);
   const auto reverse = pd::reverse_entries(family);
   step("reverse entries", n);
-  pd::ForceKernel kernel(family, bonds);
+  pd::ForceKernel kernel(particles, family, bonds);
   step("ForceKernel (SELL-8 copy)", n);
   std::size_t carrying = 0;
   for (const float k : bonds.stiffness)

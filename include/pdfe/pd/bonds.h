@@ -5,6 +5,7 @@
 #include <pdfe/pd/micromodulus.h>
 #include <pdfe/pd/particles.h>
 
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -38,14 +39,14 @@ namespace pdfe::pd
    * i from bond (i, j) is (7), (13)
    *   f_ij = stiffness_ij (|y| - |xi|) / |y| y,   y = x_j + u_j - x_i - u_i,
    * with stiffness_ij = mu_ij c(|xi|) g_ij Vc_ij / |xi| (g_ij: stiffness
-   * correction): 0 once the bond is broken. The force kernel reads 16 bytes per
-   * bond: the neighbour index, the length in double precision (so that the
-   * reference state is exactly force-free) and the stiffness in single
-   * precision (a relative change of the modulus below 6e-8).
+   * correction): 0 once the bond is broken. The stiffness is kept in single
+   * precision (a relative change of the modulus below 6e-8). The length |xi|
+   * is not stored: reference_length() gives it, in double precision and with
+   * the same bits wherever it is computed (doc/theory.md §15); the force
+   * kernel keeps its own copy for the bonds with stiffness.
    */
   struct Bonds
   {
-    std::vector<double>       length;         ///< |xi_ij| [m]
     std::vector<float>        stiffness;      ///< mu c g Vc / |xi| [N/m^4]
     std::vector<std::uint8_t> intact;         ///< mu_ij: 1 intact, 0 broken for ever
     /// softening bonds (Fracture/Bond law = bilinear; empty otherwise): the
@@ -55,16 +56,24 @@ namespace pdfe::pd
     std::vector<float>  undamaged_stiffness;
   };
 
+  /// |xi_ij| = |x_j - x_i| [m], the reference length of bond (i, j) for the positions @p x (2 per particle).
+  inline double
+  reference_length(const std::vector<double> &x, const unsigned int i, const unsigned int j)
+  {
+    return std::hypot(x[2 * j] - x[2 * i], x[2 * j + 1] - x[2 * i + 1]);
+  }
+
   /**
-   * beta_ij V_j, the weight of family entry @p b (i -> j) in the damage (16)
-   * [m^3]: computed where needed, from the length make_bonds stored, rather
-   * than stored (8 bytes per entry; doc/theory.md §15).
+   * beta_ij V_j, the weight of family entry @p b = (@p i, j) in the damage (16)
+   * [m^3]: computed where needed, as make_bonds computes it, rather than
+   * stored (8 bytes per entry; doc/theory.md §15).
    */
   inline double
-  damage_weight(const Particles &particles, const Family &family, const Bonds &bonds, const std::size_t b)
+  damage_weight(const Particles &particles, const Family &family, const unsigned int i, const std::size_t b)
   {
     const unsigned int j = family.neighbours[b];
-    return partial_volume_factor(bonds.length[b], family.horizon, particles.radius[j]) * particles.volume[j];
+    return partial_volume_factor(reference_length(particles.position, i, j), family.horizon, particles.radius[j]) *
+           particles.volume[j];
   }
 
   /// Breaks bond @p b for ever: mu = 0, no stiffness.

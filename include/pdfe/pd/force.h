@@ -2,6 +2,7 @@
 
 #include <pdfe/pd/bonds.h>
 #include <pdfe/pd/family.h>
+#include <pdfe/pd/particles.h>
 
 #include <array>
 #include <cstddef>
@@ -35,7 +36,8 @@ namespace pdfe::pd
   public:
     static constexpr unsigned int lanes = 8;
 
-    ForceKernel(const Family &family, const Bonds &bonds);
+    /// The bonds with stiffness of @p family, their lengths from @p particles.
+    ForceKernel(const Particles &particles, const Family &family, const Bonds &bonds);
 
     /// Number of slices of 8 particles (the last may be partial).
     std::size_t

@@ -38,7 +38,6 @@ namespace pdfe::pd
   inline double
   stretch(const Particles           &particles,
           const Family              &family,
-          const Bonds               &bonds,
           const std::vector<double> &u,
           const unsigned int         i,
           const std::size_t          b)
@@ -47,7 +46,8 @@ namespace pdfe::pd
     const auto        &x  = particles.position;
     const double       y0 = x[2 * j] + u[2 * j] - x[2 * i] - u[2 * i];
     const double       y1 = x[2 * j + 1] + u[2 * j + 1] - x[2 * i + 1] - u[2 * i + 1];
-    return (std::sqrt(y0 * y0 + y1 * y1) - bonds.length[b]) / bonds.length[b];
+    const double       l  = reference_length(x, i, j);
+    return (std::sqrt(y0 * y0 + y1 * y1) - l) / l;
   }
 
   /**
@@ -58,14 +58,13 @@ namespace pdfe::pd
   inline double
   linearized_stretch(const Particles           &particles,
                      const Family              &family,
-                     const Bonds               &bonds,
                      const std::vector<double> &u,
                      const unsigned int         i,
                      const std::size_t          b)
   {
     const unsigned int j = family.neighbours[b];
     const auto        &x = particles.position;
-    const double       l = bonds.length[b];
+    const double       l = reference_length(x, i, j);
     return ((x[2 * j] - x[2 * i]) * (u[2 * j] - u[2 * i]) + (x[2 * j + 1] - x[2 * i + 1]) * (u[2 * j + 1] - u[2 * i + 1])) /
            (l * l);
   }
@@ -79,11 +78,11 @@ namespace pdfe::pd
 
   /// The stretch of entry @p b = (i, j) under @p kinematics.
   inline double
-  stretch(const Kinematics kinematics, const Particles &particles, const Family &family, const Bonds &bonds,
+  stretch(const Kinematics kinematics, const Particles &particles, const Family &family,
           const std::vector<double> &u, const unsigned int i, const std::size_t b)
   {
-    return kinematics == Kinematics::linearized ? linearized_stretch(particles, family, bonds, u, i, b) :
-                                                  stretch(particles, family, bonds, u, i, b);
+    return kinematics == Kinematics::linearized ? linearized_stretch(particles, family, u, i, b) :
+                                                  stretch(particles, family, u, i, b);
   }
 
   /**
@@ -95,7 +94,6 @@ namespace pdfe::pd
   bool
   bonds_along_one_line(const Particles &particles,
                        const Family    &family,
-                       const Bonds     &bonds,
                        const Weights   &weight,
                        const unsigned int i)
   {
@@ -105,8 +103,9 @@ namespace pdfe::pd
       if (weight[b] > 0)
         {
           const unsigned int j  = family.neighbours[b];
-          const double       ex = (x[2 * j] - x[2 * i]) / bonds.length[b];
-          const double       ey = (x[2 * j + 1] - x[2 * i + 1]) / bonds.length[b];
+          const double       l  = reference_length(x, i, j);
+          const double       ex = (x[2 * j] - x[2 * i]) / l;
+          const double       ey = (x[2 * j + 1] - x[2 * i + 1]) / l;
           t[0] += weight[b] * ex * ex;
           t[1] += weight[b] * ex * ey;
           t[2] += weight[b] * ey * ey;

@@ -55,8 +55,9 @@ namespace pdfe::pd
                 const unsigned int j     = family.neighbours[b];
                 const double       gx    = (g[0][i] + g[0][j]) / 2;
                 const double       gy    = (g[1][i] + g[1][j]) / 2;
-                const double       cos_t = (x[2 * j] - x[2 * i]) / bonds.length[b];
-                const double       sin_t = (x[2 * j + 1] - x[2 * i + 1]) / bonds.length[b];
+                const double       l     = reference_length(x, static_cast<unsigned int>(i), j);
+                const double       cos_t = (x[2 * j] - x[2 * i]) / l;
+                const double       sin_t = (x[2 * j + 1] - x[2 * i + 1]) / l;
                 factor[b] = 1 / std::sqrt(cos_t * cos_t / (gx * gx) + sin_t * sin_t / (gy * gy));
               }
         });

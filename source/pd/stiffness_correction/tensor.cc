@@ -85,7 +85,7 @@ namespace pdfe::pd
               for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
                 {
                   const unsigned int j = family.neighbours[b];
-                  const double       l = bonds.length[b];
+                  const double       l = reference_length(x, static_cast<unsigned int>(i), j);
                   const auto h = harmonics((x[2 * j] - x[2 * i]) / l, (x[2 * j + 1] - x[2 * i + 1]) / l);
                   const double w = bonds.stiffness[b] * l * l;
                   for (unsigned int p = 0; p < 5; ++p)
@@ -110,7 +110,7 @@ namespace pdfe::pd
                 if (bonds.stiffness[b] > 0)
                   {
                     const unsigned int j = family.neighbours[b];
-                    const double       l = bonds.length[b];
+                    const double       l = reference_length(x, static_cast<unsigned int>(i), j);
                     const auto h = harmonics((x[2 * j] - x[2 * i]) / l, (x[2 * j + 1] - x[2 * i + 1]) / l);
                     double f = 0;
                     for (unsigned int p = 0; p < 5; ++p)
@@ -145,7 +145,7 @@ namespace pdfe::pd
             for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
               {
                 const unsigned int j = family.neighbours[b];
-                const double       l = bonds.length[b];
+                const double       l = reference_length(x, static_cast<unsigned int>(i), j);
                 // even harmonics: the same for the bond seen from j
                 const auto h = harmonics((x[2 * j] - x[2 * i]) / l, (x[2 * j + 1] - x[2 * i + 1]) / l);
                 double     f = 0;
