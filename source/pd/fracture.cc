@@ -233,8 +233,10 @@ namespace pdfe::pd
               // damage: they break by their stretch too
               if (gj < gi || !bonds.intact[b] || (!unbreakable.empty() && (unbreakable[gi] || unbreakable[gj])))
                 continue;
-              const double s = stretch(kinematics, particles, family, u, static_cast<unsigned int>(i), b);
               const double t = law.threshold(first_entry + b, softening ? bonds.kappa[b] : 0.);
+              if (!may_exceed(kinematics, particles, family, u, static_cast<unsigned int>(i), b, t))
+                continue;
+              const double s = stretch(kinematics, particles, family, u, static_cast<unsigned int>(i), b);
               if (s > t)
                 found[k].push_back({s / t, s, first_entry + b});
             }

@@ -1,5 +1,5 @@
 // U4 and U5 (doc/theory.md §18.4): on any number of ranks, the bonds of the
-// owned rows (lengths, corrected stiffnesses, damage weights) and the force
+// owned rows (corrected stiffnesses, damage weights) and the force
 // density at a displacement are bitwise the serial ones.
 #include <pdfe/base/parallel.h>
 #include <pdfe/pd/bonds.h>

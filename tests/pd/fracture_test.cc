@@ -651,3 +651,48 @@ TEST(Fracture, CriticalStretchScalesWithFractureEnergyAndHorizon)
       EXPECT_NEAR(stiff.critical_stretch(G0), s0 / 3, 1e-14 * s0);
     }
 }
+
+// The breaking search's pre-test on squares (may_exceed) never hides a bond
+// whose stretch() exceeds its threshold, also with the threshold set to the
+// stretch itself or to the next double below it, for both kinematics, on a
+// distorted mesh far from the origin (round-off in the differences).
+TEST(Fracture, PreTestNeverHidesAnOverstretchedBond)
+{
+  dealii::Triangulation<2> tria;
+  test::uniform_grid(tria, 12, 10, 1e-3);
+  dealii::GridTools::distort_random(0.3, tria, true, 9);
+  dealii::GridTools::shift(dealii::Tensor<1, 2>({3., -2.}), tria);
+  const pd::Particles particles = pd::make_particles(tria, thickness);
+  const pd::Family    family    = pd::build_family(particles, 3.5 * particles.reference_spacing());
+  std::uint64_t       state     = 88172645463325252ull;
+  const auto          uniform   = [&] {  // xorshift: the same numbers everywhere
+    state ^= state << 13;
+    state ^= state >> 7;
+    state ^= state << 17;
+    return static_cast<double>(state >> 11) / 9007199254740992.;
+  };
+  std::size_t compared = 0, hidden = 0, filtered = 0;
+  for (const auto kinematics : {pd::Kinematics::nonlinear, pd::Kinematics::linearized})
+    for (const double scale : {1e-9, 1e-6, 1e-4, 1e-2})
+      {
+        std::vector<double> u(2 * particles.size());
+        for (double &value : u)
+          value = scale * (2 * uniform() - 1);
+        for (unsigned int i = 0; i < particles.size(); ++i)
+          for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+            {
+              const double s = pd::stretch(kinematics, particles, family, u, i, b);
+              for (const double t : {s, std::nextafter(s, -1.), 0.5 * s, 2 * s, 1e-3})
+                {
+                  const bool may = pd::may_exceed(kinematics, particles, family, u, i, b, t);
+                  hidden += s > t && !may;
+                  filtered += !may;
+                  ++compared;
+                }
+            }
+      }
+  EXPECT_EQ(hidden, 0u) << "of " << compared;
+  // and it does filter: a threshold of twice a positive stretch, or 1e-3
+  // above a small one, is rejected on the squares (about a quarter of all)
+  EXPECT_GT(filtered, compared / 5);
+}

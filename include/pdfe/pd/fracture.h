@@ -86,6 +86,34 @@ namespace pdfe::pd
   }
 
   /**
+   * False only where the stretch of entry @p b = (i, j) under @p kinematics
+   * is certainly at most @p threshold > 0: a test on squares, without the
+   * square root and the hypot of stretch(), for the breaking search. The
+   * squares of the same differences agree with stretch()'s |y| and |xi| to a
+   * few 1e-16 relative; the margin of 1e-9 is far wider, so whenever this is
+   * false, stretch() <= threshold in floating point too, and the search
+   * decides the same bonds.
+   */
+  inline bool
+  may_exceed(const Kinematics kinematics, const Particles &particles, const Family &family,
+             const std::vector<double> &u, const unsigned int i, const std::size_t b, const double threshold)
+  {
+    if (!(threshold > 0))
+      return true;
+    const unsigned int j  = family.neighbours[b];
+    const auto        &x  = particles.position;
+    const double       dx = x[2 * j] - x[2 * i], dy = x[2 * j + 1] - x[2 * i + 1];
+    const double       du = u[2 * j] - u[2 * i], dv = u[2 * j + 1] - u[2 * i + 1];
+    const double       l2 = (dx * dx + dy * dy) * (1 - 1e-9);
+    if (kinematics == Kinematics::linearized)
+      return dx * du + dy * dv > threshold * l2;
+    // y as stretch() forms it
+    const double y0 = x[2 * j] + u[2 * j] - x[2 * i] - u[2 * i];
+    const double y1 = x[2 * j + 1] + u[2 * j + 1] - x[2 * i + 1] - u[2 * i + 1];
+    return y0 * y0 + y1 * y1 > (1 + threshold) * (1 + threshold) * l2;
+  }
+
+  /**
    * True when the force-carrying bonds of particle @p i (entries with
    * weight[b] > 0) all lie along one line: after fracture a mechanism of the
    * linear stiffness across that line. False for a particle without such bonds.
