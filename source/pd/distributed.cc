@@ -4,6 +4,7 @@
 
 #include <deal.II/base/index_set.h>
 #include <deal.II/base/mpi.h>
+#include <deal.II/grid/cell_id.h>
 
 #include <algorithm>
 #include <array>
@@ -46,6 +47,64 @@ namespace pdfe::pd
   Ranges::owner(const std::uint64_t gid) const
   {
     return static_cast<unsigned int>(std::upper_bound(first.begin(), first.end(), gid) - first.begin() - 1);
+  }
+
+  void
+  impose_partition(dealii::Triangulation<2> &tria, const Particles &particles, const Ranges &ranges)
+  {
+    if (particles.size() != tria.n_active_cells() || ranges.first.back() != particles.size())
+      throw std::invalid_argument("impose_partition: " + std::to_string(particles.size()) + " particles, " +
+                                  std::to_string(tria.n_active_cells()) + " cells and ranges of " +
+                                  std::to_string(ranges.first.back()) + " particles");
+    for (const auto &cell : tria.active_cell_iterators())
+      cell->set_subdomain_id(ranges.owner(particles.particle_of_cell[cell->active_cell_index()]));
+  }
+
+  OwnedParticles
+  owned_particles(const dealii::Triangulation<2> &tria, const double thickness, const MPI_Comm communicator)
+  {
+    OwnedParticles owned{make_particles(tria, thickness, communicator), 0};
+    const Particles &p = owned.particles;
+    const auto       n = static_cast<std::uint64_t>(p.size());
+    MPI_Exscan(&n, &owned.first_gid, 1, MPI_UINT64_T, MPI_SUM, communicator);
+    if (dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
+      owned.first_gid = 0;  // MPI_Exscan leaves rank 0's undefined
+
+    // the first and the last particle of every rank, as (Hilbert key, CellId)
+    struct Ends
+    {
+      std::uint64_t                     n = 0, key[2] = {0, 0};
+      dealii::CellId::binary_type id[2]{};
+    } mine;
+    mine.n = n;
+    const auto square = HilbertSquare::around(p.position, communicator);  // collective
+    if (n > 0)
+      {
+        const auto keys = hilbert_keys(p.position, square);
+        std::map<unsigned int, dealii::CellId> id_of;
+        for (const auto &cell : tria.active_cell_iterators())
+          if (cell->active_cell_index() == p.cell.front() || cell->active_cell_index() == p.cell.back())
+            id_of.emplace(cell->active_cell_index(), cell->id());
+        mine.key[0] = keys.front();
+        mine.key[1] = keys.back();
+        mine.id[0]  = id_of.at(p.cell.front()).to_binary<2>();
+        mine.id[1]  = id_of.at(p.cell.back()).to_binary<2>();
+      }
+    const auto all = gather_in_rank_order(std::vector<Ends>{mine}, communicator);
+    const Ends *before = nullptr;
+    for (std::size_t r = 0; r < all.size(); ++r)
+      {
+        if (all[r].n == 0)
+          continue;
+        if (before != nullptr &&
+            !(before->key[1] < all[r].key[0] ||
+              (before->key[1] == all[r].key[0] && dealii::CellId(before->id[1]) < dealii::CellId(all[r].id[0]))))
+          throw std::invalid_argument("owned_particles: the particles of rank " + std::to_string(r) +
+                                      " do not follow those of the ranks before in Hilbert order: the mesh's "
+                                      "partition is not the particles' (impose_partition)");
+        before = &all[r];
+      }
+    return owned;
   }
 
   Particles

@@ -101,44 +101,50 @@ namespace pdfe::pd
   }
 
   Particles
-  make_particles(const dealii::Triangulation<2> &tria, const double thickness)
+  make_particles(const dealii::Triangulation<2> &tria, const double thickness, const MPI_Comm communicator)
   {
-    const unsigned int          n = tria.n_active_cells();
+    // the owned cells, k = 0 .. n - 1 in cell order
+    std::vector<dealii::Triangulation<2>::active_cell_iterator> owned;
+    for (const auto &cell : tria.active_cell_iterators())
+      if (cell->is_locally_owned())
+        owned.push_back(cell);
+    const unsigned int          n = static_cast<unsigned int>(owned.size());
     std::vector<double>         centroid(2 * n);
     std::vector<dealii::CellId> id(n);
-    for (const auto &cell : tria.active_cell_iterators())
+    for (unsigned int k = 0; k < n; ++k)
       {
         // the area centroid, not the vertex average cell->center(): the two
         // differ on distorted quads (doc/theory.md §1)
-        const dealii::Point<2> c = cell->barycenter();
-        centroid[2 * cell->active_cell_index()]     = c[0];
-        centroid[2 * cell->active_cell_index() + 1] = c[1];
-        id[cell->active_cell_index()]               = cell->id();
+        const dealii::Point<2> c = owned[k]->barycenter();
+        centroid[2 * k]          = c[0];
+        centroid[2 * k + 1]      = c[1];
+        id[k]                    = owned[k]->id();
       }
     // the global ids (doc/theory.md §18.1): Hilbert keys, ties by CellId
-    const auto keys = hilbert_keys(centroid, HilbertSquare::around(centroid, MPI_COMM_SELF));
+    const auto keys = hilbert_keys(centroid, HilbertSquare::around(centroid, communicator));
+    std::vector<unsigned int> order(n);
+    std::iota(order.begin(), order.end(), 0u);
+    std::sort(order.begin(), order.end(), [&](const unsigned int a, const unsigned int b) {
+      return keys[a] != keys[b] ? keys[a] < keys[b] : id[a] < id[b];
+    });
     Particles p;
     p.thickness = thickness;
     p.cell.resize(n);
-    std::iota(p.cell.begin(), p.cell.end(), 0u);
-    std::sort(p.cell.begin(), p.cell.end(), [&](const unsigned int a, const unsigned int b) {
-      return keys[a] != keys[b] ? keys[a] < keys[b] : id[a] < id[b];
-    });
-    p.particle_of_cell.resize(n);
+    p.particle_of_cell.assign(tria.n_active_cells(), dealii::numbers::invalid_unsigned_int);
     p.position.resize(2 * n);
     p.area.resize(n);
     p.volume.resize(n);
     p.radius.resize(n);
     for (unsigned int i = 0; i < n; ++i)
-      p.particle_of_cell[p.cell[i]] = i;
-    for (const auto &cell : tria.active_cell_iterators())
       {
-        const unsigned int i  = p.particle_of_cell[cell->active_cell_index()];
-        p.position[2 * i]     = centroid[2 * cell->active_cell_index()];
-        p.position[2 * i + 1] = centroid[2 * cell->active_cell_index() + 1];
-        p.area[i]             = cell->measure();
-        p.volume[i]           = p.area[i] * thickness;
-        p.radius[i]           = std::sqrt(p.area[i] / M_PI);
+        const auto &cell                               = owned[order[i]];
+        p.cell[i]                                      = cell->active_cell_index();
+        p.particle_of_cell[cell->active_cell_index()] = i;
+        p.position[2 * i]                              = centroid[2 * order[i]];
+        p.position[2 * i + 1]                          = centroid[2 * order[i] + 1];
+        p.area[i]                                      = cell->measure();
+        p.volume[i]                                    = p.area[i] * thickness;
+        p.radius[i]                                    = std::sqrt(p.area[i] / M_PI);
       }
     return p;
   }

@@ -34,6 +34,25 @@ namespace pdfe::test
     dealii::GridTools::distort_random(0.2, tria, true);
   }
 
+  /**
+   * A rectangle of 16 x 12 quads distorted at random, then refined once and
+   * again near its centre (hanging nodes): every vertex of the refined cells
+   * follows from the coarse cells by refinement, as a fully distributed
+   * triangulation rebuilds them.
+   */
+  inline void
+  refined_distorted_rectangle(dealii::Triangulation<2> &tria)
+  {
+    dealii::GridGenerator::subdivided_hyper_rectangle(tria, {16, 12}, dealii::Point<2>(0, 0),
+                                                      dealii::Point<2>(0.4, 0.3));
+    dealii::GridTools::distort_random(0.25, tria, true, 4);
+    tria.refine_global(1);
+    for (const auto &cell : tria.active_cell_iterators())
+      if (cell->center().distance(dealii::Point<2>(0.2, 0.15)) < 0.08)
+        cell->set_refine_flag();
+    tria.execute_coarsening_and_refinement();
+  }
+
   /// The 3 x 2 mm rectangle of tests/data (Gmsh), refined three times.
   inline void
   gmsh_rectangle(dealii::Triangulation<2> &tria)

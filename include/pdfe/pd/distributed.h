@@ -101,6 +101,35 @@ namespace pdfe::pd
     return all;
   }
 
+  /**
+   * Sets the subdomain id of every active cell of the serial mesh @p tria to
+   * the rank of @p ranges that owns the cell's particle of @p particles
+   * (make_particles(tria)): the particle partition imposed on the mesh, for
+   * parallel::fullydistributed::Triangulation through
+   * TriangulationDescription::Utilities::create_description_from_triangulation
+   * (doc/theory.md §18.8).
+   */
+  void
+  impose_partition(dealii::Triangulation<2> &tria, const Particles &particles, const Ranges &ranges);
+
+  /// A rank's owned particles and the gid of the first of them.
+  struct OwnedParticles
+  {
+    Particles     particles;
+    std::uint64_t first_gid = 0;
+  };
+
+  /**
+   * The particles of the locally owned cells of the distributed mesh @p tria
+   * (make_particles over @p communicator), with their gids: the counts of
+   * the ranks before, which are the serial gids when the mesh's partition is
+   * the particles' (impose_partition). Throws std::invalid_argument when the
+   * ranks' particles do not follow one another in Hilbert order, i.e. the
+   * partition is not contiguous in the particle numbering. Collective.
+   */
+  OwnedParticles
+  owned_particles(const dealii::Triangulation<2> &tria, double thickness, MPI_Comm communicator);
+
   /// The particles [@p first, @p last) of @p all (a rank's range of the serial particles), with their cells.
   Particles
   particle_range(const Particles &all, std::uint64_t first, std::uint64_t last);

@@ -51,9 +51,16 @@ namespace pdfe::pd
   unsigned int
   farthest_moved(const Particles &particles, const std::vector<double> &u);
 
-  /// One particle per active cell of @p tria, at `cell->barycenter()`, in Hilbert order (ties by CellId).
+  /**
+   * One particle per locally owned active cell of @p tria (every cell of a
+   * serial Triangulation), at `cell->barycenter()`, in Hilbert order (ties by
+   * CellId) over the bounding square of the owned cells of all ranks of
+   * @p communicator. `particle_of_cell` is invalid_unsigned_int for the cells
+   * that are not owned. Collective. For the gids of a distributed mesh see
+   * owned_particles().
+   */
   Particles
-  make_particles(const dealii::Triangulation<2> &tria, double thickness);
+  make_particles(const dealii::Triangulation<2> &tria, double thickness, MPI_Comm communicator = MPI_COMM_SELF);
 
   /// The square over which particles are numbered: the points' bounding box, widened to its longer side.
   struct HilbertSquare
