@@ -69,8 +69,9 @@ namespace pdfe::simulator
       for (std::size_t p = 0; p < first.size(); ++p)
         {
           const auto end = p + 1 < first.size() ? first[p + 1] : tria.end_active(tria.n_levels() - 1);
-          data_out.set_cell_selection([&](const dealii::Triangulation<2> &) -> cell_iterator { return first[p]; },
-                                      [&](const dealii::Triangulation<2> &t, const cell_iterator &cell) -> cell_iterator {
+          // (by value: data_out keeps the selection after this function)
+          data_out.set_cell_selection([begin = first[p]](const dealii::Triangulation<2> &) -> cell_iterator { return begin; },
+                                      [end](const dealii::Triangulation<2> &t, const cell_iterator &cell) -> cell_iterator {
                                         const auto next = std::next(dealii::Triangulation<2>::active_cell_iterator(cell));
                                         return next == end ? t.end() : cell_iterator(next);
                                       });
