@@ -2,7 +2,6 @@
 #include <pdfe/base/point_cloud.h>
 #include <pdfe/pd/family.h>
 
-
 #include <algorithm>
 #include <cmath>
 
@@ -18,40 +17,50 @@ namespace pdfe::pd
     KdTree             tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
     tree.buildIndex();
 
-    // rows are searched in parallel into per-row lists, then packed in order
-    std::vector<std::vector<unsigned int>> rows(n);
-    const double search_radius = horizon + r_max;
-    parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
-      std::vector<std::pair<unsigned int, double>> found;
-      nanoflann::SearchParams                      params(32, 0, false);
-      for (std::size_t i = begin; i < end; ++i)
-        {
-          found.clear();
-          tree.radiusSearch(&particles.position[2 * i],
-                            search_radius * search_radius,
-                            found,
-                            params);
-          auto &row = rows[i];
-          for (const auto &[j, distance_squared] : found)
-            {
-              const double reach = horizon + std::max(particles.radius[i],
-                                                      particles.radius[j]);
-              if (j != i && std::sqrt(distance_squared) < reach)
-                row.push_back(j);
-            }
-          std::sort(row.begin(), row.end());
-        }
-    });
-
-    Family family;
+    // Rows are searched in parallel, a block of rows at a time, each block
+    // into one list, and then packed in order: no list per row, whose heap
+    // (a header and spare capacity per row) stayed resident after the build
+    // (benchmarks/memory/README.md).
+    constexpr std::size_t                  rows_per_block = 4096;
+    const std::size_t                      n_blocks = (std::size_t{n} + rows_per_block - 1) / rows_per_block;
+    std::vector<std::vector<unsigned int>> blocks(n_blocks);
+    Family                                 family;
     family.horizon = horizon;
-    family.offsets.resize(n + 1, 0);
+    family.offsets.assign(n + 1, 0);
+    const double search_radius = horizon + r_max;
+    parallel::for_each_range(
+      n_blocks,
+      [&](const std::size_t first_block, const std::size_t end_block) {
+        std::vector<std::pair<unsigned int, double>> found;
+        nanoflann::SearchParams                      params(32, 0, false);
+        for (std::size_t k = first_block; k < end_block; ++k)
+          for (std::size_t i = k * rows_per_block; i < std::min<std::size_t>(n, (k + 1) * rows_per_block); ++i)
+            {
+              found.clear();
+              tree.radiusSearch(&particles.position[2 * i], search_radius * search_radius, found, params);
+              auto             &list  = blocks[k];
+              const std::size_t start = list.size();
+              for (const auto &[j, distance_squared] : found)
+                {
+                  const double reach = horizon + std::max(particles.radius[i], particles.radius[j]);
+                  if (j != i && std::sqrt(distance_squared) < reach)
+                    list.push_back(j);
+                }
+              std::sort(list.begin() + start, list.end());
+              family.offsets[i + 1] = list.size() - start;
+            }
+      },
+      1);
+
     for (unsigned int i = 0; i < n; ++i)
-      family.offsets[i + 1] = family.offsets[i] + rows[i].size();
+      family.offsets[i + 1] += family.offsets[i];
     family.neighbours.resize(family.offsets[n]);
-    for (unsigned int i = 0; i < n; ++i)
-      std::copy(rows[i].begin(), rows[i].end(),
-                family.neighbours.begin() + family.offsets[i]);
+    for (std::size_t k = 0; k < n_blocks; ++k)
+      {
+        std::copy(blocks[k].begin(), blocks[k].end(),
+                  family.neighbours.begin() + family.offsets[std::min<std::size_t>(n, k * rows_per_block)]);
+        std::vector<unsigned int>().swap(blocks[k]);
+      }
     return family;
   }
 } // namespace pdfe::pd
