@@ -11,6 +11,7 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)
 
 option(PDFE_NATIVE "Compile for the host CPU (-march=native)" ON)
 option(PDFE_AVX512 "With PDFE_NATIVE: use AVX-512 where the host has it (the AVX-512 force kernel; other last bits than an AVX2 host)" OFF)
@@ -68,7 +69,11 @@ add_library(pdfe_core SHARED ${PDFE_SOURCES})
 # no pdfe_core_EXPORTS macro: the executables reuse the library's precompiled header
 set_target_properties(pdfe_core PROPERTIES DEFINE_SYMBOL "")
 target_include_directories(pdfe_core PUBLIC
-  ${CMAKE_SOURCE_DIR}/include ${CMAKE_SOURCE_DIR}/coupling/include)
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include> $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/coupling/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# the installed package's target is pdfe::pdfe
+set_target_properties(pdfe_core PROPERTIES EXPORT_NAME pdfe VERSION ${PROJECT_VERSION}
+  SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
 target_link_libraries(pdfe_core PUBLIC pdfe_dependencies)
 # -fPIC for every target: the executables reuse the shared library's precompiled header
 # -ffp-contract=off: GCC fuses a * b + c into one FMA where it chooses, and it
@@ -89,17 +94,54 @@ if(PDFE_NATIVE)
     list(APPEND PDFE_MARCH -mno-avx512f)
   endif()
 endif()
-target_compile_options(pdfe_core PUBLIC ${PDFE_WARNINGS} -fPIC
-  -fopenmp-simd -fno-math-errno -ffp-contract=off $<$<CONFIG:Release>:-O3> ${PDFE_MARCH})
-target_compile_definitions(pdfe_core PUBLIC
+# A program built against the installed package gets -fopenmp-simd and
+# -ffp-contract=off (pdfe's inline functions round as in the library), not
+# pdfe's warnings, -march or precompiled header.
+target_compile_options(pdfe_core PUBLIC -fopenmp-simd -fno-math-errno -ffp-contract=off
+  $<BUILD_INTERFACE:${PDFE_WARNINGS} -fPIC $<$<CONFIG:Release>:-O3> ${PDFE_MARCH}>)
+target_compile_definitions(pdfe_core PUBLIC $<BUILD_INTERFACE:
   PDFE_GNUPLOT="${GNUPLOT_EXECUTABLE}"
   PDFE_VERSION="${PROJECT_VERSION}"
-  PDFE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-target_precompile_headers(pdfe_core PUBLIC ${CMAKE_SOURCE_DIR}/include/pdfe/base/precompiled.h)
+  PDFE_SOURCE_DIR="${CMAKE_SOURCE_DIR}">)
+target_precompile_headers(pdfe_core PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include/pdfe/base/precompiled.h>)
 
 add_executable(pdfe ${CMAKE_SOURCE_DIR}/source/main.cc)
 target_link_libraries(pdfe PRIVATE pdfe_core)
 target_precompile_headers(pdfe REUSE_FROM pdfe_core)
+set_target_properties(pdfe PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+# Installation: `cmake --install build --prefix DIR` gives DIR/bin/pdfe, the
+# library, the headers and the CMake package (find_package(pdfe) with the
+# target pdfe::pdfe); `cpack -G DEB` packs the same tree (README.md).
+install(TARGETS pdfe RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS pdfe_core pdfe_dependencies EXPORT pdfeTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/include/ ${CMAKE_SOURCE_DIR}/coupling/include/
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/examples/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
+install(FILES ${CMAKE_SOURCE_DIR}/README.md ${CMAKE_SOURCE_DIR}/doc/theory.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+set(PDFE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/pdfe)
+install(EXPORT pdfeTargets NAMESPACE pdfe:: DESTINATION ${PDFE_CMAKE_DIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/pdfeConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/pdfeConfig.cmake INSTALL_DESTINATION ${PDFE_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/pdfeConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/pdfeConfig.cmake ${CMAKE_BINARY_DIR}/pdfeConfigVersion.cmake
+  DESTINATION ${PDFE_CMAKE_DIR})
+
+# The Debian package: pdfe and the development files, depending on the
+# Debian packages pdfe was built with (scripts/install-dependencies).
+set(CPACK_PACKAGE_NAME pdfe)
+set(CPACK_PACKAGE_VENDOR "pdfe developers")
+set(CPACK_PACKAGE_CONTACT "pdfe developers <pdfe@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "peridynamic fracture on the barycentres of a deal.II quad mesh, coupled with FE")
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS
+  "libdeal.ii-dev (>= 9.4), libeigen3-dev, libnanoflann-dev, libsuitesparse-dev, libopenmpi-dev, openmpi-bin")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox")
+include(CPack)
 
 enable_testing()
 add_subdirectory(tests)

@@ -1,0 +1,30 @@
+# pdfe as a library (README.md, "pdfe as a library"): the installed tree and
+# the Debian package, each with the examples built against it as outside
+# projects. Not under the sanitizers (Makefile): the examples would inherit
+# the instrumentation through pdfe::pdfe.
+set(work ${CMAKE_CURRENT_BINARY_DIR})
+set(examples ${CMAKE_SOURCE_DIR}/examples)
+
+add_test(NAME library.install
+  COMMAND sh -c "rm -rf '${work}/prefix' && '${CMAKE_COMMAND}' --install '${CMAKE_BINARY_DIR}' --prefix '${work}/prefix' > '${work}/install.log'")
+set_tests_properties(library.install PROPERTIES FIXTURES_SETUP pdfe_installed)
+
+# each example: built against the installed tree and run on its small case
+foreach(step step-1)
+  add_test(NAME library.${step}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/build_example.sh ${work}/prefix ${examples}/${step} ${work}/${step})
+  set_tests_properties(library.${step} PROPERTIES FIXTURES_REQUIRED pdfe_installed PROCESSORS 2
+    ENVIRONMENT "DEAL_II_NUM_THREADS=2")
+endforeach()
+
+# step-1 on 2 ranks: the same ADR iterations and, to the FE solver's tolerance, the same error as on one
+add_test(NAME library.step-1.mpirun=2
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/step_1_on_ranks.sh ${work}/prefix ${examples}/step-1 ${work}/step-1-mpi
+    ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG})
+set_tests_properties(library.step-1.mpirun=2 PROPERTIES FIXTURES_REQUIRED pdfe_installed PROCESSORS 2
+  ENVIRONMENT "${PDFE_MPI_ENVIRONMENT}")
+
+# the Debian package: pdfe --version and step-1 from the unpacked package alone
+add_test(NAME library.deb_package
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deb_package.sh ${CMAKE_BINARY_DIR} ${work}/deb ${examples}/step-1)
+set_tests_properties(library.deb_package PROPERTIES PROCESSORS 2 ENVIRONMENT "DEAL_II_NUM_THREADS=2")
