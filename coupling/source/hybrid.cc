@@ -29,27 +29,18 @@
 
 namespace pdfe::coupling
 {
-  bool
-  Region::contains(const dealii::Point<2> &x) const
+  namespace
   {
-    switch (shape)
-      {
-        case Shape::none:
-          return false;
-        case Shape::all:
-          return true;
-        case Shape::disc:
-          return std::hypot(x[0] - values[0], x[1] - values[1]) <= values[2];
-        case Shape::ring:
-          {
-            const double r = std::hypot(x[0] - values[0], x[1] - values[1]);
-            return r >= values[2] && r <= values[3];
-          }
-        case Shape::box:
-          return x[0] >= values[0] && x[1] >= values[1] && x[0] <= values[2] && x[1] <= values[3];
-      }
-    return false;
-  }
+    /// The registered region shapes' syntax: "'box XMIN, ...', 'disc CX, CY, R (R > 0)', ...".
+    std::string
+    shape_syntax()
+    {
+      std::string s;
+      for (const auto &shape : RegionShapeRegistry::entries())
+        s += (s.empty() ? "'" : ", '") + shape.description + "'";
+      return s;
+    }
+  } // namespace
 
   void
   Parameters::declare_parameters(dealii::ParameterHandler &prm)
@@ -60,8 +51,7 @@ namespace pdfe::coupling
                       "elastic and PD in the PD region, solved as one system (doc/theory.md §17).");
     prm.declare_entry("PD region", "all", dealii::Patterns::Anything(),
                       "Where the body is PD (a cell whose barycentre lies in a part), parts separated by "
-                      "';': 'all', 'disc CX, CY, R', 'ring CX, CY, R_INNER, R_OUTER', "
-                      "'box XMIN, YMIN, XMAX, YMAX' [m], or 'none' (all FE: with Adaptive = true).");
+                      "';': 'all', " + shape_syntax() + " [m], or 'none' (all FE: with Adaptive = true).");
     prm.declare_entry("FE degree", "1", dealii::Patterns::Anything(), "Degree p of the FE cells' Q_p elements: 1 or 2.");
     prm.declare_entry("Switch strain fraction", "0.5", dealii::Patterns::Anything(),
                       "alpha in (0, 1): with fracture, an FE cell whose largest principal strain reaches "
@@ -93,41 +83,41 @@ namespace pdfe::coupling
     pd_region.clear();
     for (const auto &part : scene::split(entries.get("PD region"), ';'))
       {
-        const auto   blank = part.find(' ');
-        const auto   kind  = part.substr(0, blank);
-        const auto   numbers = scene::split(blank == std::string::npos ? "" : part.substr(blank + 1), ',');
-        Region       region;
+        const auto blank   = part.find(' ');
+        const auto kind    = part.substr(0, blank);
+        const auto numbers = scene::split(blank == std::string::npos ? "" : part.substr(blank + 1), ',');
+        Region     region;
         region.text = part;
-        const std::map<std::string, std::pair<Region::Shape, std::size_t>> shapes = {
-          {"none", {Region::Shape::none, 0}},
-          {"all", {Region::Shape::all, 0}},
-          {"disc", {Region::Shape::disc, 3}},
-          {"ring", {Region::Shape::ring, 4}},
-          {"box", {Region::Shape::box, 4}}};
-        const auto shape = shapes.find(kind);
-        bool       good  = shape != shapes.end() && (numbers.size() == shape->second.second ||
-                                               (shape->second.second == 0 && numbers.size() == 1 && numbers[0].empty()));
-        if (good)
+        std::vector<double> values;
+        bool                good = true;
+        if (!(numbers.size() == 1 && numbers[0].empty()))
+          for (const auto &number : numbers)
+            {
+              double value = 0;
+              good         = good && scene::parse_double(number, value) && std::isfinite(value);
+              values.push_back(value);
+            }
+        if (good && (kind == "none" || kind == "all"))
           {
-            region.shape = shape->second.first;
-            for (std::size_t k = 0; k < shape->second.second; ++k)
+            region.kind = kind == "none" ? Region::Kind::none : Region::Kind::all;
+            good        = values.empty();
+          }
+        else if (good && RegionShapeRegistry::has(kind))
+          {
+            try
               {
-                double value = 0;
-                good         = good && scene::parse_double(numbers[k], value) && std::isfinite(value);
-                region.values.push_back(value);
+                region.kind  = Region::Kind::shape;
+                region.shape = RegionShapeRegistry::create(kind, values);
+              }
+            catch (const InputError &e)
+              {
+                entries.fail("PD region", "'" + part + "': " + e.what() + " [m]");
               }
           }
-        if (good && region.shape == Region::Shape::disc)
-          good = region.values[2] > 0;
-        if (good && region.shape == Region::Shape::ring)
-          good = region.values[2] >= 0 && region.values[3] > region.values[2];
-        if (good && region.shape == Region::Shape::box)
-          good = region.values[0] < region.values[2] && region.values[1] < region.values[3];
+        else
+          good = false;
         if (!good)
-          entries.fail("PD region", "'" + part +
-                                      "' is not 'none', 'all', 'disc CX, CY, R' (R > 0), 'ring CX, CY, R_INNER, R_OUTER' "
-                                      "(0 <= R_INNER < R_OUTER) or 'box XMIN, YMIN, XMAX, YMAX' (XMIN < XMAX, "
-                                      "YMIN < YMAX) [m]");
+          entries.fail("PD region", "'" + part + "' is not 'none', 'all' or a shape: " + shape_syntax() + " [m]");
         pd_region.push_back(region);
       }
     if (pd_region.empty())
@@ -158,7 +148,7 @@ namespace pdfe::coupling
       entries.fail("Refinement levels", "refines the cells an adaptive hybrid switches: it needs Coupling/Adaptive = "
                                         "true (Mesh/Refine refines a fixed region)");
     const bool none = std::any_of(pd_region.begin(), pd_region.end(),
-                                  [](const Region &r) { return r.shape == Region::Shape::none; });
+                                  [](const Region &r) { return r.kind == Region::Kind::none; });
     if (none && pd_region.size() > 1)
       entries.fail("PD region", "'none' cannot be combined with other parts");
     if (none && !adaptive && method == Method::splice)
@@ -264,7 +254,7 @@ namespace pdfe::coupling
         const double delta     = model.family.horizon;
         for (const Region &part : parameters.pd_region)
           {
-            if (part.shape == Region::Shape::none)
+            if (part.kind == Region::Kind::none)
               continue;
             bool   holds = false;
             double thickest = 0;

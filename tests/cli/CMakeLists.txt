@@ -193,7 +193,7 @@ pdfe_bad_input(hybrid_region_part_outside "Coupling/PD region: the part 'disc 1,
 # one column of 1.25 mm cells against delta = 2.1 mm
 pdfe_bad_input(hybrid_region_thinner_than_horizon "Coupling/PD region: the part 'box 0.004, 0, 0.0055, 0.01' is thinner than the horizon: about 0.00125 m across its cells, less than delta = 0.00211571 m"
   ${small} ${hybrid} --set "Coupling/PD region=box 0.004, 0, 0.0055, 0.01")
-pdfe_bad_input(hybrid_region_syntax "Coupling/PD region = .*'circle 0, 0, 1' is not 'none', 'all', 'disc CX, CY, R'"
+pdfe_bad_input(hybrid_region_syntax "Coupling/PD region = .*'circle 0, 0, 1' is not 'none', 'all' or a shape: 'box XMIN, YMIN, XMAX, YMAX \\(XMIN < XMAX, YMIN < YMAX\\)', 'disc CX, CY, R \\(R > 0\\)'"
   ${small} ${hybrid} --set "Coupling/PD region=circle 0, 0, 1")
 pdfe_bad_input(hybrid_switch_strain_fraction "Coupling/Switch strain fraction = 1.5: must be < 1"
   ${small} ${hybrid} --set "Coupling/Switch strain fraction=1.5")

@@ -10,7 +10,7 @@ add_test(NAME library.install
 set_tests_properties(library.install PROPERTIES FIXTURES_SETUP pdfe_installed)
 
 # each example: built against the installed tree and run on its small case
-foreach(step step-1 step-2 step-4)
+foreach(step step-1 step-2 step-3 step-4)
   add_test(NAME library.${step}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/build_example.sh ${work}/prefix ${examples}/${step} ${work}/${step})
   set_tests_properties(library.${step} PROPERTIES FIXTURES_REQUIRED pdfe_installed PROCESSORS 2

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <pdfe/base/enum_names.h>
+#include <pdfe/coupling/region.h>
 #include <pdfe/scene/entries.h>
 
 #include <deal.II/base/parameter_handler.h>
@@ -12,29 +13,6 @@
 
 namespace pdfe::coupling
 {
-  /**
-   * A part of the body that is PD (`Coupling/PD region`): a disc, a ring or a
-   * box, or the whole body. A cell is PD when its barycentre lies in one of
-   * the parts (doc/theory.md §17.6).
-   */
-  struct Region
-  {
-    enum class Shape
-    {
-      none, ///< no cell: an adaptive hybrid that starts all FE
-      all,
-      disc, ///< centre x, y, radius
-      ring, ///< centre x, y, inner and outer radius
-      box   ///< xmin, ymin, xmax, ymax
-    };
-    Shape               shape = Shape::all;
-    std::vector<double> values;
-    std::string         text; ///< as the scene wrote it, for messages
-
-    bool
-    contains(const dealii::Point<2> &x) const;
-  };
-
   /// The subsection "Coupling": which cells are PD, and the FE of the others.
   struct Parameters
   {
