@@ -143,6 +143,16 @@ set(CPACK_DEBIAN_PACKAGE_DEPENDS
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox")
 include(CPack)
 
+# make doc: the API documentation with Doxygen (doc/Doxyfile.in), in build/doc/html
+find_package(Doxygen QUIET)
+if(DOXYGEN_FOUND)
+  configure_file(${CMAKE_SOURCE_DIR}/doc/Doxyfile.in ${CMAKE_BINARY_DIR}/Doxyfile @ONLY)
+  add_custom_target(doc COMMAND ${DOXYGEN_EXECUTABLE} ${CMAKE_BINARY_DIR}/Doxyfile
+    COMMENT "API documentation: ${CMAKE_BINARY_DIR}/doc/html/index.html" VERBATIM)
+else()
+  message(STATUS "Doxygen not found (Debian: doxygen): no doc target")
+endif()
+
 enable_testing()
 add_subdirectory(tests)
 add_subdirectory(benchmarks)

@@ -4,7 +4,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 SCENE ?=
 
-.PHONY: run test build deps clean sanitize
+.PHONY: run test build deps clean sanitize doc
 
 run: build
 	$(BUILD)/pdfe $(SCENE)
@@ -32,6 +32,10 @@ sanitize: deps
 	cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" -DPDFE_SANITIZE=ON
 	$(SANITIZE_ENV) cmake --build $(SANITIZE_BUILD) -j $(JOBS)
 	cd $(SANITIZE_BUILD) && $(SANITIZE_ENV) ctest --output-on-failure -j $(JOBS) -E '^(cli|library)\.'
+
+# the API documentation (Doxygen): $(BUILD)/doc/html/index.html
+doc: build
+	cmake --build $(BUILD) --target doc
 
 deps:
 	scripts/install-dependencies

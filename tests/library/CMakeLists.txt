@@ -28,3 +28,9 @@ set_tests_properties(library.step-1.mpirun=2 PROPERTIES FIXTURES_REQUIRED pdfe_i
 add_test(NAME library.deb_package
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deb_package.sh ${CMAKE_BINARY_DIR} ${work}/deb ${examples}/step-1)
 set_tests_properties(library.deb_package PROPERTIES PROCESSORS 2 ENVIRONMENT "DEAL_II_NUM_THREADS=2")
+
+# make doc: Doxygen fails on any warning (an undocumented public class, function or member)
+if(TARGET doc)
+  add_test(NAME library.api_documentation
+    COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target doc)
+endif()

@@ -34,11 +34,12 @@ namespace pdfe
   class MechanismFailure : public NumericalFailure
   {
   public:
+    /// A mechanism at particle @p particle_, with the message @p message.
     MechanismFailure(const std::string &message, const unsigned int particle_)
       : NumericalFailure(message)
       , particle(particle_)
     {}
-    unsigned int particle;
+    unsigned int particle;  ///< the particle where the mechanism was found
   };
 
   /// Throws InputError(message) unless @p condition holds.

@@ -47,6 +47,7 @@ namespace pdfe
   class StreamCapture
   {
   public:
+    /// Starts capturing what is written to @p stream.
     explicit StreamCapture(std::ostream &stream = std::cerr);
     ~StreamCapture();
     StreamCapture(const StreamCapture &) = delete;

@@ -10,20 +10,23 @@ namespace pdfe
   /// nanoflann's view of points given as (x0, y0, x1, y1, ...): all of them, or those of @p subset.
   struct PointCloud
   {
-    const std::vector<double>       &position;
+    const std::vector<double>       &position;  ///< the points' coordinates, 2 per point
     const std::vector<unsigned int> *subset = nullptr; ///< the points in the cloud, in order; null: all
 
+    /// The number of points (nanoflann's adaptor interface).
     std::size_t
     kdtree_get_point_count() const
     {
       return subset != nullptr ? subset->size() : position.size() / 2;
     }
+    /// Coordinate @p d of point @p k (nanoflann's adaptor interface).
     double
     kdtree_get_pt(const std::size_t k, const std::size_t d) const
     {
       return position[2 * (subset != nullptr ? (*subset)[k] : k) + d];
     }
     template <class BoundingBox>
+    /// No precomputed bounding box: nanoflann computes it (its adaptor interface).
     bool
     kdtree_get_bbox(BoundingBox &) const
     {
@@ -50,6 +53,7 @@ namespace pdfe
     NearestPoint &
     operator=(const NearestPoint &) = delete;
 
+    /// The nearest point and its squared distance.
     struct Found
     {
       unsigned int index;            ///< of the point in the set (counting the subset's points)

@@ -25,14 +25,15 @@ namespace pdfe
   class Registry
   {
   public:
+    /// Makes a model from the registry's arguments.
     using Factory = std::function<std::unique_ptr<Interface>(Arguments...)>;
 
     /// One registered model.
     struct Entry
     {
-      std::string name;
-      std::string description;
-      Factory     create;
+      std::string name;  ///< the name a scene gives
+      std::string description;  ///< one line for the help text
+      Factory     create;  ///< makes the model
     };
 
     /// Adds a model; returns true (for the registering static).
@@ -75,6 +76,7 @@ namespace pdfe
       return s;
     }
 
+    /// Whether a model is registered under @p name.
     static bool
     has(const std::string &name)
     {

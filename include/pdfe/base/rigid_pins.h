@@ -12,16 +12,28 @@ namespace pdfe
   /// A degree of freedom at a point: the point's index and the component (0: x, 1: y).
   struct PointComponent
   {
-    unsigned int point;
-    unsigned int component;
+    unsigned int point;  ///< the point (a vertex or particle index)
+    unsigned int component;  ///< the displacement component held (0: x, 1: y)
   };
 
   /// The pins that rigid_motion_pins() chose.
   struct RigidPins
   {
-    std::vector<PointComponent> pins;
+    std::vector<PointComponent> pins;  ///< the pinned components
     bool complete = false;  ///< false: some rigid motion is still free
   };
+
+  /**
+   * The small rigid motions u = (a - w (y - c_y), b + w (x - c_x)) that the
+   * @p held components leave free, as an orthonormal basis of the vectors
+   * (a, b, w L) (c: @p centre, L: @p length, so that all three have the
+   * units of a displacement). Empty when the held components rule out every
+   * rigid motion.
+   */
+  std::vector<dealii::Tensor<1, 3>>
+  free_rigid_motions(const std::vector<std::pair<dealii::Point<2>, unsigned int>> &held,
+                     const dealii::Point<2>                                     &centre,
+                     double                                                      length);
 
   /**
    * Degrees of freedom to hold at zero so that no small rigid motion
@@ -41,18 +53,6 @@ namespace pdfe
    * @param can_pin  can_pin[2 p + c] != 0: component c at point p is free and may be pinned
    * @param held     where components are held already, and which
    */
-  /**
-   * The small rigid motions u = (a - w (y - c_y), b + w (x - c_x)) that the
-   * @p held components leave free, as an orthonormal basis of the vectors
-   * (a, b, w L) (c: @p centre, L: @p length, so that all three have the
-   * units of a displacement). Empty when the held components rule out every
-   * rigid motion.
-   */
-  std::vector<dealii::Tensor<1, 3>>
-  free_rigid_motions(const std::vector<std::pair<dealii::Point<2>, unsigned int>> &held,
-                     const dealii::Point<2>                                     &centre,
-                     double                                                      length);
-
   RigidPins
   rigid_motion_pins(const std::vector<dealii::Point<2>>                      &points,
                     const std::vector<std::uint8_t>                          &can_pin,

@@ -39,17 +39,19 @@ namespace pdfe::fe
    */
   struct Parameters
   {
-    bool           enabled        = true;
+    bool           enabled        = true;  ///< FE reference/Enabled
     unsigned int   degree         = 2;      ///< p of FE_Q(p)^2 and MappingQ(p) (1 or 2)
     unsigned int   refinements    = 1;      ///< global refinements of the scene mesh
     double         tolerance      = 1e-10;  ///< relative residual of CG
-    Preconditioner preconditioner = Preconditioner::amg_rigid;
+    Preconditioner preconditioner = Preconditioner::amg_rigid;  ///< the AMG's near null space
 
     /// The largest accepted `Refinements`: each one quadruples the DoFs.
     static constexpr unsigned int max_refinements = 8;
 
+    /// Declares the entries of the subsection FE reference.
     static void
     declare_parameters(dealii::ParameterHandler &prm);
+    /// Reads and checks the entries of the subsection FE reference.
     void
     parse_parameters(scene::Entries &entries);
   };
@@ -57,12 +59,12 @@ namespace pdfe::fe
   /// What one FE solve cost.
   struct Statistics
   {
-    unsigned int n_dofs        = 0;
+    unsigned int n_dofs        = 0;  ///< degrees of freedom
     unsigned int n_owned_dofs  = 0;  ///< the rows of this rank (all of them on one rank)
-    unsigned int cg_iterations = 0;
+    unsigned int cg_iterations = 0;  ///< CG iterations of the solve
     unsigned int n_pinned_dofs = 0;  ///< pinned against free rigid motions (0 to 3)
     double       setup_seconds     = 0;  ///< mesh copy and refinement, DoFs, constraints, sparsity
-    double       assemble_seconds  = 0;
+    double       assemble_seconds  = 0;  ///< assembly of the matrix and right-hand side
     double       solve_seconds     = 0;  ///< AMG set-up and CG
     double       amg_setup_seconds = 0;  ///< of solve_seconds: the AMG set-up
   };
@@ -119,11 +121,13 @@ namespace pdfe::fe
     void
     run();
 
+    /// The refined copy of the mesh the FE solution lives on.
     const dealii::Triangulation<2> &
     triangulation() const
     {
       return tria;
     }
+    /// The DoFHandler of the solution.
     const dealii::DoFHandler<2> &
     dof_handler() const
     {
@@ -135,11 +139,13 @@ namespace pdfe::fe
     {
       return *mapping_q;
     }
+    /// The displacement solution, whole on every rank.
     const dealii::Vector<double> &
     solution() const
     {
       return displacement;
     }
+    /// What the solve cost.
     const Statistics &
     statistics() const
     {

@@ -28,17 +28,21 @@ namespace pdfe::fe
     explicit StressPostprocessor(const scene::Material &material,
                                  const std::string     &prefix = "");
 
+    /// The strain and stress components at the evaluation points.
     void
     evaluate_vector_field(
       const dealii::DataPostprocessorInputs::Vector<2> &inputs,
       std::vector<dealii::Vector<double>> &computed_quantities) const override;
 
+    /// The names of the output fields.
     std::vector<std::string>
     get_names() const override;
 
+    /// Each output field is a scalar.
     std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>
     get_data_component_interpretation() const override;
 
+    /// Needs the gradients of the solution.
     dealii::UpdateFlags
     get_needed_update_flags() const override;
 

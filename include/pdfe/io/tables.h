@@ -8,8 +8,8 @@ namespace pdfe::io
   /// A table of numbers with named columns, written as CSV.
   struct Table
   {
-    std::vector<std::string>         columns;
-    std::vector<std::vector<double>> rows;
+    std::vector<std::string>         columns;  ///< the column names
+    std::vector<std::vector<double>> rows;  ///< the rows, one value per column
 
     /// Writes the table to @p path (atomically), %.10g per number.
     void
@@ -19,9 +19,9 @@ namespace pdfe::io
   /// One curve of a plot: columns of a CSV file (1-based, as gnuplot counts).
   struct Curve
   {
-    unsigned int x_column;
-    unsigned int y_column;
-    std::string  title;
+    unsigned int x_column;  ///< the column of the abscissa
+    unsigned int y_column;  ///< the column of the ordinate
+    std::string  title;  ///< the curve's key in the plot
     std::string  style = "lines";  ///< gnuplot style: lines, points, linespoints
   };
 

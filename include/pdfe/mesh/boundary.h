@@ -12,6 +12,7 @@
 
 namespace pdfe::mesh
 {
+  /// An active cell of the mesh.
   using ActiveCell = dealii::Triangulation<2>::active_cell_iterator;
 
   /// A boundary face of the mesh: its cell and local face number.

@@ -25,26 +25,27 @@ namespace pdfe::mesh
    */
   struct Parameters
   {
+    /// Where the mesh comes from (Mesh/Source).
     enum class Source
     {
       plate_with_hole,
       rectangle,
       file
     };
-    Source source = Source::plate_with_hole;
+    Source source = Source::plate_with_hole;  ///< Mesh/Source
 
     // plate with a hole: square plate centred at `centre`
-    dealii::Point<2> centre;
-    double           hole_radius = 0.005;
-    double           half_width  = 0.025;
+    dealii::Point<2> centre;  ///< of the plate (and its hole) [m]
+    double           hole_radius = 0.005;  ///< [m]
+    double           half_width  = 0.025;  ///< of the square plate [m]
     /// half side of the square around the hole whose cells follow the circle
     /// (GridGenerator::plate_with_a_hole's `outer_radius`); sets the cell count
     double hole_block_half_width = 0.010;
 
     // rectangle
-    dealii::Point<2>          lower_left{-0.025, -0.025};
-    dealii::Point<2>          upper_right{0.025, 0.025};
-    std::vector<unsigned int> subdivisions{10, 10};
+    dealii::Point<2>          lower_left{-0.025, -0.025};  ///< of the rectangle [m]
+    dealii::Point<2>          upper_right{0.025, 0.025};  ///< of the rectangle [m]
+    std::vector<unsigned int> subdivisions{10, 10};  ///< cells of the rectangle in x and y
 
     // file: Gmsh .msh (ASCII 2.2 or 4.1), Abaqus .inp, UCD .ucd, VTK .vtk
     std::string file;                 ///< absolute, or resolved against the scene's folder
@@ -58,18 +59,19 @@ namespace pdfe::mesh
 
     unsigned int global_refinements = 4; ///< "auto": 4 for the plate with hole, else 0
     double       random_distortion  = 0; ///< fraction of the shortest adjacent edge
-    unsigned int distortion_seed    = 1;
+    unsigned int distortion_seed    = 1;  ///< of the random distortion
     std::string  distortion_origin; ///< where the distortion came from, for messages
 
     // local refinement: the active cells whose barycentre lies in the box, `levels` times
     /// xmin, ymin, xmax, ymax [m]; empty = none; default: the B1 band |y| <= 5 mm
     std::vector<double> refinement_box{-0.025, -0.005, 0.025, 0.005};
-    unsigned int        refinement_levels = 1;
+    unsigned int        refinement_levels = 1;  ///< times the cells in the box are refined
     /// at level k only cells larger than this fraction of S_max / 4^k are refined
     /// (S_max: largest cell before local refinement); 0 = every cell in the box
     double      refinement_area_fraction = 0.55;
     std::string refinement_origin; ///< where the box came from, for messages
 
+    /// Declares the entries of the subsection Mesh.
     static void
     declare_parameters(dealii::ParameterHandler &prm);
     /// @param scene_folder folder against which a relative mesh file is resolved

@@ -53,7 +53,7 @@ namespace pdfe::pd
     /// largest stretch reached beyond the peak (0 before), and the stiffness
     /// before any damage, of which the stiffness is the fraction 1 - d
     std::vector<double> kappa;
-    std::vector<float>  undamaged_stiffness;
+    std::vector<float>  undamaged_stiffness;  ///< the stiffness before any softening (bilinear law)
   };
 
   /// |xi_ij| = |x_j - x_i| [m], the reference length of bond (i, j) for the positions @p x (2 per particle).

@@ -35,6 +35,7 @@ namespace pdfe::pd
     static Ranges
     random(std::uint64_t n, unsigned int ranks, std::uint64_t block, std::uint64_t seed);
 
+    /// The number of ranks.
     unsigned int
     n_ranks() const
     {
@@ -57,12 +58,13 @@ namespace pdfe::pd
    */
   struct LocalParticles
   {
-    Particles                  particles;
-    Family                     family;
-    std::uint64_t              first_owned = 0;
-    unsigned int               n_owned     = 0;
+    Particles                  particles;  ///< the owned particles, then the ghosts
+    Family                     family;  ///< the rows of the owned particles, in local indices
+    std::uint64_t              first_owned = 0;  ///< the gid of local particle 0
+    unsigned int               n_owned     = 0;  ///< the owned particles: local 0 ... n_owned - 1
     std::vector<std::uint64_t> ghost_gid;  ///< sorted
 
+    /// The number of ghosts.
     unsigned int
     n_ghosts() const
     {
@@ -115,8 +117,8 @@ namespace pdfe::pd
   /// A rank's owned particles and the gid of the first of them.
   struct OwnedParticles
   {
-    Particles     particles;
-    std::uint64_t first_gid = 0;
+    Particles     particles;  ///< in gid order
+    std::uint64_t first_gid = 0;  ///< the gid of the first
   };
 
   /**
@@ -154,6 +156,7 @@ namespace pdfe::pd
   class Halo
   {
   public:
+    /// The exchange pattern of @p local's ghosts over @p communicator (collective).
     Halo(const LocalParticles &local, MPI_Comm communicator);
 
     /// @p values: @p components per local particle, owned then ghosts; the
@@ -161,6 +164,7 @@ namespace pdfe::pd
     void
     update_ghosts(std::vector<double> &values, unsigned int components = 1) const;
 
+    /// The ranks of the exchange.
     MPI_Comm
     communicator() const
     {

@@ -22,6 +22,7 @@ namespace pdfe::pd
     std::vector<unsigned int> neighbours;  ///< j of each directed bond (i, j)
     double                    horizon = 0; ///< delta [m]
 
+    /// The number of rows (particles).
     unsigned int
     n_particles() const
     {

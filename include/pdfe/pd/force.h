@@ -34,6 +34,7 @@ namespace pdfe::pd
   class ForceKernel
   {
   public:
+    /// The rows of a slice (SELL-8).
     static constexpr unsigned int lanes = 8;
 
     /// The bonds with stiffness of @p family, their lengths from @p particles.

@@ -181,12 +181,13 @@ namespace pdfe::pd
    */
   struct BondLaw
   {
+    /// How a bond fails.
     enum class Kind
     {
       brittle,
       bilinear
     };
-    Kind                kind            = Kind::brittle;
+    Kind                kind            = Kind::brittle;  ///< brittle or bilinear (doc/theory.md §3.2)
     double              softening_ratio = 0.5; ///< alpha (bilinear, without a peak stretch)
     double              peak_stretch    = 0;   ///< f_t / E; 0: alpha s*
     unsigned int        teeth           = 0;   ///< bilinear: N teeth of the saw-tooth; 0: the envelope itself
@@ -249,7 +250,7 @@ namespace pdfe::pd
     /// Tooth j of a bond's saw-tooth: its peak and the stiffness fraction on it.
     struct Tooth
     {
-      unsigned int index    = 0;
+      unsigned int index    = 0;  ///< j, 0 ... teeth
       double       peak     = 0;  ///< sigma_j
       double       fraction = 1;  ///< d_j (1 on tooth 0)
     };

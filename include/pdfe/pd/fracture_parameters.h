@@ -12,7 +12,7 @@ namespace pdfe::pd
   /// Particles within @p depth of a boundary keep their bonds (e.g. a loaded layer).
   struct NoFailZone
   {
-    mesh::BoundarySelector boundary;
+    mesh::BoundarySelector boundary;  ///< the boundary the zone lies along
     double                 depth = 0;  ///< [m]
   };
 
@@ -27,17 +27,19 @@ namespace pdfe::pd
   /// Failure (subsection "Fracture", doc/theory.md §3).
   struct FractureParameters
   {
-    bool                    enabled          = false;
-    CriticalStretch         critical_stretch = CriticalStretch::exact;
+    bool                    enabled          = false;  ///< Fracture/Enabled
+    CriticalStretch         critical_stretch = CriticalStretch::exact;  ///< how s0 follows from G0
     bool                    bilinear         = false;  ///< Bond law = bilinear (§3.2)
     double                  softening_ratio  = 0.5;    ///< alpha
     double                  tensile_strength = 0;      ///< f_t [Pa]; 0: from alpha
     unsigned int            teeth            = 32;     ///< the implicit solver's saw-tooth (§3.4); the scene sets 0 for ADR
     std::vector<Polyline>   pre_cracks;     ///< cut at set-up, also when breaking is off
-    std::vector<NoFailZone> no_fail_zones;
+    std::vector<NoFailZone> no_fail_zones;  ///< bands along boundaries where no bond breaks
 
+    /// Declares the entries of the subsection Fracture.
     static void
     declare_parameters(dealii::ParameterHandler &prm);
+    /// Reads and checks the entries of the subsection Fracture.
     void
     parse_parameters(scene::Entries &entries);
   };

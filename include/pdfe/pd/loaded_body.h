@@ -27,9 +27,9 @@ namespace pdfe::pd
      */
     LoadedBody(Model &model, bool breaking, bool free_body);
 
-    Model     &model;
-    const bool breaking;
-    const bool free_body;
+    Model     &model;  ///< the model whose bonds break
+    const bool breaking;  ///< bonds break at the critical stretch
+    const bool free_body;  ///< no supports: the gauge holds the largest piece
     /// the stretch that decides breaking: the implicit solver's is the linearised one
     Kinematics kinematics = Kinematics::nonlinear;
 
@@ -38,8 +38,8 @@ namespace pdfe::pd
     std::size_t               broken_bonds      = 0;  ///< force-carrying pairs broken in loading
     double                    dissipated_energy = 0;  ///< their energy when they broke [J]
     double                    fracture_work     = 0;  ///< their energy at the critical stretch [J]
-    unsigned int              n_pieces          = 1;
-    bool                      specimen_failed   = false;
+    unsigned int              n_pieces          = 1;  ///< pieces of the body
+    bool                      specimen_failed   = false;  ///< a piece is free and loaded: no equilibrium
     std::string               specimen_failure;  ///< how, one line
     std::vector<std::size_t>  last_broken;       ///< the entries the last break_bonds() broke
     /// every force-carrying pair broken in loading, as its entry (i, j) with i < j, in order

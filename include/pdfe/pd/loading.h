@@ -44,6 +44,7 @@ namespace pdfe::pd
   class DisplacementConstraints
   {
   public:
+    /// The particles that @p loads hold, within @p layer_depth of their boundaries (0: the cells on them).
     DisplacementConstraints(const dealii::Triangulation<2>            &tria,
                             const Particles                           &particles,
                             const std::vector<scene::DisplacementLoad> &loads,
@@ -57,6 +58,7 @@ namespace pdfe::pd
       return load_of;
     }
 
+    /// The held degrees of freedom, sorted.
     const std::vector<unsigned int> &
     dofs() const
     {
@@ -67,6 +69,7 @@ namespace pdfe::pd
     std::vector<double>
     values(double t) const;
 
+    /// Whether nothing is held.
     bool
     empty() const
     {

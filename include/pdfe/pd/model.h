@@ -59,13 +59,13 @@ namespace pdfe::pd
     Model &
     operator=(const Model &) = delete;
 
-    Particles                particles;
-    Family                   family;
-    Bonds                    bonds;
+    Particles                particles;  ///< at the cell barycentres
+    Family                   family;  ///< the family of every particle
+    Bonds                    bonds;  ///< stiffness and state of every family entry
     double                   peak_micromodulus = 0;  ///< c0
-    CorrectionReport         correction;
+    CorrectionReport         correction;  ///< what the stiffness correction did
     std::vector<double>      body_force;  ///< at load factor 1, 2 per particle
-    DisplacementConstraints  constraints;
+    DisplacementConstraints  constraints;  ///< the particles that follow prescribed displacements
 
     // fracture
     double                    critical_stretch = 0;  ///< s0 of Material/Fracture energy (the continuum's)

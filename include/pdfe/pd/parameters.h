@@ -10,11 +10,11 @@ namespace pdfe::pd
   /// The PD model of a scene (subsection "Peridynamics").
   struct Parameters
   {
-    bool             enabled        = true;
+    bool             enabled        = true;  ///< Peridynamics/Enabled
     double           horizon_factor = 3;  ///< m in delta = m dx_r
     double           horizon        = 0;  ///< absolute delta [m]; 0 = from the factor
     std::string      micromodulus   = "huang";  ///< a name in MicromodulusRegistry
-    PartialVolume    partial_volume = PartialVolume::paper;
+    PartialVolume    partial_volume = PartialVolume::paper;  ///< how a neighbour's volume is cut at the horizon
     std::string      correction     = "none";   ///< a name in StiffnessCorrectionRegistry
     std::string      horizon_origin;      ///< where the horizon came from, for messages
 
@@ -25,8 +25,10 @@ namespace pdfe::pd
       return horizon > 0 ? horizon : horizon_factor * dx_r;
     }
 
+    /// Declares the entries of the subsection Peridynamics.
     static void
     declare_parameters(dealii::ParameterHandler &prm);
+    /// Reads and checks the entries of the subsection Peridynamics.
     void
     parse_parameters(scene::Entries &entries);
   };

@@ -24,8 +24,9 @@ namespace pdfe::pd
     std::vector<double> area;      ///< S_i = cell->measure() [m^2]
     std::vector<double> volume;    ///< V_i = S_i t [m^3]
     std::vector<double> radius;    ///< equivalent radius R_i = sqrt(S_i / pi) [m]
-    double              thickness = 0;
+    double              thickness = 0;  ///< t [m]
 
+    /// The number of particles.
     unsigned int
     size() const
     {
@@ -65,8 +66,8 @@ namespace pdfe::pd
   /// The square over which particles are numbered: the points' bounding box, widened to its longer side.
   struct HilbertSquare
   {
-    double low[2] = {0, 0};
-    double side   = 1;
+    double low[2] = {0, 0};  ///< the lower left corner [m]
+    double side   = 1;  ///< the side [m]
 
     /// Around @p points (2 per point) of all ranks of @p communicator: the same bits for any split of them.
     static HilbertSquare
@@ -85,9 +86,9 @@ namespace pdfe::pd
   /// A small rigid motion u(x) = translation + rotation e_z x (x - centre).
   struct RigidMotion
   {
-    double centre[2]      = {0, 0};
-    double translation[2] = {0, 0};
-    double rotation       = 0;
+    double centre[2]      = {0, 0};  ///< the volume-weighted centre [m]
+    double translation[2] = {0, 0};  ///< [m]
+    double rotation       = 0;  ///< about the centre [rad]
 
     /// Component @p c of the motion at (x, y).
     double

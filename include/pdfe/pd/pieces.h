@@ -26,9 +26,10 @@ namespace pdfe::pd
   struct Pieces
   {
     std::vector<unsigned int> of;  ///< the piece of each particle, numbered from the lowest particle
-    std::vector<Piece>        list;
+    std::vector<Piece>        list;  ///< the pieces, by number
     unsigned int              largest = 0;  ///< the piece with the most particles
 
+    /// The number of pieces.
     std::size_t
     size() const
     {

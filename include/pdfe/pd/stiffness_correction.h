@@ -16,7 +16,8 @@ namespace pdfe::pd
   struct CorrectionReport
   {
     bool         applied    = false;              ///< the bonds were scaled
-    double       min_factor = 1, max_factor = 1;  ///< range of the bond factors
+    double       min_factor = 1;                  ///< the smallest bond factor
+    double       max_factor = 1;                  ///< the largest bond factor
     unsigned int n_limited  = 0;  ///< tensor: particles whose fit was limited to keep bonds stiff
   };
 

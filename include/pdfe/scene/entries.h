@@ -40,19 +40,26 @@ namespace pdfe::scene
   class Entries
   {
   public:
+    /// The entries of @p prm, with where each came from.
     Entries(dealii::ParameterHandler &prm, const EntryOrigins &origins);
 
+    /// Enters subsection @p name.
     void
     enter_subsection(const std::string &name);
+    /// Leaves the subsection.
     void
     leave_subsection();
 
+    /// The text of entry @p name.
     std::string
     get(const std::string &name) const;
+    /// Entry @p name as true or false; InputError otherwise.
     bool
     get_bool(const std::string &name) const;
+    /// Entry @p name as an integer of at least @p min_value; InputError otherwise.
     long
     get_integer(const std::string &name, long min_value) const;
+    /// Entry @p name as a finite number; InputError otherwise.
     double
     get_double(const std::string &name) const;
     /// A finite double greater than @p lower (or >= when @p inclusive).

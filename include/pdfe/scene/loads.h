@@ -20,8 +20,8 @@ namespace pdfe::scene
    */
   struct TractionLoad
   {
-    mesh::BoundarySelector boundary;
-    bool                   normal = true;
+    mesh::BoundarySelector boundary;  ///< where the traction acts
+    bool                   normal = true;  ///< along the outward normal (normal_stress), or a vector
     double                 normal_stress = 0;   ///< [Pa], when normal
     dealii::Tensor<1, 2>   vector;              ///< [Pa], when not normal
     std::string            where;               ///< origin, for messages
@@ -43,11 +43,11 @@ namespace pdfe::scene
    */
   struct DisplacementLoad
   {
-    mesh::BoundarySelector    boundary;
+    mesh::BoundarySelector    boundary;  ///< where the displacement is prescribed
     bool                      at_point = false;  ///< a support on a point ('point X, Y: ...'), not a boundary
     dealii::Point<2>          point;             ///< [m], when at_point
     std::array<std::string, 2> expression;  ///< empty = component free
-    std::string               where;
+    std::string               where;  ///< origin, for messages
 
     /// "y=min", "id 3", "point 0.03 0": what it holds, for messages and column names (no comma: CSV).
     std::string
@@ -56,6 +56,7 @@ namespace pdfe::scene
       return at_point ? "point " + to_text(point[0]) + " " + to_text(point[1]) : boundary.description();
     }
 
+    /// Whether component @p component is prescribed.
     bool
     constrains(const unsigned int component) const
     {
@@ -82,8 +83,8 @@ namespace pdfe::scene
    */
   struct Loads
   {
-    std::vector<TractionLoad>     tractions;
-    std::vector<DisplacementLoad> displacements;
+    std::vector<TractionLoad>     tractions;  ///< Loads/Traction
+    std::vector<DisplacementLoad> displacements;  ///< Loads/Prescribed displacement
     /// Depth [m] of the PD boundary layer that follows a prescribed
     /// displacement; 0 = the cells with a face on the boundary.
     double layer_depth = 0;
@@ -95,6 +96,7 @@ namespace pdfe::scene
       return displacements.empty();
     }
 
+    /// Declares the entries of the subsection Loads.
     static void
     declare_parameters(dealii::ParameterHandler &prm);
     /// @p names: the boundary names of the mesh file, usable as selectors

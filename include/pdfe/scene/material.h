@@ -26,8 +26,10 @@ namespace pdfe::scene
       return youngs_modulus / (2 * (1 + poissons_ratio));
     }
 
+    /// Declares the entries of the subsection Material.
     static void
     declare_parameters(dealii::ParameterHandler &prm);
+    /// Reads and checks the entries of the subsection Material.
     void
     parse_parameters(Entries &entries);
   };

@@ -20,9 +20,9 @@ namespace pdfe::scene
   /// What is written, and where (subsection "Output").
   struct Output
   {
-    std::string directory;  ///< absolute; default: ./<scene name>
+    std::string directory;  ///< absolute; default: ./NAME, the scene's name
     bool        hdf5  = false;  ///< HDF5 + XDMF instead of VTU + PVD
-    bool        plots = true;
+    bool        plots = true;  ///< Output/Plots: PNG plots of the curves
     std::vector<mesh::BoundarySelector> edge_profiles;  ///< edges for the Fig. 6 profiles
     std::string                         edge_profiles_origin;  ///< where they came from ("default: ..." if not set)
     /// field frames of a load protocol: 0 = the final state only, N = every N-th step
@@ -31,6 +31,7 @@ namespace pdfe::scene
     unsigned int        checkpoint_interval = 0;  ///< load steps between checkpoints; 0 = none
     double              progress_interval   = 5;  ///< seconds between progress lines in a load step
 
+    /// Declares the entries of the subsection Output.
     static void
     declare_parameters(dealii::ParameterHandler &prm);
     /// @p names: the boundary names of the mesh file, usable as selectors
@@ -43,13 +44,15 @@ namespace pdfe::scene
   {
     std::vector<dealii::Point<2>> stress_points;  ///< where sigma_yy / sigma is reported
     double                        nominal_stress = 0;  ///< sigma [Pa]; 0 = no concentration
-    bool                          has_expected_crack_line = false;
+    bool                          has_expected_crack_line = false;  ///< whether Expected crack line is given
     double                        expected_crack_line     = 0;  ///< y_expected of (26) [m]
     /// the boundary whose layer gives the macroscopic stress and strain (27)-(28)
     std::vector<mesh::BoundarySelector> stress_strain_boundary;  ///< empty or one
 
+    /// Declares the entries of the subsection Postprocessing.
     static void
     declare_parameters(dealii::ParameterHandler &prm);
+    /// Reads and checks the entries of the subsection Postprocessing.
     void
     parse_parameters(Entries &entries, const mesh::BoundaryNames &names = {});
   };
@@ -59,17 +62,17 @@ namespace pdfe::scene
   {
     std::string          name;  ///< names the output folder
     std::string          file;  ///< the scene file; empty for the built-in scene
-    mesh::Parameters     mesh;
-    Material             material;
-    pd::Parameters       peridynamics;
-    pd::FractureParameters fracture;
-    Loads                loads;
-    solvers::Parameters  solver;
-    solvers::Loading     loading;
-    fe::Parameters       fe_reference;
-    coupling::Parameters coupling;
-    Output               output;
-    Postprocessing       postprocessing;
+    mesh::Parameters     mesh;  ///< Mesh
+    Material             material;  ///< Material
+    pd::Parameters       peridynamics;  ///< Peridynamics
+    pd::FractureParameters fracture;  ///< Fracture
+    Loads                loads;  ///< Loads
+    solvers::Parameters  solver;  ///< Solver
+    solvers::Loading     loading;  ///< Loading
+    fe::Parameters       fe_reference;  ///< FE reference
+    coupling::Parameters coupling;  ///< Coupling
+    Output               output;  ///< Output
+    Postprocessing       postprocessing;  ///< Postprocessing
     /// every entry's value after the file and the overrides, as a parameter file
     std::string          effective_parameters;
   };

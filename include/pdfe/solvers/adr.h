@@ -30,7 +30,8 @@ namespace pdfe::solvers
   /// The velocity-Verlet factors of a damping c: v <- keep v + push F / lambda.
   struct Damping
   {
-    double keep = 1, push = 1;
+    double keep = 1;  ///< the factor of v
+    double push = 1;  ///< the factor of F / lambda
   };
 
   /**
@@ -125,7 +126,7 @@ namespace pdfe::solvers
     {
       /// the load factor of iteration n; converged only once it reaches final_factor
       std::function<double(unsigned int)> load_factor;
-      double                              final_factor = 1;
+      double                              final_factor = 1;  ///< the load factor at the end
       /**
        * The smallest reference of the convergence test, and under the control
        * the largest reference met so far: once a crack has cut the body, the

@@ -25,9 +25,10 @@ namespace pdfe::solvers
   {
     std::vector<std::size_t>  offsets;  ///< 2n + 1 row starts
     std::vector<unsigned int> columns;  ///< sorted within each row
-    std::vector<double>       values;
-    std::vector<double>       rhs;
+    std::vector<double>       values;  ///< the entries, in the order of columns
+    std::vector<double>       rhs;  ///< the right-hand side of the rows
 
+    /// The number of rows.
     std::size_t
     n_rows() const
     {
@@ -71,12 +72,13 @@ namespace pdfe::solvers
     struct Preconditioner
     {
       std::unique_ptr<Epetra_CrsMatrix>                          matrix;  ///< the one it was built from (ML keeps a pointer)
-      std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> amg;
-      std::size_t  n_rows           = 0;
+      std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> amg;  ///< ML's hierarchy
+      std::size_t  n_rows           = 0;  ///< the size of the matrix it was built for
       unsigned int first_iterations = 0;  ///< CG iterations of the first solve with it
-      unsigned int last_iterations  = 0;
+      unsigned int last_iterations  = 0;  ///< CG iterations of the last solve with it
     };
 
+    /// The implicit solver of the bonds @p bonds of @p family.
     ImplicitSolver(const pd::Particles &particles,
                    const pd::Family    &family,
                    const pd::Bonds     &bonds,

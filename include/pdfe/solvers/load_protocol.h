@@ -21,6 +21,7 @@ namespace pdfe::solvers
     double       start  = 0;  ///< a ramp's first load factor
     double       ramp_rate = 0;  ///< > 0: the load factor grows by this every iteration from start
 
+    /// Whether the stage is a ramp.
     bool
     ramp() const
     {
@@ -37,10 +38,12 @@ namespace pdfe::solvers
   public:
     virtual ~LoadProtocol() = default;
 
+    /// The stages of the load history, in order.
     virtual std::vector<LoadStage>
     stages() const = 0;
   };
 
+  /// The load protocols by name (Loading/Protocol).
   using LoadProtocolRegistry = Registry<LoadProtocol, const Loading &>;
 } // namespace pdfe::solvers
 

@@ -35,13 +35,15 @@ namespace pdfe::solvers
     std::string       method             = "adr";  ///< a registered solver (solvers::SolverRegistry)
     double            tolerance          = 1e-6;    ///< ||F|| / ||F_ext|| (ADR), ||f - K u|| / ||f|| (CG)
     unsigned int      max_iterations     = 200000;  ///< ADR iterations
-    FictitiousDensity density            = FictitiousDensity::gershgorin;
-    LinearSolver      linear_solver      = LinearSolver::cg_amg;
-    Partition         partition          = Partition::even;
-    unsigned int      partition_seed     = 1;
+    FictitiousDensity density            = FictitiousDensity::gershgorin;  ///< ADR's fictitious density
+    LinearSolver      linear_solver      = LinearSolver::cg_amg;  ///< the implicit solver's linear solver
+    Partition         partition          = Partition::even;  ///< how the particles are shared over the ranks
+    unsigned int      partition_seed     = 1;  ///< the seed of Partition = random
 
+    /// Declares the entries of the subsection Solver.
     static void
     declare_parameters(dealii::ParameterHandler &prm);
+    /// Reads and checks the entries of the subsection Solver.
     void
     parse_parameters(scene::Entries &entries);
   };
@@ -50,13 +52,14 @@ namespace pdfe::solvers
   struct Loading
   {
     std::string  protocol        = "once";  ///< a registered load protocol (solvers::LoadProtocolRegistry)
-    unsigned int steps           = 10;
-    double       final_factor    = 1;
+    unsigned int steps           = 10;  ///< Loading/Load steps
+    double       final_factor    = 1;  ///< Loading/Final load factor
     double       ramp_rate       = 1e-4;  ///< load factor per ADR iteration
     unsigned int bonds_per_solve = 10;    ///< implicit: 0 = every bond above s0
     unsigned int max_resolves    = 10000; ///< re-equilibrations per load step
     bool         elastic_shortcut = false; ///< scale one linear solve up to the first bond's s0 (doc/theory.md §12)
 
+    /// Declares the entries of the subsection Loading.
     static void
     declare_parameters(dealii::ParameterHandler &prm);
     /// @p method: the solver, which must support the protocol's stages

@@ -18,7 +18,7 @@ namespace pdfe::solvers
   {
     /// ADR iterations, or the linear iterations of the implicit solver
     unsigned int iterations = 0;
-    bool         converged  = false;
+    bool         converged  = false;  ///< reached the tolerance
     double       residual   = 0;  ///< ||F|| / reference at the end
     double       reference  = 0;  ///< ||F_ext|| or ||reaction|| (implicit: ||f||)
     double       bond_evaluations = 0;  ///< ADR: force-kernel bond evaluations
@@ -46,8 +46,10 @@ namespace pdfe::solvers
     bool         remesh = false;
     Result       last;     ///< the last solve
     // the stage's totals
-    double       setup_seconds = 0, solve_seconds = 0, bond_evaluations = 0;
-    unsigned int linear_iterations = 0;
+    double       setup_seconds     = 0;  ///< solver set-up (implicit: assembly, preconditioner)
+    double       solve_seconds     = 0;  ///< the solves
+    double       bond_evaluations  = 0;  ///< ADR: force-kernel bond evaluations
+    unsigned int linear_iterations = 0;  ///< implicit: linear iterations of the stage
   };
 
   /// The driver's view of a stage while it runs.
@@ -78,7 +80,7 @@ namespace pdfe::solvers
   struct FixedDofs
   {
     std::vector<unsigned int> dofs;    ///< sorted
-    std::vector<double>       values;
+    std::vector<double>       values;  ///< the values they are held at, in the order of dofs
   };
 
   /**

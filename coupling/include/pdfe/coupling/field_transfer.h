@@ -45,11 +45,13 @@ namespace pdfe::coupling
     dealii::Vector<double>
     average(const std::vector<double> &particle_field, const pd::Particles &particles) const;
 
+    /// The DoFHandler of the nodal fields (on the particles' own mesh).
     const dealii::DoFHandler<2> &
     dof_handler() const
     {
       return dofs;
     }
+    /// The mapping of the nodal fields' mesh.
     const dealii::Mapping<2> &
     mapping() const
     {

@@ -90,11 +90,13 @@ namespace pdfe::coupling
       return method;
     }
 
+    /// The splice system of the present partition into PD and FE cells.
     const SpliceSystem &
     system() const
     {
       return *splice;
     }
+    /// The number of PD cells.
     unsigned int
     n_pd_cells() const
     {
@@ -131,6 +133,7 @@ namespace pdfe::coupling
       double       stretch  = 0; ///< the largest stretch / s0 of a bond within 2 delta of the FE cells (C11)
       unsigned int refined  = 0; ///< cells refined for it (Coupling/Refinement levels)
     };
+    /// The switches of cells from FE to PD so far, in order.
     const std::vector<Switch> &
     switches() const
     {

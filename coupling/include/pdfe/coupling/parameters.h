@@ -16,15 +16,16 @@ namespace pdfe::coupling
   /// The subsection "Coupling": which cells are PD, and the FE of the others.
   struct Parameters
   {
+    /// Whether the body is a hybrid.
     enum class Method
     {
       none,  ///< PD everywhere, as without the subsection
       splice ///< the splice hybrid of doc/theory.md §17
     };
-    Method              method = Method::none;
-    std::vector<Region> pd_region;
+    Method              method = Method::none;  ///< the coupling method (Coupling/Method)
+    std::vector<Region> pd_region;  ///< the parts of the PD region (Coupling/PD region)
     std::string         region_origin; ///< where the region came from, for messages
-    unsigned int        fe_degree = 1;
+    unsigned int        fe_degree = 1;  ///< p of the FE cells' Q_p elements (1 or 2)
     double              switch_strain_fraction = 0.5; ///< alpha of doc/theory.md §17.8
     /// grow the PD region where the indicators of doc/theory.md §17.9 fire
     bool                adaptive = false;
@@ -33,8 +34,10 @@ namespace pdfe::coupling
     /// the times a switching cell is refined first (doc/theory.md §17.10)
     unsigned int        refinement_levels = 0;
 
+    /// Declares the entries of the subsection Coupling.
     static void
     declare_parameters(dealii::ParameterHandler &prm);
+    /// Reads and checks the entries of the subsection Coupling.
     void
     parse_parameters(scene::Entries &entries);
   };

@@ -41,14 +41,15 @@ namespace pdfe::coupling
    */
   struct Region
   {
+    /// What the part holds.
     enum class Kind
     {
       none, ///< no cell: an adaptive hybrid that starts all FE
       all,
       shape ///< the cells in `shape`
     };
-    Kind                               kind = Kind::all;
-    std::shared_ptr<const RegionShape> shape;
+    Kind                               kind = Kind::all;  ///< all, none, or the cells in the shape
+    std::shared_ptr<const RegionShape> shape;  ///< with Kind::shape
     std::string                        text; ///< as the scene wrote it, for messages
 
     /// Whether @p x lies in the part.

@@ -63,6 +63,7 @@ namespace pdfe::coupling
       std::vector<std::vector<dealii::SymmetricTensor<2, 2>>> strain;    ///< [point * dofs per cell + dof]
     };
 
+    /// The coupling of the PD and FE energies (doc/theory.md §17.2): the splice, or the energy-based one that fails the patch test.
     enum class Variant
     {
       splice,
@@ -73,7 +74,7 @@ namespace pdfe::coupling
     struct Elasticity
     {
       double youngs_modulus = 0; ///< [Pa]
-      double poissons_ratio = 1. / 3;
+      double poissons_ratio = 1. / 3;  ///< nu [-]
       double thickness      = 0; ///< [m]
     };
 
@@ -99,6 +100,7 @@ namespace pdfe::coupling
     {
       return static_cast<unsigned int>(point.size());
     }
+    /// The number of FE unknowns.
     unsigned int
     n_fe_unknowns() const
     {
