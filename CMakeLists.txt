@@ -153,6 +153,17 @@ else()
   message(STATUS "Doxygen not found (Debian: doxygen): no doc target")
 endif()
 
+# make format / make format-check: the C++ layout of .clang-format (clang-format 14)
+find_program(CLANG_FORMAT_EXECUTABLE NAMES clang-format-14 clang-format)
+if(CLANG_FORMAT_EXECUTABLE)
+  add_custom_target(format COMMAND ${CMAKE_SOURCE_DIR}/tests/library/check_format.sh ${CMAKE_SOURCE_DIR}
+    ${CLANG_FORMAT_EXECUTABLE} -i VERBATIM)
+  add_custom_target(format-check COMMAND ${CMAKE_SOURCE_DIR}/tests/library/check_format.sh ${CMAKE_SOURCE_DIR}
+    ${CLANG_FORMAT_EXECUTABLE} VERBATIM)
+else()
+  message(STATUS "clang-format not found (Debian: clang-format): no format targets")
+endif()
+
 enable_testing()
 add_subdirectory(tests)
 add_subdirectory(benchmarks)

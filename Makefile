@@ -4,7 +4,7 @@ BUILD ?= build
 JOBS  ?= $(shell nproc)
 SCENE ?=
 
-.PHONY: run test build deps clean sanitize doc
+.PHONY: run test build deps clean sanitize doc format
 
 run: build
 	$(BUILD)/pdfe $(SCENE)
@@ -36,6 +36,10 @@ sanitize: deps
 # the API documentation (Doxygen): $(BUILD)/doc/html/index.html
 doc: build
 	cmake --build $(BUILD) --target doc
+
+# the C++ layout of .clang-format, applied to every .h and .cc (ctest library.clang_format checks it)
+format: deps
+	tests/library/check_format.sh . clang-format -i
 
 deps:
 	scripts/install-dependencies

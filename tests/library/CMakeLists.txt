@@ -34,3 +34,8 @@ if(TARGET doc)
   add_test(NAME library.api_documentation
     COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target doc)
 endif()
+
+# the layout of .clang-format: fails on any file clang-format would change
+if(TARGET format-check)
+  add_test(NAME library.clang_format COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target format-check)
+endif()
