@@ -39,7 +39,7 @@ using namespace pdfe;
 
 namespace
 {
-  using Evaluation = FEEvaluation<2, 2, 3, 2, double>;  // Q2, 3 x 3 Gauss points, (u_x, u_y)
+  using Evaluation = FEEvaluation<2, 2, 3, 2, double>; // Q2, 3 x 3 Gauss points, (u_x, u_y)
 
   /// sigma(eps(u)) t at each quadrature point: the plane-stress operator of doc/theory.md §7.
   void
@@ -62,7 +62,7 @@ namespace
   double
   ms_per_call(const F &f)
   {
-    f();  // first touch
+    f(); // first touch
     unsigned int n     = 0;
     const auto   start = Clock::now();
     while (seconds_since(start) < 0.5)
@@ -78,7 +78,7 @@ int
 main(int argc, char **argv)
 {
   Utilities::MPI::MPI_InitFinalize mpi(argc, argv);
-  std::vector<unsigned int> levels;
+  std::vector<unsigned int>        levels;
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--threads" && i + 1 < argc)
       MultithreadInfo::set_thread_limit(std::stoi(argv[++i]));
@@ -92,9 +92,9 @@ main(int argc, char **argv)
   for (const unsigned int level : levels)
     {
       // the FE mesh of benchmarks/fe_reference/run.sh at this level
-      const auto scene = scene::read_scene(std::string(PDFE_SOURCE_DIR) +
-                                             "/benchmarks/b1_plate_hole_elastic/b1_locally_refined.prm",
-                                           {"Mesh/Global refinements=" + std::to_string(level - 1)}, "");
+      const auto scene =
+        scene::read_scene(std::string(PDFE_SOURCE_DIR) + "/benchmarks/b1_plate_hole_elastic/b1_locally_refined.prm",
+                          {"Mesh/Global refinements=" + std::to_string(level - 1)}, "");
       Triangulation<2> mesh, tria;
       mesh::build(scene.mesh, mesh);
       fe::copy_mesh(mesh, tria);
@@ -108,7 +108,7 @@ main(int argc, char **argv)
       DoFTools::make_hanging_node_constraints(dofs, constraints);
       constraints.close();
 
-      auto start = Clock::now();
+      auto                                           start = Clock::now();
       MatrixFree<2, double>                          matrix_free;
       typename MatrixFree<2, double>::AdditionalData data;
       data.mapping_update_flags = update_gradients | update_JxW_values;
@@ -116,14 +116,14 @@ main(int argc, char **argv)
       const double matrix_free_setup = seconds_since(start);
 
       const auto cell_operator = [&](Evaluation &phi) { apply_cell(phi, scene.material); };
-      start = Clock::now();
+      start                    = Clock::now();
       DynamicSparsityPattern sparsity(dofs.n_dofs());
       DoFTools::make_sparsity_pattern(dofs, sparsity, constraints, false);
       const IndexSet                 all = complete_index_set(dofs.n_dofs());
       TrilinosWrappers::SparseMatrix matrix;
       matrix.reinit(all, all, sparsity, MPI_COMM_SELF);
       MatrixFreeTools::compute_matrix<2, 2, 3, 2, double, VectorizedArray<double>>(matrix_free, constraints, matrix,
-                                                                                  cell_operator);
+                                                                                   cell_operator);
       const double epetra_setup = seconds_since(start);
 
       using VectorType = LinearAlgebra::distributed::Vector<double>;

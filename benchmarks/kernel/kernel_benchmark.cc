@@ -44,8 +44,8 @@ namespace
   double
   time_per_sweep(const Sweep &sweep, const double min_seconds)
   {
-    sweep();  // warm up
-    unsigned int n = 0;
+    sweep(); // warm up
+    unsigned int n     = 0;
     const auto   start = Clock::now();
     do
       {
@@ -68,9 +68,9 @@ int
 main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv);
-  std::vector<double> sizes = {1e4, 1e5, 1e6}, horizons = {3, 5};
-  double              min_seconds = 0.5;
-  std::string         csv_file, markdown_file;
+  std::vector<double>                      sizes = {1e4, 1e5, 1e6}, horizons = {3, 5};
+  double                                   min_seconds = 0.5;
+  std::string                              csv_file, markdown_file;
   CLI::App app("Speed of the PD bond kernel and of an ADR iteration", "pdfe_kernel_benchmark");
   app.add_option("--sizes", sizes, "numbers of particles N, 'a,b,...'")->delimiter(',');
   app.add_option("--horizons", horizons, "horizon factors m, 'a,b,...'")->delimiter(',');
@@ -84,7 +84,7 @@ main(int argc, char **argv)
   catch (const CLI::ParseError &e)
     {
       if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success))
-        return app.exit(e);  // --help
+        return app.exit(e); // --help
       std::cerr << app.get_name() << ": " << e.what() << "\n";
       return 2;
     }
@@ -99,7 +99,7 @@ main(int argc, char **argv)
                                                         dealii::Point<2>(1, 1));
       dealii::GridTools::distort_random(0.25, tria, true, 1);
       const pd::Particles particles = pd::make_particles(tria, 1e-3);
-      tria.clear();  // only the particles are needed from here on
+      tria.clear(); // only the particles are needed from here on
       const unsigned int n = particles.size();
 
       std::mt19937                           random(7);
@@ -113,17 +113,17 @@ main(int argc, char **argv)
 
       for (const double m : horizons)
         {
-          const double     delta = m * particles.reference_spacing();
-          const auto       start = Clock::now();
-          const pd::Family family = pd::build_family(particles, delta);
-          const double     family_seconds = seconds_since(start);
+          const double           delta          = m * particles.reference_spacing();
+          const auto             start          = Clock::now();
+          const pd::Family       family         = pd::build_family(particles, delta);
+          const double           family_seconds = seconds_since(start);
           const pd::Micromodulus c("huang", 30e9, 1e-3, delta);
-          const pd::Bonds  bonds = pd::make_bonds(particles, family, c, pd::PartialVolume::paper);
-          const double     entries = static_cast<double>(family.n_entries());
+          const pd::Bonds        bonds   = pd::make_bonds(particles, family, c, pd::PartialVolume::paper);
+          const double           entries = static_cast<double>(family.n_entries());
           // what the force kernel reads per family entry: neighbour, length, stiffness
           const pd::ForceKernel kernel(particles, family, bonds);
-          const double bytes_per_bond = static_cast<double>(pd::ForceKernel::bytes_per_bond) *
-                                        kernel.n_stored() / entries;
+          const double          bytes_per_bond =
+            static_cast<double>(pd::ForceKernel::bytes_per_bond) * kernel.n_stored() / entries;
           std::vector<double> force(2 * n), no_load(2 * n, 0.);
           // the ceiling's arrays: what the kernel stores, the entries with stiffness
           std::vector<unsigned int> stored_neighbour;
@@ -141,41 +141,41 @@ main(int argc, char **argv)
           for (const unsigned int threads : {1u, 2u})
             {
               tbb::task_arena arena(threads);
-              Row             row{static_cast<double>(n), m, family_seconds, entries / n,
-                      bytes_per_bond, 0, threads, 0, 0, 0};
+              Row row{static_cast<double>(n), m, family_seconds, entries / n, bytes_per_bond, 0, threads, 0, 0, 0};
               arena.execute([&] {
-                const double force_seconds = time_per_sweep(
-                  [&] { kernel.compute(current, no_load, force); }, min_seconds);
+                const double force_seconds =
+                  time_per_sweep([&] { kernel.compute(current, no_load, force); }, min_seconds);
                 // the machine's ceiling for this access pattern: the same
                 // arrays streamed once, p_j gathered, a trivial sum
                 const double ceiling_seconds = time_per_sweep(
                   [&] {
-                    const auto sums = parallel::sum<2>(stored_neighbour.size(), [&](const std::size_t k, std::array<double, 2> &s) {
-                      const unsigned int j = stored_neighbour[k];
-                      s[0] += stored_stiffness[k] * current[2 * j];
-                      s[1] += stored_length[k] * current[2 * j + 1];
-                    });
+                    const auto sums =
+                      parallel::sum<2>(stored_neighbour.size(), [&](const std::size_t k, std::array<double, 2> &s) {
+                        const unsigned int j = stored_neighbour[k];
+                        s[0] += stored_stiffness[k] * current[2 * j];
+                        s[1] += stored_length[k] * current[2 * j + 1];
+                      });
                     force[0] = sums[0] + sums[1];
                   },
                   min_seconds);
                 // ADR iterations (pure traction, rigid modes removed)
                 solvers::Parameters prm;
-                prm.tolerance         = 1e-300;
-                prm.max_iterations    = std::max(5u, static_cast<unsigned int>(2e7 / entries));
-                solvers::AdrSolver adr(particles, family, bonds, prm, c.peak());
-                std::vector<double>      u(2 * n, 0.);
-                const auto               result = adr.solve(body_force, {}, true, u, nullptr);
-                row.interactions_per_second    = entries / force_seconds;
-                row.ceiling_per_second         = entries / ceiling_seconds;
-                row.adr_iteration_seconds      = result.seconds / (result.iterations + 1);
+                prm.tolerance      = 1e-300;
+                prm.max_iterations = std::max(5u, static_cast<unsigned int>(2e7 / entries));
+                solvers::AdrSolver  adr(particles, family, bonds, prm, c.peak());
+                std::vector<double> u(2 * n, 0.);
+                const auto          result  = adr.solve(body_force, {}, true, u, nullptr);
+                row.interactions_per_second = entries / force_seconds;
+                row.ceiling_per_second      = entries / ceiling_seconds;
+                row.adr_iteration_seconds   = result.seconds / (result.iterations + 1);
               });
               row.peak_mib = status_mib("VmHWM");
               rows.push_back(row);
               std::printf("N = %8.0f  m = %.0f  threads = %u  family %.3f s  %.1f bonds/particle  "
                           "%.3g interactions/s (%.2f ns)  ceiling %.3g/s  ADR iteration %.3g s  peak %.0f MiB\n",
                           row.n_particles, m, threads, family_seconds, row.bonds_per_particle,
-                          row.interactions_per_second, 1e9 / row.interactions_per_second,
-                          row.ceiling_per_second, row.adr_iteration_seconds, row.peak_mib);
+                          row.interactions_per_second, 1e9 / row.interactions_per_second, row.ceiling_per_second,
+                          row.adr_iteration_seconds, row.peak_mib);
               std::fflush(stdout);
             }
         }
@@ -188,11 +188,10 @@ main(int argc, char **argv)
              "interactions_per_second,ns_per_interaction,ceiling_interactions_per_second,"
              "fraction_of_ceiling,adr_iteration_seconds,peak_mib\n";
       for (const auto &r : rows)
-        out << r.n_particles << ',' << r.m << ',' << r.threads << ',' << r.family_seconds << ','
-            << r.bonds_per_particle << ',' << r.bytes_per_bond << ',' << r.interactions_per_second
-            << ',' << 1e9 / r.interactions_per_second << ',' << r.ceiling_per_second << ','
-            << r.interactions_per_second / r.ceiling_per_second << ',' << r.adr_iteration_seconds
-            << ',' << r.peak_mib << '\n';
+        out << r.n_particles << ',' << r.m << ',' << r.threads << ',' << r.family_seconds << ',' << r.bonds_per_particle
+            << ',' << r.bytes_per_bond << ',' << r.interactions_per_second << ',' << 1e9 / r.interactions_per_second
+            << ',' << r.ceiling_per_second << ',' << r.interactions_per_second / r.ceiling_per_second << ','
+            << r.adr_iteration_seconds << ',' << r.peak_mib << '\n';
     }
   if (!markdown_file.empty())
     {
@@ -203,7 +202,7 @@ main(int argc, char **argv)
           << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
       for (std::size_t k = 0; k < rows.size(); ++k)
         {
-          const auto &r = rows[k];
+          const auto &r           = rows[k];
           char        speedup[32] = "";
           if (r.threads == 2 && k > 0)
             std::snprintf(speedup, sizeof(speedup), "%.2f",
@@ -211,11 +210,10 @@ main(int argc, char **argv)
           char line[512];
           std::snprintf(line, sizeof(line),
                         "| %.0f | %.0f | %u | %.3f | %.1f | %.0f | %.0f | %.2f | %.0f | %.0f %% | %.2f | %s | %.0f |\n",
-                        r.n_particles, r.m, r.threads, r.family_seconds, r.bonds_per_particle,
-                        r.bytes_per_bond, r.interactions_per_second / 1e6,
-                        1e9 / r.interactions_per_second, r.ceiling_per_second / 1e6,
-                        100 * r.interactions_per_second / r.ceiling_per_second,
-                        1e3 * r.adr_iteration_seconds, speedup, r.peak_mib);
+                        r.n_particles, r.m, r.threads, r.family_seconds, r.bonds_per_particle, r.bytes_per_bond,
+                        r.interactions_per_second / 1e6, 1e9 / r.interactions_per_second, r.ceiling_per_second / 1e6,
+                        100 * r.interactions_per_second / r.ceiling_per_second, 1e3 * r.adr_iteration_seconds, speedup,
+                        r.peak_mib);
           out << line;
         }
     }

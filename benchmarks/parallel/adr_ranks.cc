@@ -66,15 +66,15 @@ main(int argc, char **argv)
       const auto start = Clock::now();
       // an existing folder as output: nothing is written, and no rank creates a test folder
       const scene::Scene s = scene::read_scene(scene_file, overrides, std::filesystem::temp_directory_path().string());
-      dealii::Triangulation<2>   tria;
+      dealii::Triangulation<2> tria;
       mesh::build(s.mesh, tria);
-      const pd::Particles        all   = pd::make_particles(tria, s.material.thickness);
-      const double               delta = s.peridynamics.horizon_for(all.reference_spacing());
-      const pd::Micromodulus     c(s.peridynamics.micromodulus, s.material.youngs_modulus, s.material.thickness, delta);
-      const auto                 ranges = pd::Ranges::aligned(all.size(), np, parallel::reduction_block);
-      const std::uint64_t        first = ranges.first[rank], last = ranges.first[rank + 1];
-      const pd::Particles        owned = pd::particle_range(all, first, last);
-      const double mesh_seconds = seconds_since(start);
+      const pd::Particles    all   = pd::make_particles(tria, s.material.thickness);
+      const double           delta = s.peridynamics.horizon_for(all.reference_spacing());
+      const pd::Micromodulus c(s.peridynamics.micromodulus, s.material.youngs_modulus, s.material.thickness, delta);
+      const auto             ranges = pd::Ranges::aligned(all.size(), np, parallel::reduction_block);
+      const std::uint64_t    first = ranges.first[rank], last = ranges.first[rank + 1];
+      const pd::Particles    owned        = pd::particle_range(all, first, last);
+      const double           mesh_seconds = seconds_since(start);
 
       const auto               set_up = Clock::now();
       const pd::LocalParticles local  = pd::distribute(owned, first, delta, world);
@@ -82,8 +82,8 @@ main(int argc, char **argv)
       pd::Bonds                bonds = pd::make_bonds(local.particles, local.family, c, s.peridynamics.partial_volume);
       pd::apply_stiffness_correction(s.peridynamics.correction, local.particles, local.family,
                                      s.material.youngs_modulus, bonds, &halo);
-      const std::vector<double> force_all = pd::traction_body_force(tria, all, s.loads.tractions);
-      const std::vector<double> force(force_all.begin() + 2 * first, force_all.begin() + 2 * last);
+      const std::vector<double>         force_all = pd::traction_body_force(tria, all, s.loads.tractions);
+      const std::vector<double>         force(force_all.begin() + 2 * first, force_all.begin() + 2 * last);
       const pd::DisplacementConstraints constraints(tria, all, s.loads.displacements, s.loads.layer_depth);
       solvers::FixedDofs                fixed;
       const std::vector<double>         held = constraints.values(1);
@@ -94,31 +94,31 @@ main(int argc, char **argv)
             fixed.values.push_back(held[k]);
           }
       solvers::Parameters parameters = s.solver;
-      parameters.tolerance           = 0;  // exactly `iterations` iterations
+      parameters.tolerance           = 0; // exactly `iterations` iterations
       parameters.max_iterations      = iterations;
-      solvers::AdrSolver  adr(local, bonds, parameters, c.peak(), halo);
-      const double        set_up_seconds = dealii::Utilities::MPI::max(seconds_since(set_up), world);
+      solvers::AdrSolver adr(local, bonds, parameters, c.peak(), halo);
+      const double       set_up_seconds = dealii::Utilities::MPI::max(seconds_since(set_up), world);
 
       std::vector<double> u(2 * (local.n_owned + local.n_ghosts()), 0.);
       MPI_Barrier(world);
-      const auto          solve = Clock::now();
+      const auto solve = Clock::now();
       adr.solve(force, fixed, s.loads.pure_traction(), u, nullptr);
-      const double        solve_seconds = dealii::Utilities::MPI::max(seconds_since(solve), world);
+      const double solve_seconds = dealii::Utilities::MPI::max(seconds_since(solve), world);
 
       // the fields' fingerprint: the exact sum of every owned displacement
       ExactSum checksum;
       for (std::size_t d = 0; d < 2 * local.n_owned; ++d)
-        checksum.add(u[d] * (1 + 1e-3 * static_cast<double>((first * 2 + d) % 7)));  // weights: not just the mean
+        checksum.add(u[d] * (1 + 1e-3 * static_cast<double>((first * 2 + d) % 7))); // weights: not just the mean
       ExactSum::all_reduce(&checksum, 1, world);
       const double  value = checksum.value();
       std::uint64_t bits;
       std::memcpy(&bits, &value, sizeof bits);
 
-      const unsigned int ghosts = local.n_ghosts(), sources = halo.n_source_ranks();
-      const auto ghost_total = dealii::Utilities::MPI::sum<std::uint64_t>(ghosts, world);
-      const auto ghost_max   = dealii::Utilities::MPI::max(ghosts, world);
-      const auto messages    = dealii::Utilities::MPI::sum(sources, world);
-      const double peak_mib  = status_mib("VmHWM");
+      const unsigned int  ghosts = local.n_ghosts(), sources = halo.n_source_ranks();
+      const auto          ghost_total = dealii::Utilities::MPI::sum<std::uint64_t>(ghosts, world);
+      const auto          ghost_max   = dealii::Utilities::MPI::max(ghosts, world);
+      const auto          messages    = dealii::Utilities::MPI::sum(sources, world);
+      const double        peak_mib    = status_mib("VmHWM");
       std::vector<double> peaks(np);
       MPI_Gather(&peak_mib, 1, MPI_DOUBLE, peaks.data(), 1, MPI_DOUBLE, 0, world);
       if (rank == 0)

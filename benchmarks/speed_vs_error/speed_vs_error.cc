@@ -68,15 +68,14 @@ namespace
     std::ifstream meminfo("/proc/meminfo");
     std::getline(meminfo, line);
     std::ostringstream s;
-    s << "Machine: " << model << ", " << cores << " cores, "
-      << std::stod(line.substr(line.find(':') + 1)) / 1024 / 1024 << " GiB; "
-      << dealii::MultithreadInfo::n_threads() << " threads";
+    s << "Machine: " << model << ", " << cores << " cores, " << std::stod(line.substr(line.find(':') + 1)) / 1024 / 1024
+      << " GiB; " << dealii::MultithreadInfo::n_threads() << " threads";
     return s.str();
   }
 
   struct Run
   {
-    std::string  method;  ///< "PD adr", "PD implicit", "FE"
+    std::string  method; ///< "PD adr", "PD implicit", "FE"
     std::string  configuration;
     unsigned int level = 0, n_cells = 0, iterations = 0;
     double       unknowns = 0, seconds = 0, solver_seconds = 0, peak_mib = 0, error = 0;
@@ -88,25 +87,25 @@ int
 main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv);
-  std::string scene_file = std::string(PDFE_SOURCE_DIR) +
-                           "/benchmarks/b1_plate_hole_elastic/b1_locally_refined.prm";
+  std::string scene_file = std::string(PDFE_SOURCE_DIR) + "/benchmarks/b1_plate_hole_elastic/b1_locally_refined.prm";
   std::vector<std::string> levels = {"2", "3", "4", "5", "6"}, horizons = {"3", "5"},
                            corrections = {"none", "energy", "tensor"}, methods = {"adr", "implicit"},
                            hybrid_radii = {"0.0075", "0.010"}, hybrid_levels = {"2", "3", "4", "5"};
   // symmetric partial volumes: ADR and the implicit solver then solve the same
   // discrete model (with the paper's, the implicit stiffness averages V_i k_ij and V_j k_ji)
   std::string reference_level = "6", output = "results", partial_volume = "symmetric";
-  CLI::App app("Wall time and peak memory against error for B1", "pdfe_speed_vs_error");
+  CLI::App    app("Wall time and peak memory against error for B1", "pdfe_speed_vs_error");
   app.add_option("--scene", scene_file, "the B1 scene file")->capture_default_str();
   app.add_option("--levels", levels, "global refinement levels of the ladder, 'a,b,...'")->delimiter(',');
-  app.add_option("--reference-level", reference_level, "refinement level of the FE reference")
-    ->capture_default_str();
+  app.add_option("--reference-level", reference_level, "refinement level of the FE reference")->capture_default_str();
   app.add_option("--horizons", horizons, "PD horizon factors m, 'a,b,...'")->delimiter(',');
   app.add_option("--methods", methods, "PD solvers, 'adr,implicit'")->delimiter(',');
-  app.add_option("--hybrid-radii", hybrid_radii, "PD disc radii of the PD/FE hybrid (m = 3, tensor, Q1) [m], 'a,b,...'")
+  app
+    .add_option("--hybrid-radii", hybrid_radii, "PD disc radii of the PD/FE hybrid (m = 3, tensor, Q1) [m], 'a,b,...'")
     ->delimiter(',');
-  app.add_option("--hybrid-levels", hybrid_levels,
-                 "levels of the hybrid runs, 'a,b,...' (ADR on the hybrid at level 6 takes tens of minutes)")
+  app
+    .add_option("--hybrid-levels", hybrid_levels,
+                "levels of the hybrid runs, 'a,b,...' (ADR on the hybrid at level 6 takes tens of minutes)")
     ->delimiter(',');
   app.add_option("--partial-volume", partial_volume, "paper or symmetric")->capture_default_str();
   app.add_option("--output", output, "folder of the results")->capture_default_str();
@@ -117,14 +116,14 @@ main(int argc, char **argv)
   catch (const CLI::ParseError &e)
     {
       if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success))
-        return app.exit(e);  // --help
+        return app.exit(e); // --help
       std::cerr << app.get_name() << ": " << e.what() << "\n";
       return 2;
     }
   io::create_directory(output);
   const std::string machine = machine_description();
   std::cout << machine << "\n";
-  std::ostringstream quiet;  // the solvers' own log lines
+  std::ostringstream quiet; // the solvers' own log lines
 
   const auto scene_at = [&](const std::vector<std::string> &overrides) {
     return scene::read_scene(scene_file, overrides, output);
@@ -132,25 +131,23 @@ main(int argc, char **argv)
 
   // 1. the reference: Q2 on the finest mesh, and its barycentres as sample points
   std::cout << "reference: Q2 at level " << reference_level << std::flush;
-  const auto reference_scene =
-    scene_at({"Mesh/Global refinements=" + reference_level, "FE reference/Refinements=0"});
+  const auto reference_scene = scene_at({"Mesh/Global refinements=" + reference_level, "FE reference/Refinements=0"});
   dealii::Triangulation<2> reference_mesh;
   mesh::build(reference_scene.mesh, reference_mesh);
-  fe::ElasticitySolver reference(reference_mesh, reference_scene.fe_reference,
-                                 reference_scene.material, reference_scene.loads);
+  fe::ElasticitySolver reference(reference_mesh, reference_scene.fe_reference, reference_scene.material,
+                                 reference_scene.loads);
   reference.run();
   const pd::Particles samples = pd::make_particles(reference_mesh, reference_scene.material.thickness);
   const auto          reference_at_samples =
     coupling::fe_to_particles(reference.mapping(), reference.dof_handler(), reference.solution(), samples);
-  std::cout << ": " << reference.statistics().n_dofs << " DoFs, "
-            << reference_mesh.n_active_cells() << " cells\n";
+  std::cout << ": " << reference.statistics().n_dofs << " DoFs, " << reference_mesh.n_active_cells() << " cells\n";
 
   std::vector<Run> runs;
   const auto       report = [&](const Run &r) {
     runs.push_back(r);
-    std::printf("%-12s %-26s level %s  %8u cells  %8.3g s  %7.0f MiB  error %.4g  %u iterations%s\n",
-                r.method.c_str(), r.configuration.c_str(), std::to_string(r.level).c_str(), r.n_cells,
-                r.seconds, r.peak_mib, r.error, r.iterations, r.converged ? "" : "  NOT CONVERGED");
+    std::printf("%-12s %-26s level %s  %8u cells  %8.3g s  %7.0f MiB  error %.4g  %u iterations%s\n", r.method.c_str(),
+                      r.configuration.c_str(), std::to_string(r.level).c_str(), r.n_cells, r.seconds, r.peak_mib, r.error,
+                      r.iterations, r.converged ? "" : "  NOT CONVERGED");
     std::fflush(stdout);
   };
 
@@ -162,33 +159,32 @@ main(int argc, char **argv)
           {
             const auto s = scene_at({"Mesh/Global refinements=" + level, "Peridynamics/Horizon factor=" + m,
                                      "Peridynamics/Stiffness correction=" + correction,
-                                     "Peridynamics/Partial volume=" + partial_volume,
-                                     "Solver/Method=" + method});
+                                     "Peridynamics/Partial volume=" + partial_volume, "Solver/Method=" + method});
             reset_peak_memory_of_run();
-            const double baseline = status_mib("VmRSS");
-            const auto   start    = Clock::now();
+            const double             baseline = status_mib("VmRSS");
+            const auto               start    = Clock::now();
             dealii::Triangulation<2> tria;
             mesh::build(s.mesh, tria);
-            const pd::Model model(tria, s.material, s.peridynamics, s.fracture, s.loads, quiet);
-            const auto      solver = solvers::make_solver(model, s.solver);
+            const pd::Model     model(tria, s.material, s.peridynamics, s.fracture, s.loads, quiet);
+            const auto          solver = solvers::make_solver(model, s.solver);
             std::vector<double> u(2 * model.particles.size(), 0.);
-            const auto result = solver->solve(model.body_force,
-                                              {model.constraints.dofs(), model.constraints.values(1.)},
-                                              s.loads.pure_traction(), u, nullptr);
+            const auto          result =
+              solver->solve(model.body_force, {model.constraints.dofs(), model.constraints.values(1.)},
+                            s.loads.pure_traction(), u, nullptr);
             Run r;
-            r.seconds    = seconds_since(start);
-            r.peak_mib   = status_mib("VmHWM") - baseline;
-            r.method     = "PD " + method;
-            r.configuration = "m=" + m + " " + correction;
-            r.level      = std::stoi(level);
-            r.n_cells    = tria.n_active_cells();
-            r.unknowns   = 2. * model.particles.size();
-            r.iterations = result.iterations;
-            r.solver_seconds = result.seconds;
-            r.converged  = result.converged;
+            r.seconds               = seconds_since(start);
+            r.peak_mib              = status_mib("VmHWM") - baseline;
+            r.method                = "PD " + method;
+            r.configuration         = "m=" + m + " " + correction;
+            r.level                 = std::stoi(level);
+            r.n_cells               = tria.n_active_cells();
+            r.unknowns              = 2. * model.particles.size();
+            r.iterations            = result.iterations;
+            r.solver_seconds        = result.seconds;
+            r.converged             = result.converged;
             const auto reference_at = coupling::fe_to_particles(reference.mapping(), reference.dof_handler(),
                                                                 reference.solution(), model.particles);
-            r.error = coupling::relative_l2_difference(model.particles, u, reference_at);
+            r.error                 = coupling::relative_l2_difference(model.particles, u, reference_at);
             report(r);
           }
 
@@ -198,24 +194,24 @@ main(int argc, char **argv)
       {
         if (std::stoi(level) >= std::stoi(reference_level))
           continue;
-        const auto s = scene_at({"Mesh/Global refinements=" + level, "FE reference/Degree=" + degree,
-                                 "FE reference/Refinements=0"});
+        const auto s =
+          scene_at({"Mesh/Global refinements=" + level, "FE reference/Degree=" + degree, "FE reference/Refinements=0"});
         reset_peak_memory_of_run();
-        const double baseline = status_mib("VmRSS");
-        const auto   start    = Clock::now();
+        const double             baseline = status_mib("VmRSS");
+        const auto               start    = Clock::now();
         dealii::Triangulation<2> tria;
         mesh::build(s.mesh, tria);
         fe::ElasticitySolver solver(tria, s.fe_reference, s.material, s.loads);
         solver.run();
         Run r;
-        r.seconds       = seconds_since(start);
-        r.peak_mib      = status_mib("VmHWM") - baseline;
-        r.method        = "FE";
-        r.configuration = "Q" + degree;
-        r.level         = std::stoi(level);
-        r.n_cells       = tria.n_active_cells();
-        r.unknowns      = solver.statistics().n_dofs;
-        r.iterations    = solver.statistics().cg_iterations;
+        r.seconds        = seconds_since(start);
+        r.peak_mib       = status_mib("VmHWM") - baseline;
+        r.method         = "FE";
+        r.configuration  = "Q" + degree;
+        r.level          = std::stoi(level);
+        r.n_cells        = tria.n_active_cells();
+        r.unknowns       = solver.statistics().n_dofs;
+        r.iterations     = solver.statistics().cg_iterations;
         r.solver_seconds = r.seconds;
         const auto at_samples =
           coupling::fe_to_particles(solver.mapping(), solver.dof_handler(), solver.solution(), samples);
@@ -229,14 +225,14 @@ main(int argc, char **argv)
     for (const auto &radius : hybrid_radii)
       for (const std::string method : {"implicit", "adr"})
         {
-          const auto s = scene_at({"Mesh/Global refinements=" + level, "Peridynamics/Horizon factor=3",
-                                   "Peridynamics/Stiffness correction=tensor",
-                                   "Peridynamics/Partial volume=" + partial_volume, "Solver/Method=" + method,
-                                   "Solver/Linear solver=direct", "Coupling/Method=splice",
-                                   "Coupling/PD region=disc 0, 0, " + radius, "Coupling/FE degree=1"});
+          const auto s =
+            scene_at({"Mesh/Global refinements=" + level, "Peridynamics/Horizon factor=3",
+                      "Peridynamics/Stiffness correction=tensor", "Peridynamics/Partial volume=" + partial_volume,
+                      "Solver/Method=" + method, "Solver/Linear solver=direct", "Coupling/Method=splice",
+                      "Coupling/PD region=disc 0, 0, " + radius, "Coupling/FE degree=1"});
           reset_peak_memory_of_run();
-          const double baseline = status_mib("VmRSS");
-          const auto   start    = Clock::now();
+          const double             baseline = status_mib("VmRSS");
+          const auto               start    = Clock::now();
           dealii::Triangulation<2> tria;
           mesh::build(s.mesh, tria);
           pd::Model                               model(tria, s.material, s.peridynamics, s.fracture, s.loads, quiet);
@@ -248,37 +244,37 @@ main(int argc, char **argv)
           catch (const InputError &e)
             {
               // e.g. a ring thinner than the horizon of a coarse level
-              std::printf("hybrid %s, r <= %s, level %s: refused: %s\n", method.c_str(), radius.c_str(),
-                          level.c_str(), e.what());
+              std::printf("hybrid %s, r <= %s, level %s: refused: %s\n", method.c_str(), radius.c_str(), level.c_str(),
+                          e.what());
               continue;
             }
           coupling::HybridSolver &solver = *made;
-          std::vector<double>    u(2 * model.particles.size(), 0.);
-          const auto             result = solver.solve(model.body_force,
-                                                       {model.constraints.dofs(), model.constraints.values(1.)},
-                                                       s.loads.pure_traction(), u, nullptr);
-          Run r;
-          r.seconds        = seconds_since(start);
-          r.peak_mib       = status_mib("VmHWM") - baseline;
-          r.method         = "hybrid " + method;
-          r.configuration  = "PD r<=" + radius + " Q1";
-          r.level          = std::stoi(level);
-          r.n_cells        = tria.n_active_cells();
-          r.unknowns       = solver.system().n_unknowns();
-          r.iterations     = method == "adr" ? result.iterations : result.linear_iterations;
-          r.solver_seconds = result.seconds;
-          r.converged      = result.converged;
+          std::vector<double>     u(2 * model.particles.size(), 0.);
+          const auto result = solver.solve(model.body_force, {model.constraints.dofs(), model.constraints.values(1.)},
+                                           s.loads.pure_traction(), u, nullptr);
+          Run        r;
+          r.seconds               = seconds_since(start);
+          r.peak_mib              = status_mib("VmHWM") - baseline;
+          r.method                = "hybrid " + method;
+          r.configuration         = "PD r<=" + radius + " Q1";
+          r.level                 = std::stoi(level);
+          r.n_cells               = tria.n_active_cells();
+          r.unknowns              = solver.system().n_unknowns();
+          r.iterations            = method == "adr" ? result.iterations : result.linear_iterations;
+          r.solver_seconds        = result.seconds;
+          r.converged             = result.converged;
           const auto reference_at = coupling::fe_to_particles(reference.mapping(), reference.dof_handler(),
                                                               reference.solution(), model.particles);
-          r.error = coupling::relative_l2_difference(model.particles, u, reference_at);
+          r.error                 = coupling::relative_l2_difference(model.particles, u, reference_at);
           report(r);
         }
 
   // 5. the table, and one CSV file per curve for the Pareto plot
-  const std::vector<std::string> columns = {"level", "n_cells", "unknowns", "seconds", "peak_mib",
-                                            "error_u_rel_l2", "iterations", "converged"};
-  std::ofstream md(output + "/speed_vs_error.md");
-  md << "# B1 speed against error\n\n" << machine
+  const std::vector<std::string> columns = {"level",    "n_cells",        "unknowns",   "seconds",
+                                            "peak_mib", "error_u_rel_l2", "iterations", "converged"};
+  std::ofstream                  md(output + "/speed_vs_error.md");
+  md << "# B1 speed against error\n\n"
+     << machine
      << ". Wall: mesh, model and solve from scratch; solver: the solve call alone. "
         "Error: relative L2 of u against Q2 FE at level "
      << reference_level << ", rigid motion removed. PD partial volumes: " << partial_volume
@@ -290,25 +286,25 @@ main(int argc, char **argv)
         "solver time ratio | wall ratio |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto &a : runs)
     for (const auto &b : runs)
-      if (a.method == "PD adr" && b.method == "PD implicit" && a.level == b.level &&
-          a.configuration == b.configuration)
+      if (a.method == "PD adr" && b.method == "PD implicit" && a.level == b.level && a.configuration == b.configuration)
         {
           char line[320];
           std::snprintf(line, sizeof(line), "| %u | %u | %s | %.4g | %.4g | %.3g | %.3g | %.1f | %.1f |\n", a.level,
-                        a.n_cells, a.configuration.c_str(), a.error, b.error, a.solver_seconds,
-                        b.solver_seconds, a.solver_seconds / b.solver_seconds, a.seconds / b.seconds);
+                        a.n_cells, a.configuration.c_str(), a.error, b.error, a.solver_seconds, b.solver_seconds,
+                        a.solver_seconds / b.solver_seconds, a.seconds / b.seconds);
           md << line;
         }
   md << "\n## Every run\n\n";
-  md << "| method | configuration | level | cells | unknowns | wall [s] | solver [s] | peak memory [MiB] | error u | iterations |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|\n";
+  md
+    << "| method | configuration | level | cells | unknowns | wall [s] | solver [s] | peak memory [MiB] | error u | iterations |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|\n";
   std::vector<std::pair<std::string, io::Table>> curves;
   for (const auto &r : runs)
     {
       char line[256];
       std::snprintf(line, sizeof(line), "| %s | %s | %u | %u | %.0f | %.3g | %.3g | %.0f | %.3g | %u%s |\n",
-                    r.method.c_str(), r.configuration.c_str(), r.level, r.n_cells, r.unknowns,
-                    r.seconds, r.solver_seconds, r.peak_mib, r.error, r.iterations, r.converged ? "" : " (not converged)");
+                    r.method.c_str(), r.configuration.c_str(), r.level, r.n_cells, r.unknowns, r.seconds,
+                    r.solver_seconds, r.peak_mib, r.error, r.iterations, r.converged ? "" : " (not converged)");
       md << line;
       const std::string curve = r.method + ", " + r.configuration;
       auto it = std::find_if(curves.begin(), curves.end(), [&](const auto &c) { return c.first == curve; });
@@ -317,14 +313,16 @@ main(int argc, char **argv)
           curves.emplace_back(curve, io::Table{columns, {}});
           it = curves.end() - 1;
         }
-      it->second.rows.push_back({double(r.level), double(r.n_cells), r.unknowns, r.seconds, r.peak_mib,
-                                 r.error, double(r.iterations), r.converged ? 1. : 0.});
+      it->second.rows.push_back({double(r.level), double(r.n_cells), r.unknowns, r.seconds, r.peak_mib, r.error,
+                                 double(r.iterations), r.converged ? 1. : 0.});
     }
   std::ofstream csv(output + "/speed_vs_error.csv");
-  csv << "method,configuration,level,n_cells,unknowns,seconds,solver_seconds,peak_mib,error_u_rel_l2,iterations,converged\n";
+  csv
+    << "method,configuration,level,n_cells,unknowns,seconds,solver_seconds,peak_mib,error_u_rel_l2,iterations,converged\n";
   for (const auto &r : runs)
     csv << r.method << ',' << r.configuration << ',' << r.level << ',' << r.n_cells << ',' << r.unknowns << ','
-        << r.seconds << ',' << r.solver_seconds << ',' << r.peak_mib << ',' << r.error << ',' << r.iterations << ',' << r.converged << '\n';
+        << r.seconds << ',' << r.solver_seconds << ',' << r.peak_mib << ',' << r.error << ',' << r.iterations << ','
+        << r.converged << '\n';
 
   for (std::size_t k = 0; k < curves.size(); ++k)
     curves[k].second.write_csv(output + "/curve_" + std::to_string(k) + ".csv");

@@ -9,10 +9,8 @@
 namespace pdfe::coupling
 {
   std::vector<double>
-  fe_to_particles(const dealii::Mapping<2>     &mapping,
-                  const dealii::DoFHandler<2>  &dofs,
-                  const dealii::Vector<double> &field,
-                  const pd::Particles          &particles)
+  fe_to_particles(const dealii::Mapping<2> &mapping, const dealii::DoFHandler<2> &dofs,
+                  const dealii::Vector<double> &field, const pd::Particles &particles)
   {
     std::vector<dealii::Point<2>> points(particles.size());
     for (unsigned int i = 0; i < particles.size(); ++i)
@@ -25,8 +23,7 @@ namespace pdfe::coupling
     return u;
   }
 
-  NodeAveraging::NodeAveraging(const dealii::Triangulation<2> &tria,
-                               const unsigned int              n_components)
+  NodeAveraging::NodeAveraging(const dealii::Triangulation<2> &tria, const unsigned int n_components)
     : fe(dealii::FE_Q<2>(1), n_components)
     , dofs(tria)
     , mapping_q1(1)
@@ -37,8 +34,7 @@ namespace pdfe::coupling
   }
 
   dealii::Vector<double>
-  NodeAveraging::average(const std::vector<double> &particle_field,
-                         const pd::Particles       &particles) const
+  NodeAveraging::average(const std::vector<double> &particle_field, const pd::Particles &particles) const
   {
     const unsigned int                           n_components = fe.n_components();
     dealii::Vector<double>                       sum(dofs.n_dofs()), weight(dofs.n_dofs());
@@ -61,9 +57,7 @@ namespace pdfe::coupling
   }
 
   double
-  relative_l2_difference(const pd::Particles &particles,
-                         std::vector<double>  a,
-                         std::vector<double>  b)
+  relative_l2_difference(const pd::Particles &particles, std::vector<double> a, std::vector<double> b)
   {
     pd::remove_rigid_motion(particles, a);
     pd::remove_rigid_motion(particles, b);

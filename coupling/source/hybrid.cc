@@ -51,8 +51,10 @@ namespace pdfe::coupling
                       "elastic and PD in the PD region, solved as one system (doc/theory.md §17).");
     prm.declare_entry("PD region", "all", dealii::Patterns::Anything(),
                       "Where the body is PD (a cell whose barycentre lies in a part), parts separated by "
-                      "';': 'all', " + shape_syntax() + " [m], or 'none' (all FE: with Adaptive = true).");
-    prm.declare_entry("FE degree", "1", dealii::Patterns::Anything(), "Degree p of the FE cells' Q_p elements: 1 or 2.");
+                      "';': 'all', " +
+                        shape_syntax() + " [m], or 'none' (all FE: with Adaptive = true).");
+    prm.declare_entry("FE degree", "1", dealii::Patterns::Anything(),
+                      "Degree p of the FE cells' Q_p elements: 1 or 2.");
     prm.declare_entry("Switch strain fraction", "0.5", dealii::Patterns::Anything(),
                       "alpha in (0, 1): with fracture, an FE cell whose largest principal strain reaches "
                       "alpha s0 should be PD (doc/theory.md §17.8): the run reports such cells, and with "
@@ -125,16 +127,16 @@ namespace pdfe::coupling
     const std::string degree = entries.get("FE degree");
     if (degree != "1" && degree != "2")
       entries.fail("FE degree", "must be 1 or 2");
-    fe_degree = degree == "1" ? 1 : 2;
+    fe_degree              = degree == "1" ? 1 : 2;
     switch_strain_fraction = entries.get_double_above("Switch strain fraction", 0);
     if (switch_strain_fraction >= 1)
       entries.fail("Switch strain fraction", "must be < 1: a cell at s0 is already breaking");
     adaptive                = entries.get_bool("Adaptive");
     switch_stretch_fraction = entries.get_double_above("Switch stretch fraction", 0);
     if (switch_stretch_fraction >= 1 || switch_stretch_fraction <= switch_strain_fraction)
-      entries.fail("Switch stretch fraction", "must lie between Switch strain fraction = " +
-                                                scene::to_text(switch_strain_fraction) +
-                                                " and 1: a bond at s0 breaks before the switch");
+      entries.fail("Switch stretch fraction",
+                   "must lie between Switch strain fraction = " + scene::to_text(switch_strain_fraction) +
+                     " and 1: a bond at s0 breaks before the switch");
     switch_margin = entries.get_double_above("Switch margin", 0);
     if (switch_margin < 0.5)
       entries.fail("Switch margin", "must be at least 0.5 (horizons): a thinner dilation leaves the marked cells' "
@@ -147,8 +149,8 @@ namespace pdfe::coupling
     if (refinement_levels > 0 && !adaptive)
       entries.fail("Refinement levels", "refines the cells an adaptive hybrid switches: it needs Coupling/Adaptive = "
                                         "true (Mesh/Refine refines a fixed region)");
-    const bool none = std::any_of(pd_region.begin(), pd_region.end(),
-                                  [](const Region &r) { return r.kind == Region::Kind::none; });
+    const bool none =
+      std::any_of(pd_region.begin(), pd_region.end(), [](const Region &r) { return r.kind == Region::Kind::none; });
     if (none && pd_region.size() > 1)
       entries.fail("PD region", "'none' cannot be combined with other parts");
     if (none && !adaptive && method == Method::splice)
@@ -183,14 +185,10 @@ namespace pdfe::coupling
     }
   } // namespace
 
-  HybridSolver::HybridSolver(const dealii::Triangulation<2> &tria_,
-                             pd::Model                      &model_,
-                             const scene::Loads             &loads_,
-                             const scene::Material          &material,
-                             const solvers::Parameters      &solver_,
-                             const Parameters               &parameters_,
-                             std::vector<std::uint8_t>       initial_pd,
-                             std::vector<std::uint8_t>       resolved_)
+  HybridSolver::HybridSolver(const dealii::Triangulation<2> &tria_, pd::Model &model_, const scene::Loads &loads_,
+                             const scene::Material &material, const solvers::Parameters &solver_,
+                             const Parameters &parameters_, std::vector<std::uint8_t> initial_pd,
+                             std::vector<std::uint8_t> resolved_)
     : tria(tria_)
     , model(model_)
     , loads(loads_)
@@ -256,7 +254,7 @@ namespace pdfe::coupling
           {
             if (part.kind == Region::Kind::none)
               continue;
-            bool   holds = false;
+            bool   holds    = false;
             double thickest = 0;
             for (unsigned int i = 0; i < particles.size(); ++i)
               if (is_pd[particles.cell[i]] && part.contains({particles.position[2 * i], particles.position[2 * i + 1]}))
@@ -313,8 +311,8 @@ namespace pdfe::coupling
       if (is_pd[particles.cell[i]])
         {
           const auto [nearest, distance] = nearest_point(&particles.position[2 * i]);
-          depth[i]      = std::sqrt(distance);
-          nearest_fe[i] = of_fe[nearest];
+          depth[i]                       = std::sqrt(distance);
+          nearest_fe[i]                  = of_fe[nearest];
           // the damage clearance (doc/theory.md §17.7): within 2 delta of an FE cell
           if (depth[i] <= 2 * model.family.horizon)
             near_fe[i] = nearest_fe[i];
@@ -341,11 +339,11 @@ namespace pdfe::coupling
             face_point.insert(face_point.end(), {c[0], c[1]});
           }
     const NearestPoint nearest_point(face_point);
-    const double delta = model.family.horizon;
+    const double       delta = model.family.horizon;
     for (unsigned int i = 0; i < particles.size(); ++i)
       if (is_pd[particles.cell[i]] && depth[i] < delta)
         {
-          const double *x   = &particles.position[2 * i];
+          const double *x     = &particles.position[2 * i];
           const auto [b, d_b] = nearest_point(x);
           const double *y = &face_point[2 * b], *z = &particles.position[2 * nearest_fe[i]];
           const double  across = std::sqrt(d_b) + depth[i];
@@ -364,7 +362,7 @@ namespace pdfe::coupling
     // the cells' FE matrices and strains are computed once, for all the systems of an adaptive run
     if (!cell_cache)
       cell_cache = std::make_shared<SpliceSystem::CellCache>();
-    splice = std::make_unique<SpliceSystem>(tria, model.particles, model.family, w, is_pd, parameters.fe_degree,
+    splice      = std::make_unique<SpliceSystem>(tria, model.particles, model.family, w, is_pd, parameters.fe_degree,
                                             elasticity, SpliceSystem::Variant::splice, cell_cache);
     fe_traction = splice->traction_force(loads.tractions);
     q.assign(splice->n_unknowns(), 0.);
@@ -389,11 +387,11 @@ namespace pdfe::coupling
     // doc/theory.md §17.9: C10 an FE cell at alpha s0; C11 a real particle
     // within 2 delta of the FE cells with a bond at beta s0 or a broken bond
     // marks the FE cells within 2 delta of it
-    Scan               result;
-    const auto        &particles = model.particles;
-    const auto        &family    = model.family;
-    const double       s0        = model.critical_stretch;
-    const unsigned int n_cells   = tria.n_active_cells();
+    Scan                      result;
+    const auto               &particles = model.particles;
+    const auto               &family    = model.family;
+    const double              s0        = model.critical_stretch;
+    const unsigned int        n_cells   = tria.n_active_cells();
     std::vector<std::uint8_t> mark(n_cells, 0);
     if (fe_strain)
       {
@@ -419,11 +417,11 @@ namespace pdfe::coupling
                   continue;
                 }
               // every intact bond, also those beyond delta that count only in the damage
-              const unsigned int j  = family.neighbours[b];
-              const double       dx = particles.position[2 * j] - particles.position[2 * i];
-              const double       dy = particles.position[2 * j + 1] - particles.position[2 * i + 1];
-              const double       l  = pd::reference_length(particles.position, i, j);
-              const double stretch = (dx * (u[2 * j] - u[2 * i]) + dy * (u[2 * j + 1] - u[2 * i + 1])) / (l * l);
+              const unsigned int j       = family.neighbours[b];
+              const double       dx      = particles.position[2 * j] - particles.position[2 * i];
+              const double       dy      = particles.position[2 * j + 1] - particles.position[2 * i + 1];
+              const double       l       = pd::reference_length(particles.position, i, j);
+              const double       stretch = (dx * (u[2 * j] - u[2 * i]) + dy * (u[2 * j + 1] - u[2 * i + 1])) / (l * l);
               // against the bond's own s* (doc/theory.md §3.3)
               const double s_star = model.law.critical[b];
               result.stretch      = std::max(result.stretch, stretch / s_star);
@@ -436,12 +434,12 @@ namespace pdfe::coupling
       {
         // the FE cells within 2 delta of a triggering particle
         const NearestPoint nearest_point(near_points);
-        const double radius = 2 * model.family.horizon;
+        const double       radius = 2 * model.family.horizon;
         for (unsigned int i = 0; i < particles.size(); ++i)
           if (const unsigned int c = particles.cell[i]; !is_pd[c] && !mark[c])
             {
               const auto [nearest, distance] = nearest_point(&particles.position[2 * i]);
-              mark[c] = distance <= radius * radius;
+              mark[c]                        = distance <= radius * radius;
             }
       }
     for (unsigned int c = 0; c < n_cells; ++c)
@@ -455,8 +453,8 @@ namespace pdfe::coupling
   {
     if (!parameters.adaptive || unit_q.empty() || model.critical_stretch <= 0)
       return std::numeric_limits<double>::infinity();
-    const Scan   s      = scan(unit_q, true);
-    double       onset  = std::numeric_limits<double>::infinity();
+    const Scan s     = scan(unit_q, true);
+    double     onset = std::numeric_limits<double>::infinity();
     if (s.strain > 0)
       onset = parameters.switch_strain_fraction / s.strain;
     if (s.stretch > 0)
@@ -476,13 +474,13 @@ namespace pdfe::coupling
         marked_points.insert(marked_points.end(), {particles.position[2 * i], particles.position[2 * i + 1]});
       }
     std::vector<std::uint8_t> pd = is_pd;
-    const NearestPoint nearest_point(marked_points);
-    const double radius = (1 + parameters.switch_margin) * model.family.horizon;
+    const NearestPoint        nearest_point(marked_points);
+    const double              radius = (1 + parameters.switch_margin) * model.family.horizon;
     for (unsigned int i = 0; i < particles.size(); ++i)
       if (const unsigned int c = particles.cell[i]; !pd[c])
         {
           const auto [nearest, distance] = nearest_point(&particles.position[2 * i]);
-          pd[c] = distance <= radius * radius;
+          pd[c]                          = distance <= radius * radius;
         }
     return pd;
   }
@@ -533,17 +531,17 @@ namespace pdfe::coupling
         of_pd.push_back(i);
     if (of_pd.empty())
       return;
-    const NearestPoint nearest_point(particles.position, &of_pd);
+    const NearestPoint        nearest_point(particles.position, &of_pd);
     std::vector<std::uint8_t> flags(is_pd.size(), 0);
     bool                      any = false;
     for (const auto &cell : tria.active_cell_iterators())
       if (const unsigned int c = cell->active_cell_index(); !resolved[c])
         {
-          const unsigned int i        = particles.particle_of_cell[c];
+          const unsigned int i           = particles.particle_of_cell[c];
           const auto [nearest, distance] = nearest_point(&particles.position[2 * i]);
-          const double reach = 2 * model.family.horizon + cell->diameter();
-          flags[c]           = is_pd[c] || distance <= reach * reach;
-          any                = any || flags[c];
+          const double reach             = 2 * model.family.horizon + cell->diameter();
+          flags[c]                       = is_pd[c] || distance <= reach * reach;
+          any                            = any || flags[c];
         }
     if (any)
       refine = std::move(flags);
@@ -562,7 +560,7 @@ namespace pdfe::coupling
   }
 
   void
-  HybridSolver::start_from(const std::vector<double>                                                    &u,
+  HybridSolver::start_from(const std::vector<double>                                                   &u,
                            const std::function<bool(const dealii::Point<2> &, unsigned int, double &)> &fe_value,
                            const bool                                                                   breaking)
   {
@@ -572,7 +570,7 @@ namespace pdfe::coupling
   }
 
   void
-  HybridSolver::set_unknowns(const std::vector<double>                                                    &u,
+  HybridSolver::set_unknowns(const std::vector<double>                                                   &u,
                              const std::function<bool(const dealii::Point<2> &, unsigned int, double &)> &fe_value)
   {
     const auto        &particles = model.particles;
@@ -583,9 +581,9 @@ namespace pdfe::coupling
         const unsigned int k = splice->unknown_component(r);
         if (!fe_value(x, k, q[r]))
           {
-            const double point[2] = {x[0], x[1]};
+            const double point[2]          = {x[0], x[1]};
             const auto [nearest, distance] = nearest_point(point);
-            q[r] = u[2 * nearest + k];
+            q[r]                           = u[2 * nearest + k];
           }
       }
     for (unsigned int i = 0; i < particles.size(); ++i)
@@ -667,8 +665,8 @@ namespace pdfe::coupling
               if (const unsigned int c = particles.cell[i]; !is_pd[c])
                 {
                   const auto [nearest, distance] = nearest_point(&particles.position[2 * i]);
-                  double &d = island_depth[find(c)];
-                  d         = std::max(d, std::sqrt(distance));
+                  double &d                      = island_depth[find(c)];
+                  d                              = std::max(d, std::sqrt(distance));
                 }
             for (unsigned int c = 0; c < n; ++c)
               if (!is_pd[c] && island_depth[find(c)] < delta)
@@ -679,7 +677,8 @@ namespace pdfe::coupling
           {
             const double *z = &particles.position[2 * nearest_fe[t.particle]];
             for (unsigned int i = 0; i < particles.size(); ++i)
-              if (const unsigned int c = particles.cell[i]; !is_pd[c] &&
+              if (const unsigned int c = particles.cell[i];
+                  !is_pd[c] &&
                   std::hypot(particles.position[2 * i] - z[0], particles.position[2 * i + 1] - z[1]) <= delta)
                 is_pd[c] = 1, filled = true;
           }
@@ -715,8 +714,8 @@ namespace pdfe::coupling
     state.insert(state.end(), switched_at.begin(), switched_at.end());
     state.push_back(static_cast<double>(events.size()));
     for (const Switch &e : events)
-      state.insert(state.end(),
-                   {e.factor, double(e.marked), double(e.switched), double(e.pd_cells), e.strain, e.stretch, double(e.refined)});
+      state.insert(state.end(), {e.factor, double(e.marked), double(e.switched), double(e.pd_cells), e.strain,
+                                 e.stretch, double(e.refined)});
     state.insert(state.end(), q.begin(), q.end());
     return state;
   }
@@ -749,11 +748,12 @@ namespace pdfe::coupling
   }
 
   HybridSolver::Held
-  HybridSolver::held_at(const double factor, const std::vector<double> &body_force, const solvers::FixedDofs &fixed) const
+  HybridSolver::held_at(const double factor, const std::vector<double> &body_force,
+                        const solvers::FixedDofs &fixed) const
   {
     const SpliceSystem &s = *splice;
     const unsigned int  n = s.n_unknowns();
-    Held                h{std::vector<double>(n, 0.), std::vector<std::uint8_t>(n, 0), std::vector<double>(n, 0.), {}, 0};
+    Held h{std::vector<double>(n, 0.), std::vector<std::uint8_t>(n, 0), std::vector<double>(n, 0.), {}, 0};
     std::vector<double> unused(n);
     s.hold_prescribed(loads.displacements, factor, h.held, unused);
     for (const unsigned int d : fixed.dofs)
@@ -797,10 +797,8 @@ namespace pdfe::coupling
   }
 
   void
-  HybridSolver::load_at(const double               factor,
-                        const std::vector<double> &body_force,
-                        const solvers::FixedDofs  &fixed,
-                        Held                      &h) const
+  HybridSolver::load_at(const double factor, const std::vector<double> &body_force, const solvers::FixedDofs &fixed,
+                        Held &h) const
   {
     const SpliceSystem &s = *splice;
     const unsigned int  n = s.n_unknowns();
@@ -854,7 +852,7 @@ namespace pdfe::coupling
   {
     const auto         start = std::chrono::steady_clock::now();
     const unsigned int n     = splice->n_unknowns();
-    solvers::Result result;
+    solvers::Result    result;
     if (solver.linear_solver == solvers::LinearSolver::gmres_amg)
       {
         dealii::SparseMatrix<double> k;
@@ -868,23 +866,24 @@ namespace pdfe::coupling
         data.higher_order_elements = parameters.fe_degree > 1;
         data.smoother_sweeps       = 2;
         amg.initialize(matrix, data);
-        const auto setup = std::chrono::steady_clock::now();
+        const auto setup     = std::chrono::steady_clock::now();
         result.setup_seconds = std::chrono::duration<double>(setup - start).count();
         dealii::TrilinosWrappers::MPI::Vector x(matrix.locally_owned_domain_indices(), MPI_COMM_SELF),
           b(matrix.locally_owned_range_indices(), MPI_COMM_SELF);
         for (unsigned int r = 0; r < n; ++r)
           x[r] = q[r], b[r] = rhs[r];
-        dealii::SolverControl control(2000, solver.tolerance * 1e-3 * b.l2_norm());
-        dealii::TrilinosWrappers::SolverGMRES gmres(control, dealii::TrilinosWrappers::SolverGMRES::AdditionalData(false, 200));
+        dealii::SolverControl                 control(2000, solver.tolerance * 1e-3 * b.l2_norm());
+        dealii::TrilinosWrappers::SolverGMRES gmres(control,
+                                                    dealii::TrilinosWrappers::SolverGMRES::AdditionalData(false, 200));
         try
           {
             gmres.solve(matrix, x, b, amg);
           }
         catch (const std::exception &)
           {
-            throw NumericalFailure("hybrid: GMRES + AMG did not converge within " + std::to_string(control.last_step()) +
-                                   " iterations (residual " + std::to_string(control.last_value()) +
-                                   "); the direct solver may still solve it");
+            throw NumericalFailure("hybrid: GMRES + AMG did not converge within " +
+                                   std::to_string(control.last_step()) + " iterations (residual " +
+                                   std::to_string(control.last_value()) + "); the direct solver may still solve it");
           }
         for (unsigned int r = 0; r < n; ++r)
           q[r] = x[r];
@@ -902,37 +901,36 @@ namespace pdfe::coupling
             // first sentence names the routine and status, the rest is advice
             const std::string message = library_message(e);
             throw NumericalFailure("hybrid: UMFPACK could not solve the system (" +
-                                   message.substr(0, message.find(". ")) + "): a piece of the body that nothing holds?");
+                                   message.substr(0, message.find(". ")) +
+                                   "): a piece of the body that nothing holds?");
           }
         result.linear_iterations = 1;
       }
     if (!std::all_of(q.begin(), q.end(), [](const double v) { return std::isfinite(v); }))
       throw NumericalFailure("the hybrid system has no unique solution (a non-finite displacement)");
     const solvers::Result checked = check(h);
-    result.reference  = checked.reference;
-    result.residual   = checked.residual;
-    result.iterations = 1;
-    result.converged  = true;
-    result.seconds    = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    result.solve_seconds = result.seconds - result.setup_seconds;
+    result.reference              = checked.reference;
+    result.residual               = checked.residual;
+    result.iterations             = 1;
+    result.converged              = true;
+    result.seconds                = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.solve_seconds          = result.seconds - result.setup_seconds;
     return result;
   }
 
   solvers::Result
-  HybridSolver::relax(pd::LoadedBody                            &body,
-                      const std::function<double(unsigned int)> &factor_of,
-                      const double                               final_factor,
-                      const AfterIteration                      &after)
+  HybridSolver::relax(pd::LoadedBody &body, const std::function<double(unsigned int)> &factor_of,
+                      const double final_factor, const AfterIteration &after)
   {
-    const auto         start = std::chrono::steady_clock::now();
-    const unsigned int n     = splice->n_unknowns();
-    double                   factor = factor_of(0);
-    Held                     h      = held_at(factor, body.load, {model.constraints.dofs(), body.held_values(factor)});
-    std::vector<double>      v(n, 0.), f_old(n, 0.);
-    dealii::Vector<double>   q_vector(n), kq(n);
-    const double             body_size = model.particles.diameter();
-    solvers::Result          result;
-    double                   largest_reference = reference_floor;
+    const auto             start  = std::chrono::steady_clock::now();
+    const unsigned int     n      = splice->n_unknowns();
+    double                 factor = factor_of(0);
+    Held                   h      = held_at(factor, body.load, {model.constraints.dofs(), body.held_values(factor)});
+    std::vector<double>    v(n, 0.), f_old(n, 0.);
+    dealii::Vector<double> q_vector(n), kq(n);
+    const double           body_size = model.particles.diameter();
+    solvers::Result        result;
+    double                 largest_reference = reference_floor;
     for (unsigned int it = 0;; ++it)
       {
         if (const double next = std::min(factor_of(it), final_factor); next != factor)
@@ -946,7 +944,7 @@ namespace pdfe::coupling
         std::copy(q.begin(), q.end(), q_vector.begin());
         splice->matrix().vmult(kq, q_vector);
         // ||F||^2 of the free rows, ||reaction||^2 of the held ones, q^T K_local q, q^T q
-        const auto sums = parallel::sum<4>(n, [&](const std::size_t r, std::array<double, 4> &acc) {
+        const auto   sums          = parallel::sum<4>(n, [&](const std::size_t r, std::array<double, 4> &acc) {
           const double force = h.f[r] - kq[r];
           if (h.held[r])
             {
@@ -960,9 +958,9 @@ namespace pdfe::coupling
         });
         const double residual_norm = std::sqrt(sums[0]);
         largest_reference          = std::max({largest_reference, h.free_load, std::sqrt(sums[1])});
-        result.reference  = largest_reference;
-        result.residual   = result.reference > 0 ? residual_norm / result.reference : residual_norm;
-        result.iterations = it;
+        result.reference           = largest_reference;
+        result.residual            = result.reference > 0 ? residual_norm / result.reference : residual_norm;
+        result.iterations          = it;
         if (!std::isfinite(residual_norm))
           throw NumericalFailure("hybrid ADR: a non-finite force in iteration " + std::to_string(it));
         if (it % 100 == 0)
@@ -1006,7 +1004,8 @@ namespace pdfe::coupling
       }
     reference_floor = std::max(reference_floor, result.reference);
     check(h);
-    result.seconds = result.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.seconds = result.solve_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;
   }
 
@@ -1056,11 +1055,8 @@ namespace pdfe::coupling
   }
 
   solvers::Result
-  HybridSolver::solve(const std::vector<double> &body_force,
-                      const solvers::FixedDofs  &fixed,
-                      const bool                 remove_rigid_modes,
-                      std::vector<double>       &u,
-                      std::ostream *)
+  HybridSolver::solve(const std::vector<double> &body_force, const solvers::FixedDofs &fixed,
+                      const bool remove_rigid_modes, std::vector<double> &u, std::ostream *)
   {
     solvers::Result result;
     if (method == "adr")
@@ -1102,14 +1098,12 @@ namespace pdfe::coupling
   }
 
   solvers::StageResult
-  HybridSolver::run_stage(const solvers::LoadStage &stage,
-                          pd::LoadedBody           &body,
-                          std::vector<double>      &u,
-                          solvers::StageObserver   &observer)
+  HybridSolver::run_stage(const solvers::LoadStage &stage, pd::LoadedBody &body, std::vector<double> &u,
+                          solvers::StageObserver &observer)
   {
     solvers::StageResult r;
-    r.factor        = stage.factor;
-    body.kinematics = pd::Kinematics::linearized; // the hybrid rows are the linearised PD
+    r.factor              = stage.factor;
+    body.kinematics       = pd::Kinematics::linearized; // the hybrid rows are the linearised PD
     const auto accumulate = [&r](const solvers::Result &s) {
       r.iterations += s.iterations;
       r.linear_iterations += s.linear_iterations;
@@ -1121,7 +1115,8 @@ namespace pdfe::coupling
       {
         if (method != "adr")
           {
-            accumulate(linear_solve(held_at(stage.factor, body.load, {model.constraints.dofs(), body.held_values(stage.factor)})));
+            accumulate(linear_solve(
+              held_at(stage.factor, body.load, {model.constraints.dofs(), body.held_values(stage.factor)})));
             observer.progress(1, 0, stage.factor, r.last.residual);
             r.equilibrium = true;
             to_particles(body.free_body, u);
@@ -1156,17 +1151,17 @@ namespace pdfe::coupling
         };
         // Coupling/Adaptive (doc/theory.md §17.9): the cells the indicators
         // mark in the breaking phase, for a switch between two relaxations
-        const bool adaptive = parameters.adaptive && body.breaking;
-        Scan       pending;
+        const bool   adaptive = parameters.adaptive && body.breaking;
+        Scan         pending;
         unsigned int breaking_iterations = 0; // of the stage, over the relaxations a switch restarts
-        const auto   breaking = [&](unsigned int, const double factor, const double residual) {
+        const auto   breaking            = [&](unsigned int, const double factor, const double residual) {
           if (stop_requested())
             {
               r.stopped = true;
               return Next::stop;
             }
-          r.factor       = factor;
-          const auto it  = breaking_iterations++;
+          r.factor      = factor;
+          const auto it = breaking_iterations++;
           if (adaptive)
             {
               // before any bond breaks: the bonds near the FE cells every
@@ -1182,7 +1177,7 @@ namespace pdfe::coupling
                   return Next::stop;
                 }
             }
-          std::size_t found = 0;
+          std::size_t       found    = 0;
           const std::string too_near = break_bonds(body, found);
           if (!too_near.empty())
             {
@@ -1217,8 +1212,8 @@ namespace pdfe::coupling
               // nothing holds (debris) makes the system singular; then ADR
               try
                 {
-                  accumulate(linear_solve(held_at(stage.factor, body.load,
-                                                  {model.constraints.dofs(), body.held_values(stage.factor)})));
+                  accumulate(linear_solve(
+                    held_at(stage.factor, body.load, {model.constraints.dofs(), body.held_values(stage.factor)})));
                   observer.progress(0, 0, stage.factor, r.last.residual);
                 }
               catch (const NumericalFailure &)
@@ -1269,8 +1264,8 @@ namespace pdfe::coupling
           std::string        singular;
           try
             {
-              accumulate(linear_solve(held_at(stage.factor, body.load,
-                                              {model.constraints.dofs(), body.held_values(stage.factor)})));
+              accumulate(linear_solve(
+                held_at(stage.factor, body.load, {model.constraints.dofs(), body.held_values(stage.factor)})));
               const double largest = largest_unknown();
               if (const double size = model.particles.diameter(); largest > size)
                 singular = "its solution reaches " + std::to_string(largest) + " m, more than the body's size " +
@@ -1282,7 +1277,7 @@ namespace pdfe::coupling
             }
           if (singular.empty())
             {
-              std::size_t found = 0;
+              std::size_t found    = 0;
               const auto  too_near = break_bonds(body, found);
               broken_in_stage += found;
               observer.progress(breaking_iterations, broken_in_stage, stage.factor, r.last.residual);
@@ -1295,15 +1290,16 @@ namespace pdfe::coupling
                 }
               return found == 0 || body.check_pieces(stage.factor, load_changed);
             }
-          r.last.converged = false;
+          r.last.converged       = false;
           const std::string what = "hybrid ADR did not converge within " + std::to_string(iterations) +
                                    " iterations at load factor " + std::to_string(stage.factor) +
                                    ", and the linearised system with the bonds as they are has no bounded solution (" +
                                    singular + ")";
           if (body.broken_bonds > 0)
             {
-              body.specimen_failure = "the cracked body is a mechanism under the load: " + what + ": the specimen has failed";
-              body.specimen_failed  = true;
+              body.specimen_failure =
+                "the cracked body is a mechanism under the load: " + what + ": the specimen has failed";
+              body.specimen_failed = true;
             }
           else
             r.failure = what;
@@ -1317,7 +1313,8 @@ namespace pdfe::coupling
         for (;;)
           {
             pending.marked.clear();
-            accumulate(relax(body, factor_of, stage.factor, body.breaking ? AfterIteration(breaking) : AfterIteration(quiet)));
+            accumulate(
+              relax(body, factor_of, stage.factor, body.breaking ? AfterIteration(breaking) : AfterIteration(quiet)));
             if (pending.marked.empty())
               {
                 if (r.last.converged || r.last.stopped || !body.breaking || !stalled())
@@ -1337,8 +1334,8 @@ namespace pdfe::coupling
         to_particles(body.free_body, u);
         if (!r.failure.empty() || body.specimen_failed || r.stopped)
           return r;
-        r.factor = stage.ramp() ? std::min(stage.factor, stage.start + stage.ramp_rate * (r.last.iterations + 1)) :
-                                  stage.factor;
+        r.factor =
+          stage.ramp() ? std::min(stage.factor, stage.start + stage.ramp_rate * (r.last.iterations + 1)) : stage.factor;
         r.equilibrium = r.last.converged && !r.last.stopped;
         if (!r.last.converged && !r.last.stopped)
           r.failure = "hybrid ADR did not converge within " + std::to_string(r.last.iterations) +

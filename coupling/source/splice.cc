@@ -53,18 +53,15 @@ namespace pdfe::coupling
      * (degree 2) particles, more while the fit is ill-conditioned.
      */
     std::vector<std::pair<unsigned int, double>>
-    reconstruction(const dealii::Point<2>        &y,
-                   const std::vector<unsigned int> &real,
-                   const KdTree                  &tree,
-                   const pd::Particles           &particles,
-                   const unsigned int             degree)
+    reconstruction(const dealii::Point<2> &y, const std::vector<unsigned int> &real, const KdTree &tree,
+                   const pd::Particles &particles, const unsigned int degree)
     {
       const unsigned int n_basis = degree == 1 ? 3 : 6;
       // only the nearest 8 * n_basis are ever used: order those (distance,
       // then index), from the particles no farther than the last of them
       // (all of its ties)
-      const std::size_t most  = std::min<std::size_t>(8 * n_basis, real.size());
-      const double      at[2] = {y[0], y[1]};
+      const std::size_t         most  = std::min<std::size_t>(8 * n_basis, real.size());
+      const double              at[2] = {y[0], y[1]};
       std::vector<unsigned int> nearest(most);
       std::vector<double>       squared(most);
       tree.knnSearch(at, most, nearest.data(), squared.data());
@@ -74,18 +71,19 @@ namespace pdfe::coupling
       for (const auto &[k, unused] : found)
         {
           const unsigned int i = real[k];
-          by_distance.emplace_back(std::hypot(particles.position[2 * i] - y[0], particles.position[2 * i + 1] - y[1]), i);
+          by_distance.emplace_back(std::hypot(particles.position[2 * i] - y[0], particles.position[2 * i + 1] - y[1]),
+                                   i);
         }
       std::sort(by_distance.begin(), by_distance.end());
       for (std::size_t n = 2 * n_basis; n <= most; n += 2)
         {
-          const double                      scale = std::max(by_distance[n - 1].first, 1e-300);
+          const double                     scale = std::max(by_distance[n - 1].first, 1e-300);
           dealii::LAPACKFullMatrix<double> A(n, n_basis);
           for (std::size_t k = 0; k < n; ++k)
             {
-              const unsigned int i  = by_distance[k].second;
-              const double       dx = (particles.position[2 * i] - y[0]) / scale;
-              const double       dy = (particles.position[2 * i + 1] - y[1]) / scale;
+              const unsigned int i        = by_distance[k].second;
+              const double       dx       = (particles.position[2 * i] - y[0]) / scale;
+              const double       dy       = (particles.position[2 * i + 1] - y[1]) / scale;
               const double       basis[6] = {1, dx, dy, dx * dx, dx * dy, dy * dy};
               for (unsigned int m = 0; m < n_basis; ++m)
                 A(k, m) = basis[m];
@@ -104,10 +102,9 @@ namespace pdfe::coupling
             weights[k] = {by_distance[k].second, row[k]};
           return weights;
         }
-      throw InputError("PD/FE coupling: the real particles near the FE degree of freedom at (" +
-                       std::to_string(y[0]) + ", " + std::to_string(y[1]) +
-                       ") do not determine a polynomial fit of degree " + std::to_string(degree) +
-                       " (too few or collinear); make the PD region larger");
+      throw InputError("PD/FE coupling: the real particles near the FE degree of freedom at (" + std::to_string(y[0]) +
+                       ", " + std::to_string(y[1]) + ") do not determine a polynomial fit of degree " +
+                       std::to_string(degree) + " (too few or collinear); make the PD region larger");
     }
   } // namespace
 
@@ -128,15 +125,10 @@ namespace pdfe::coupling
     return e;
   }
 
-  SpliceSystem::SpliceSystem(const dealii::Triangulation<2>  &tria,
-                             const pd::Particles             &particles,
-                             const pd::Family                &family,
-                             const std::vector<double>       &w,
-                             const std::vector<std::uint8_t> &is_pd_,
-                             const unsigned int               fe_degree,
-                             const Elasticity                &elasticity,
-                             const Variant                    variant,
-                             std::shared_ptr<CellCache>       cache_)
+  SpliceSystem::SpliceSystem(const dealii::Triangulation<2> &tria, const pd::Particles &particles,
+                             const pd::Family &family, const std::vector<double> &w,
+                             const std::vector<std::uint8_t> &is_pd_, const unsigned int fe_degree,
+                             const Elasticity &elasticity, const Variant variant, std::shared_ptr<CellCache> cache_)
     : cache(cache_ ? std::move(cache_) : std::make_shared<CellCache>())
     , is_pd(is_pd_)
     , thickness(elasticity.thickness)
@@ -185,18 +177,18 @@ namespace pdfe::coupling
     for (const auto &cell : dofs.active_cell_iterators())
       cell->set_active_fe_index(has_fe[cell->active_cell_index()] ? 0 : 1);
     dofs.distribute_dofs(fe_collection);
-    const unsigned int                dpc = fe.n_dofs_per_cell();
-    const dealii::MappingQ<2>         mapping(fe_degree);
-    const auto                        unit_points = fe.get_unit_support_points();
+    const unsigned int                           dpc = fe.n_dofs_per_cell();
+    const dealii::MappingQ<2>                    mapping(fe_degree);
+    const auto                                   unit_points = fe.get_unit_support_points();
     std::vector<dealii::types::global_dof_index> local(dpc);
     dealii::DoFTools::make_hanging_node_constraints(dofs, hanging);
     hanging.close();
 
     // DoF classes, support points, components, boundary
-    const auto                        n_dofs = dofs.n_dofs();
-    std::vector<std::uint8_t>         of_fe_cell(n_dofs, 0), boundary_dof(n_dofs, 0);
-    std::vector<dealii::Point<2>>     support(n_dofs);
-    std::vector<unsigned int>         dof_component(n_dofs, 0);
+    const auto                    n_dofs = dofs.n_dofs();
+    std::vector<std::uint8_t>     of_fe_cell(n_dofs, 0), boundary_dof(n_dofs, 0);
+    std::vector<dealii::Point<2>> support(n_dofs);
+    std::vector<unsigned int>     dof_component(n_dofs, 0);
     for (const auto &cell : dofs.active_cell_iterators())
       if (cell->active_fe_index() == 0)
         {
@@ -289,9 +281,9 @@ namespace pdfe::coupling
     // FE rows: the FE cells and the layer, rows by the hanging nodes only, columns fully expanded
     const double E = elasticity.youngs_modulus, nu = elasticity.poissons_ratio;
     const double lambda = E * nu / (1 - nu * nu), mu = E / (2 * (1 + nu)); // plane stress
-    auto fe_values = std::make_unique<dealii::FEValues<2>>(mapping, fe, dealii::QGauss<2>(fe_degree + 1),
+    auto         fe_values = std::make_unique<dealii::FEValues<2>>(mapping, fe, dealii::QGauss<2>(fe_degree + 1),
                                                            dealii::update_gradients | dealii::update_JxW_values);
-    const dealii::FEValuesExtractors::Vector displacement(0);
+    const dealii::FEValuesExtractors::Vector   displacement(0);
     std::vector<dealii::SymmetricTensor<2, 2>> eps(dpc);
     for (const auto &cell : dofs.active_cell_iterators())
       if (cell->active_fe_index() == 0)
@@ -307,9 +299,9 @@ namespace pdfe::coupling
                     eps[a] = (*fe_values)[displacement].symmetric_gradient(a, q);
                   for (unsigned int a = 0; a < dpc; ++a)
                     for (unsigned int b = 0; b < dpc; ++b)
-                      k_cell(a, b) += (lambda * dealii::trace(eps[a]) * dealii::trace(eps[b]) +
-                                       2 * mu * (eps[a] * eps[b])) *
-                                      elasticity.thickness * fe_values->JxW(q);
+                      k_cell(a, b) +=
+                        (lambda * dealii::trace(eps[a]) * dealii::trace(eps[b]) + 2 * mu * (eps[a] * eps[b])) *
+                        elasticity.thickness * fe_values->JxW(q);
                 }
             }
           cell->get_dof_indices(local);
@@ -331,8 +323,8 @@ namespace pdfe::coupling
       for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
         if (w[b] > 0)
           {
-            const unsigned int j      = family.neighbours[b];
-            const double       dx     = x[2 * j] - x[2 * i], dy = x[2 * j + 1] - x[2 * i + 1];
+            const unsigned int j  = family.neighbours[b];
+            const double       dx = x[2 * j] - x[2 * i], dy = x[2 * j + 1] - x[2 * i + 1];
             const double       length = std::hypot(dx, dy);
             const double       e[2]   = {dx / length, dy / length};
             const bool         ghost  = real_position[j] == invalid;
@@ -392,11 +384,9 @@ namespace pdfe::coupling
   }
 
   void
-  SpliceSystem::held_system(const std::vector<double>       &f,
-                            const std::vector<std::uint8_t> &held,
-                            const std::vector<double>       &values,
-                            dealii::SparseMatrix<double>    &k,
-                            dealii::Vector<double>          &rhs) const
+  SpliceSystem::held_system(const std::vector<double> &f, const std::vector<std::uint8_t> &held,
+                            const std::vector<double> &values, dealii::SparseMatrix<double> &k,
+                            dealii::Vector<double> &rhs) const
   {
     k.reinit(pattern);
     k.copy_from(stiffness);
@@ -414,9 +404,8 @@ namespace pdfe::coupling
   }
 
   std::vector<double>
-  SpliceSystem::solve(const std::vector<double>       &f,
-                      const std::vector<std::uint8_t> &held,
-                      const std::vector<double>       &values) const
+  SpliceSystem::solve(const std::vector<double> &f, const std::vector<std::uint8_t> &held,
+                      const std::vector<double> &values) const
   {
     dealii::SparseMatrix<double> k;
     dealii::Vector<double>       rhs;
@@ -428,17 +417,14 @@ namespace pdfe::coupling
   }
 
   void
-  SpliceSystem::remove_bond(const pd::Particles &particles,
-                            const pd::Family    &family,
-                            const unsigned int   i,
-                            const std::size_t    b,
-                            const double         w)
+  SpliceSystem::remove_bond(const pd::Particles &particles, const pd::Family &family, const unsigned int i,
+                            const std::size_t b, const double w)
   {
     const unsigned int j = family.neighbours[b];
     AssertThrow(real_position[i] != invalid && real_position[j] != invalid,
                 dealii::ExcMessage("SpliceSystem::remove_bond: a ghost bond cannot break"));
-    const auto  &x      = particles.position;
-    const double dx     = x[2 * j] - x[2 * i], dy = x[2 * j + 1] - x[2 * i + 1];
+    const auto  &x  = particles.position;
+    const double dx = x[2 * j] - x[2 * i], dy = x[2 * j + 1] - x[2 * i + 1];
     const double length = std::hypot(dx, dy);
     const double e[2]   = {dx / length, dy / length};
     for (unsigned int c = 0; c < 2; ++c)
@@ -451,12 +437,12 @@ namespace pdfe::coupling
   }
 
   void
-  SpliceSystem::for_each_fe_strain(
-    const std::vector<double>                                                                             &q,
-    const std::function<void(unsigned int cell, unsigned int point, const dealii::SymmetricTensor<2, 2> &)> &visit) const
+  SpliceSystem::for_each_fe_strain(const std::vector<double>                                        &q,
+                                   const std::function<void(unsigned int cell, unsigned int point,
+                                                            const dealii::SymmetricTensor<2, 2> &)> &visit) const
   {
-    const auto        &fe  = fe_collection[0];
-    const unsigned int dpc = fe.n_dofs_per_cell();
+    const auto                   &fe     = fe_collection[0];
+    const unsigned int            dpc    = fe.n_dofs_per_cell();
     std::vector<dealii::Point<2>> points = dealii::QGauss<2>(fe.degree + 1).get_points();
     points.emplace_back(0.5, 0.5);
     const dealii::MappingQ<2>                    mapping(fe.degree);
@@ -500,7 +486,7 @@ namespace pdfe::coupling
   {
     // at the centre, the last point
     std::vector<dealii::SymmetricTensor<2, 2>> strain(is_pd.size());
-    const unsigned int centre = dealii::QGauss<2>(fe_collection[0].degree + 1).size();
+    const unsigned int                         centre = dealii::QGauss<2>(fe_collection[0].degree + 1).size();
     for_each_fe_strain(q, [&](const unsigned int c, const unsigned int p, const dealii::SymmetricTensor<2, 2> &eps) {
       if (p == centre)
         strain[c] = eps;
@@ -537,20 +523,20 @@ namespace pdfe::coupling
   std::vector<double>
   SpliceSystem::traction_force(const std::vector<scene::TractionLoad> &tractions) const
   {
-    std::vector<double>      f(n_unknowns(), 0.);
-    const auto              &fe = fe_collection[0];
-    const dealii::MappingQ<2>  mapping(fe.degree);
-    dealii::FEFaceValues<2>  face_values(mapping, fe, dealii::QGauss<1>(fe.degree + 1),
-                                         dealii::update_values | dealii::update_normal_vectors |
-                                           dealii::update_JxW_values);
+    std::vector<double>                          f(n_unknowns(), 0.);
+    const auto                                  &fe = fe_collection[0];
+    const dealii::MappingQ<2>                    mapping(fe.degree);
+    dealii::FEFaceValues<2>                      face_values(mapping, fe, dealii::QGauss<1>(fe.degree + 1),
+                                                             dealii::update_values | dealii::update_normal_vectors |
+                                                               dealii::update_JxW_values);
     std::vector<dealii::types::global_dof_index> local(fe.n_dofs_per_cell());
     for (const auto &load : tractions)
       for (const auto &[cell, face] : load.boundary.select(dofs.get_triangulation()))
         {
           if (is_pd[cell->active_cell_index()])
             continue; // a PD cell's face loads its particle (the body force)
-          const auto dof_cell = dealii::DoFHandler<2>::active_cell_iterator(&dofs.get_triangulation(),
-                                                                                     cell->level(), cell->index(), &dofs);
+          const auto dof_cell =
+            dealii::DoFHandler<2>::active_cell_iterator(&dofs.get_triangulation(), cell->level(), cell->index(), &dofs);
           face_values.reinit(dof_cell, face);
           dof_cell->get_dof_indices(local);
           for (const unsigned int q : face_values.quadrature_point_indices())
@@ -558,9 +544,9 @@ namespace pdfe::coupling
               const auto traction = load.traction(face_values.normal_vector(q));
               for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
                 {
-                  const unsigned int k     = fe.system_to_component_index(a).first;
-                  const double       value = face_values.shape_value_component(a, q, k) * traction[k] * thickness *
-                                       face_values.JxW(q);
+                  const unsigned int k = fe.system_to_component_index(a).first;
+                  const double       value =
+                    face_values.shape_value_component(a, q, k) * traction[k] * thickness * face_values.JxW(q);
                   for (const auto &[r, alpha] : rows_of(local[a]))
                     f[r] += alpha * value;
                 }
@@ -570,12 +556,10 @@ namespace pdfe::coupling
   }
 
   void
-  SpliceSystem::hold_prescribed(const std::vector<scene::DisplacementLoad> &loads,
-                                const double                              factor,
-                                std::vector<std::uint8_t>                &held,
-                                std::vector<double>                      &values) const
+  SpliceSystem::hold_prescribed(const std::vector<scene::DisplacementLoad> &loads, const double factor,
+                                std::vector<std::uint8_t> &held, std::vector<double> &values) const
   {
-    const auto &fe = fe_collection[0];
+    const auto                                  &fe = fe_collection[0];
     std::vector<dealii::types::global_dof_index> local(fe.n_dofs_per_cell());
     for (const auto &load : loads)
       {
@@ -598,8 +582,8 @@ namespace pdfe::coupling
           {
             if (is_pd[cell->active_cell_index()])
               continue;
-            const auto dof_cell = dealii::DoFHandler<2>::active_cell_iterator(
-              &dofs.get_triangulation(), cell->level(), cell->index(), &dofs);
+            const auto dof_cell = dealii::DoFHandler<2>::active_cell_iterator(&dofs.get_triangulation(), cell->level(),
+                                                                              cell->index(), &dofs);
             dof_cell->get_dof_indices(local);
             for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
               if (fe.has_support_on_face(a, face))

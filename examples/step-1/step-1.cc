@@ -38,7 +38,7 @@ main(int argc, char **argv)
   const MPI_Comm                           world = MPI_COMM_WORLD;
   const unsigned int                       ranks = dealii::Utilities::MPI::n_mpi_processes(world);
   const bool                               first = dealii::Utilities::MPI::this_mpi_process(world) == 0;
-  std::ostringstream                       quiet;  // what the other ranks print
+  std::ostringstream                       quiet; // what the other ranks print
   std::ostream                            &out = first ? std::cout : quiet;
 
   // pdfe throws InputError (a bad value, named with where it came from),
@@ -58,10 +58,10 @@ main(int argc, char **argv)
       //    the same that a scene file fills in.
       scene::Material material;
       material.youngs_modulus = 30e9;
-      material.poissons_ratio = 1. / 3.;  // the value that bond-based PD models in plane stress
+      material.poissons_ratio = 1. / 3.; // the value that bond-based PD models in plane stress
       material.thickness      = 1e-3;
-      pd::Parameters peridynamics;  // m = 3, Huang's micromodulus, the paper's partial volumes
-      peridynamics.correction     = "tensor";  // each particle's elastic tensor the continuum's (theory §10)
+      pd::Parameters peridynamics;            // m = 3, Huang's micromodulus, the paper's partial volumes
+      peridynamics.correction     = "tensor"; // each particle's elastic tensor the continuum's (theory §10)
       peridynamics.horizon_origin = "step-1";
       pd::FractureParameters fracture;
       fracture.enabled = false;
@@ -81,22 +81,23 @@ main(int argc, char **argv)
       // 3. ADR, on every rank's range of particles; the result is whole on every rank.
       solvers::Parameters adr_parameters;
       adr_parameters.tolerance = 1e-8;
-      solvers::AdrSolver adr(model, adr_parameters,
-                             pd::Ranges::aligned(model.particles.size(), ranks, parallel::reduction_block), world);
-      std::vector<double>    u(2 * model.particles.size(), 0.);
-      const solvers::Result  relaxed = adr.solve(model.body_force, {}, loads.pure_traction(), u, nullptr);
+      solvers::AdrSolver    adr(model, adr_parameters,
+                                pd::Ranges::aligned(model.particles.size(), ranks, parallel::reduction_block), world);
+      std::vector<double>   u(2 * model.particles.size(), 0.);
+      const solvers::Result relaxed = adr.solve(model.body_force, {}, loads.pure_traction(), u, nullptr);
       out << "ADR: " << (relaxed.converged ? "converged" : "NOT converged") << " in " << relaxed.iterations
           << " iterations\n";
 
       // 4. The FE reference on the same mesh.
-      fe::Parameters fe_parameters;  // Q2 on the mesh refined once, CG + AMG to 1e-10
+      fe::Parameters       fe_parameters; // Q2 on the mesh refined once, CG + AMG to 1e-10
       fe::ElasticitySolver fe(mesh, fe_parameters, material, loads, world);
       fe.run();
       out << "FE: " << fe.statistics().n_dofs << " DoFs, " << fe.statistics().cg_iterations << " CG iterations\n";
 
       // 5. FE -> PD: the FE displacement at the barycentres, with the PD
       //    solution's gauge (no rigid motion).
-      std::vector<double> fe_u = coupling::fe_to_particles(fe.mapping(), fe.dof_handler(), fe.solution(), model.particles);
+      std::vector<double> fe_u =
+        coupling::fe_to_particles(fe.mapping(), fe.dof_handler(), fe.solution(), model.particles);
       pd::remove_rigid_motion(model.particles, fe_u);
 
       // 6. The error of PD against FE.

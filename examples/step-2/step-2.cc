@@ -38,7 +38,7 @@ namespace
     std::vector<pdfe::solvers::LoadStage>
     stages() const override
     {
-      const double  final = loading.final_factor;
+      const double        final = loading.final_factor;
       std::vector<double> factors;
       for (unsigned int k = 1; k <= 5; ++k)
         factors.push_back(0.5 * final * k / 5);

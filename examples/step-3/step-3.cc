@@ -78,7 +78,7 @@ namespace
     std::string        line, last;
     while (std::getline(history, line))
       last = line;
-    return std::stod(last.substr(last.find(',') + 1));  // the second column: load_factor
+    return std::stod(last.substr(last.find(',') + 1)); // the second column: load_factor
   }
 } // namespace
 
@@ -90,9 +90,9 @@ main(int argc, char **argv)
     {
       const std::string scene = argc > 1 ? argv[1] : "step-3.prm";
       const double      band  = run(scene, {}, "step-3-band");
-      const double box = run(scene, {"Coupling/PD region=box -0.03, -0.015, 0.03, 0.015"}, "step-3-box");
-      const double pd  = run(scene, {"Coupling/Method=none"}, "step-3-pd");
-      const bool   same = contents("step-3-band/load_steps.csv") == contents("step-3-box/load_steps.csv");
+      const double      box   = run(scene, {"Coupling/PD region=box -0.03, -0.015, 0.03, 0.015"}, "step-3-box");
+      const double      pd    = run(scene, {"Coupling/Method=none"}, "step-3-pd");
+      const bool        same  = contents("step-3-band/load_steps.csv") == contents("step-3-box/load_steps.csv");
       std::cout << "\nthe specimen failed at load factor " << band << " (hybrid, PD in the band), " << box
                 << " (hybrid, PD in the box), " << pd << " (PD everywhere)\n"
                 << "band and box: " << (same ? "the same" : "DIFFERENT") << " load history\n";

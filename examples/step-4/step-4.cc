@@ -101,13 +101,13 @@ namespace
   {
     const dealii::QGauss<1> q(40);
     double                  g = 0;
-    for (unsigned int a = 0; a < q.size(); ++a)  // z: the distance of the bond's start from the crack
+    for (unsigned int a = 0; a < q.size(); ++a) // z: the distance of the bond's start from the crack
       for (unsigned int b = 0; b < q.size(); ++b)
         {
           const double z = delta * q.point(a)[0], w = q.point(b)[0];
-          const double xi = z + (delta - z) * w * w;  // z .. delta, graded towards z
-          g += q.weight(a) * delta * q.weight(b) * 2 * (delta - z) * w * c(xi) * s0 * s0 * xi / 2 * xi *
-               std::acos(z / xi);
+          const double xi = z + (delta - z) * w * w; // z .. delta, graded towards z
+          g +=
+            q.weight(a) * delta * q.weight(b) * 2 * (delta - z) * w * c(xi) * s0 * s0 * xi / 2 * xi * std::acos(z / xi);
         }
     return 2 * t * g;
   }

@@ -13,13 +13,13 @@ namespace pdfe
     if (ranks == 1)
       return message;
     MPI_Comm_rank(communicator, &rank);
-    const int mine = message.empty() ? ranks : rank;
+    const int mine  = message.empty() ? ranks : rank;
     int       first = ranks;
     MPI_Allreduce(&mine, &first, 1, MPI_INT, MPI_MIN, communicator);
     if (first == ranks)
       return "";
-    std::string text     = message;
-    auto        length   = static_cast<unsigned long long>(text.size());
+    std::string text   = message;
+    auto        length = static_cast<unsigned long long>(text.size());
     MPI_Bcast(&length, 1, MPI_UNSIGNED_LONG_LONG, first, communicator);
     text.resize(length);
     MPI_Bcast(text.data(), static_cast<int>(length), MPI_CHAR, first, communicator);

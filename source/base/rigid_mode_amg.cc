@@ -10,8 +10,7 @@
 namespace pdfe
 {
   void
-  initialize_rigid_mode_amg(dealii::TrilinosWrappers::PreconditionAMG                       &amg,
-                            const Epetra_RowMatrix                                          &matrix,
+  initialize_rigid_mode_amg(dealii::TrilinosWrappers::PreconditionAMG &amg, const Epetra_RowMatrix &matrix,
                             const dealii::TrilinosWrappers::PreconditionAMG::AdditionalData &data,
                             const std::vector<double>                                       &positions)
   {
@@ -27,8 +26,8 @@ namespace pdfe
         modes[2 * n + 2 * k]     = -positions[2 * k + 1];
         modes[2 * n + 2 * k + 1] = positions[2 * k];
       }
-    Teuchos::ParameterList              ml;
-    std::unique_ptr<Epetra_MultiVector> unused_modes;
+    Teuchos::ParameterList                                    ml;
+    std::unique_ptr<Epetra_MultiVector>                       unused_modes;
     dealii::TrilinosWrappers::PreconditionAMG::AdditionalData settings = data;
     settings.constant_modes.clear();
     settings.set_parameters(ml, unused_modes, matrix);

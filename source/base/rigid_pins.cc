@@ -32,15 +32,13 @@ namespace pdfe
     Tensor<1, 3>
     rigid_row(const Point<2> &x, const unsigned int component, const double length)
     {
-      return component == 0 ? Tensor<1, 3>({1., 0., -x[1] / length}) :
-                              Tensor<1, 3>({0., 1., x[0] / length});
+      return component == 0 ? Tensor<1, 3>({1., 0., -x[1] / length}) : Tensor<1, 3>({0., 1., x[0] / length});
     }
   } // namespace
 
   std::vector<Tensor<1, 3>>
-  free_rigid_motions(const std::vector<std::pair<Point<2>, unsigned int>> &held,
-                     const Point<2>                                       &centre,
-                     const double                                          length)
+  free_rigid_motions(const std::vector<std::pair<Point<2>, unsigned int>> &held, const Point<2> &centre,
+                     const double length)
   {
     SymmetricTensor<2, 3> gram;
     for (const auto &[x, component] : held)
@@ -48,7 +46,7 @@ namespace pdfe
         const auto r = rigid_row(Point<2>(x - centre), component, length);
         gram += symmetrize(outer_product(r, r));
       }
-    const auto pairs = eigenvectors(gram, dealii::SymmetricTensorEigenvectorMethod::jacobi);
+    const auto                pairs = eigenvectors(gram, dealii::SymmetricTensorEigenvectorMethod::jacobi);
     std::vector<Tensor<1, 3>> free;
     for (const auto &pair : pairs)
       if (!(pair.first > 1e-9 * std::max(1., pairs[0].first)))
@@ -57,9 +55,8 @@ namespace pdfe
   }
 
   RigidPins
-  rigid_motion_pins(const std::vector<Point<2>>                              &points,
-                    const std::vector<std::uint8_t>                          &can_pin,
-                    const std::vector<std::pair<Point<2>, unsigned int>>     &held)
+  rigid_motion_pins(const std::vector<Point<2>> &points, const std::vector<std::uint8_t> &can_pin,
+                    const std::vector<std::pair<Point<2>, unsigned int>> &held)
   {
     RigidPins result;
     if (points.empty())
@@ -72,9 +69,7 @@ namespace pdfe
           upper[d] = std::max(upper[d], p[d]);
         }
     const double length = std::max(lower.distance(upper), std::numeric_limits<double>::min());
-    const auto   row    = [&](const Point<2> &x, const unsigned int component) {
-      return rigid_row(x, component, length);
-    };
+    const auto   row = [&](const Point<2> &x, const unsigned int component) { return rigid_row(x, component, length); };
     SymmetricTensor<2, 3> gram;
     for (const auto &[x, component] : held)
       gram += symmetrize(outer_product(row(x, component), row(x, component)));
@@ -82,9 +77,9 @@ namespace pdfe
     if (result.complete)
       return result;
 
-    const auto free_at = [&](const unsigned int p) { return can_pin[2 * p] || can_pin[2 * p + 1]; };
-    constexpr unsigned int none  = std::numeric_limits<unsigned int>::max();
-    unsigned int           first = none;
+    const auto             free_at = [&](const unsigned int p) { return can_pin[2 * p] || can_pin[2 * p + 1]; };
+    constexpr unsigned int none    = std::numeric_limits<unsigned int>::max();
+    unsigned int           first   = none;
     for (unsigned int p = 0; p < points.size(); ++p)
       if (free_at(p) && (first == none || lower.distance(points[p]) < lower.distance(points[first])))
         first = p;
@@ -95,16 +90,15 @@ namespace pdfe
       if (free_at(p) && points[first].distance(points[p]) > points[first].distance(points[far]))
         far = p;
 
-    const Tensor<1, 2> arm      = points[far] - points[first];
-    const unsigned int rotation = std::abs(arm[0]) >= std::abs(arm[1]) ? 1 : 0;
-    const std::array<PointComponent, 4> candidates{
-      {{first, 0}, {first, 1}, {far, rotation}, {far, 1 - rotation}}};
+    const Tensor<1, 2>                  arm      = points[far] - points[first];
+    const unsigned int                  rotation = std::abs(arm[0]) >= std::abs(arm[1]) ? 1 : 0;
+    const std::array<PointComponent, 4> candidates{{{first, 0}, {first, 1}, {far, rotation}, {far, 1 - rotation}}};
     for (const auto &c : candidates)
       {
         if (!can_pin[2 * c.point + c.component])
           continue;
-        const auto more = gram + symmetrize(outer_product(row(points[c.point], c.component),
-                                                          row(points[c.point], c.component)));
+        const auto more =
+          gram + symmetrize(outer_product(row(points[c.point], c.component), row(points[c.point], c.component)));
         if (rank(more) > rank(gram))
           {
             result.pins.push_back(c);

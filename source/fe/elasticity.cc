@@ -104,8 +104,7 @@ namespace pdfe::fe
     locate_outside(const GridTools::Cache<2> &cache, const Point<2> &point)
     {
       std::vector<std::pair<Point<2>, unsigned int>> nearest;
-      cache.get_used_vertices_rtree().query(boost::geometry::index::nearest(point, 1),
-                                            std::back_inserter(nearest));
+      cache.get_used_vertices_rtree().query(boost::geometry::index::nearest(point, 1), std::back_inserter(nearest));
       Assert(!nearest.empty(), ExcInternalError());
       const unsigned int vertex          = nearest.front().second;
       const auto        &cells_at_vertex = cache.get_vertex_to_cell_map()[vertex];
@@ -128,16 +127,12 @@ namespace pdfe::fe
           {
             const Point<2> unit      = mapping.transform_real_to_unit_cell(cell, point);
             const Point<2> projected = GeometryInfo<2>::project_to_unit_cell(unit);
-            const double   distance =
-              point.distance(mapping.transform_unit_to_real_cell(cell, projected));
+            const double   distance  = point.distance(mapping.transform_unit_to_real_cell(cell, projected));
             // the tolerance keeps the vertex on a tie: its value is exact
             if (distance < best_distance * (1 - 1e-12))
               {
                 best_distance = distance;
-                best          = {cell, GeometryInfo<2>::distance_to_unit_cell(unit) <=
-                                           max_extrapolation ?
-                                         unit :
-                                         projected};
+                best = {cell, GeometryInfo<2>::distance_to_unit_cell(unit) <= max_extrapolation ? unit : projected};
               }
           }
         catch (const Mapping<2>::ExcTransformationFailed &)
@@ -182,10 +177,8 @@ namespace pdfe::fe
     void
     check_field(const DoFHandler<2> &dofs, const Vector<double> &field)
     {
-      AssertThrow(dofs.get_fe().n_components() >= 2,
-                  ExcMessage("the displacement field needs two components"));
-      AssertThrow(field.size() == dofs.n_dofs(),
-                  ExcDimensionMismatch(field.size(), dofs.n_dofs()));
+      AssertThrow(dofs.get_fe().n_components() >= 2, ExcMessage("the displacement field needs two components"));
+      AssertThrow(field.size() == dofs.n_dofs(), ExcDimensionMismatch(field.size(), dofs.n_dofs()));
     }
 
     /**
@@ -210,7 +203,7 @@ namespace pdfe::fe
       const Mapping<2>                  &mapping;
       const Quadrature<2>                quadrature;
       std::unique_ptr<FEValues<2>>       fe_values;
-      std::vector<SymmetricTensor<2, 2>> strain;  ///< of each shape function at one point
+      std::vector<SymmetricTensor<2, 2>> strain; ///< of each shape function at one point
       std::vector<SymmetricTensor<2, 2>> sigma;
     };
 
@@ -224,7 +217,7 @@ namespace pdfe::fe
       {}
 
       FullMatrix<double>                   matrix;
-      Vector<double>                       rhs;  ///< zero: the loads are tractions and prescribed values
+      Vector<double>                       rhs; ///< zero: the loads are tractions and prescribed values
       std::vector<types::global_dof_index> dof_indices;
     };
   } // namespace
@@ -237,8 +230,7 @@ namespace pdfe::fe
     using Patterns::Anything;
     using Patterns::Double;
     prm.enter_subsection("FE reference");
-    prm.declare_entry("Enabled", "true", Anything(),
-                      "Solve the plane-stress FE reference problem (true or false).");
+    prm.declare_entry("Enabled", "true", Anything(), "Solve the plane-stress FE reference problem (true or false).");
     prm.declare_entry("Degree", "2", Anything(),
                       "Polynomial degree p of the displacement elements FE_Q(p)^2 "
                       "and of the mapping MappingQ(p): 1 or 2. With 2 the mesh "
@@ -246,7 +238,8 @@ namespace pdfe::fe
                       "resolved far better.");
     prm.declare_entry("Refinements", "1", Anything(),
                       "Global refinements of the scene mesh for the FE solve "
-                      "only, 0 to " + std::to_string(max_refinements) +
+                      "only, 0 to " +
+                        std::to_string(max_refinements) +
                         "; each halves the cell size [m] and quadruples the "
                         "number of unknowns. The PD particles stay on the "
                         "unrefined mesh.");
@@ -269,8 +262,7 @@ namespace pdfe::fe
     // The text is checked here because ParameterHandler::get_bool and
     // get_integer throw deal.II exceptions, not InputError, on bad text.
     const std::string enabled_text = entries.get("Enabled");
-    if (enabled_text != "true" && enabled_text != "false" &&
-        enabled_text != "yes" && enabled_text != "no")
+    if (enabled_text != "true" && enabled_text != "false" && enabled_text != "yes" && enabled_text != "no")
       entries.fail("Enabled", "must be true or false");
     enabled = entries.get_bool("Enabled");
 
@@ -283,8 +275,7 @@ namespace pdfe::fe
     if (refinements_text.empty() || refinements_text.size() > 2 ||
         refinements_text.find_first_not_of("0123456789") != std::string::npos ||
         std::stoul(refinements_text) > max_refinements)
-      entries.fail("Refinements", "must be a whole number from 0 to " +
-                                    std::to_string(max_refinements));
+      entries.fail("Refinements", "must be a whole number from 0 to " + std::to_string(max_refinements));
     refinements = static_cast<unsigned int>(std::stoul(refinements_text));
 
     tolerance = entries.get_double_above("Solver tolerance", 0);
@@ -292,9 +283,8 @@ namespace pdfe::fe
       entries.fail("Solver tolerance", "must be < 1 (a relative residual)");
 
     const std::string preconditioner_text = entries.get("Preconditioner");
-    const auto &names = enum_table<Preconditioner>();
-    if (std::none_of(names.begin(), names.end(),
-                     [&](const auto &name) { return preconditioner_text == name.second; }))
+    const auto       &names               = enum_table<Preconditioner>();
+    if (std::none_of(names.begin(), names.end(), [&](const auto &name) { return preconditioner_text == name.second; }))
       entries.fail("Preconditioner", "must be amg-rigid or amg-translations");
     preconditioner = enum_value<Preconditioner>(preconditioner_text);
     entries.leave_subsection();
@@ -309,11 +299,9 @@ namespace pdfe::fe
     TrilinosWrappers::MPI::Vector  rhs;
   };
 
-  ElasticitySolver::ElasticitySolver(const Triangulation<2> &mesh,
-                                     const Parameters       &parameters,
-                                     const scene::Material  &material,
-                                     const scene::Loads     &loads,
-                                     const MPI_Comm          communicator)
+  ElasticitySolver::ElasticitySolver(const Triangulation<2> &mesh, const Parameters &parameters,
+                                     const scene::Material &material, const scene::Loads &loads,
+                                     const MPI_Comm communicator)
     : parameters(parameters)
     , material(material)
     , loads(loads)
@@ -331,7 +319,7 @@ namespace pdfe::fe
     // (the FE -> PD transfer) is then about twice as fast.
     auto cached = std::make_unique<MappingQCache<2>>(parameters.degree);
     cached->initialize(MappingQ<2>(parameters.degree), tria);
-    mapping_q = std::move(cached);
+    mapping_q           = std::move(cached);
     stats.setup_seconds = seconds_since(start);
   }
 
@@ -357,8 +345,7 @@ namespace pdfe::fe
     if (ranks > 1)
       DoFRenumbering::subdomain_wise(dofs);
     stats.n_dofs = dofs.n_dofs();
-    owned_dofs   = ranks > 1 ? DoFTools::locally_owned_dofs_per_subdomain(dofs)[rank] :
-                               complete_index_set(dofs.n_dofs());
+    owned_dofs = ranks > 1 ? DoFTools::locally_owned_dofs_per_subdomain(dofs)[rank] : complete_index_set(dofs.n_dofs());
     stats.n_owned_dofs = owned_dofs.n_elements();
 
     // Hanging nodes first: a boundary DoF is never hanging, and close()
@@ -405,7 +392,7 @@ namespace pdfe::fe
     // of other ranks in it, deal.II 9.4 builds an export of them that is
     // collective on the ranks that have such rows only: on 3 ranks, the
     // first owns all DoFs of its cells, and compress() hung.)
-    DynamicSparsityPattern owned_rows(dofs.n_dofs(), dofs.n_dofs(), owned_dofs);
+    DynamicSparsityPattern               owned_rows(dofs.n_dofs(), dofs.n_dofs(), owned_dofs);
     std::vector<types::global_dof_index> columns;
     for (const auto row : owned_dofs)
       {
@@ -422,7 +409,7 @@ namespace pdfe::fe
 
   void
   ElasticitySolver::constrain_prescribed_displacement(const scene::DisplacementLoad &load,
-                                                      std::vector<PrescribedDoF> &prescribed)
+                                                      std::vector<PrescribedDoF>    &prescribed)
   {
     // The DoFs of the selected faces themselves, rather than
     // interpolate_boundary_values by id, so that a geometric selector such
@@ -453,8 +440,7 @@ namespace pdfe::fe
         return;
       }
     const auto &unit_support_points = fe.get_unit_support_points();
-    FEValues<2> support_points(*mapping_q, fe, Quadrature<2>(unit_support_points),
-                               update_quadrature_points);
+    FEValues<2> support_points(*mapping_q, fe, Quadrature<2>(unit_support_points), update_quadrature_points);
     std::vector<types::global_dof_index> dof_indices(fe.n_dofs_per_cell());
     for (const auto &[cell, face] : load.boundary.select(tria))
       {
@@ -480,16 +466,15 @@ namespace pdfe::fe
   ElasticitySolver::pin_free_rigid_motions(const std::vector<PrescribedDoF> &prescribed)
   {
     // the unconstrained vertex DoFs are the candidates (rigid_motion_pins)
-    const unsigned int dofs_per_vertex = fe.n_dofs_per_vertex();
-    std::vector<std::array<types::global_dof_index, 2>> vertex_dofs(
-      tria.n_vertices(), {numbers::invalid_dof_index, numbers::invalid_dof_index});
+    const unsigned int                                  dofs_per_vertex = fe.n_dofs_per_vertex();
+    std::vector<std::array<types::global_dof_index, 2>> vertex_dofs(tria.n_vertices(), {numbers::invalid_dof_index,
+                                                                                        numbers::invalid_dof_index});
     for (const auto &cell : dofs.active_cell_iterators())
       for (const auto v : cell->vertex_indices())
         for (unsigned int i = 0; i < dofs_per_vertex; ++i)
           {
-            const unsigned int component =
-              fe.system_to_component_index(v * dofs_per_vertex + i).first;
-            const auto dof = cell->vertex_dof_index(v, i);
+            const unsigned int component = fe.system_to_component_index(v * dofs_per_vertex + i).first;
+            const auto         dof       = cell->vertex_dof_index(v, i);
             if (component < 2 && !constraints.is_constrained(dof))
               vertex_dofs[cell->vertex_index(v)][component] = dof;
           }
@@ -510,19 +495,19 @@ namespace pdfe::fe
   {
     const auto start = Clock::now();
     // Stiffness per unit area times the thickness, as the tractions below.
-    const double thickness = material.thickness;
+    const double                     thickness = material.thickness;
     const FEValuesExtractors::Vector u(0);
 
     // Cells in parallel, each into its own CellMatrix; WorkStream's copier
     // adds them to the global matrix one at a time in cell order, so the
     // sums, and the solution, are bitwise the same for any number of
     // threads (doc/theory.md §7, §15).
-    const auto local_matrix = [&](const DoFHandler<2>::active_cell_iterator &cell,
-                                  AssemblyScratch &scratch, CellMatrix &local) {
+    const auto local_matrix = [&](const DoFHandler<2>::active_cell_iterator &cell, AssemblyScratch &scratch,
+                                  CellMatrix &local) {
       reinit_afresh(scratch.fe_values, cell);
       const FEValues<2> &fe_values = *scratch.fe_values;
-      const unsigned int n = fe_values.dofs_per_cell;
-      local.matrix         = 0;
+      const unsigned int n         = fe_values.dofs_per_cell;
+      local.matrix                 = 0;
       for (const unsigned int q : fe_values.quadrature_point_indices())
         {
           for (unsigned int i = 0; i < n; ++i)
@@ -542,15 +527,13 @@ namespace pdfe::fe
     };
     const auto add_to_global = [&](const CellMatrix &local) {
       // with the matrix, so that prescribed values enter the right-hand side
-      constraints.distribute_local_to_global(local.matrix, local.rhs, local.dof_indices,
-                                             system->matrix, system->rhs);
+      constraints.distribute_local_to_global(local.matrix, local.rhs, local.dof_indices, system->matrix, system->rhs);
     };
     // this rank's cells; rows of DoFs on a cell of the next rank are sent at compress()
     using OwnCell = FilteredIterator<DoFHandler<2>::active_cell_iterator>;
     const IteratorFilters::SubdomainEqualTo own(Utilities::MPI::this_mpi_process(communicator));
     WorkStream::run(OwnCell(own, dofs.begin_active()), OwnCell(own, dofs.end()), local_matrix, add_to_global,
-                    AssemblyScratch(*mapping_q, fe, QGauss<2>(fe.degree + 1)),
-                    CellMatrix(fe.n_dofs_per_cell()));
+                    AssemblyScratch(*mapping_q, fe, QGauss<2>(fe.degree + 1)), CellMatrix(fe.n_dofs_per_cell()));
     assemble_tractions();
     system->matrix.compress(VectorOperation::add);
     system->rhs.compress(VectorOperation::add);
@@ -560,11 +543,10 @@ namespace pdfe::fe
   void
   ElasticitySolver::assemble_tractions()
   {
-    const QGauss<1>  quadrature(fe.degree + 1);
-    FEFaceValues<2>  face_values(*mapping_q, fe, quadrature,
-                                 update_values | update_normal_vectors | update_JxW_values);
-    const unsigned int n = fe.n_dofs_per_cell();
-    Vector<double>     face_rhs(n);
+    const QGauss<1> quadrature(fe.degree + 1);
+    FEFaceValues<2> face_values(*mapping_q, fe, quadrature, update_values | update_normal_vectors | update_JxW_values);
+    const unsigned int                   n = fe.n_dofs_per_cell();
+    Vector<double>                       face_rhs(n);
     std::vector<types::global_dof_index> dof_indices(n);
     const FEValuesExtractors::Vector     u(0);
     for (const auto &load : loads.tractions)
@@ -578,11 +560,9 @@ namespace pdfe::fe
           for (const unsigned int q : face_values.quadrature_point_indices())
             {
               // the normal of the mapped (curved) face at this point
-              const Tensor<1, 2> force_per_area =
-                material.thickness * load.traction(face_values.normal_vector(q));
+              const Tensor<1, 2> force_per_area = material.thickness * load.traction(face_values.normal_vector(q));
               for (unsigned int i = 0; i < n; ++i)
-                face_rhs(i) += force_per_area * face_values[u].value(i, q) *
-                               face_values.JxW(q);
+                face_rhs(i) += force_per_area * face_values[u].value(i, q) * face_values.JxW(q);
             }
           cell_dofs->get_dof_indices(dof_indices);
           constraints.distribute_local_to_global(face_rhs, dof_indices, system->rhs);
@@ -601,8 +581,7 @@ namespace pdfe::fe
       AssertThrow(*range->begin() % 2 == 0 && range->last() % 2 == 1,
                   ExcMessage("FE reference: a rank owns one DoF of a support point without the other"));
     std::vector<double> positions(owned_dofs.n_elements());
-    FEValues<2> support_points(*mapping_q, fe, Quadrature<2>(fe.get_unit_support_points()),
-                               update_quadrature_points);
+    FEValues<2> support_points(*mapping_q, fe, Quadrature<2>(fe.get_unit_support_points()), update_quadrature_points);
     std::vector<types::global_dof_index> dof_indices(fe.n_dofs_per_cell());
     for (const auto &cell : dofs.active_cell_iterators())
       {
@@ -613,8 +592,7 @@ namespace pdfe::fe
             const unsigned int component = fe.system_to_component_index(i).first;
             Assert(dof_indices[i] % 2 == component, ExcInternalError());
             if (owned_dofs.is_element(dof_indices[i]))
-              positions[owned_dofs.index_within_set(dof_indices[i])] =
-                support_points.quadrature_point(i)[component];
+              positions[owned_dofs.index_within_set(dof_indices[i])] = support_points.quadrature_point(i)[component];
           }
       }
     return positions;
@@ -623,7 +601,7 @@ namespace pdfe::fe
   void
   ElasticitySolver::solve()
   {
-    const auto start = Clock::now();
+    const auto                        start = Clock::now();
     TrilinosWrappers::PreconditionAMG amg;
     if (parameters.preconditioner == Preconditioner::amg_rigid)
       {
@@ -641,8 +619,7 @@ namespace pdfe::fe
         amg_data.w_cycle               = true;
         amg_data.smoother_sweeps       = 4;
         amg_data.aggregation_threshold = 0;
-        initialize_rigid_mode_amg(amg, system->matrix.trilinos_matrix(), amg_data,
-                                  dof_pair_positions());
+        initialize_rigid_mode_amg(amg, system->matrix.trilinos_matrix(), amg_data, dof_pair_positions());
       }
     else
       {
@@ -660,13 +637,13 @@ namespace pdfe::fe
     stats.amg_setup_seconds = seconds_since(start);
 
     TrilinosWrappers::MPI::Vector solution(system->rhs);
-    solution                = 0;
-    const double rhs_norm   = system->rhs.l2_norm();
+    solution              = 0;
+    const double rhs_norm = system->rhs.l2_norm();
     // SolverCG would stop at once with a NaN tolerance
     if (!std::isfinite(rhs_norm))
       throw NumericalFailure("FE reference: the load vector is not finite");
-    StoppableControl control(max_cg_iterations, parameters.tolerance * rhs_norm,
-                             /*log_history=*/false, /*log_result=*/false);
+    StoppableControl                        control(max_cg_iterations, parameters.tolerance * rhs_norm,
+                                                    /*log_history=*/false, /*log_result=*/false);
     SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
     try
       {
@@ -675,10 +652,9 @@ namespace pdfe::fe
     catch (const SolverControl::NoConvergence &failure)
       {
         std::ostringstream message;
-        message << "FE reference: CG did not converge in " << failure.last_step
-                << " iterations (relative residual "
-                << failure.last_residual / rhs_norm << ", tolerance "
-                << parameters.tolerance << ", " << dofs.n_dofs() << " DoFs)";
+        message << "FE reference: CG did not converge in " << failure.last_step << " iterations (relative residual "
+                << failure.last_residual / rhs_norm << ", tolerance " << parameters.tolerance << ", " << dofs.n_dofs()
+                << " DoFs)";
         throw NumericalFailure(message.str());
       }
     stats.cg_iterations = control.last_step();
@@ -695,14 +671,11 @@ namespace pdfe::fe
   SymmetricTensor<2, 2>
   stress(const scene::Material &material, const SymmetricTensor<2, 2> &strain)
   {
-    return material.lame_lambda() * trace(strain) * unit_symmetric_tensor<2>() +
-           2 * material.lame_mu() * strain;
+    return material.lame_lambda() * trace(strain) * unit_symmetric_tensor<2>() + 2 * material.lame_mu() * strain;
   }
 
   std::vector<Tensor<1, 2>>
-  displacement_at_points(const Mapping<2>            &mapping,
-                         const DoFHandler<2>         &dofs,
-                         const Vector<double>        &field,
+  displacement_at_points(const Mapping<2> &mapping, const DoFHandler<2> &dofs, const Vector<double> &field,
                          const std::vector<Point<2>> &points)
   {
     check_field(dofs, field);
@@ -723,11 +696,8 @@ namespace pdfe::fe
   }
 
   SymmetricTensor<2, 2>
-  stress_at_point(const Mapping<2>      &mapping,
-                  const DoFHandler<2>   &dofs,
-                  const Vector<double>  &field,
-                  const scene::Material &material,
-                  const Point<2>        &point)
+  stress_at_point(const Mapping<2> &mapping, const DoFHandler<2> &dofs, const Vector<double> &field,
+                  const scene::Material &material, const Point<2> &point)
   {
     check_field(dofs, field);
     // empty when no cell contains the point

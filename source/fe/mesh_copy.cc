@@ -18,8 +18,7 @@ namespace pdfe::fe
 
     /// The state of @p from (a cell of the source) given to its twin @p to.
     void
-    copy_cell_data(const Triangulation<2>::cell_iterator &from,
-                   const Triangulation<2>::cell_iterator &to)
+    copy_cell_data(const Triangulation<2>::cell_iterator &from, const Triangulation<2>::cell_iterator &to)
     {
       for (const auto v : from->vertex_indices())
         to->vertex(v) = from->vertex(v);

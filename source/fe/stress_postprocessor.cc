@@ -14,16 +14,14 @@ namespace pdfe::fe
     return std::sqrt(sxx * sxx - sxx * syy + syy * syy + 3 * sxy * sxy);
   }
 
-  StressPostprocessor::StressPostprocessor(const scene::Material &material,
-                                           const std::string     &prefix)
+  StressPostprocessor::StressPostprocessor(const scene::Material &material, const std::string &prefix)
     : material(material)
     , prefix(prefix)
   {}
 
   void
-  StressPostprocessor::evaluate_vector_field(
-    const dealii::DataPostprocessorInputs::Vector<2> &inputs,
-    std::vector<dealii::Vector<double>>              &computed_quantities) const
+  StressPostprocessor::evaluate_vector_field(const dealii::DataPostprocessorInputs::Vector<2> &inputs,
+                                             std::vector<dealii::Vector<double>> &computed_quantities) const
   {
     const unsigned int n_points = inputs.solution_gradients.size();
     AssertDimension(computed_quantities.size(), n_points);
@@ -34,7 +32,7 @@ namespace pdfe::fe
         dealii::Tensor<2, 2> gradient;
         for (unsigned int c = 0; c < 2; ++c)
           gradient[c] = inputs.solution_gradients[q][c];
-        const auto sigma = stress(material, dealii::symmetrize(gradient));
+        const auto sigma          = stress(material, dealii::symmetrize(gradient));
         computed_quantities[q](0) = sigma[0][0];
         computed_quantities[q](1) = sigma[1][1];
         computed_quantities[q](2) = sigma[0][1];
@@ -51,8 +49,7 @@ namespace pdfe::fe
   std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>
   StressPostprocessor::get_data_component_interpretation() const
   {
-    return std::vector<
-      dealii::DataComponentInterpretation::DataComponentInterpretation>(
+    return std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
       4, dealii::DataComponentInterpretation::component_is_scalar);
   }
 

@@ -78,12 +78,8 @@ namespace pdfe::io
   } // namespace
 
   std::string
-  plot_csv(const std::string        &csv,
-           const std::string        &png,
-           const std::string        &title,
-           const std::string        &x_label,
-           const std::string        &y_label,
-           const std::vector<Curve> &curves)
+  plot_csv(const std::string &csv, const std::string &png, const std::string &title, const std::string &x_label,
+           const std::string &y_label, const std::vector<Curve> &curves)
   {
     return run_gnuplot(png, [&](std::ostream &out, const std::string &) {
       out << "set key autotitle columnhead\n"
@@ -92,20 +88,15 @@ namespace pdfe::io
           << "set grid\nset key outside right\n"
           << "plot ";
       for (std::size_t k = 0; k < curves.size(); ++k)
-        out << (k ? ", \\\n     " : "") << "'" << file_name(csv) << "' using " << curves[k].x_column
-            << ":" << curves[k].y_column << " with " << curves[k].style << " title '"
-            << curves[k].title << "'";
+        out << (k ? ", \\\n     " : "") << "'" << file_name(csv) << "' using " << curves[k].x_column << ":"
+            << curves[k].y_column << " with " << curves[k].style << " title '" << curves[k].title << "'";
       out << "\n";
     });
   }
 
   std::string
-  plot_map(const std::string &csv,
-           const std::string &png,
-           const std::string &title,
-           const std::string &value_label,
-           const double       value_max,
-           const bool         zone)
+  plot_map(const std::string &csv, const std::string &png, const std::string &title, const std::string &value_label,
+           const double value_max, const bool zone)
   {
     return run_gnuplot(png, [&](std::ostream &out, const std::string &) {
       out << "set title '" << title << "'\n"

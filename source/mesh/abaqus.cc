@@ -45,8 +45,8 @@ namespace pdfe::mesh
       std::map<std::string, std::vector<std::pair<long, int>>> surfaces; ///< element, face 1..n
       std::map<std::string, std::string>                       spelling;
       std::map<long, unsigned int>                             element_line; ///< line number of each element
-      unsigned int n_lines = 0, n_element_keywords = 0;
-      std::string  first_problem; ///< of a data line that is not what its block holds, with its line number
+      unsigned int                                             n_lines = 0, n_element_keywords = 0;
+      std::string first_problem; ///< of a data line that is not what its block holds, with its line number
 
       void
       read(std::istream &in);
@@ -119,7 +119,7 @@ namespace pdfe::mesh
           if (line.rfind('*', 0) == 0)
             {
               // a keyword line: *KEYWORD, PARAMETER=VALUE, ...
-              const std::string keyword = upper(tokens[0]);
+              const std::string                  keyword = upper(tokens[0]);
               std::map<std::string, std::string> parameters;
               for (std::size_t k = 1; k < tokens.size(); ++k)
                 {

@@ -27,7 +27,7 @@ namespace pdfe::mesh
   BoundarySelector::parse(const std::string &text_in, const std::string &where, const BoundaryNames &names)
   {
     BoundarySelector s;
-    s.where = where;
+    s.where                   = where;
     const std::string trimmed = scene::trim(text_in);
     auto              named   = names.find(trimmed);
     const auto        lower   = [](std::string n) {
@@ -35,8 +35,8 @@ namespace pdfe::mesh
       return n;
     };
     if (named == names.end())
-      named = std::find_if(names.begin(), names.end(),
-                           [&](const auto &name) { return lower(name.first) == lower(trimmed); });
+      named =
+        std::find_if(names.begin(), names.end(), [&](const auto &name) { return lower(name.first) == lower(trimmed); });
     if (named != names.end())
       {
         s.kind  = named->second.edges ? Kind::named_edges : Kind::boundary_id;
@@ -64,9 +64,7 @@ namespace pdfe::mesh
       bad();
 
     const auto is_integer = [](const std::string &n) {
-      return !n.empty() &&
-             n.find_first_not_of("0123456789") == std::string::npos &&
-             n.size() < 9;
+      return !n.empty() && n.find_first_not_of("0123456789") == std::string::npos && n.size() < 9;
     };
     if (t.rfind("id", 0) == 0 && is_integer(t.substr(2)))
       t = t.substr(2);
@@ -82,8 +80,8 @@ namespace pdfe::mesh
       }
     if (t.size() < 3 || (t[0] != 'x' && t[0] != 'y') || t[1] != '=')
       bad();
-    s.kind            = t[0] == 'x' ? Kind::x_line : Kind::y_line;
-    const auto rest   = t.substr(2);
+    s.kind          = t[0] == 'x' ? Kind::x_line : Kind::y_line;
+    const auto rest = t.substr(2);
     if (rest == "min")
       s.extreme = Extreme::min;
     else if (rest == "max")
@@ -101,16 +99,14 @@ namespace pdfe::mesh
       {
         for (const auto &cell : tria.active_cell_iterators())
           for (const auto f : cell->face_indices())
-            if (cell->face(f)->at_boundary() &&
-                cell->face(f)->boundary_id() == id)
+            if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == id)
               faces.emplace_back(cell, f);
         if (faces.empty())
           {
             std::ostringstream ids;
             for (const auto b : boundary_ids(tria))
               ids << (ids.tellp() > 0 ? ", " : "") << b;
-            throw InputError(where + ": the mesh has no boundary id " +
-                             std::to_string(id) + " (it has: " + ids.str() +
+            throw InputError(where + ": the mesh has no boundary id " + std::to_string(id) + " (it has: " + ids.str() +
                              ")");
           }
         return faces;
@@ -128,8 +124,8 @@ namespace pdfe::mesh
                 auto coarse = static_cast<dealii::Triangulation<2>::cell_iterator>(cell);
                 while (coarse->level() > 0)
                   coarse = coarse->parent();
-                if (named.edges->count(edge_key(coarse->face(f)->vertex(0), coarse->face(f)->vertex(1),
-                                                named.step)) > 0)
+                if (named.edges->count(edge_key(coarse->face(f)->vertex(0), coarse->face(f)->vertex(1), named.step)) >
+                    0)
                   faces.emplace_back(cell, f);
               }
         if (faces.empty())
@@ -139,27 +135,23 @@ namespace pdfe::mesh
         return faces;
       }
 
-    const unsigned int axis = kind == Kind::x_line ? 0 : 1;
-    const auto box = dealii::GridTools::compute_bounding_box(tria);
-    const double line =
-      extreme == Extreme::min ? box.get_boundary_points().first[axis] :
-      extreme == Extreme::max ? box.get_boundary_points().second[axis] :
-                                value;
-    const double tolerance = 1e-9 * box.side_length(0) + 1e-9 * box.side_length(1);
+    const unsigned int axis      = kind == Kind::x_line ? 0 : 1;
+    const auto         box       = dealii::GridTools::compute_bounding_box(tria);
+    const double       line      = extreme == Extreme::min ? box.get_boundary_points().first[axis] :
+                                   extreme == Extreme::max ? box.get_boundary_points().second[axis] :
+                                                             value;
+    const double       tolerance = 1e-9 * box.side_length(0) + 1e-9 * box.side_length(1);
     for (const auto &cell : tria.active_cell_iterators())
       for (const auto f : cell->face_indices())
-        if (cell->face(f)->at_boundary() &&
-            std::abs(cell->face(f)->vertex(0)[axis] - line) <= tolerance &&
+        if (cell->face(f)->at_boundary() && std::abs(cell->face(f)->vertex(0)[axis] - line) <= tolerance &&
             std::abs(cell->face(f)->vertex(1)[axis] - line) <= tolerance)
           faces.emplace_back(cell, f);
     if (faces.empty())
       {
         std::ostringstream message;
-        message << where << ": no boundary face of the mesh lies on " << text
-                << " (" << (axis == 0 ? "x" : "y") << " = " << line
-                << " m; the mesh spans x in [" << box.get_boundary_points().first[0]
-                << ", " << box.get_boundary_points().second[0] << "], y in ["
-                << box.get_boundary_points().first[1] << ", "
+        message << where << ": no boundary face of the mesh lies on " << text << " (" << (axis == 0 ? "x" : "y")
+                << " = " << line << " m; the mesh spans x in [" << box.get_boundary_points().first[0] << ", "
+                << box.get_boundary_points().second[0] << "], y in [" << box.get_boundary_points().first[1] << ", "
                 << box.get_boundary_points().second[1] << "])";
         throw InputError(message.str());
       }

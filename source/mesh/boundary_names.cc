@@ -11,7 +11,7 @@ namespace pdfe::mesh
   EdgeKey
   edge_key(const dealii::Point<2> &a, const dealii::Point<2> &b, const double step)
   {
-    const auto grid = [step](const double x) { return std::llround(x / step); };
+    const auto               grid = [step](const double x) { return std::llround(x / step); };
     std::array<long long, 2> p{grid(a[0]), grid(a[1])}, q{grid(b[0]), grid(b[1])};
     if (q < p)
       std::swap(p, q);

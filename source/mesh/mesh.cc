@@ -46,14 +46,10 @@ namespace pdfe::mesh
     };
 
     const std::array<FileFormat, 4> file_format_table = {
-      {{"msh", ".msh", "Gmsh",
-        [](dealii::GridIn<2> &g, std::istream &in) { g.read_msh(in); }},
-       {"abaqus", ".inp", "Abaqus",
-        [](dealii::GridIn<2> &g, std::istream &in) { g.read_abaqus(in); }},
-       {"ucd", ".ucd", "UCD",
-        [](dealii::GridIn<2> &g, std::istream &in) { g.read_ucd(in); }},
-       {"vtk", ".vtk", "VTK",
-        [](dealii::GridIn<2> &g, std::istream &in) { g.read_vtk(in); }}}};
+      {{"msh", ".msh", "Gmsh", [](dealii::GridIn<2> &g, std::istream &in) { g.read_msh(in); }},
+       {"abaqus", ".inp", "Abaqus", [](dealii::GridIn<2> &g, std::istream &in) { g.read_abaqus(in); }},
+       {"ucd", ".ucd", "UCD", [](dealii::GridIn<2> &g, std::istream &in) { g.read_ucd(in); }},
+       {"vtk", ".vtk", "VTK", [](dealii::GridIn<2> &g, std::istream &in) { g.read_vtk(in); }}}};
 
 
     /// " (from scene.prm:7: Mesh/File)", or nothing for an unknown origin.
@@ -78,16 +74,15 @@ namespace pdfe::mesh
       const double pad = p.half_width - p.hole_block_half_width;
       // Keeps the polar manifold (id 0) on the hole and the transfinite
       // interpolation (id 1) around it, so that refinement follows the circle.
-      dealii::GridGenerator::plate_with_a_hole(tria, p.hole_radius, p.hole_block_half_width,
-                                               pad, pad, pad, pad, p.centre, 0, 1, 1., 2,
+      dealii::GridGenerator::plate_with_a_hole(tria, p.hole_radius, p.hole_block_half_width, pad, pad, pad, pad,
+                                               p.centre, 0, 1, 1., 2,
                                                /*colorize*/ true);
     }
 
     void
     make_rectangle(const Parameters &p, dealii::Triangulation<2> &tria)
     {
-      dealii::GridGenerator::subdivided_hyper_rectangle(tria, p.subdivisions, p.lower_left,
-                                                        p.upper_right,
+      dealii::GridGenerator::subdivided_hyper_rectangle(tria, p.subdivisions, p.lower_left, p.upper_right,
                                                         /*colorize*/ true);
     }
 
@@ -97,8 +92,7 @@ namespace pdfe::mesh
       for (const auto &f : file_format_table)
         if (name == f.name)
           return f;
-      throw InputError("unknown mesh file format '" + name +
-                       "' (one of: " + file_format_names() + ")");
+      throw InputError("unknown mesh file format '" + name + "' (one of: " + file_format_names() + ")");
     }
 
     /**
@@ -109,8 +103,8 @@ namespace pdfe::mesh
     std::string
     read_with_grid_in(const FileFormat &format, const std::string &file, dealii::Triangulation<2> &tria)
     {
-      std::ifstream     in(file);
-      dealii::GridIn<2> grid_in(tria);
+      std::ifstream       in(file);
+      dealii::GridIn<2>   grid_in(tria);
       const StreamCapture diagnosis;
       try
         {
@@ -120,7 +114,7 @@ namespace pdfe::mesh
       catch (const dealii::ExceptionBase &e)
         {
           const std::string printed = diagnosis.text(), tag = "Additional information:";
-          const auto        at      = printed.find(tag);
+          const auto        at = printed.find(tag);
           return at == std::string::npos ?
                    library_message(e) :
                    one_line(printed.substr(at + tag.size(), printed.find("\n\n", at) - at - tag.size()));
@@ -146,7 +140,7 @@ namespace pdfe::mesh
     {
       int channel[2];
       if (pipe(channel) != 0)
-        return "";  // no trial: read it here
+        return ""; // no trial: read it here
       const pid_t child = fork();
       if (child < 0)
         {
@@ -157,12 +151,12 @@ namespace pdfe::mesh
       if (child == 0)
         {
           close(channel[0]);
-#ifndef __SANITIZE_ADDRESS__  // AddressSanitizer reserves terabytes of address space
+#ifndef __SANITIZE_ADDRESS__ // AddressSanitizer reserves terabytes of address space
           // a valid file needs a few hundred bytes of memory per byte of file
           std::error_code size_error;
           const double    bytes = static_cast<double>(std::filesystem::file_size(file, size_error));
           const auto      cap   = static_cast<rlim_t>(std::min(available_memory_bytes() / 2, 1e9 + 300 * bytes));
-          const rlimit limit{cap, cap};
+          const rlimit    limit{cap, cap};
           setrlimit(RLIMIT_AS, &limit);
 #endif
           dealii::Triangulation<2> trial;
@@ -188,7 +182,7 @@ namespace pdfe::mesh
           if (n > 0)
             why.append(buffer, static_cast<std::size_t>(n));
           else
-            finished = true;  // end of file: the child has ended
+            finished = true; // end of file: the child has ended
         }
       close(channel[0]);
       if (!finished)
@@ -208,9 +202,9 @@ namespace pdfe::mesh
     read_mesh_file(const Parameters &p, dealii::Triangulation<2> &tria)
     {
       check_mesh_file(p);
-      const FileFormat &format  = file_format(resolved_file_format(p));
-      const std::string invalid = "mesh file '" + p.file + "'" + from(p.file_origin) +
-                                  " is not a valid " + format.label + " file: ";
+      const FileFormat &format = file_format(resolved_file_format(p));
+      const std::string invalid =
+        "mesh file '" + p.file + "'" + from(p.file_origin) + " is not a valid " + format.label + " file: ";
       std::string why = trial_read(format, p.file);
       if (why.empty())
         why = read_with_grid_in(format, p.file, tria);
@@ -250,9 +244,7 @@ namespace pdfe::mesh
      * message starts with @p cause and names how many cells and the first one.
      */
     void
-    check_convex(const dealii::Triangulation<2> &tria,
-                 const std::string              &cause,
-                 const std::string              &advice)
+    check_convex(const dealii::Triangulation<2> &tria, const std::string &cause, const std::string &advice)
     {
       unsigned int                                   n_bad = 0;
       dealii::Triangulation<2>::active_cell_iterator first;
@@ -261,20 +253,18 @@ namespace pdfe::mesh
           first = cell;
       if (n_bad == 0)
         return;
-      throw InputError(cause + ": " + std::to_string(n_bad) + " of " +
-                       std::to_string(tria.n_active_cells()) +
+      throw InputError(cause + ": " + std::to_string(n_bad) + " of " + std::to_string(tria.n_active_cells()) +
                        " cells are inverted or not convex (Jacobian determinant <= 0 "
                        "at a vertex), the first is cell " +
-                       std::to_string(first->active_cell_index()) + " at " +
-                       scene::point_text(first->center()) + advice);
+                       std::to_string(first->active_cell_index()) + " at " + scene::point_text(first->center()) +
+                       advice);
     }
 
     std::string
     distortion_label(const Parameters &p)
     {
-      return (p.distortion_origin.empty() ? std::string("Mesh/Random distortion") :
-                                            p.distortion_origin) +
-             " = " + scene::to_text(p.random_distortion);
+      return (p.distortion_origin.empty() ? std::string("Mesh/Random distortion") : p.distortion_origin) + " = " +
+             scene::to_text(p.random_distortion);
     }
 
     /**
@@ -325,17 +315,14 @@ namespace pdfe::mesh
     box_label(const Parameters &p)
     {
       const auto &b = p.refinement_box;
-      return (p.refinement_origin.empty() ? std::string("Mesh/Local refinement/Box") :
-                                            p.refinement_origin) +
-             " = " + scene::to_text(b[0]) + ", " + scene::to_text(b[1]) + ", " + scene::to_text(b[2]) + ", " +
+      return (p.refinement_origin.empty() ? std::string("Mesh/Local refinement/Box") : p.refinement_origin) + " = " +
+             scene::to_text(b[0]) + ", " + scene::to_text(b[1]) + ", " + scene::to_text(b[2]) + ", " +
              scene::to_text(b[3]);
     }
 
     /// Marks the cells in the box larger than @p threshold; returns {in box, marked}.
     std::pair<unsigned int, unsigned int>
-    mark_cells_in_box(const Parameters         &p,
-                      dealii::Triangulation<2> &tria,
-                      const double              threshold)
+    mark_cells_in_box(const Parameters &p, dealii::Triangulation<2> &tria, const double threshold)
     {
       unsigned int n_in_box = 0, n_marked = 0;
       for (const auto &cell : tria.active_cell_iterators())
@@ -362,21 +349,18 @@ namespace pdfe::mesh
 
       for (unsigned int level = 0; level < p.refinement_levels; ++level)
         {
-          const double threshold =
-            p.refinement_area_fraction * largest / std::pow(4., level);
+          const double threshold          = p.refinement_area_fraction * largest / std::pow(4., level);
           const auto [n_in_box, n_marked] = mark_cells_in_box(p, tria, threshold);
           if (n_marked == 0 && level == 0)
             {
               const auto box = dealii::GridTools::compute_bounding_box(tria);
-              throw InputError(
-                box_label(p) + ": " +
-                (n_in_box == 0 ?
-                   "no cell barycentre lies in the box (the mesh spans " +
-                     scene::point_text(box.get_boundary_points().first) + " to " +
-                     scene::point_text(box.get_boundary_points().second) + " m)" :
-                   "all " + std::to_string(n_in_box) +
-                     " cells in the box are already smaller than Area fraction x "
-                     "the largest cell"));
+              throw InputError(box_label(p) + ": " +
+                               (n_in_box == 0 ? "no cell barycentre lies in the box (the mesh spans " +
+                                                  scene::point_text(box.get_boundary_points().first) + " to " +
+                                                  scene::point_text(box.get_boundary_points().second) + " m)" :
+                                                "all " + std::to_string(n_in_box) +
+                                                  " cells in the box are already smaller than Area fraction x "
+                                                  "the largest cell"));
             }
           if (n_marked == 0)
             break;
@@ -385,9 +369,7 @@ namespace pdfe::mesh
                              std::to_string(p.refinement_levels) + ": " + why);
           tria.execute_coarsening_and_refinement();
         }
-      check_convex(tria,
-                   box_label(p) + ", refined " + std::to_string(p.refinement_levels) +
-                     " times",
+      check_convex(tria, box_label(p) + ", refined " + std::to_string(p.refinement_levels) + " times",
                    p.random_distortion > 0 ? "; use a smaller Random distortion" : "");
     }
   } // namespace
@@ -408,14 +390,11 @@ namespace pdfe::mesh
       return file_format(p.file_format).name;
     std::string extension = std::filesystem::path(p.file).extension().string();
     std::transform(extension.begin(), extension.end(), extension.begin(),
-                   [](const unsigned char c) {
-                     return static_cast<char>(std::tolower(c));
-                   });
+                   [](const unsigned char c) { return static_cast<char>(std::tolower(c)); });
     for (const auto &f : file_format_table)
       if (extension == f.extension)
         return f.name;
-    throw InputError("mesh file '" + p.file + "'" + from(p.file_origin) +
-                     " has an unknown extension '" + extension +
+    throw InputError("mesh file '" + p.file + "'" + from(p.file_origin) + " has an unknown extension '" + extension +
                      "': use .msh (Gmsh), .inp (Abaqus), .ucd or .vtk, or set "
                      "Mesh/File format");
   }
@@ -425,8 +404,7 @@ namespace pdfe::mesh
   {
     namespace fs = std::filesystem;
     std::error_code   error;
-    const std::string cannot_read =
-      "cannot read mesh file '" + p.file + "'" + from(p.file_origin);
+    const std::string cannot_read = "cannot read mesh file '" + p.file + "'" + from(p.file_origin);
     if (fs::exists(p.file, error) && !fs::is_regular_file(p.file, error))
       throw InputError(cannot_read + ": not a regular file");
     resolved_file_format(p);
@@ -448,8 +426,7 @@ namespace pdfe::mesh
     const dealii::Tensor<1, 2> top    = cell->vertex(3) - cell->vertex(2);
     const dealii::Tensor<1, 2> left   = cell->vertex(2) - cell->vertex(0);
     const dealii::Tensor<1, 2> right  = cell->vertex(3) - cell->vertex(1);
-    return std::min(
-      {cross(bottom, left), cross(bottom, right), cross(top, left), cross(top, right)});
+    return std::min({cross(bottom, left), cross(bottom, right), cross(top, left), cross(top, right)});
   }
 
   std::string
@@ -474,9 +451,9 @@ namespace pdfe::mesh
     {
       for (unsigned int k = 0; k < p.circular_boundaries.size(); ++k)
         {
-          const auto [id, centre]                    = p.circular_boundaries[k];
-          const dealii::types::manifold_id manifold  = 100 + k;
-          unsigned int                     n_faces   = 0;
+          const auto [id, centre]                   = p.circular_boundaries[k];
+          const dealii::types::manifold_id manifold = 100 + k;
+          unsigned int                     n_faces  = 0;
           for (const auto &cell : tria.active_cell_iterators())
             for (const auto f : cell->face_indices())
               if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == id)
@@ -485,8 +462,8 @@ namespace pdfe::mesh
                   ++n_faces;
                 }
           if (n_faces == 0)
-            throw InputError(mesh_label(p) + ": Circular boundaries names boundary id " +
-                             std::to_string(id) + ", which the mesh does not have");
+            throw InputError(mesh_label(p) + ": Circular boundaries names boundary id " + std::to_string(id) +
+                             ", which the mesh does not have");
           // the faces must lie on a circle about the centre, or refinement would bend them onto one
           double nearest = std::numeric_limits<double>::max(), farthest = 0;
           for (const auto &cell : tria.active_cell_iterators())
@@ -498,12 +475,11 @@ namespace pdfe::mesh
                     farthest = std::max(farthest, cell->face(f)->vertex(v).distance(centre));
                   }
           if (!(farthest - nearest <= 0.01 * farthest))
-            throw InputError(mesh_label(p) + ": Circular boundaries = " + std::to_string(id) + ": " +
-                             scene::to_text(centre[0]) + ", " + scene::to_text(centre[1]) +
-                             ": the faces of boundary id " + std::to_string(id) +
-                             " are not on a circle about that centre (their vertices lie " +
-                             scene::to_text(nearest) + " .. " + scene::to_text(farthest) +
-                             " m from it); give the curved edge a boundary id of its own");
+            throw InputError(
+              mesh_label(p) + ": Circular boundaries = " + std::to_string(id) + ": " + scene::to_text(centre[0]) +
+              ", " + scene::to_text(centre[1]) + ": the faces of boundary id " + std::to_string(id) +
+              " are not on a circle about that centre (their vertices lie " + scene::to_text(nearest) + " .. " +
+              scene::to_text(farthest) + " m from it); give the curved edge a boundary id of its own");
           tria.set_manifold(manifold, dealii::SphericalManifold<2>(centre));
         }
     }
@@ -512,8 +488,7 @@ namespace pdfe::mesh
   void
   build(const Parameters &p, dealii::Triangulation<2> &tria)
   {
-    AssertThrow(tria.n_cells() == 0,
-                dealii::ExcMessage("mesh::build needs an empty triangulation"));
+    AssertThrow(tria.n_cells() == 0, dealii::ExcMessage("mesh::build needs an empty triangulation"));
     switch (p.source)
       {
         case Source::plate_with_hole:

@@ -21,19 +21,15 @@ namespace pdfe::mesh
 
     /// A whole number in [min_value, max_value].
     unsigned int
-    get_count(const scene::Entries &entries,
-              const std::string    &name,
-              const unsigned int    min_value,
-              const unsigned int    max_value)
+    get_count(const scene::Entries &entries, const std::string &name, const unsigned int min_value,
+              const unsigned int max_value)
     {
       const std::string text = entries.get(name);
-      if (text.empty() || text.size() > 9 ||
-          text.find_first_not_of("0123456789") != std::string::npos)
+      if (text.empty() || text.size() > 9 || text.find_first_not_of("0123456789") != std::string::npos)
         entries.fail(name, "must be a whole number");
       const unsigned long value = std::stoul(text);
       if (value < min_value || value > max_value)
-        entries.fail(name, "must lie in [" + std::to_string(min_value) + ", " +
-                             std::to_string(max_value) + "]");
+        entries.fail(name, "must lie in [" + std::to_string(min_value) + ", " + std::to_string(max_value) + "]");
       return static_cast<unsigned int>(value);
     }
 
@@ -53,18 +49,16 @@ namespace pdfe::mesh
       p.half_width  = entries.get_double_above("Half width", 0);
       if (!(p.hole_radius < p.half_width))
         entries.fail("Hole radius",
-                     "the hole must be smaller than the plate (Half width = " +
-                       scene::to_text(p.half_width) + " m)");
+                     "the hole must be smaller than the plate (Half width = " + scene::to_text(p.half_width) + " m)");
       if (entries.get("Hole block half width") == "auto")
         p.hole_block_half_width = std::min(2 * p.hole_radius, p.half_width);
       else
         {
           p.hole_block_half_width = entries.get_double("Hole block half width");
-          if (!(p.hole_block_half_width > p.hole_radius &&
-                p.hole_block_half_width <= p.half_width))
-            entries.fail("Hole block half width",
-                         "must lie in (Hole radius, Half width] = (" +
-                           scene::to_text(p.hole_radius) + ", " + scene::to_text(p.half_width) + "] m");
+          if (!(p.hole_block_half_width > p.hole_radius && p.hole_block_half_width <= p.half_width))
+            entries.fail("Hole block half width", "must lie in (Hole radius, Half width] = (" +
+                                                    scene::to_text(p.hole_radius) + ", " +
+                                                    scene::to_text(p.half_width) + "] m");
         }
       entries.leave_subsection();
     }
@@ -85,8 +79,7 @@ namespace pdfe::mesh
       p.subdivisions.clear();
       for (const auto &piece : pieces)
         {
-          if (piece.empty() || piece.size() > 6 ||
-              piece.find_first_not_of("0123456789") != std::string::npos ||
+          if (piece.empty() || piece.size() > 6 || piece.find_first_not_of("0123456789") != std::string::npos ||
               std::stoul(piece) == 0)
             entries.fail("Subdivisions", "'" + piece + "' is not a whole number >= 1");
           p.subdivisions.push_back(static_cast<unsigned int>(std::stoul(piece)));
@@ -127,20 +120,17 @@ namespace pdfe::mesh
       p.refinement_origin   = entries.where("Box");
       const std::string box = entries.get("Box");
       if (box == "auto")
-        p.refinement_box =
-          p.source == Source::plate_with_hole ?
-            std::vector<double>{p.centre[0] - p.half_width, p.centre[1] - p.hole_radius,
-                                p.centre[0] + p.half_width, p.centre[1] + p.hole_radius} :
-            std::vector<double>{};
+        p.refinement_box = p.source == Source::plate_with_hole ?
+                             std::vector<double>{p.centre[0] - p.half_width, p.centre[1] - p.hole_radius,
+                                                 p.centre[0] + p.half_width, p.centre[1] + p.hole_radius} :
+                             std::vector<double>{};
       else if (box.empty())
         p.refinement_box.clear();
       else
         {
           p.refinement_box = entries.get_doubles("Box", 4);
-          if (!(p.refinement_box[0] < p.refinement_box[2] &&
-                p.refinement_box[1] < p.refinement_box[3]))
-            entries.fail(
-              "Box", "must be 'xmin, ymin, xmax, ymax' with xmin < xmax and ymin < ymax");
+          if (!(p.refinement_box[0] < p.refinement_box[2] && p.refinement_box[1] < p.refinement_box[3]))
+            entries.fail("Box", "must be 'xmin, ymin, xmax, ymax' with xmin < xmax and ymin < ymax");
         }
       p.refinement_levels        = get_count(entries, "Levels", 0, 8);
       p.refinement_area_fraction = entries.get_double_above("Area fraction", 0, true);
@@ -187,43 +177,36 @@ namespace pdfe::mesh
                       "(GridTools::distort_random) [-], in [0, 1). A cell that inverts or "
                       "stops being convex is an error: skewed cells go first (the B1 plate "
                       "takes 0.2, a square grid about 0.35).");
-    prm.declare_entry("Distortion seed", "1", Anything(),
-                      "Seed of the random distortion [-].");
+    prm.declare_entry("Distortion seed", "1", Anything(), "Seed of the random distortion [-].");
 
     prm.enter_subsection("Plate with hole");
-    prm.declare_entry("Centre", "0, 0", Anything(),
-                      "Centre of the plate and of the hole [m].");
+    prm.declare_entry("Centre", "0, 0", Anything(), "Centre of the plate and of the hole [m].");
     prm.declare_entry("Hole radius", "0.005", Double(), "Radius of the hole [m].");
-    prm.declare_entry("Half width", "0.025", Double(),
-                      "Half side of the square plate [m].");
-    prm.declare_entry(
-      "Hole block half width", "auto", Anything(),
-      "Half side of the square around the hole whose 8 coarse cells follow "
-      "the circle; the rest of the plate is padded with rectangular cells "
-      "of about this size [m]. auto = 2 x Hole radius (at most Half width).");
+    prm.declare_entry("Half width", "0.025", Double(), "Half side of the square plate [m].");
+    prm.declare_entry("Hole block half width", "auto", Anything(),
+                      "Half side of the square around the hole whose 8 coarse cells follow "
+                      "the circle; the rest of the plate is padded with rectangular cells "
+                      "of about this size [m]. auto = 2 x Hole radius (at most Half width).");
     prm.leave_subsection();
 
     prm.enter_subsection("Rectangle");
     prm.declare_entry("Lower left corner", "-0.025, -0.025", Anything(), "x, y [m].");
     prm.declare_entry("Upper right corner", "0.025, 0.025", Anything(), "x, y [m].");
-    prm.declare_entry("Subdivisions", "10, 10", Anything(),
-                      "Number of cells along x and along y [-].");
+    prm.declare_entry("Subdivisions", "10, 10", Anything(), "Number of cells along x and along y [-].");
     prm.leave_subsection();
 
     prm.enter_subsection("Local refinement");
-    prm.declare_entry(
-      "Box", "auto", Anything(),
-      "Cells whose barycentre lies in the box 'xmin, ymin, xmax, ymax' [m] "
-      "are refined (hanging nodes); empty = no local refinement; auto = "
-      "for the plate with hole the band |y - centre y| <= Hole radius across "
-      "the plate (B1's crack plane), for the other sources none.");
+    prm.declare_entry("Box", "auto", Anything(),
+                      "Cells whose barycentre lies in the box 'xmin, ymin, xmax, ymax' [m] "
+                      "are refined (hanging nodes); empty = no local refinement; auto = "
+                      "for the plate with hole the band |y - centre y| <= Hole radius across "
+                      "the plate (B1's crack plane), for the other sources none.");
     prm.declare_entry("Levels", "1", Anything(), "How many times the box is refined [-].");
-    prm.declare_entry(
-      "Area fraction", "0.55", Anything(),
-      "At refinement level k = 0, 1, ..., only cells in the box larger than "
-      "this fraction of S_max / 4^k are refined (S_max: the largest cell "
-      "before local refinement), so cells that are already fine, as around "
-      "the hole, are left alone [-], in [0, 1); 0 = every cell in the box.");
+    prm.declare_entry("Area fraction", "0.55", Anything(),
+                      "At refinement level k = 0, 1, ..., only cells in the box larger than "
+                      "this fraction of S_max / 4^k are refined (S_max: the largest cell "
+                      "before local refinement), so cells that are already fine, as around "
+                      "the hole, are left alone [-], in [0, 1); 0 = every cell in the box.");
     prm.leave_subsection();
     prm.leave_subsection();
   }
@@ -240,13 +223,12 @@ namespace pdfe::mesh
       {
         if (item.empty())
           continue;
-        const auto   colon = item.find(':');
-        const auto   xy    = scene::split(colon == std::string::npos ? "" : item.substr(colon + 1), ',');
-        const auto   id    = scene::trim(item.substr(0, colon));
-        double       x = 0, y = 0;
-        if (colon == std::string::npos || id.empty() ||
-            id.find_first_not_of("0123456789") != std::string::npos || id.size() > 4 ||
-            xy.size() != 2 || !scene::parse_double(xy[0], x) || !scene::parse_double(xy[1], y))
+        const auto colon = item.find(':');
+        const auto xy    = scene::split(colon == std::string::npos ? "" : item.substr(colon + 1), ',');
+        const auto id    = scene::trim(item.substr(0, colon));
+        double     x = 0, y = 0;
+        if (colon == std::string::npos || id.empty() || id.find_first_not_of("0123456789") != std::string::npos ||
+            id.size() > 4 || xy.size() != 2 || !scene::parse_double(xy[0], x) || !scene::parse_double(xy[1], y))
           entries.fail("Circular boundaries", "'" + item + "' is not 'ID: CX, CY'");
         circular_boundaries.emplace_back(static_cast<dealii::types::boundary_id>(std::stoi(id)),
                                          dealii::Point<2>(x, y));
@@ -270,7 +252,7 @@ namespace pdfe::mesh
     if (source == Source::plate_with_hole)
       if (const auto why = cell_count_problem(20 * std::pow(4., global_refinements)); !why.empty())
         entries.fail("Global refinements", why);
-    random_distortion  = entries.get_double_above("Random distortion", 0, true);
+    random_distortion = entries.get_double_above("Random distortion", 0, true);
     if (!(random_distortion < 1))
       entries.fail("Random distortion", "must lie in [0, 1)");
     distortion_origin = entries.where("Random distortion");

@@ -7,41 +7,34 @@
 namespace pdfe::pd
 {
   Bonds
-  make_bonds(const Particles     &particles,
-             const Family        &family,
-             const Micromodulus  &micromodulus,
-             const PartialVolume  partial_volume)
+  make_bonds(const Particles &particles, const Family &family, const Micromodulus &micromodulus,
+             const PartialVolume partial_volume)
   {
-    const std::size_t   n_entries = family.n_entries();
-    const double        delta     = family.horizon;
-    const auto         &x         = particles.position;
-    Bonds               bonds;
+    const std::size_t n_entries = family.n_entries();
+    const double      delta     = family.horizon;
+    const auto       &x         = particles.position;
+    Bonds             bonds;
     bonds.stiffness.resize(n_entries);
     bonds.intact.assign(n_entries, 1);
 
-    parallel::for_each_range(family.n_particles(), [&](const std::size_t begin,
-                                                       const std::size_t end) {
+    parallel::for_each_range(family.n_particles(), [&](const std::size_t begin, const std::size_t end) {
       for (std::size_t i = begin; i < end; ++i)
         for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
           {
-            const unsigned int j  = family.neighbours[b];
-            const double       xi = reference_length(x, static_cast<unsigned int>(i), j);
-            const double beta_ij =
-              partial_volume_factor(xi, delta, particles.radius[j]);
-            const double beta =
-              partial_volume == PartialVolume::paper ?
-                beta_ij :
-                (beta_ij + partial_volume_factor(xi, delta, particles.radius[i])) / 2;
-            bonds.stiffness[b] = static_cast<float>(micromodulus(xi) * beta * particles.volume[j] / xi);
+            const unsigned int j       = family.neighbours[b];
+            const double       xi      = reference_length(x, static_cast<unsigned int>(i), j);
+            const double       beta_ij = partial_volume_factor(xi, delta, particles.radius[j]);
+            const double       beta    = partial_volume == PartialVolume::paper ?
+                                           beta_ij :
+                                           (beta_ij + partial_volume_factor(xi, delta, particles.radius[i])) / 2;
+            bonds.stiffness[b]         = static_cast<float>(micromodulus(xi) * beta * particles.volume[j] / xi);
           }
     });
     return bonds;
   }
 
   std::vector<double>
-  energy_density(const Particles           &particles,
-                 const Family              &family,
-                 const Bonds               &bonds,
+  energy_density(const Particles &particles, const Family &family, const Bonds &bonds,
                  const std::vector<double> &displacement)
   {
     const auto         &x = particles.position;
@@ -53,10 +46,10 @@ namespace pdfe::pd
           double sum = 0;
           for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
             {
-              const unsigned int j = family.neighbours[b];
-              const double y0 = x[2 * j] + u[2 * j] - x[2 * i] - u[2 * i];
-              const double y1 = x[2 * j + 1] + u[2 * j + 1] - x[2 * i + 1] - u[2 * i + 1];
-              const double e  = std::hypot(y0, y1) - reference_length(x, static_cast<unsigned int>(i), j);
+              const unsigned int j  = family.neighbours[b];
+              const double       y0 = x[2 * j] + u[2 * j] - x[2 * i] - u[2 * i];
+              const double       y1 = x[2 * j + 1] + u[2 * j + 1] - x[2 * i + 1] - u[2 * i + 1];
+              const double       e  = std::hypot(y0, y1) - reference_length(x, static_cast<unsigned int>(i), j);
               sum += bonds.stiffness[b] * e * e;
             }
           w[i] = sum / 4;
@@ -89,9 +82,7 @@ namespace pdfe::pd
   }
 
   std::vector<unsigned int>
-  particles_without_shear_stiffness(const Particles &particles,
-                                    const Family    &family,
-                                    const Bonds     &bonds)
+  particles_without_shear_stiffness(const Particles &particles, const Family &family, const Bonds &bonds)
   {
     const auto               &x = particles.position;
     std::vector<unsigned int> singular;
@@ -103,10 +94,9 @@ namespace pdfe::pd
           {
             const unsigned int j = family.neighbours[b];
             const double       l = reference_length(x, i, j);
-            const double       n[3] = {std::pow((x[2 * j] - x[2 * i]) / l, 2),
-                                 std::pow((x[2 * j + 1] - x[2 * i + 1]) / l, 2),
+            const double n[3] = {std::pow((x[2 * j] - x[2 * i]) / l, 2), std::pow((x[2 * j + 1] - x[2 * i + 1]) / l, 2),
                                  (x[2 * j] - x[2 * i]) * (x[2 * j + 1] - x[2 * i + 1]) / (l * l)};
-            const double w = bonds.stiffness[b] * l * l;
+            const double w    = bonds.stiffness[b] * l * l;
             for (unsigned int p = 0; p < 3; ++p)
               for (unsigned int q = 0; q < 3; ++q)
                 c[p][q] += w * n[p] * n[q];

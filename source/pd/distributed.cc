@@ -21,7 +21,7 @@ namespace pdfe::pd
   {
     Ranges r;
     r.first.resize(ranks + 1);
-    for (unsigned int k = 0; k < ranks; ++k)  // block round(k n / (block P))
+    for (unsigned int k = 0; k < ranks; ++k) // block round(k n / (block P))
       r.first[k] = std::min(n, block * ((2 * k * n + block * ranks) / (2 * block * ranks)));
     r.first[0]     = 0;
     r.first[ranks] = n;
@@ -63,24 +63,24 @@ namespace pdfe::pd
   OwnedParticles
   owned_particles(const dealii::Triangulation<2> &tria, const double thickness, const MPI_Comm communicator)
   {
-    OwnedParticles owned{make_particles(tria, thickness, communicator), 0};
+    OwnedParticles   owned{make_particles(tria, thickness, communicator), 0};
     const Particles &p = owned.particles;
     const auto       n = static_cast<std::uint64_t>(p.size());
     MPI_Exscan(&n, &owned.first_gid, 1, MPI_UINT64_T, MPI_SUM, communicator);
     if (dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
-      owned.first_gid = 0;  // MPI_Exscan leaves rank 0's undefined
+      owned.first_gid = 0; // MPI_Exscan leaves rank 0's undefined
 
     // the first and the last particle of every rank, as (Hilbert key, CellId)
     struct Ends
     {
-      std::uint64_t                     n = 0, key[2] = {0, 0};
+      std::uint64_t               n = 0, key[2] = {0, 0};
       dealii::CellId::binary_type id[2]{};
     } mine;
-    mine.n = n;
-    const auto square = HilbertSquare::around(p.position, communicator);  // collective
+    mine.n            = n;
+    const auto square = HilbertSquare::around(p.position, communicator); // collective
     if (n > 0)
       {
-        const auto keys = hilbert_keys(p.position, square);
+        const auto                             keys = hilbert_keys(p.position, square);
         std::map<unsigned int, dealii::CellId> id_of;
         for (const auto &cell : tria.active_cell_iterators())
           if (cell->active_cell_index() == p.cell.front() || cell->active_cell_index() == p.cell.back())
@@ -90,7 +90,7 @@ namespace pdfe::pd
         mine.id[0]  = id_of.at(p.cell.front()).to_binary<2>();
         mine.id[1]  = id_of.at(p.cell.back()).to_binary<2>();
       }
-    const auto all = gather_in_rank_order(std::vector<Ends>{mine}, communicator);
+    const auto  all    = gather_in_rank_order(std::vector<Ends>{mine}, communicator);
     const Ends *before = nullptr;
     for (std::size_t r = 0; r < all.size(); ++r)
       {
@@ -137,7 +137,7 @@ namespace pdfe::pd
       }
     };
 
-    using Box = std::array<double, 4>;  // x_min, y_min, x_max, y_max
+    using Box = std::array<double, 4>; // x_min, y_min, x_max, y_max
 
     Box
     bounding_box(const Particles &p, const unsigned int begin, const unsigned int end)
@@ -209,7 +209,8 @@ namespace pdfe::pd
                 const Box point{owned.position[2 * i], owned.position[2 * i + 1], owned.position[2 * i],
                                 owned.position[2 * i + 1]};
                 if (std::any_of(near.begin(), near.end(), [&](const Box &b) { return overlap(point, b, reach); }))
-                  records.push_back({first_owned + i, {owned.position[2 * i], owned.position[2 * i + 1]}, owned.area[i]});
+                  records.push_back(
+                    {first_owned + i, {owned.position[2 * i], owned.position[2 * i + 1]}, owned.area[i]});
               }
           }
       }
@@ -220,9 +221,9 @@ namespace pdfe::pd
               [](const GhostRecord &a, const GhostRecord &b) { return a.gid < b.gid; });
 
     // owned particles and candidates in one cloud: the serial search and criterion
-    const unsigned int  n_candidates = static_cast<unsigned int>(candidates.size());
-    std::vector<double> position(owned.position);
-    std::vector<double> radius(owned.radius);
+    const unsigned int         n_candidates = static_cast<unsigned int>(candidates.size());
+    std::vector<double>        position(owned.position);
+    std::vector<double>        radius(owned.radius);
     std::vector<std::uint64_t> gid(n + n_candidates);
     for (unsigned int i = 0; i < n; ++i)
       gid[i] = first_owned + i;
@@ -230,13 +231,13 @@ namespace pdfe::pd
       {
         position.push_back(candidates[k].x[0]);
         position.push_back(candidates[k].x[1]);
-        radius.push_back(std::sqrt(candidates[k].area / M_PI));  // as make_particles
+        radius.push_back(std::sqrt(candidates[k].area / M_PI)); // as make_particles
         gid[n + k] = candidates[k].gid;
       }
     PointCloud cloud{position};
     KdTree     tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
     tree.buildIndex();
-    std::vector<std::vector<unsigned int>> rows(n);  // cloud indices, in gid order
+    std::vector<std::vector<unsigned int>> rows(n); // cloud indices, in gid order
     const double                           search_radius = horizon + r_max;
     parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
       std::vector<std::pair<unsigned int, double>> found;
@@ -249,7 +250,8 @@ namespace pdfe::pd
           for (const auto &[j, distance_squared] : found)
             if (j != i && std::sqrt(distance_squared) < horizon + std::max(radius[i], radius[j]))
               row.push_back(j);
-          std::sort(row.begin(), row.end(), [&](const unsigned int a, const unsigned int b) { return gid[a] < gid[b]; });
+          std::sort(row.begin(), row.end(),
+                    [&](const unsigned int a, const unsigned int b) { return gid[a] < gid[b]; });
         }
     });
 
@@ -271,7 +273,7 @@ namespace pdfe::pd
 
     Particles &p = local.particles;
     p            = owned;
-    p.particle_of_cell.clear();  // the owned cells' particles are local = gid - first_owned
+    p.particle_of_cell.clear(); // the owned cells' particles are local = gid - first_owned
     for (unsigned int k = 0; k < n_candidates; ++k)
       if (local_of_candidate[k] != 0)
         {
@@ -359,8 +361,7 @@ namespace pdfe::pd
     const unsigned int              n_owned_values = components * n_owned;
     const dealii::ArrayView<double> ghosts(values.data() + n_owned_values, values.size() - n_owned_values);
     p.export_to_ghosted_array_start<double>(0, dealii::ArrayView<const double>(values.data(), n_owned_values),
-                                            dealii::ArrayView<double>(buffer.data(), buffer.size()), ghosts,
-                                            requests);
+                                            dealii::ArrayView<double>(buffer.data(), buffer.size()), ghosts, requests);
     p.export_to_ghosted_array_finish<double>(ghosts, requests);
   }
 } // namespace pdfe::pd

@@ -11,8 +11,7 @@ namespace pdfe::pd
   build_family(const Particles &particles, const double horizon)
   {
     const unsigned int n     = particles.size();
-    const double       r_max = *std::max_element(particles.radius.begin(),
-                                           particles.radius.end());
+    const double       r_max = *std::max_element(particles.radius.begin(), particles.radius.end());
     PointCloud         cloud{particles.position};
     KdTree             tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(16));
     tree.buildIndex();
@@ -22,7 +21,7 @@ namespace pdfe::pd
     // (a header and spare capacity per row) stayed resident after the build
     // (benchmarks/memory/README.md).
     constexpr std::size_t                  rows_per_block = 4096;
-    const std::size_t                      n_blocks = (std::size_t{n} + rows_per_block - 1) / rows_per_block;
+    const std::size_t                      n_blocks       = (std::size_t{n} + rows_per_block - 1) / rows_per_block;
     std::vector<std::vector<unsigned int>> blocks(n_blocks);
     Family                                 family;
     family.horizon = horizon;

@@ -52,7 +52,8 @@ namespace pdfe::pd
             if (carries(b))
               {
                 neighbour[stored] = family.neighbours[b];
-                length[stored]    = reference_length(particles.position, static_cast<unsigned int>(i), family.neighbours[b]);
+                length[stored] =
+                  reference_length(particles.position, static_cast<unsigned int>(i), family.neighbours[b]);
                 stiffness[stored] = bonds.stiffness[b];
                 stored += lanes;
               }
@@ -81,19 +82,16 @@ namespace pdfe::pd
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
   void
-  ForceKernel::compute(const double     *current,
-                       const double     *body_force,
-                       double           *force,
-                       const std::size_t slice_begin,
+  ForceKernel::compute(const double *current, const double *body_force, double *force, const std::size_t slice_begin,
                        const std::size_t slice_end) const
   {
     for (std::size_t s = slice_begin; s < slice_end; ++s)
       {
-        const std::size_t  first   = s * lanes;
-        const unsigned int n_lanes = static_cast<unsigned int>(std::min<std::size_t>(lanes, n_particles - first));
-        const unsigned int *nb = neighbour.data() + slice_offsets[s];
-        const double       *l  = length.data() + slice_offsets[s];
-        const float        *k  = stiffness.data() + slice_offsets[s];
+        const std::size_t   first   = s * lanes;
+        const unsigned int  n_lanes = static_cast<unsigned int>(std::min<std::size_t>(lanes, n_particles - first));
+        const unsigned int *nb      = neighbour.data() + slice_offsets[s];
+        const double       *l       = length.data() + slice_offsets[s];
+        const float        *k       = stiffness.data() + slice_offsets[s];
 #if defined(__AVX512F__)
         // the 8 particles of the slice: x and y de-interleaved
         const __mmask16 mask = static_cast<__mmask16>((1u << (2 * n_lanes)) - 1);
@@ -103,31 +101,30 @@ namespace pdfe::pd
         const __m512i   odd  = _mm512_set_epi64(15, 13, 11, 9, 7, 5, 3, 1);
         const __m512d   x0   = _mm512_permutex2var_pd(lo, even, hi);
         const __m512d   x1   = _mm512_permutex2var_pd(lo, odd, hi);
-        const __m512d   half = _mm512_set1_pd(0.5), three_halves = _mm512_set1_pd(1.5),
-                      one = _mm512_set1_pd(1.), tiny = _mm512_set1_pd(1e-300);
+        const __m512d   half = _mm512_set1_pd(0.5), three_halves = _mm512_set1_pd(1.5), one = _mm512_set1_pd(1.),
+                      tiny = _mm512_set1_pd(1e-300);
         __m512d f0 = _mm512_setzero_pd(), f1 = _mm512_setzero_pd();
         for (unsigned int c = 0; c < width[s]; ++c, nb += lanes, l += lanes, k += lanes)
           {
-            const __m256i j2 =
-              _mm256_slli_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i *>(nb)), 1);
+            const __m256i j2 = _mm256_slli_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i *>(nb)), 1);
             const __m512d y0 = _mm512_sub_pd(_mm512_i32gather_pd(j2, current, 8), x0);
             const __m512d y1 = _mm512_sub_pd(_mm512_i32gather_pd(j2, current + 1, 8), x1);
             // padding has y = 0: keep 1/|y| finite, its length and stiffness are 0
             const __m512d l2 = _mm512_max_pd(_mm512_fmadd_pd(y0, y0, _mm512_mul_pd(y1, y1)), tiny);
             __m512d       r  = _mm512_rsqrt14_pd(l2);
             const __m512d h  = _mm512_mul_pd(half, l2);
-            r = _mm512_mul_pd(r, _mm512_fnmadd_pd(h, _mm512_mul_pd(r, r), three_halves));
-            r = _mm512_mul_pd(r, _mm512_fnmadd_pd(h, _mm512_mul_pd(r, r), three_halves));
-            const __m512d kk = _mm512_mul_pd(_mm512_cvtps_pd(_mm256_loadu_ps(k)),
-                                             _mm512_fnmadd_pd(_mm512_loadu_pd(l), r, one));
+            r                = _mm512_mul_pd(r, _mm512_fnmadd_pd(h, _mm512_mul_pd(r, r), three_halves));
+            r                = _mm512_mul_pd(r, _mm512_fnmadd_pd(h, _mm512_mul_pd(r, r), three_halves));
+            const __m512d kk =
+              _mm512_mul_pd(_mm512_cvtps_pd(_mm256_loadu_ps(k)), _mm512_fnmadd_pd(_mm512_loadu_pd(l), r, one));
             f0 = _mm512_fmadd_pd(kk, y0, f0);
             f1 = _mm512_fmadd_pd(kk, y1, f1);
           }
         // interleave back and add the body force
         const __m512i lo_index = _mm512_set_epi64(11, 3, 10, 2, 9, 1, 8, 0);
         const __m512i hi_index = _mm512_set_epi64(15, 7, 14, 6, 13, 5, 12, 4);
-        const __m512d b_lo = _mm512_maskz_loadu_pd(static_cast<__mmask8>(mask), body_force + 2 * first);
-        const __m512d b_hi = _mm512_maskz_loadu_pd(static_cast<__mmask8>(mask >> 8), body_force + 2 * first + 8);
+        const __m512d b_lo     = _mm512_maskz_loadu_pd(static_cast<__mmask8>(mask), body_force + 2 * first);
+        const __m512d b_hi     = _mm512_maskz_loadu_pd(static_cast<__mmask8>(mask >> 8), body_force + 2 * first + 8);
         _mm512_mask_storeu_pd(force + 2 * first, static_cast<__mmask8>(mask),
                               _mm512_add_pd(b_lo, _mm512_permutex2var_pd(f0, lo_index, f1)));
         _mm512_mask_storeu_pd(force + 2 * first + 8, static_cast<__mmask8>(mask >> 8),
@@ -162,9 +159,8 @@ namespace pdfe::pd
 #pragma GCC diagnostic pop
 
   void
-  ForceKernel::compute(const std::vector<double> &current,
-                       const std::vector<double> &body_force,
-                       std::vector<double>       &force) const
+  ForceKernel::compute(const std::vector<double> &current, const std::vector<double> &body_force,
+                       std::vector<double> &force) const
   {
     parallel::for_each_range(
       n_slices(),
@@ -175,11 +171,8 @@ namespace pdfe::pd
   }
 
   std::array<double, 2>
-  internal_force_density(const std::vector<double> &x,
-                         const Family              &family,
-                         const Bonds               &bonds,
-                         const std::vector<double> &u,
-                         const unsigned int         i)
+  internal_force_density(const std::vector<double> &x, const Family &family, const Bonds &bonds,
+                         const std::vector<double> &u, const unsigned int i)
   {
     std::array<double, 2> f{0., 0.};
     for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)

@@ -18,8 +18,8 @@ namespace pdfe::pd
 
     /// Whether the segments [p, q] and [a, b] intersect (touching counts).
     bool
-    segments_cross(const double px, const double py, const double qx, const double qy,
-                   const dealii::Point<2> &a, const dealii::Point<2> &b)
+    segments_cross(const double px, const double py, const double qx, const double qy, const dealii::Point<2> &a,
+                   const dealii::Point<2> &b)
     {
       // the orientation of w relative to u, zero when they are collinear to
       // round-off (a crack on the line of a row of particles, far from them,
@@ -35,10 +35,10 @@ namespace pdfe::pd
       if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0)))
         return true;
       // collinear or touching: an end point on the other segment
-      const auto on = [](const double ux, const double uy, const double vx, const double vy,
-                         const double wx, const double wy, const double c) {
-        return c == 0 && std::min(ux, vx) <= wx && wx <= std::max(ux, vx) &&
-               std::min(uy, vy) <= wy && wy <= std::max(uy, vy);
+      const auto on = [](const double ux, const double uy, const double vx, const double vy, const double wx,
+                         const double wy, const double c) {
+        return c == 0 && std::min(ux, vx) <= wx && wx <= std::max(ux, vx) && std::min(uy, vy) <= wy &&
+               wy <= std::max(uy, vy);
       };
       return on(px, py, qx, qy, a[0], a[1], d1) || on(px, py, qx, qy, b[0], b[1], d2) ||
              on(a[0], a[1], b[0], b[1], px, py, d3) || on(a[0], a[1], b[0], b[1], qx, qy, d4);
@@ -56,18 +56,15 @@ namespace pdfe::pd
             const unsigned int j     = family.neighbours[b];
             const auto         first = family.neighbours.begin() + family.offsets[j];
             const auto         last  = family.neighbours.begin() + family.offsets[j + 1];
-            reverse[b] = static_cast<unsigned int>(
-              std::lower_bound(first, last, static_cast<unsigned int>(i)) - family.neighbours.begin());
+            reverse[b] = static_cast<unsigned int>(std::lower_bound(first, last, static_cast<unsigned int>(i)) -
+                                                   family.neighbours.begin());
           }
     });
     return reverse;
   }
 
   std::size_t
-  cut_bonds(const Particles             &particles,
-            const Family                &family,
-            const std::vector<Polyline> &cracks,
-            Bonds                       &bonds)
+  cut_bonds(const Particles &particles, const Family &family, const std::vector<Polyline> &cracks, Bonds &bonds)
   {
     const auto &x = particles.position;
     std::size_t n = 0;
@@ -84,7 +81,7 @@ namespace pdfe::pd
           if (crossed)
             {
               break_bond(bonds, b);
-              n += i < j;  // each pair is seen from both ends
+              n += i < j; // each pair is seen from both ends
             }
         }
     return n;
@@ -122,7 +119,7 @@ namespace pdfe::pd
   BondLaw::Tooth
   BondLaw::tooth(const std::size_t b, const double kappa) const
   {
-    const double s_p             = peak(b);
+    const double s_p              = peak(b);
     const auto [peaks, fractions] = saw_tooth(final(b) / s_p, teeth);
     Tooth t;
     while (t.index < teeth && s_p * peaks[t.index] <= kappa)
@@ -152,7 +149,7 @@ namespace pdfe::pd
     if (teeth > 0 && kind == Kind::bilinear)
       {
         const auto [peaks, fractions] = saw_tooth(s_f / s_p, teeth);
-        double     sum                = 0;
+        double sum                    = 0;
         for (unsigned int j = 0; j < teeth && s_p * peaks[j] <= kappa; ++j)
           sum += (fractions[j] - fractions[j + 1]) * (s_p * peaks[j]) * (s_p * peaks[j]) / 2;
         return sum;
@@ -165,12 +162,9 @@ namespace pdfe::pd
   }
 
   std::vector<double>
-  discrete_critical_stretch(const Particles                 &particles,
-                            const Family                    &family,
-                            const Bonds                     &bonds,
-                            const std::vector<unsigned int> &reverse,
-                            const double                     fracture_energy,
-                            const double                     continuum)
+  discrete_critical_stretch(const Particles &particles, const Family &family, const Bonds &bonds,
+                            const std::vector<unsigned int> &reverse, const double fracture_energy,
+                            const double continuum)
   {
     const std::size_t   n = family.n_particles();
     const auto         &v = particles.volume;
@@ -185,7 +179,7 @@ namespace pdfe::pd
               const unsigned int j = family.neighbours[b];
               const double       k = (v[i] * bonds.stiffness[b] + v[j] * bonds.stiffness[reverse[b]]) / 2;
               const double       l = reference_length(particles.position, static_cast<unsigned int>(i), j);
-              gamma += k * l * l * l / M_PI;  // (1/2) K l^2 (2 / pi) l
+              gamma += k * l * l * l / M_PI; // (1/2) K l^2 (2 / pi) l
             }
           gamma /= 2 * v[i];
           squared[i] = gamma > 0 ? fracture_energy / gamma : continuum * continuum;
@@ -198,49 +192,46 @@ namespace pdfe::pd
           // the same operations from both ends: s*_ij == s*_ji bitwise
           const unsigned int j = family.neighbours[b];
           const double       a = squared[std::min<std::size_t>(i, j)], c = squared[std::max<std::size_t>(i, j)];
-          critical[b]          = std::sqrt((a + c) / 2);
+          critical[b] = std::sqrt((a + c) / 2);
         }
     return critical;
   }
 
   std::vector<Overstretched>
-  overstretched(const Particles                  &particles,
-                const Family                     &family,
-                const Bonds                      &bonds,
-                const std::vector<double>        &u,
-                const BondLaw                    &law,
-                const std::vector<std::uint8_t>  &unbreakable,
-                const Kinematics                  kinematics,
-                const std::vector<std::uint64_t> &gid,
-                const std::size_t                 first_entry)
+  overstretched(const Particles &particles, const Family &family, const Bonds &bonds, const std::vector<double> &u,
+                const BondLaw &law, const std::vector<std::uint8_t> &unbreakable, const Kinematics kinematics,
+                const std::vector<std::uint64_t> &gid, const std::size_t first_entry)
   {
     // The candidates (i < j) in parallel, per fixed block of particles, then
     // joined in block order: entry order, for any number of threads.
-    const bool            softening = law.kind == BondLaw::Kind::bilinear;
-    constexpr std::size_t block     = 1024;
-    const std::size_t     n         = family.n_particles();
-    const std::size_t     n_blocks  = (n + block - 1) / block;
-    const auto            global    = [&](const std::size_t l) { return gid.empty() ? l : gid[l]; };
+    const bool                              softening = law.kind == BondLaw::Kind::bilinear;
+    constexpr std::size_t                   block     = 1024;
+    const std::size_t                       n         = family.n_particles();
+    const std::size_t                       n_blocks  = (n + block - 1) / block;
+    const auto                              global    = [&](const std::size_t l) { return gid.empty() ? l : gid[l]; };
     std::vector<std::vector<Overstretched>> found(n_blocks);
-    parallel::for_each_range(n_blocks, [&](const std::size_t first, const std::size_t last) {
-      for (std::size_t k = first; k < last; ++k)
-        for (std::size_t i = k * block; i < std::min(n, (k + 1) * block); ++i)
-          for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
-            {
-              const unsigned int j = family.neighbours[b];
-              const std::size_t  gi = global(i), gj = global(j);
-              // bonds beyond delta carry no force (Huang) but count in the
-              // damage: they break by their stretch too
-              if (gj < gi || !bonds.intact[b] || (!unbreakable.empty() && (unbreakable[gi] || unbreakable[gj])))
-                continue;
-              const double t = law.threshold(first_entry + b, softening ? bonds.kappa[b] : 0.);
-              if (!may_exceed(kinematics, particles, family, u, static_cast<unsigned int>(i), b, t))
-                continue;
-              const double s = stretch(kinematics, particles, family, u, static_cast<unsigned int>(i), b);
-              if (s > t)
-                found[k].push_back({s / t, s, first_entry + b});
-            }
-    }, 1);
+    parallel::for_each_range(
+      n_blocks,
+      [&](const std::size_t first, const std::size_t last) {
+        for (std::size_t k = first; k < last; ++k)
+          for (std::size_t i = k * block; i < std::min(n, (k + 1) * block); ++i)
+            for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
+              {
+                const unsigned int j  = family.neighbours[b];
+                const std::size_t  gi = global(i), gj = global(j);
+                // bonds beyond delta carry no force (Huang) but count in the
+                // damage: they break by their stretch too
+                if (gj < gi || !bonds.intact[b] || (!unbreakable.empty() && (unbreakable[gi] || unbreakable[gj])))
+                  continue;
+                const double t = law.threshold(first_entry + b, softening ? bonds.kappa[b] : 0.);
+                if (!may_exceed(kinematics, particles, family, u, static_cast<unsigned int>(i), b, t))
+                  continue;
+                const double s = stretch(kinematics, particles, family, u, static_cast<unsigned int>(i), b);
+                if (s > t)
+                  found[k].push_back({s / t, s, first_entry + b});
+              }
+      },
+      1);
     std::vector<Overstretched> candidates;
     for (const auto &f : found)
       candidates.insert(candidates.end(), f.begin(), f.end());
@@ -248,30 +239,20 @@ namespace pdfe::pd
   }
 
   Breakage
-  break_overstretched(const Particles                 &particles,
-                      const Family                    &family,
-                      const std::vector<unsigned int> &reverse,
-                      const std::vector<double>       &u,
-                      const BondLaw                   &law,
-                      const std::vector<std::uint8_t> &unbreakable,
-                      Bonds                           &bonds,
-                      std::vector<std::size_t>        &changed_entries,
-                      const std::size_t                max_count,
-                      const Kinematics                 kinematics)
+  break_overstretched(const Particles &particles, const Family &family, const std::vector<unsigned int> &reverse,
+                      const std::vector<double> &u, const BondLaw &law, const std::vector<std::uint8_t> &unbreakable,
+                      Bonds &bonds, std::vector<std::size_t> &changed_entries, const std::size_t max_count,
+                      const Kinematics kinematics)
   {
-    return break_bonds(particles, family, reverse, law, overstretched(particles, family, bonds, u, law, unbreakable, kinematics),
-                       bonds, changed_entries, max_count);
+    return break_bonds(particles, family, reverse, law,
+                       overstretched(particles, family, bonds, u, law, unbreakable, kinematics), bonds, changed_entries,
+                       max_count);
   }
 
   Breakage
-  break_bonds(const Particles                 &particles,
-              const Family                    &family,
-              const std::vector<unsigned int> &reverse,
-              const BondLaw                   &law,
-              std::vector<Overstretched>       candidates,
-              Bonds                           &bonds,
-              std::vector<std::size_t>        &changed_entries,
-              const std::size_t                max_count)
+  break_bonds(const Particles &particles, const Family &family, const std::vector<unsigned int> &reverse,
+              const BondLaw &law, std::vector<Overstretched> candidates, Bonds &bonds,
+              std::vector<std::size_t> &changed_entries, const std::size_t max_count)
   {
     // changed in a fixed order (the largest s / threshold first, ties by entry)
     const bool softening = law.kind == BondLaw::Kind::bilinear;
@@ -300,9 +281,9 @@ namespace pdfe::pd
             // dissipating the law's energy between the old and the new kappa
             // (K l^2 per unit of dissipation())
             const double kappa = law.advanced(b, bonds.kappa[b], s);
-            const double scale =
-              (particles.volume[i] * bonds.undamaged_stiffness[b] + particles.volume[j] * bonds.undamaged_stiffness[r]) / 2 *
-              l * l;
+            const double scale = (particles.volume[i] * bonds.undamaged_stiffness[b] +
+                                  particles.volume[j] * bonds.undamaged_stiffness[r]) /
+                                 2 * l * l;
             const double dissipated = scale * (law.dissipation(b, kappa) - law.dissipation(b, bonds.kappa[b]));
             breakage.energy += dissipated;
             breakage.fracture_work += dissipated;
@@ -333,13 +314,9 @@ namespace pdfe::pd
   }
 
   std::pair<double, std::size_t>
-  largest_stretch_ratio(const Particles                 &particles,
-                        const Family                    &family,
-                        const Bonds                     &bonds,
-                        const std::vector<double>       &u,
-                        const BondLaw                   &law,
-                        const std::vector<std::uint8_t> &unbreakable,
-                        const Kinematics                 kinematics)
+  largest_stretch_ratio(const Particles &particles, const Family &family, const Bonds &bonds,
+                        const std::vector<double> &u, const BondLaw &law, const std::vector<std::uint8_t> &unbreakable,
+                        const Kinematics kinematics)
   {
     // not 0: under compression the largest ratio is negative, and its entry must be valid
     std::pair<double, std::size_t> worst{-std::numeric_limits<double>::infinity(), family.n_entries()};
@@ -347,8 +324,7 @@ namespace pdfe::pd
       for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
         {
           const unsigned int j = family.neighbours[b];
-          if (j < i || !bonds.intact[b] ||
-              (!unbreakable.empty() && (unbreakable[i] || unbreakable[j])))
+          if (j < i || !bonds.intact[b] || (!unbreakable.empty() && (unbreakable[i] || unbreakable[j])))
             continue;
           const double ratio = stretch(kinematics, particles, family, u, i, b) /
                                law.threshold(b, bonds.kappa.empty() ? 0. : bonds.kappa[b]);

@@ -51,7 +51,7 @@ namespace pdfe::pd
     using scene::split;
     using scene::trim;
     entries.enter_subsection("Fracture");
-    enabled                = entries.get_bool("Enabled");
+    enabled          = entries.get_bool("Enabled");
     critical_stretch = enum_value<CriticalStretch>(entries.get("Critical stretch"));
     bilinear         = entries.get("Bond law") == "bilinear";
     softening_ratio  = entries.get_double("Softening ratio");
@@ -96,8 +96,7 @@ namespace pdfe::pd
           continue;
         const auto colon = item.find(':');
         NoFailZone zone;
-        if (colon == std::string::npos || !parse_double(item.substr(colon + 1), zone.depth) ||
-            zone.depth < 0)
+        if (colon == std::string::npos || !parse_double(item.substr(colon + 1), zone.depth) || zone.depth < 0)
           entries.fail("No-fail zones", "'" + item + "' is not 'BOUNDARY: DEPTH' with a depth >= 0 [m]");
         zone.boundary = mesh::BoundarySelector::parse(trim(item.substr(0, colon)), where);
         no_fail_zones.push_back(zone);

@@ -64,9 +64,9 @@ namespace pdfe::pd
     last_broken.clear();
     if (!breaking)
       return 0;
-    auto      &m      = model;
-    const auto broken = pd::break_bonds(m.particles, m.family, m.reverse, m.law, std::move(candidates), m.bonds,
-                                        last_broken, max_count);
+    auto      &m = model;
+    const auto broken =
+      pd::break_bonds(m.particles, m.family, m.reverse, m.law, std::move(candidates), m.bonds, last_broken, max_count);
     broken_bonds += broken.n_broken;
     crack_bonds.insert(crack_bonds.end(), broken.carrying.begin(), broken.carrying.end());
     dissipated_energy += energy_scale * broken.energy;
@@ -77,8 +77,8 @@ namespace pdfe::pd
   Pieces
   LoadedBody::pieces() const
   {
-    unsigned int n   = 0;
-    auto         of  = connected_pieces(model.family, model.bonds.stiffness, n, model.links);
+    unsigned int        n  = 0;
+    auto                of = connected_pieces(model.family, model.bonds.stiffness, n, model.links);
     std::vector<double> force(load.size());
     for (std::size_t d = 0; d < load.size(); ++d)
       force[d] = load[d] * model.particles.volume[d / 2];
@@ -88,8 +88,8 @@ namespace pdfe::pd
   bool
   LoadedBody::check_pieces(const double factor, bool &load_changed)
   {
-    const Pieces p = pieces();
-    n_pieces       = p.size();
+    const Pieces p            = pieces();
+    n_pieces                  = p.size();
     const unsigned int debris = std::max<unsigned int>(10, model.particles.size() / 200);
     const auto        &x      = model.particles.position;
     for (unsigned int k = 0; k < p.size(); ++k)
@@ -111,9 +111,9 @@ namespace pdfe::pd
         if (piece.driving_force > 1e-6 * total_load)
           {
             std::ostringstream message;
-            message << "the body broke into " << p.size() << " pieces at load factor " << factor
-                    << ": a piece of " << piece.size << " particles (the first at (" << x[2 * piece.first]
-                    << ", " << x[2 * piece.first + 1] << ")) is "
+            message << "the body broke into " << p.size() << " pieces at load factor " << factor << ": a piece of "
+                    << piece.size << " particles (the first at (" << x[2 * piece.first] << ", "
+                    << x[2 * piece.first + 1] << ")) is "
                     << (piece.supported ? "held only partly (its supports leave a rigid motion free)" : "free")
                     << " and the load drives it along that motion, so there is no equilibrium: the "
                        "specimen has failed";
@@ -140,8 +140,8 @@ namespace pdfe::pd
         {
           const unsigned int j = m.family.neighbours[b];
           const std::size_t  r = m.reverse[b];
-          const double       e = stretch(kinematics, m.particles, m.family, u, i, b) *
-                           reference_length(m.particles.position, i, j);
+          const double       e =
+            stretch(kinematics, m.particles, m.family, u, i, b) * reference_length(m.particles.position, i, j);
           dissipated_energy += pair_energy(m.particles, m.bonds, i, j, b, r, e);
           crack_bonds.push_back(i < j ? b : r);
           break_bond(m.bonds, b);

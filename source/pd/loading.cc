@@ -10,8 +10,8 @@ namespace pdfe::pd
   std::pair<dealii::Tensor<1, 2>, double>
   face_normal(const mesh::BoundaryFace &face)
   {
-    const auto &[cell, f] = face;
-    const dealii::Tensor<1, 2> edge = cell->face(f)->vertex(1) - cell->face(f)->vertex(0);
+    const auto &[cell, f]             = face;
+    const dealii::Tensor<1, 2> edge   = cell->face(f)->vertex(1) - cell->face(f)->vertex(0);
     const double               length = edge.norm();
     dealii::Tensor<1, 2>       n;
     n[0] = edge[1] / length;
@@ -26,21 +26,17 @@ namespace pdfe::pd
   {
     /// Distance from @p p to the segment [a, b].
     double
-    distance_to_segment(const dealii::Point<2> &p,
-                        const dealii::Point<2> &a,
-                        const dealii::Point<2> &b)
+    distance_to_segment(const dealii::Point<2> &p, const dealii::Point<2> &a, const dealii::Point<2> &b)
     {
       const dealii::Tensor<1, 2> ab = b - a;
-      const double t = std::clamp(((p - a) * ab) / ab.norm_square(), 0., 1.);
+      const double               t  = std::clamp(((p - a) * ab) / ab.norm_square(), 0., 1.);
       return (p - (a + t * ab)).norm();
     }
   } // namespace
 
   std::vector<std::uint8_t>
-  boundary_layer(const dealii::Triangulation<2> &tria,
-                 const Particles                &particles,
-                 const mesh::BoundarySelector   &boundary,
-                 const double                    depth)
+  boundary_layer(const dealii::Triangulation<2> &tria, const Particles &particles,
+                 const mesh::BoundarySelector &boundary, const double depth)
   {
     const auto                faces = boundary.select(tria);
     std::vector<std::uint8_t> in_layer(particles.size(), 0);
@@ -61,16 +57,15 @@ namespace pdfe::pd
   }
 
   std::vector<double>
-  traction_body_force(const dealii::Triangulation<2>         &tria,
-                      const Particles                        &particles,
+  traction_body_force(const dealii::Triangulation<2> &tria, const Particles &particles,
                       const std::vector<scene::TractionLoad> &tractions)
   {
     std::vector<double> b(2 * particles.size(), 0.);
     for (const auto &load : tractions)
       for (const auto &face : load.boundary.select(tria))
         {
-          const auto [normal, length] = face_normal(face);
-          const unsigned int   i      = particles.particle_of_cell[face.first->active_cell_index()];
+          const auto [normal, length]  = face_normal(face);
+          const unsigned int         i = particles.particle_of_cell[face.first->active_cell_index()];
           const dealii::Tensor<1, 2> t = load.traction(normal);
           for (unsigned int c = 0; c < 2; ++c)
             b[2 * i + c] += t[c] * length * particles.thickness / particles.volume[i];
@@ -78,15 +73,13 @@ namespace pdfe::pd
     return b;
   }
 
-  DisplacementConstraints::DisplacementConstraints(
-    const dealii::Triangulation<2>             &tria,
-    const Particles                            &particles_,
-    const std::vector<scene::DisplacementLoad> &loads_,
-    const double                                layer_depth)
+  DisplacementConstraints::DisplacementConstraints(const dealii::Triangulation<2> &tria, const Particles &particles_,
+                                                   const std::vector<scene::DisplacementLoad> &loads_,
+                                                   const double                                layer_depth)
     : particles(particles_)
     , loads(loads_)
   {
-    std::map<unsigned int, unsigned int> owner;  // dof -> load
+    std::map<unsigned int, unsigned int> owner; // dof -> load
     for (unsigned int l = 0; l < loads.size(); ++l)
       {
         std::vector<std::uint8_t> in_layer;
@@ -134,8 +127,7 @@ namespace pdfe::pd
           {
             const auto &load = loads[load_of[k]];
             throw NumericalFailure(load.where + ": '" + load.expression[constrained[k] % 2] + "' is " +
-                                   scene::to_text(v[k]) + " at " + scene::point_text(x) +
-                                   ", t = " + scene::to_text(t));
+                                   scene::to_text(v[k]) + " at " + scene::point_text(x) + ", t = " + scene::to_text(t));
           }
       }
     return v;

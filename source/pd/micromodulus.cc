@@ -4,10 +4,8 @@
 
 namespace pdfe::pd
 {
-  Micromodulus::Micromodulus(const std::string &kernel_,
-                             const double       youngs_modulus_,
-                             const double       thickness,
-                             const double       horizon_)
+  Micromodulus::Micromodulus(const std::string &kernel_, const double youngs_modulus_, const double thickness,
+                             const double horizon_)
     : kernel(MicromodulusRegistry::create(kernel_))
     , youngs_modulus(youngs_modulus_)
     , horizon(horizon_)
@@ -15,11 +13,9 @@ namespace pdfe::pd
   {}
 
   double
-  Micromodulus::critical_stretch(const double fracture_energy,
-                                 const bool   paper_rounding) const
+  Micromodulus::critical_stretch(const double fracture_energy, const bool paper_rounding) const
   {
-    return std::sqrt(fracture_energy /
-                     (kernel->g0_coefficient(paper_rounding) * youngs_modulus * horizon));
+    return std::sqrt(fracture_energy / (kernel->g0_coefficient(paper_rounding) * youngs_modulus * horizon));
   }
 } // namespace pdfe::pd
 

@@ -34,8 +34,9 @@ namespace pdfe::pd
               if (other != cell)
                 {
                   const unsigned int j = particles.particle_of_cell[other->active_cell_index()];
-                  nearest = std::min(nearest, std::hypot(particles.position[2 * j] - particles.position[2 * i],
-                                                         particles.position[2 * j + 1] - particles.position[2 * i + 1]));
+                  nearest =
+                    std::min(nearest, std::hypot(particles.position[2 * j] - particles.position[2 * i],
+                                                 particles.position[2 * j + 1] - particles.position[2 * i + 1]));
                 }
           largest_gap = std::max(largest_gap, nearest);
         }
@@ -53,9 +54,9 @@ namespace pdfe::pd
     void
     check_horizon(const Particles &particles, const double delta, const std::string &origin)
     {
-      double low[2] = {1e300, 1e300}, high[2] = {-1e300, -1e300};
-      double entries = 0;
-      const auto n   = static_cast<double>(particles.size());
+      double     low[2] = {1e300, 1e300}, high[2] = {-1e300, -1e300};
+      double     entries = 0;
+      const auto n       = static_cast<double>(particles.size());
       for (unsigned int i = 0; i < particles.size(); ++i)
         {
           for (unsigned int d = 0; d < 2; ++d)
@@ -107,12 +108,8 @@ namespace pdfe::pd
     return links;
   }
 
-  Model::Model(const dealii::Triangulation<2>  &tria,
-               const scene::Material           &material,
-               const Parameters                &parameters,
-               const FractureParameters        &fracture,
-               const scene::Loads              &loads,
-               std::ostream                    &log,
+  Model::Model(const dealii::Triangulation<2> &tria, const scene::Material &material, const Parameters &parameters,
+               const FractureParameters &fracture, const scene::Loads &loads, std::ostream &log,
                const std::vector<std::uint8_t> &fe_cells)
     : particles(make_particles(tria, material.thickness))
     , constraints(tria, particles, loads.displacements, loads.layer_depth)
@@ -128,8 +125,8 @@ namespace pdfe::pd
           kept.push_back(i);
       return kept;
     };
-    const double dx_r              = particles.reference_spacing();
-    const double delta             = parameters.horizon_for(dx_r);
+    const double dx_r  = particles.reference_spacing();
+    const double delta = parameters.horizon_for(dx_r);
     if (particles.size() < 2)
       throw InputError("the mesh has a single cell, so a single particle: PD needs particles to bond; refine "
                        "it (Mesh/Global refinements) or give it more cells");
@@ -139,29 +136,27 @@ namespace pdfe::pd
                        "), so nothing is left to solve; use a smaller Loads/Layer depth or a finer mesh");
     check_horizon(particles, delta, parameters.horizon_origin);
     family = build_family(particles, delta);
-    const Micromodulus micromodulus(parameters.micromodulus, material.youngs_modulus,
-                                        material.thickness, delta);
+    const Micromodulus micromodulus(parameters.micromodulus, material.youngs_modulus, material.thickness, delta);
     peak_micromodulus = micromodulus.peak();
     if (!(std::isnormal(peak_micromodulus) && peak_micromodulus > 0 && std::isnormal(1 / peak_micromodulus)))
       {
         std::ostringstream message;
         message << parameters.horizon_origin << ": the micromodulus peak c0 = " << peak_micromodulus
-                << " (E = " << material.youngs_modulus << " Pa, t = " << material.thickness << " m, horizon "
-                << delta << " m) is outside the range of floating-point numbers";
+                << " (E = " << material.youngs_modulus << " Pa, t = " << material.thickness << " m, horizon " << delta
+                << " m) is outside the range of floating-point numbers";
         throw InputError(message.str());
       }
-    bonds             = make_bonds(particles, family, micromodulus, parameters.partial_volume);
+    bonds = make_bonds(particles, family, micromodulus, parameters.partial_volume);
 
     const auto lonely = needs_bonds(particles_without_bonds(family, bonds));
     if (!lonely.empty())
       {
         std::ostringstream message;
-        const unsigned int i = lonely.front();
+        const unsigned int i      = lonely.front();
         const double       enough = horizon_factor_for_bonds(tria, particles);
-        message << parameters.horizon_origin << ": the horizon " << delta << " m (m = " << delta / dx_r
-                << ") leaves " << lonely.size() << " of " << particles.size()
-                << " particles without a bond (the first: particle " << i << " at ("
-                << particles.position[2 * i] << ", " << particles.position[2 * i + 1] << "))";
+        message << parameters.horizon_origin << ": the horizon " << delta << " m (m = " << delta / dx_r << ") leaves "
+                << lonely.size() << " of " << particles.size() << " particles without a bond (the first: particle " << i
+                << " at (" << particles.position[2 * i] << ", " << particles.position[2 * i + 1] << "))";
         if (std::isfinite(enough))
           message << "; m >= " << (std::floor(enough * 100) + 1) / 100 << " would do";
         else
@@ -186,11 +181,10 @@ namespace pdfe::pd
     else if (!soft.empty())
       log << "  note: " << soft.size() << " particles have no shear stiffness of their own\n";
 
-    correction = apply_stiffness_correction(parameters.correction, particles, family,
-                                                           material.youngs_modulus, bonds);
+    correction = apply_stiffness_correction(parameters.correction, particles, family, material.youngs_modulus, bonds);
     if (correction.applied)
-      log << "  stiffness correction '" << parameters.correction << "': bond factors "
-          << correction.min_factor << " .. " << correction.max_factor
+      log << "  stiffness correction '" << parameters.correction << "': bond factors " << correction.min_factor
+          << " .. " << correction.max_factor
           << (correction.n_limited > 0 ? ", limited at " + std::to_string(correction.n_limited) + " particles" : "")
           << "\n";
 
@@ -202,8 +196,8 @@ namespace pdfe::pd
         // the bond law (doc/theory.md §3.2, §3.3), on the corrected bonds before the pre-cracks
         law = BondLaw::brittle(critical_stretch, family.n_entries());
         if (fracture.critical_stretch == CriticalStretch::discrete)
-          law.critical = discrete_critical_stretch(particles, family, bonds, reverse, material.fracture_energy,
-                                                   critical_stretch);
+          law.critical =
+            discrete_critical_stretch(particles, family, bonds, reverse, material.fracture_energy, critical_stretch);
         if (fracture.bilinear)
           {
             law.kind            = BondLaw::Kind::bilinear;
@@ -230,8 +224,8 @@ namespace pdfe::pd
           {
             const std::size_t cut = cut_bonds(particles, family, {crack}, bonds);
             if (cut == 0)
-              throw InputError("Fracture/Pre-cracks: the pre-crack from " + scene::point_text(crack.front()) +
-                               " to " + scene::point_text(crack.back()) +
+              throw InputError("Fracture/Pre-cracks: the pre-crack from " + scene::point_text(crack.front()) + " to " +
+                               scene::point_text(crack.back()) +
                                " cuts no intact bond: it lies outside the body, in a hole, or on an earlier pre-crack");
             n_precut += cut;
           }
@@ -254,26 +248,24 @@ namespace pdfe::pd
                                ": the bond would break before it softens; use a lower strength, at most " +
                                scene::to_text(*low * material.youngs_modulus) + " Pa, or the softening ratio");
             log << "  fracture: bilinear bonds, "
-                << (law.peak_stretch > 0 ? "s_p = f_t / E = " + scene::to_text(law.peak_stretch) + ", s_f = s*^2 / s_p" :
-                                           "s_p = " + scene::to_text(law.softening_ratio) + " s*, s_f = s* / " +
-                                             scene::to_text(law.softening_ratio))
-                << (law.teeth > 0 ? ", a saw-tooth of " + std::to_string(law.teeth) + " teeth" : std::string())
-                << "\n";
+                << (law.peak_stretch > 0 ?
+                      "s_p = f_t / E = " + scene::to_text(law.peak_stretch) + ", s_f = s*^2 / s_p" :
+                      "s_p = " + scene::to_text(law.softening_ratio) + " s*, s_f = s* / " +
+                        scene::to_text(law.softening_ratio))
+                << (law.teeth > 0 ? ", a saw-tooth of " + std::to_string(law.teeth) + " teeth" : std::string()) << "\n";
           }
       }
 
-    body_force  = traction_body_force(tria, particles, loads.tractions);
+    body_force = traction_body_force(tria, particles, loads.tractions);
     if (n_precut > 0)
       check_precut_pieces(loads.pure_traction());
     std::size_t force_bonds = 0;
     for (const double k : bonds.stiffness)
       force_bonds += k > 0;
-    log << "  peridynamics: " << particles.size() << " particles, dx_r = " << dx_r
-        << " m, horizon = " << delta << " m (m = " << delta / dx_r << "), "
-        << family.n_entries() / 2 << " bonds, " << std::setprecision(3)
+    log << "  peridynamics: " << particles.size() << " particles, dx_r = " << dx_r << " m, horizon = " << delta
+        << " m (m = " << delta / dx_r << "), " << family.n_entries() / 2 << " bonds, " << std::setprecision(3)
         << static_cast<double>(force_bonds) / particles.size() << std::setprecision(6)
-        << " force-carrying family members per particle, " << constraints.dofs().size()
-        << " prescribed DOFs\n";
+        << " force-carrying family members per particle, " << constraints.dofs().size() << " prescribed DOFs\n";
   }
 
   void
@@ -300,9 +292,8 @@ namespace pdfe::pd
         std::ostringstream message;
         message << "Fracture/Pre-cracks: the pre-cracks cut the body into " << pieces.size()
                 << " pieces, and the piece of " << p.size << " particles (the first at ("
-                << particles.position[2 * p.first] << ", " << particles.position[2 * p.first + 1]
-                << ")) is " << (p.supported ? "held only partly" : "not held")
-                << " but loaded: it has no equilibrium";
+                << particles.position[2 * p.first] << ", " << particles.position[2 * p.first + 1] << ")) is "
+                << (p.supported ? "held only partly" : "not held") << " but loaded: it has no equilibrium";
         throw InputError(message.str());
       }
   }

@@ -36,7 +36,7 @@ namespace pdfe::pd
           low[c]  = std::min(low[c], position[2 * i + c]);
           high[c] = std::max(high[c], position[2 * i + c]);
         }
-    for (unsigned int c = 0; c < 2; ++c)  // exact: the same bits for any split
+    for (unsigned int c = 0; c < 2; ++c) // exact: the same bits for any split
       {
         low[c]  = dealii::Utilities::MPI::min(low[c], communicator);
         high[c] = dealii::Utilities::MPI::max(high[c], communicator);
@@ -66,7 +66,7 @@ namespace pdfe::pd
           high[d] = std::max(high[d], points[2 * i + d]);
         }
     HilbertSquare square;
-    for (unsigned int d = 0; d < 2; ++d)  // min and max are exact: any split of the points gives these bits
+    for (unsigned int d = 0; d < 2; ++d) // min and max are exact: any split of the points gives these bits
       {
         square.low[d] = dealii::Utilities::MPI::min(low[d], communicator);
         high[d]       = dealii::Utilities::MPI::max(high[d], communicator);
@@ -85,14 +85,15 @@ namespace pdfe::pd
     // median |i - j| 40 instead of 13; equal on square domains). The curve
     // is nested and the scaling a power of two, so points apart on the
     // former 2^16 grid keep that grid's order (tests/pd).
-    constexpr int           bits  = 32;
-    constexpr double        cells = 4294967296.;  // 2^32
-    const std::size_t       n     = points.size() / 2;
+    constexpr int                             bits  = 32;
+    constexpr double                          cells = 4294967296.; // 2^32
+    const std::size_t                         n     = points.size() / 2;
     std::vector<std::array<std::uint64_t, 2>> grid(n);
     for (std::size_t i = 0; i < n; ++i)
       for (unsigned int d = 0; d < 2; ++d)
         grid[i][d] = std::min<std::uint64_t>((std::uint64_t(1) << bits) - 1,
-                                             static_cast<std::uint64_t>((points[2 * i + d] - square.low[d]) / square.side * cells));
+                                             static_cast<std::uint64_t>((points[2 * i + d] - square.low[d]) /
+                                                                        square.side * cells));
     const auto                 index = dealii::Utilities::inverse_Hilbert_space_filling_curve<2>(grid, bits);
     std::vector<std::uint64_t> keys(n);
     for (std::size_t i = 0; i < n; ++i)
@@ -121,7 +122,7 @@ namespace pdfe::pd
         id[k]                    = owned[k]->id();
       }
     // the global ids (doc/theory.md §18.1): Hilbert keys, ties by CellId
-    const auto keys = hilbert_keys(centroid, HilbertSquare::around(centroid, communicator));
+    const auto                keys = hilbert_keys(centroid, HilbertSquare::around(centroid, communicator));
     std::vector<unsigned int> order(n);
     std::iota(order.begin(), order.end(), 0u);
     std::sort(order.begin(), order.end(), [&](const unsigned int a, const unsigned int b) {
@@ -137,14 +138,14 @@ namespace pdfe::pd
     p.radius.resize(n);
     for (unsigned int i = 0; i < n; ++i)
       {
-        const auto &cell                               = owned[order[i]];
-        p.cell[i]                                      = cell->active_cell_index();
+        const auto &cell                              = owned[order[i]];
+        p.cell[i]                                     = cell->active_cell_index();
         p.particle_of_cell[cell->active_cell_index()] = i;
-        p.position[2 * i]                              = centroid[2 * order[i]];
-        p.position[2 * i + 1]                          = centroid[2 * order[i] + 1];
-        p.area[i]                                      = cell->measure();
-        p.volume[i]                                    = p.area[i] * thickness;
-        p.radius[i]                                    = std::sqrt(p.area[i] / M_PI);
+        p.position[2 * i]                             = centroid[2 * order[i]];
+        p.position[2 * i + 1]                         = centroid[2 * order[i] + 1];
+        p.area[i]                                     = cell->measure();
+        p.volume[i]                                   = p.area[i] * thickness;
+        p.radius[i]                                   = std::sqrt(p.area[i] / M_PI);
       }
     return p;
   }
@@ -178,7 +179,7 @@ namespace pdfe::pd
   rigid_motion(const Particles &particles, const std::vector<double> &field)
   {
     const RigidModes modes(particles);
-    const auto sums = parallel::sum<3>(particles.size(), [&](const std::size_t i, std::array<double, 3> &s) {
+    const auto       sums = parallel::sum<3>(particles.size(), [&](const std::size_t i, std::array<double, 3> &s) {
       modes.add_moments(i, field[2 * i], field[2 * i + 1], s.data());
     });
     return modes.motion(sums.data());

@@ -7,11 +7,8 @@
 namespace pdfe::pd
 {
   Pieces
-  describe_pieces(const Particles                 &particles,
-                  std::vector<unsigned int>        of,
-                  const unsigned int               n_pieces,
-                  const std::vector<std::uint8_t> &held,
-                  const std::vector<double>       &force)
+  describe_pieces(const Particles &particles, std::vector<unsigned int> of, const unsigned int n_pieces,
+                  const std::vector<std::uint8_t> &held, const std::vector<double> &force)
   {
     Pieces result;
     result.of = std::move(of);
@@ -53,7 +50,7 @@ namespace pdfe::pd
     if (!force.empty())
       for (unsigned int i = 0; i < n; ++i)
         {
-          const unsigned int k = result.of[i];
+          const unsigned int k  = result.of[i];
           const double       fx = force[2 * i], fy = force[2 * i + 1];
           load[k][0] += fx;
           load[k][1] += fy;
@@ -62,17 +59,16 @@ namespace pdfe::pd
         }
     for (unsigned int k = 0; k < n_pieces; ++k)
       {
-        auto        &q      = m[k];
-        const double length = std::max(std::hypot(q.upper[0] - q.lower[0], q.upper[1] - q.lower[1]),
-                                       particles.reference_spacing());
-        const auto   free   = free_rigid_motions(q.held, dealii::Point<2>(q.centre[0], q.centre[1]), length);
-        Piece       &p      = result.list[k];
-        p.held              = free.empty();
+        auto        &q = m[k];
+        const double length =
+          std::max(std::hypot(q.upper[0] - q.lower[0], q.upper[1] - q.lower[1]), particles.reference_spacing());
+        const auto free = free_rigid_motions(q.held, dealii::Point<2>(q.centre[0], q.centre[1]), length);
+        Piece     &p    = result.list[k];
+        p.held          = free.empty();
         // (a, b, w L) . (F_x, F_y, M / L): the work of the load along the free motion
         for (const auto &mode : free)
-          p.driving_force = std::max(p.driving_force,
-                                     std::abs(mode[0] * load[k][0] + mode[1] * load[k][1] +
-                                              mode[2] * load[k][2] / length));
+          p.driving_force = std::max(p.driving_force, std::abs(mode[0] * load[k][0] + mode[1] * load[k][1] +
+                                                               mode[2] * load[k][2] / length));
       }
     result.largest = std::max_element(result.list.begin(), result.list.end(),
                                       [](const Piece &a, const Piece &b) { return a.size < b.size; }) -

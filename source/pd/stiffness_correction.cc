@@ -9,16 +9,12 @@
 namespace pdfe::pd
 {
   CorrectionReport
-  apply_stiffness_correction(const std::string &correction,
-                             const Particles   &particles,
-                             const Family      &family,
-                             const double       youngs_modulus,
-                             Bonds             &bonds,
-                             const Halo        *halo)
+  apply_stiffness_correction(const std::string &correction, const Particles &particles, const Family &family,
+                             const double youngs_modulus, Bonds &bonds, const Halo *halo)
   {
     CorrectionReport          report;
-    const std::vector<double> factor = StiffnessCorrectionRegistry::create(correction)->bond_factors(
-      particles, family, youngs_modulus, bonds, report, halo);
+    const std::vector<double> factor = StiffnessCorrectionRegistry::create(correction)
+                                         ->bond_factors(particles, family, youngs_modulus, bonds, report, halo);
     // a rank without bonds has no factors where the others have some
     bool applied = !factor.empty();
     if (halo != nullptr)
@@ -35,8 +31,8 @@ namespace pdfe::pd
       if (bonds.stiffness[b] > 0)
         {
           bonds.stiffness[b] = static_cast<float>(bonds.stiffness[b] * factor[b]);
-          report.min_factor = std::min(report.min_factor, factor[b]);
-          report.max_factor = std::max(report.max_factor, factor[b]);
+          report.min_factor  = std::min(report.min_factor, factor[b]);
+          report.max_factor  = std::max(report.max_factor, factor[b]);
         }
     if (halo != nullptr)
       {

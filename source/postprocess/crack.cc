@@ -47,8 +47,8 @@ namespace pdfe::postprocess
       std::vector<double>
       execute(const State &state) override
       {
-        const auto   path = crack_path(state.body);
-        const double nan  = std::numeric_limits<double>::quiet_NaN();
+        const auto          path = crack_path(state.body);
+        const double        nan  = std::numeric_limits<double>::quiet_NaN();
         std::vector<double> v{nan, nan, nan, nan};
         double              farthest = -1;
         const auto          o        = origin(state.body.model);
@@ -91,9 +91,9 @@ namespace pdfe::postprocess
         table.write_csv(folder + "/crack_path.csv");
         if (!context.scene.output.plots || history.rows.empty())
           return;
-        const std::string why = io::plot_csv(folder + "/load_steps.csv", folder + "/crack_tip.png",
-                                             "crack-tip trajectory", "x [m]", "y [m]",
-                                             {{column_number(history, "tip_x"), column_number(history, "tip_y"), "tip", "linespoints"}});
+        const std::string why =
+          io::plot_csv(folder + "/load_steps.csv", folder + "/crack_tip.png", "crack-tip trajectory", "x [m]", "y [m]",
+                       {{column_number(history, "tip_x"), column_number(history, "tip_y"), "tip", "linespoints"}});
         if (!why.empty())
           log << "  (no crack-tip plot: " << why << ")\n";
       }
@@ -120,8 +120,8 @@ namespace pdfe::postprocess
       static std::vector<dealii::Point<2>>
       crack_path(const pd::LoadedBody &body)
       {
-        const auto &m = body.model;
-        const auto &x = m.particles.position;
+        const auto                   &m = body.model;
+        const auto                   &x = m.particles.position;
         std::vector<dealii::Point<2>> path;
         if (body.crack_bonds.empty())
           return path;

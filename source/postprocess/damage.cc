@@ -36,5 +36,4 @@ namespace pdfe::postprocess
   } // namespace
 } // namespace pdfe::postprocess
 
-PDFE_REGISTER(pdfe::postprocess::PostprocessorRegistry, pdfe::postprocess::Damage, "damage",
-              "the largest damage (16)")
+PDFE_REGISTER(pdfe::postprocess::PostprocessorRegistry, pdfe::postprocess::Damage, "damage", "the largest damage (16)")

@@ -28,7 +28,7 @@ namespace pdfe::postprocess
   std::vector<double>
   column(const io::Table &history, const std::string &name)
   {
-    const auto it = std::find(history.columns.begin(), history.columns.end(), name);
+    const auto          it = std::find(history.columns.begin(), history.columns.end(), name);
     std::vector<double> values;
     if (it == history.columns.end())
       return values;

@@ -42,8 +42,7 @@ namespace pdfe::postprocess
           {
             const unsigned int i = dofs[k] / 2, c = dofs[k] % 2;
             const auto f = pd::internal_force_density(m.particles.position, m.family, m.bonds, state.displacement, i);
-            reaction[2 * load[k] + c] -=
-              (f[c] + state.load_factor * m.body_force[dofs[k]]) * m.particles.volume[i];
+            reaction[2 * load[k] + c] -= (f[c] + state.load_factor * m.body_force[dofs[k]]) * m.particles.volume[i];
           }
         return reaction;
       }
@@ -53,7 +52,7 @@ namespace pdfe::postprocess
       {
         const auto names = columns();
         for (std::size_t k = 0; k < names.size(); k += 2)
-          summary.set(names[k].substr(0, 8) + names[k].substr(10),  // "reaction(y=min)": [R_x, R_y]
+          summary.set(names[k].substr(0, 8) + names[k].substr(10), // "reaction(y=min)": [R_x, R_y]
                       std::vector<double>{column(history, names[k]).back(), column(history, names[k + 1]).back()});
       }
 

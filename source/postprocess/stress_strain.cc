@@ -54,8 +54,7 @@ namespace pdfe::postprocess
         double opposite_delta = 0;
         for (const unsigned int i : opposite)
           opposite_delta += (u[2 * i] * normal[0] + u[2 * i + 1] * normal[1]) / opposite.size();
-        const double stress =
-          traction ? state.load_factor * applied : reaction / (width * m.particles.thickness);
+        const double stress = traction ? state.load_factor * applied : reaction / (width * m.particles.thickness);
         return {(delta - opposite_delta) / length, stress};
       }
 
@@ -73,14 +72,13 @@ namespace pdfe::postprocess
       }
 
       void
-      write_files(const io::Table &history, const State &, const std::string &folder,
-                  std::ostream &log) const override
+      write_files(const io::Table &history, const State &, const std::string &folder, std::ostream &log) const override
       {
         if (!context.scene.output.plots || history.rows.size() < 2)
           return;
         const std::string why =
-          io::plot_csv(folder + "/load_steps.csv", folder + "/stress_strain.png",
-                       "macroscopic stress-strain (27)-(28)", "strain (Delta - Delta_opposite) / L [-]", "stress [Pa]",
+          io::plot_csv(folder + "/load_steps.csv", folder + "/stress_strain.png", "macroscopic stress-strain (27)-(28)",
+                       "strain (Delta - Delta_opposite) / L [-]", "stress [Pa]",
                        {{column_number(history, "strain"), column_number(history, "stress"), "PD", "linespoints"}});
         if (!why.empty())
           log << "  (no stress-strain plot: " << why << ")\n";
@@ -91,10 +89,10 @@ namespace pdfe::postprocess
       std::vector<unsigned int> layer;        ///< the particles of the gauge layer
       std::vector<unsigned int> opposite;     ///< the particles of the layer along the opposite edge
       dealii::Tensor<1, 2>      normal;       ///< outward, the mean over the faces
-      double                    width    = 0;  ///< W: the length of the boundary [m]
-      double                    length   = 0;  ///< L: the body's extent along the normal [m]
+      double                    width    = 0; ///< W: the length of the boundary [m]
+      double                    length   = 0; ///< L: the body's extent along the normal [m]
       bool                      traction = false;
-      double                    applied  = 0;  ///< the traction's normal stress at load factor 1 [Pa]
+      double                    applied  = 0; ///< the traction's normal stress at load factor 1 [Pa]
 
       const mesh::BoundarySelector *
       selector() const
@@ -127,13 +125,13 @@ namespace pdfe::postprocess
             low  = std::min(low, v * normal);
             high = std::max(high, v * normal);
           }
-        length = high - low;
+        length                = high - low;
         const auto &particles = context.model.particles;
         const auto  in_layer  = pd::boundary_layer(context.tria, particles, *s, context.scene.loads.layer_depth);
         const auto  along     = [&](const unsigned int i) {
           return particles.position[2 * i] * normal[0] + particles.position[2 * i + 1] * normal[1];
         };
-        double depth = 0;  // of the gauge layer, from the gauge edge inwards
+        double depth = 0; // of the gauge layer, from the gauge edge inwards
         for (unsigned int i = 0; i < in_layer.size(); ++i)
           if (in_layer[i])
             {

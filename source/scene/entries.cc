@@ -62,8 +62,7 @@ namespace pdfe::scene
   }
 
   void
-  EntryOrigins::index_scene_text(const std::string &text,
-                                 const std::string &source_name)
+  EntryOrigins::index_scene_text(const std::string &text, const std::string &source_name)
   {
     std::istringstream       in(text);
     std::string              line;
@@ -81,9 +80,7 @@ namespace pdfe::scene
             std::string path;
             for (const auto &s : sections)
               path += s + "/";
-            path += trim(line.substr(4, equal == std::string::npos ?
-                                          std::string::npos :
-                                          equal - 4));
+            path += trim(line.substr(4, equal == std::string::npos ? std::string::npos : equal - 4));
             const std::string here = source_name + ":" + std::to_string(line_number);
             if (const auto earlier = origins.find(path); earlier != origins.end())
               throw InputError(here + ": " + path + " is set twice (first at " + earlier->second +
@@ -166,8 +163,8 @@ namespace pdfe::scene
   long
   Entries::get_integer(const std::string &name, const long min_value) const
   {
-    const std::string text = get(name);
-    std::size_t       used = 0;
+    const std::string text  = get(name);
+    std::size_t       used  = 0;
     long              value = 0;
     try
       {
@@ -194,9 +191,7 @@ namespace pdfe::scene
   }
 
   double
-  Entries::get_double_above(const std::string &name,
-                            const double       lower,
-                            const bool         inclusive) const
+  Entries::get_double_above(const std::string &name, const double lower, const bool inclusive) const
   {
     const double value = get_double(name);
     if (inclusive ? !(value >= lower) : !(value > lower))

@@ -61,9 +61,9 @@ namespace pdfe::scene
         catch (const std::exception &)
           {
             const std::string diagnosis = capture.text();
-            const std::string tag   = "Message:  <";
-            const auto        begin = diagnosis.find(tag);
-            const auto        end   = begin == std::string::npos ? begin : diagnosis.find(">\n", begin);
+            const std::string tag       = "Message:  <";
+            const auto        begin     = diagnosis.find(tag);
+            const auto        end       = begin == std::string::npos ? begin : diagnosis.find(">\n", begin);
             throw InputError(where + ": '" + expression[c] + "' is not a valid expression in x, y, t" +
                              (end == std::string::npos ?
                                 "" :
@@ -73,9 +73,7 @@ namespace pdfe::scene
   }
 
   double
-  DisplacementLoad::value(const dealii::Point<2> &point,
-                          const unsigned int      component,
-                          const double            t) const
+  DisplacementLoad::value(const dealii::Point<2> &point, const unsigned int component, const double t) const
   {
     functions[component]->set_time(t);
     return functions[component]->value(point);
@@ -86,23 +84,20 @@ namespace pdfe::scene
   {
     using dealii::Patterns::Anything;
     prm.enter_subsection("Loads");
-    prm.declare_entry(
-      "Traction", "", Anything(),
-      "Tractions, separated by ';', each 'BOUNDARY: normal SIGMA' (normal stress "
-      "[Pa], positive in tension) or 'BOUNDARY: TX, TY' (traction vector [Pa]). "
-      "BOUNDARY is 'id N', 'x=min', 'x=max', 'y=min', 'y=max', 'x=VALUE' or "
-      "'y=VALUE' [m]. Scaled by the load factor.");
-    prm.declare_entry(
-      "Prescribed displacement", "", Anything(),
-      "Prescribed displacements, separated by ';', each 'BOUNDARY: UX, UY' with "
-      "UX, UY expressions [m] in x, y [m] and the load factor t, or 'free' for "
-      "an unconstrained component. BOUNDARY as for Traction, or 'point X, Y' "
-      "[m] for a support on the particle (PD) and the vertex (FE) nearest the "
-      "point. Example: 'y=min: free, 0; y=max: free, 1e-5*t; point 0, 0: 0, 0'.");
-    prm.declare_entry(
-      "Layer depth", "0", Anything(),
-      "Depth [m] of the PD boundary layer that follows a prescribed displacement; "
-      "0 = the particles of the cells with a face on that boundary.");
+    prm.declare_entry("Traction", "", Anything(),
+                      "Tractions, separated by ';', each 'BOUNDARY: normal SIGMA' (normal stress "
+                      "[Pa], positive in tension) or 'BOUNDARY: TX, TY' (traction vector [Pa]). "
+                      "BOUNDARY is 'id N', 'x=min', 'x=max', 'y=min', 'y=max', 'x=VALUE' or "
+                      "'y=VALUE' [m]. Scaled by the load factor.");
+    prm.declare_entry("Prescribed displacement", "", Anything(),
+                      "Prescribed displacements, separated by ';', each 'BOUNDARY: UX, UY' with "
+                      "UX, UY expressions [m] in x, y [m] and the load factor t, or 'free' for "
+                      "an unconstrained component. BOUNDARY as for Traction, or 'point X, Y' "
+                      "[m] for a support on the particle (PD) and the vertex (FE) nearest the "
+                      "point. Example: 'y=min: free, 0; y=max: free, 1e-5*t; point 0, 0: 0, 0'.");
+    prm.declare_entry("Layer depth", "0", Anything(),
+                      "Depth [m] of the PD boundary layer that follows a prescribed displacement; "
+                      "0 = the particles of the cells with a face on that boundary.");
     prm.leave_subsection();
   }
 
@@ -122,8 +117,7 @@ namespace pdfe::scene
           {
             load.normal = true;
             if (!parse_double(value.substr(6), load.normal_stress))
-              entries.fail("Traction", "normal stress '" + trim(value.substr(6)) +
-                                         "' is not a finite number");
+              entries.fail("Traction", "normal stress '" + trim(value.substr(6)) + "' is not a finite number");
           }
         else
           {
@@ -131,8 +125,7 @@ namespace pdfe::scene
             const auto pieces = split_top_level(value);
             if (pieces.size() != 2 || !parse_double(pieces[0], load.vector[0]) ||
                 !parse_double(pieces[1], load.vector[1]))
-              entries.fail("Traction", "'" + value +
-                                         "' is neither 'normal SIGMA' nor two finite numbers TX, TY");
+              entries.fail("Traction", "'" + value + "' is neither 'normal SIGMA' nor two finite numbers TX, TY");
           }
         tractions.push_back(load);
       }
@@ -153,13 +146,11 @@ namespace pdfe::scene
           load.boundary = mesh::BoundarySelector::parse(boundary, where_displacement, names);
         const auto pieces = split_top_level(value);
         if (pieces.size() != 2)
-          entries.fail("Prescribed displacement",
-                       "'" + value + "' must be two components UX, UY");
+          entries.fail("Prescribed displacement", "'" + value + "' must be two components UX, UY");
         for (unsigned int c = 0; c < 2; ++c)
           load.expression[c] = pieces[c] == "free" ? "" : pieces[c];
         if (!load.constrains(0) && !load.constrains(1))
-          entries.fail("Prescribed displacement",
-                       "'" + boundary + "' has both components free");
+          entries.fail("Prescribed displacement", "'" + boundary + "' has both components free");
         load.compile();
         displacements.push_back(load);
       }

@@ -15,8 +15,7 @@ namespace pdfe::scene
                       "nu [-]. The bond-based PD model in plane stress has "
                       "nu = 1/3; the FE model takes any nu in (-1, 0.5).");
     prm.declare_entry("Thickness", "1e-3", Double(), "Plate thickness t [m].");
-    prm.declare_entry("Fracture energy", "110", Double(),
-                      "Critical energy release rate G0 [J/m^2].");
+    prm.declare_entry("Fracture energy", "110", Double(), "Critical energy release rate G0 [J/m^2].");
     prm.leave_subsection();
   }
 

@@ -29,8 +29,8 @@ namespace pdfe::scene
       if (!std::filesystem::is_regular_file(file, error))
         throw InputError("cannot read scene file '" + file + "': not a regular file (a folder, a device or a pipe)");
       if (const auto size = std::filesystem::file_size(file, error); !error && size > max_scene_bytes)
-        throw InputError("scene file '" + file + "' has " + std::to_string(size) + " bytes: more than a scene (at most " +
-                         std::to_string(max_scene_bytes) + ")");
+        throw InputError("scene file '" + file + "' has " + std::to_string(size) +
+                         " bytes: more than a scene (at most " + std::to_string(max_scene_bytes) + ")");
       std::ifstream in(file);
       if (!in)
         throw InputError("cannot read scene file '" + file + "'");
@@ -67,8 +67,8 @@ namespace pdfe::scene
           const std::string path = std::filesystem::weakly_canonical(name, error).string();
           for (const auto &outer : chain)
             if (std::filesystem::weakly_canonical(outer, error).string() == path)
-              throw InputError(where + ": the file includes itself (through " + std::to_string(chain.size()) +
-                               " file" + (chain.size() > 1 ? "s" : "") + ")");
+              throw InputError(where + ": the file includes itself (through " + std::to_string(chain.size()) + " file" +
+                               (chain.size() > 1 ? "s" : "") + ")");
           if (chain.size() > 20)
             throw InputError(where + ": includes nested deeper than 20 files");
           std::string included;
@@ -90,8 +90,7 @@ namespace pdfe::scene
     {
       const auto equal = assignment.find('=');
       if (equal == std::string::npos)
-        throw InputError("command line: --set '" + assignment +
-                         "' is not of the form Section/Entry=value");
+        throw InputError("command line: --set '" + assignment + "' is not of the form Section/Entry=value");
       const std::string path  = trim(assignment.substr(0, equal));
       const std::string value = trim(assignment.substr(equal + 1));
       auto              parts = split(path, '/');
@@ -225,7 +224,7 @@ namespace pdfe::scene
     nominal_stress = entries.get_double("Nominal stress");
     if (nominal_stress == 0 && !stress_points.empty())
       entries.fail("Nominal stress", "must be non-zero when stress concentration points are given");
-    const std::string line = trim(entries.get("Expected crack line"));
+    const std::string line  = trim(entries.get("Expected crack line"));
     has_expected_crack_line = !line.empty();
     if (has_expected_crack_line && !parse_double(line, expected_crack_line))
       entries.fail("Expected crack line", "'" + line + "' is not a finite y [m]");
@@ -257,9 +256,7 @@ namespace pdfe::scene
   }
 
   Scene
-  read_scene(const std::string              &file,
-             const std::vector<std::string> &overrides,
-             const std::string              &output_directory)
+  read_scene(const std::string &file, const std::vector<std::string> &overrides, const std::string &output_directory)
   {
     Scene scene;
     scene.file              = file;
@@ -296,9 +293,7 @@ namespace pdfe::scene
                            "Output/Directory or --output)");
     if (scene.name.empty())
       scene.name = file.empty() ? "pdfe_default" : std::filesystem::path(file).stem().string();
-    const std::string folder =
-      file.empty() ? std::string(".") :
-                     std::filesystem::absolute(file).parent_path().string();
+    const std::string folder = file.empty() ? std::string(".") : std::filesystem::absolute(file).parent_path().string();
     scene.mesh.parse_parameters(entries, folder);
     scene.material.parse_parameters(entries);
     scene.peridynamics.parse_parameters(entries);
@@ -311,13 +306,11 @@ namespace pdfe::scene
     scene.output.parse_parameters(entries, scene.mesh.boundary_names);
     scene.postprocessing.parse_parameters(entries, scene.mesh.boundary_names);
 
-    if (scene.peridynamics.enabled &&
-        std::abs(scene.material.poissons_ratio - 1. / 3.) > 1e-6)
+    if (scene.peridynamics.enabled && std::abs(scene.material.poissons_ratio - 1. / 3.) > 1e-6)
       {
         entries.enter_subsection("Material");
-        entries.fail("Poisson's ratio",
-                     "the bond-based PD model in plane stress has nu = 1/3 "
-                     "(set 0.3333333333333333, or disable Peridynamics for an FE-only scene)");
+        entries.fail("Poisson's ratio", "the bond-based PD model in plane stress has nu = 1/3 "
+                                        "(set 0.3333333333333333, or disable Peridynamics for an FE-only scene)");
       }
     if (scene.fracture.bilinear && scene.coupling.method == coupling::Parameters::Method::splice)
       {
@@ -347,9 +340,10 @@ namespace pdfe::scene
         if (!scene.peridynamics.enabled)
           refuse("Peridynamics", "Enabled", "the hybrid needs the PD model");
         if (scene.peridynamics.correction != "tensor" && scene.peridynamics.correction != "tensor+consistent")
-          refuse("Peridynamics", "Stiffness correction",
-                 "the hybrid needs 'tensor' or 'tensor+consistent': the PD and FE materials must agree, or the fields near the "
-                 "interface are wrong");
+          refuse(
+            "Peridynamics", "Stiffness correction",
+            "the hybrid needs 'tensor' or 'tensor+consistent': the PD and FE materials must agree, or the fields near the "
+            "interface are wrong");
         if (scene.solver.method != "implicit" && scene.solver.method != "adr")
           refuse("Solver", "Method", "the hybrid is solved by 'implicit' (one linear solve per stage) or 'adr'");
         if (scene.solver.method == "implicit" && scene.solver.linear_solver == solvers::LinearSolver::cg_amg)
@@ -414,8 +408,8 @@ namespace pdfe::scene
     prm.set("Directory", scene.output.directory);
     prm.leave_subsection();
     std::ostringstream effective;
-    prm.print_parameters(effective, dealii::ParameterHandler::ShortPRM |
-                                      dealii::ParameterHandler::KeepDeclarationOrder);
+    prm.print_parameters(effective,
+                         dealii::ParameterHandler::ShortPRM | dealii::ParameterHandler::KeepDeclarationOrder);
     scene.effective_parameters = effective.str();
     return scene;
   }

@@ -184,12 +184,14 @@ namespace pdfe::simulator
     const std::size_t initial = refinements.size(); // made by the mesh set-up
     if (!std::filesystem::is_regular_file(path))
       return; // read_checkpoint() says so
-    with_checkpoint(path, [&](const dealii::HDF5::File &file) {
+    with_checkpoint(
+      path,
+      [&](const dealii::HDF5::File &file) {
         if (file.get_attribute<int>("version") != checkpoint_version)
           throw InputError(path + ": a checkpoint of another pdfe version");
-        const auto         n       = file.get_attribute<unsigned int>("refinements");
-        const auto         refined = read_vector<unsigned int>(file, "refined cells");
-        std::size_t        k       = 0;
+        const auto  n       = file.get_attribute<unsigned int>("refinements");
+        const auto  refined = read_vector<unsigned int>(file, "refined cells");
+        std::size_t k       = 0;
         for (unsigned int round = 0; round < n; ++round)
           {
             if (k >= refined.size() || k + 1 + 4 * std::size_t(refined[k]) > refined.size())
@@ -229,10 +231,11 @@ namespace pdfe::simulator
             for (unsigned int c = 0; c < pd.size(); ++c)
               pd[c] = state[1 + c] >= 0;
           }
-    }, communicator);
+      },
+      communicator);
     if (refinements.size() > initial)
-      pcout << "  restart: " << refinements.size() - initial << " refinements replayed, "
-            << tria.n_active_cells() << " cells\n";
+      pcout << "  restart: " << refinements.size() - initial << " refinements replayed, " << tria.n_active_cells()
+            << " cells\n";
   }
 
   void
@@ -240,31 +243,35 @@ namespace pdfe::simulator
   {
     const std::string path = restart_folder + "/checkpoint.h5";
     if (!std::filesystem::is_regular_file(path))
-      throw InputError("--restart " + restart_folder + ": there is no checkpoint.h5 (the run needs "
+      throw InputError("--restart " + restart_folder +
+                       ": there is no checkpoint.h5 (the run needs "
                        "Output/Checkpoint every > 0)");
     if (!model)
       throw InputError("--restart " + restart_folder + ": the scene has no PD model to continue");
     std::vector<double> solver_state;
-    with_checkpoint(path, [&](const dealii::HDF5::File &file) {
+    with_checkpoint(
+      path,
+      [&](const dealii::HDF5::File &file) {
         if (file.get_attribute<int>("version") != checkpoint_version)
           throw InputError(path + ": a checkpoint of another pdfe version");
         if (file.get_attribute<unsigned int>("n_particles") != model->particles.size() ||
             file.get_attribute<unsigned int>("n_entries") != model->family.n_entries())
           throw InputError(path + ": the checkpoint is of another model than " + restart_folder +
                            "/parameters.prm builds (a changed mesh or horizon)");
-        next_stage        = file.get_attribute<unsigned int>("next_stage");
+        next_stage               = file.get_attribute<unsigned int>("next_stage");
         totals.iterations        = file.get_attribute<unsigned int>("iterations");
         totals.linear_iterations = file.get_attribute<unsigned int>("linear_iterations");
         totals.bond_evaluations  = file.get_attribute<double>("bond_evaluations");
-        last_frame_step   = file.get_attribute<unsigned int>("last_frame_step");
-        displacement      = read_vector<double>(file, "displacement");
-        body->load        = read_vector<double>(file, "load");
+        last_frame_step          = file.get_attribute<unsigned int>("last_frame_step");
+        displacement             = read_vector<double>(file, "displacement");
+        body->load               = read_vector<double>(file, "load");
         for (const unsigned int b : read_vector<unsigned int>(file, "broken_entries"))
           pd::break_bond(model->bonds, b);
         // softening bonds (doc/theory.md §3.2): kappa, and the stiffness it leaves
         auto &bonds = model->bonds;
         if (const auto kappa = read_vector<double>(file, "kappa"); kappa.size() != bonds.kappa.size())
-          throw InputError(path + ": the checkpoint is of another bond law than " + restart_folder + "/parameters.prm sets");
+          throw InputError(path + ": the checkpoint is of another bond law than " + restart_folder +
+                           "/parameters.prm sets");
         else if (!kappa.empty())
           {
             bonds.kappa = kappa;
@@ -273,7 +280,7 @@ namespace pdfe::simulator
                 bonds.stiffness[b] =
                   static_cast<float>(model->law.integrity(b, kappa[b]) * bonds.undamaged_stiffness[b]);
           }
-        const auto crack  = read_vector<unsigned int>(file, "crack_bonds");
+        const auto crack = read_vector<unsigned int>(file, "crack_bonds");
         body->crack_bonds.assign(crack.begin(), crack.end());
         body->broken_bonds      = file.get_attribute<unsigned int>("broken_bonds");
         body->dissipated_energy = file.get_attribute<double>("dissipated_energy");
@@ -291,14 +298,15 @@ namespace pdfe::simulator
         frames.clear();
         for (std::size_t k = 0; k < factors.size() && k < files.size(); ++k)
           frames.emplace_back(factors[k], files[k]);
-        pending_maps = read_vector<double>(file, "pending damage maps");
+        pending_maps         = read_vector<double>(file, "pending damage maps");
         const auto indicator = read_vector<double>(file, "switch indicator");
         if (indicator.size() != 5)
           throw InputError(path + ": not a readable pdfe checkpoint");
         switch_indicator = {indicator[0], static_cast<unsigned int>(indicator[1]), indicator[2], indicator[3],
                             static_cast<unsigned int>(indicator[4])};
-        solver_state = read_vector<double>(file, "solver_state");
-    }, communicator);
+        solver_state     = read_vector<double>(file, "solver_state");
+      },
+      communicator);
     // the solver is made anew (collectively: after the ranks have read):
     // ADR's force kernel from the bonds as they are now; the hybrid takes its
     // PD cells and state, then its rows lose the broken bonds

@@ -38,16 +38,15 @@ namespace pdfe::simulator
                              ": a face takes one traction (two would add up)");
       std::map<std::pair<unsigned int, unsigned int>, std::size_t> displacement_of;
       for (std::size_t k = 0; k < loads.displacements.size(); ++k)
-        for (const auto &face :
-             loads.displacements[k].at_point ? std::vector<mesh::BoundaryFace>() : loads.displacements[k].boundary.select(tria))
+        for (const auto &face : loads.displacements[k].at_point ? std::vector<mesh::BoundaryFace>() :
+                                                                  loads.displacements[k].boundary.select(tria))
           for (unsigned int c = 0; c < 2; ++c)
             if (loads.displacements[k].constrains(c))
               if (const auto [it, fresh] =
                     displacement_of.emplace(std::make_pair(face.first->face_index(face.second), c), k);
                   !fresh)
-                throw InputError(loads.displacements[k].where + ": '" +
-                                 loads.displacements[it->second].description() + "' and '" +
-                                 loads.displacements[k].description() + "' both prescribe u_" +
+                throw InputError(loads.displacements[k].where + ": '" + loads.displacements[it->second].description() +
+                                 "' and '" + loads.displacements[k].description() + "' both prescribe u_" +
                                  (c == 0 ? "x" : "y") + " on the boundary face at " + face_text(face) +
                                  ": give each face one value per component");
     }
@@ -62,10 +61,10 @@ namespace pdfe::simulator
     {
       if (!loads.pure_traction() || loads.tractions.empty())
         return;
-      const auto        box    = dealii::GridTools::compute_bounding_box(tria);
-      const auto        centre = box.center();
+      const auto           box    = dealii::GridTools::compute_bounding_box(tria);
+      const auto           centre = box.center();
       dealii::Tensor<1, 2> force;
-      double            moment = 0, scale = 0;
+      double               moment = 0, scale = 0;
       for (const auto &load : loads.tractions)
         for (const auto &face : load.boundary.select(tria))
           {
@@ -108,8 +107,7 @@ namespace pdfe::simulator
 
       // the expressions at the vertices of their faces, over the load factors of the protocol
       double largest_factor = 0;
-      for (const auto &stage :
-           solvers::LoadProtocolRegistry::create(scene.loading.protocol, scene.loading)->stages())
+      for (const auto &stage : solvers::LoadProtocolRegistry::create(scene.loading.protocol, scene.loading)->stages())
         largest_factor = std::max(largest_factor, stage.factor);
       const auto   box  = dealii::GridTools::compute_bounding_box(tria);
       const double size = box.side_length(0) + box.side_length(1);
@@ -180,7 +178,7 @@ namespace pdfe::simulator
     // each at the least (Q1; Q2 measured 38 kB), must fit
     if (scene.fe_reference.enabled)
       {
-        const double cells     = tria.n_active_cells() * std::pow(4., scene.fe_reference.refinements);
+        const double cells = tria.n_active_cells() * std::pow(4., scene.fe_reference.refinements);
         if (const auto memory = memory_shortfall(cells * 4e3 * scene.fe_reference.degree * scene.fe_reference.degree);
             !memory.empty())
           throw InputError("FE reference/Refinements = " + std::to_string(scene.fe_reference.refinements) + ": " +

@@ -53,8 +53,9 @@ namespace pdfe::simulator
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
       app.add_option("--threads", a.threads, "worker threads (default: all cores)")->check(CLI::Range(1u, 4096u));
       app.add_option("--restart", a.restart, "continue the run in FOLDER from its checkpoint.h5")->excludes("scene");
-      app.add_option("--stop-after", a.stop_after,
-                     "stop after N load steps as SIGTERM would (with a checkpoint when Output/Checkpoint every > 0)")
+      app
+        .add_option("--stop-after", a.stop_after,
+                    "stop after N load steps as SIGTERM would (with a checkpoint when Output/Checkpoint every > 0)")
         ->check(CLI::PositiveNumber);
       app.add_flag("--print-parameters", a.print_parameters,
                    "print every entry with its default and help; with a scene, its effective values");
@@ -143,8 +144,8 @@ namespace pdfe::simulator
                    std::ostream &err)
   {
     // under mpirun, rank 0 prints (every rank reads, checks and runs the same)
-    const bool   root = dealii::Utilities::MPI::this_mpi_process(communicator) == 0;
-    std::ostream silent(nullptr);
+    const bool    root = dealii::Utilities::MPI::this_mpi_process(communicator) == 0;
+    std::ostream  silent(nullptr);
     std::ostream &log = root ? out : silent, &errors = root ? err : silent;
     try
       {

@@ -70,11 +70,12 @@ namespace pdfe::simulator
         {
           const auto end = p + 1 < first.size() ? first[p + 1] : tria.end_active(tria.n_levels() - 1);
           // (by value: data_out keeps the selection after this function)
-          data_out.set_cell_selection([begin = first[p]](const dealii::Triangulation<2> &) -> cell_iterator { return begin; },
-                                      [end](const dealii::Triangulation<2> &t, const cell_iterator &cell) -> cell_iterator {
-                                        const auto next = std::next(dealii::Triangulation<2>::active_cell_iterator(cell));
-                                        return next == end ? t.end() : cell_iterator(next);
-                                      });
+          data_out.set_cell_selection(
+            [begin = first[p]](const dealii::Triangulation<2> &) -> cell_iterator { return begin; },
+            [end](const dealii::Triangulation<2> &t, const cell_iterator &cell) -> cell_iterator {
+              const auto next = std::next(dealii::Triangulation<2>::active_cell_iterator(cell));
+              return next == end ? t.end() : cell_iterator(next);
+            });
           build();
           std::ostringstream piece;
           data_out.write_vtu(piece);
@@ -102,7 +103,8 @@ namespace pdfe::simulator
       set_vtu_flags(data_out);
       if (!hdf5)
         {
-          io::write_atomically(base + ".vtu", [&](std::ostream &out) { write_vtu_in_pieces(data_out, tria, build, out); });
+          io::write_atomically(base + ".vtu",
+                               [&](std::ostream &out) { write_vtu_in_pieces(data_out, tria, build, out); });
           io::write_atomically(base + ".pvd", [&](std::ostream &out) {
             dealii::DataOutBase::write_pvd_record(
               out, series.empty() ? std::vector<std::pair<double, std::string>>{{0., stem + ".vtu"}} : series);
@@ -158,11 +160,12 @@ namespace pdfe::simulator
     bool
     written_by_pdfe(const std::string &name)
     {
-      static const char *const fixed[] = {"summary.json", "parameters.prm", "load_steps.csv", "crack_path.csv",
-                                          "fields.vtu", "fields.pvd", "fields.h5", "fields.xdmf",
-                                          "fe_reference.vtu", "fe_reference.pvd", "fe_reference.h5",
-                                          "fe_reference.xdmf", "stress_strain.png", "stress_strain.gp",
-                                          "crack_tip.png", "crack_tip.gp", "checkpoint.h5"};
+      static const char *const fixed[] = {"summary.json",      "parameters.prm",   "load_steps.csv",
+                                          "crack_path.csv",    "fields.vtu",       "fields.pvd",
+                                          "fields.h5",         "fields.xdmf",      "fe_reference.vtu",
+                                          "fe_reference.pvd",  "fe_reference.h5",  "fe_reference.xdmf",
+                                          "stress_strain.png", "stress_strain.gp", "crack_tip.png",
+                                          "crack_tip.gp",      "checkpoint.h5"};
       if (std::find(std::begin(fixed), std::end(fixed), name) != std::end(fixed))
         return true;
       return name.rfind("damage_map_", 0) == 0 || name.rfind("profile_", 0) == 0;
@@ -330,8 +333,8 @@ namespace pdfe::simulator
     dealii::DataOut<2> pd_out;
     pd_out.attach_triangulation(tria);
     std::deque<dealii::Vector<double>> cell_data; // DataOut keeps pointers: a deque keeps them valid
-    const fe::StressPostprocessor       pd_stress(scene.material, "pd_");
-    dealii::Vector<double>              fe_nodal;
+    const fe::StressPostprocessor      pd_stress(scene.material, "pd_");
+    dealii::Vector<double>             fe_nodal;
     if (model)
       {
         add_particle_fields(pd_out, *model, displacement, cell_data);
@@ -360,10 +363,10 @@ namespace pdfe::simulator
             std::vector<dealii::SymmetricTensor<2, 2>> strain = hybrid->system().fe_strain(hybrid->unknowns());
             if (pd_nodal_displacement.size() > 0)
               {
-                const auto &q1 = vector_averaging->dof_handler();
-                auto values = std::make_unique<dealii::FEValues<2>>(vector_averaging->mapping(), q1.get_fe(),
+                const auto &q1     = vector_averaging->dof_handler();
+                auto        values = std::make_unique<dealii::FEValues<2>>(vector_averaging->mapping(), q1.get_fe(),
                                                                     dealii::QMidpoint<2>(), dealii::update_gradients);
-                const dealii::FEValuesExtractors::Vector u(0);
+                const dealii::FEValuesExtractors::Vector   u(0);
                 std::vector<dealii::SymmetricTensor<2, 2>> eps(1);
                 for (const auto &cell : q1.active_cell_iterators())
                   if (const auto k = cell->active_cell_index(); kind[k] >= 2)
@@ -410,8 +413,8 @@ namespace pdfe::simulator
             std::vector<dealii::Point<2>> points;
             for (const auto &[index, entry] : vertex_dofs)
               points.push_back(entry.first);
-            const auto values = fe::displacement_at_points(fe_solver->mapping(), fe_solver->dof_handler(),
-                                                           fe_solver->solution(), points);
+            const auto values =
+              fe::displacement_at_points(fe_solver->mapping(), fe_solver->dof_handler(), fe_solver->solution(), points);
             fe_nodal.reinit(q1.n_dofs());
             unsigned int k = 0;
             for (const auto &[index, entry] : vertex_dofs)
@@ -425,8 +428,9 @@ namespace pdfe::simulator
                                      2, dealii::DataComponentInterpretation::component_is_part_of_vector));
           }
       }
-    write_field_files(pd_out, tria, [&] { in_cell_order([&] { pd_out.build_patches(); }); }, folder, "fields",
-                      scene.output.hdf5, frames);
+    write_field_files(
+      pd_out, tria, [&] { in_cell_order([&] { pd_out.build_patches(); }); }, folder, "fields", scene.output.hdf5,
+      frames);
 
     if (fe_solver)
       {
@@ -438,11 +442,15 @@ namespace pdfe::simulator
                                std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
                                  2, dealii::DataComponentInterpretation::component_is_part_of_vector));
         fe_out.add_data_vector(fe_solver->solution(), fe_stress);
-        write_field_files(fe_out, fe_solver->triangulation(), [&] {
-          in_cell_order([&] {
-            fe_out.build_patches(fe_solver->mapping(), scene.fe_reference.degree, dealii::DataOut<2>::curved_inner_cells);
-          });
-        }, folder, "fe_reference", scene.output.hdf5);
+        write_field_files(
+          fe_out, fe_solver->triangulation(),
+          [&] {
+            in_cell_order([&] {
+              fe_out.build_patches(fe_solver->mapping(), scene.fe_reference.degree,
+                                   dealii::DataOut<2>::curved_inner_cells);
+            });
+          },
+          folder, "fe_reference", scene.output.hdf5);
       }
   }
 
@@ -458,7 +466,7 @@ namespace pdfe::simulator
           for (const unsigned int v : cell->face(f)->vertex_indices())
             {
               const dealii::DoFHandler<2>::active_cell_iterator dof_cell(&tria, cell->level(), cell->index(), &q1);
-              std::array<double, 2> u;
+              std::array<double, 2>                             u;
               for (unsigned int c = 0; c < 2; ++c)
                 u[c] = pd_nodal_displacement[dof_cell->face(f)->vertex_dof_index(v, c)];
               vertices[cell->face(f)->vertex_index(v)] = {cell->face(f)->vertex(v), u};
@@ -478,7 +486,8 @@ namespace pdfe::simulator
         for (const auto &[index, value] : vertices)
           {
             points.push_back(value.first);
-            table.rows.push_back({value.first[along], value.first[0], value.first[1], value.second[0], value.second[1]});
+            table.rows.push_back(
+              {value.first[along], value.first[0], value.first[1], value.second[0], value.second[1]});
           }
         if (fe_solver)
           {
@@ -497,8 +506,9 @@ namespace pdfe::simulator
         std::vector<io::Curve> curves = {{1, 4, "PD u_x", "linespoints"}, {1, 5, "PD u_y", "linespoints"}};
         if (fe_solver)
           curves.insert(curves.end(), {{1, 6, "FE u_x", "lines"}, {1, 7, "FE u_y", "lines"}});
-        const std::string why = io::plot_csv(stem + ".csv", stem + ".png", "displacement along " + selector.description(),
-                                             std::string(along == 0 ? "x" : "y") + " [m]", "displacement [m]", curves);
+        const std::string why =
+          io::plot_csv(stem + ".csv", stem + ".png", "displacement along " + selector.description(),
+                       std::string(along == 0 ? "x" : "y") + " [m]", "displacement [m]", curves);
         if (!why.empty())
           pcout << "  (no plot: " << why << ")\n";
       }
@@ -517,7 +527,7 @@ namespace pdfe::simulator
     const unsigned int step    = static_cast<unsigned int>(row[0]);
     const double       factor  = row[1];
     const auto        &out_dir = scene.output.directory;
-    const bool due = last || (scene.output.frame_interval > 0 && step % scene.output.frame_interval == 0);
+    const bool         due     = last || (scene.output.frame_interval > 0 && step % scene.output.frame_interval == 0);
     if (frame_series && due && step != last_frame_step)
       {
         // the frames of the time series (over the load factor): PD fields as cell data
@@ -544,7 +554,8 @@ namespace pdfe::simulator
         char name[32];
         std::snprintf(name, sizeof(name), "frames/fields_%05u.vtu", step);
         io::write_atomically(out_dir + "/" + name, [&](std::ostream &o) {
-          write_vtu_in_pieces(out, tria, [&] { in_cell_order([&] { out.build_patches(); }); }, o);
+          write_vtu_in_pieces(
+            out, tria, [&] { in_cell_order([&] { out.build_patches(); }); }, o);
         });
         frames.emplace_back(factor, name);
         last_frame_step = step;
@@ -571,9 +582,9 @@ namespace pdfe::simulator
   {
     const auto &row = history.rows.back();
     io::Table   table;
-    table.columns     = {"x", "y", "damage"};
-    const auto &x     = model->particles.position;
-    const auto damage = pd::damage(model->particles, model->family, model->bonds);
+    table.columns      = {"x", "y", "damage"};
+    const auto &x      = model->particles.position;
+    const auto  damage = pd::damage(model->particles, model->family, model->bonds);
     // the hybrid's PD particles (1) and FE cells (0)
     if (hybrid != nullptr)
       table.columns.push_back("pd");

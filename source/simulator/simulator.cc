@@ -93,7 +93,7 @@ namespace pdfe::simulator
 
     private:
       dealii::ConditionalOStream                                            &out;
-      const double                                                           interval;  ///< [s]
+      const double                                                           interval; ///< [s]
       const std::string                                                      unit;
       std::function<void(double, const std::vector<double> &, unsigned int)> record;
       const std::chrono::steady_clock::time_point                            run_start;
@@ -103,8 +103,8 @@ namespace pdfe::simulator
     };
   } // namespace
 
-  Simulator::Simulator(const scene::Scene &scene_, const MPI_Comm communicator_, std::ostream &log,
-                       std::ostream &err_, const std::string &restart, const unsigned int stop_after_)
+  Simulator::Simulator(const scene::Scene &scene_, const MPI_Comm communicator_, std::ostream &log, std::ostream &err_,
+                       const std::string &restart, const unsigned int stop_after_)
     : scene(scene_)
     , communicator(communicator_)
     , pcout(log, dealii::Utilities::MPI::this_mpi_process(communicator_) == 0)
@@ -124,8 +124,7 @@ namespace pdfe::simulator
   int
   Simulator::run()
   {
-    pcout << "pdfe: scene '" << scene.name << "'"
-          << (scene.file.empty() ? " (built-in)" : " from " + scene.file)
+    pcout << "pdfe: scene '" << scene.name << "'" << (scene.file.empty() ? " (built-in)" : " from " + scene.file)
           << (restart_folder.empty() ? "" : ", restarted from " + restart_folder) << "\n";
     // everything that can reject the input comes before the first write
     try
@@ -189,14 +188,14 @@ namespace pdfe::simulator
     print_timing();
     if (status == Status::numerical_failure || status == Status::internal_error)
       err << "pdfe: " << (status == Status::internal_error ? "internal error" : "numerical failure") << ": "
-                << exit_reason << std::endl;
+          << exit_reason << std::endl;
     else if (status == Status::stopped)
       err << "pdfe: " << exit_reason << "; the results so far are in " << scene.output.directory << std::endl;
     pcout << "pdfe: " << enum_name(status) << (exit_reason.empty() ? "" : ": " + exit_reason) << "\n"
           << "pdfe: results in " << scene.output.directory << "\n";
     if (scene.fracture.enabled && model)
-      pcout << "pdfe: damage map " << scene.output.directory << "/damage_map_final." << (scene.output.plots ? "png" : "csv")
-            << "\n";
+      pcout << "pdfe: damage map " << scene.output.directory << "/damage_map_final."
+            << (scene.output.plots ? "png" : "csv") << "\n";
     switch (status)
       {
         case Status::done:
@@ -212,9 +211,9 @@ namespace pdfe::simulator
   void
   Simulator::print_timing()
   {
-    const auto   seconds = timer.get_summary_data(dealii::TimerOutput::total_wall_time);
-    const auto   calls   = timer.get_summary_data(dealii::TimerOutput::n_calls);
-    const double total   = seconds_since(start);
+    const auto                                  seconds = timer.get_summary_data(dealii::TimerOutput::total_wall_time);
+    const auto                                  calls   = timer.get_summary_data(dealii::TimerOutput::n_calls);
+    const double                                total   = seconds_since(start);
     std::vector<std::pair<double, std::string>> sections;
     for (const auto &[name, t] : seconds)
       sections.emplace_back(t, name);
@@ -224,8 +223,7 @@ namespace pdfe::simulator
     for (const auto &[t, name] : sections)
       table << "    " << std::left << std::setw(18) << name << std::right << std::setw(10) << std::setprecision(3) << t
             << " s " << std::setw(5) << std::setprecision(1) << (total > 0 ? 100 * t / total : 0.) << " %"
-            << (calls.at(name) > 1 ? "  (" + std::to_string(static_cast<int>(calls.at(name))) + " calls)" : "")
-            << "\n";
+            << (calls.at(name) > 1 ? "  (" + std::to_string(static_cast<int>(calls.at(name))) + " calls)" : "") << "\n";
     pcout << table.str();
   }
 
@@ -255,8 +253,9 @@ namespace pdfe::simulator
       {
         // the horizon of the largest cell refined Refinement levels times (doc/theory.md §17.10)
         pd_parameters.horizon        = pd_parameters.horizon_factor * std::sqrt(largest / M_PI) / std::pow(2., levels);
-        pd_parameters.horizon_origin = scene.peridynamics.horizon_origin + " (with Coupling/Refinement levels = " +
-                                       std::to_string(levels) + ": of the largest cell refined as often)";
+        pd_parameters.horizon_origin = scene.peridynamics.horizon_origin +
+                                       " (with Coupling/Refinement levels = " + std::to_string(levels) +
+                                       ": of the largest cell refined as often)";
       }
     refine_near_pre_cracks();
   }
@@ -264,21 +263,21 @@ namespace pdfe::simulator
   void
   Simulator::build_model(const std::vector<std::uint8_t> &initial_pd, std::ostream &model_log)
   {
-    hybrid                 = nullptr;
+    hybrid = nullptr;
     solver.reset();
     postprocessors.clear();
     body.reset();
-    const auto resolved = resolved_cells();
-    std::vector<std::uint8_t> coarse;  // the cells that stay FE: coarser than the PD resolution
+    const auto                resolved = resolved_cells();
+    std::vector<std::uint8_t> coarse; // the cells that stay FE: coarser than the PD resolution
     for (const auto r : resolved)
       coarse.push_back(!r);
-    model = std::make_unique<pd::Model>(tria, scene.material, pd_parameters, scene.fracture, scene.loads, model_log,
-                                        coarse);
-    body  = std::make_unique<pd::LoadedBody>(*model, scene.fracture.enabled, scene.loads.pure_traction());
+    model =
+      std::make_unique<pd::Model>(tria, scene.material, pd_parameters, scene.fracture, scene.loads, model_log, coarse);
+    body = std::make_unique<pd::LoadedBody>(*model, scene.fracture.enabled, scene.loads.pure_traction());
     if (scene.coupling.method == coupling::Parameters::Method::splice)
       {
         auto splice = std::make_unique<coupling::HybridSolver>(tria, *model, scene.loads, scene.material, scene.solver,
-                                                             scene.coupling, initial_pd, resolved);
+                                                               scene.coupling, initial_pd, resolved);
         hybrid      = splice.get();
         solver      = std::move(splice);
       }
@@ -312,7 +311,7 @@ namespace pdfe::simulator
     const auto          ranges = scene.solver.partition == solvers::Partition::even ?
                                    pd::Ranges::aligned(n, ranks, parallel::reduction_block) :
                                    pd::Ranges::random(n, ranks, parallel::reduction_block, scene.solver.partition_seed);
-    auto       adr    = std::make_unique<solvers::AdrSolver>(*model, scene.solver, ranges, communicator);
+    auto                adr    = std::make_unique<solvers::AdrSolver>(*model, scene.solver, ranges, communicator);
     pcout << "  MPI: " << ranks << " ranks, ADR on their ranges of particles (the first at";
     for (unsigned int r = 0; r < ranks; ++r)
       pcout << (r == 0 ? " " : ", ") << ranges.first[r];
@@ -338,8 +337,8 @@ namespace pdfe::simulator
         if (scene.coupling.adaptive)
           pcout << "  coupling: adaptive, alpha = " << scene.coupling.switch_strain_fraction
                 << ", beta = " << scene.coupling.switch_stretch_fraction << ", dilation radius (1 + "
-                << scene.coupling.switch_margin << ") delta = " << (1 + scene.coupling.switch_margin) * model->family.horizon
-                << " m"
+                << scene.coupling.switch_margin
+                << ") delta = " << (1 + scene.coupling.switch_margin) * model->family.horizon << " m"
                 << (scene.coupling.refinement_levels > 0 ?
                       ", switching cells refined " + std::to_string(scene.coupling.refinement_levels) + " times" :
                       std::string())
@@ -364,7 +363,7 @@ namespace pdfe::simulator
     pending_maps = scene.output.damage_maps;
     std::sort(pending_maps.begin(), pending_maps.end());
 
-    const auto  &prm  = scene.peridynamics;
+    const auto &prm = scene.peridynamics;
     // with Coupling/Refinement levels the spacing of the refined cells (doc/theory.md §17.10)
     const double dx_r = scene.coupling.refinement_levels > 0 ? model->family.horizon / prm.horizon_factor :
                                                                model->particles.reference_spacing();
@@ -410,10 +409,10 @@ namespace pdfe::simulator
   Simulator::run_load_protocol()
   {
     dealii::TimerOutput::Scope t(timer, "PD load protocol");
-    const auto stages =
-      solvers::LoadProtocolRegistry::create(scene.loading.protocol, scene.loading)->stages();
-    Progress progress(pcout, scene.output.progress_interval, solver->name() == "adr" ? "ADR iterations" : "linear solves",
-                      [&](const double factor, const std::vector<double> &, const unsigned int it) {
+    const auto stages = solvers::LoadProtocolRegistry::create(scene.loading.protocol, scene.loading)->stages();
+    Progress   progress(pcout, scene.output.progress_interval,
+                      solver->name() == "adr" ? "ADR iterations" : "linear solves",
+                        [&](const double factor, const std::vector<double> &, const unsigned int it) {
                         // a ramp's state on its way (the solver relaxes `displacement` in
                         // place), taken as quasi-static as in the paper's protocol
                         record_state(factor, totals.iterations + it, true);
@@ -421,16 +420,15 @@ namespace pdfe::simulator
                       });
     frame_series = scene.fracture.enabled || stages.size() > 1;
     if (scene.output.checkpoint_interval > 0)
-      take_snapshot();  // what a stop in the first stage writes
-    const unsigned int first = next_stage;  // after a restart, the first stage of this run
-    const auto print_step = [&](const unsigned int k, const double factor, const std::string &how) {
+      take_snapshot();                          // what a stop in the first stage writes
+    const unsigned int first      = next_stage; // after a restart, the first stage of this run
+    const auto         print_step = [&](const unsigned int k, const double factor, const std::string &how) {
       const auto &row = history.rows.back();
       pcout << "  step " << k + 1 << " of " << stages.size() << ": load factor " << std::setprecision(4) << factor
             << ", " << how;
       for (std::size_t c = 4; c < row.size(); ++c)
-        if (const auto &name = history.columns[c];
-            name == "broken_bonds" || name == "max_damage" || name == "pieces" || name == "stress" ||
-            name == "pd_cells")
+        if (const auto &name = history.columns[c]; name == "broken_bonds" || name == "max_damage" || name == "pieces" ||
+                                                   name == "stress" || name == "pd_cells")
           pcout << ", " << name << " " << row[c];
       pcout << std::setprecision(6) << std::endl;
     };
@@ -557,10 +555,10 @@ namespace pdfe::simulator
     const auto        &events = hybrid->switches();
     const unsigned int cells  = tria.n_active_cells();
     double             mean   = 0; // the PD fraction averaged over the recorded states
-    const auto         column = std::find(history.columns.begin(), history.columns.end(), "pd_cells") - history.columns.begin();
-    const auto         count  = std::find(history.columns.begin(), history.columns.end(), "particles") - history.columns.begin();
+    const auto column = std::find(history.columns.begin(), history.columns.end(), "pd_cells") - history.columns.begin();
+    const auto count = std::find(history.columns.begin(), history.columns.end(), "particles") - history.columns.begin();
     for (const auto &row : history.rows)
-      mean += row[column] / row[count];  // one particle per cell
+      mean += row[column] / row[count]; // one particle per cell
     if (!history.rows.empty())
       mean /= history.rows.size();
     unsigned int refined = 0, remeshes = 0;
@@ -639,15 +637,15 @@ namespace pdfe::simulator
     const unsigned int levels = scene.coupling.refinement_levels;
     if (levels == 0 || scene.fracture.pre_cracks.empty())
       return;
-    const double reach = (3 + scene.coupling.switch_margin) * pd_parameters.horizon;
+    const double reach              = (3 + scene.coupling.switch_margin) * pd_parameters.horizon;
     const auto   distance_to_cracks = [&](const dealii::Point<2> &x) {
       double d = std::numeric_limits<double>::max();
       for (const auto &crack : scene.fracture.pre_cracks)
         for (std::size_t k = 0; k + 1 < crack.size(); ++k)
           {
             const dealii::Tensor<1, 2> a = crack[k + 1] - crack[k];
-            const double t = std::clamp((x - crack[k]) * a / std::max(a.norm_square(), 1e-300), 0., 1.);
-            d              = std::min(d, (x - (crack[k] + t * a)).norm());
+            const double               t = std::clamp((x - crack[k]) * a / std::max(a.norm_square(), 1e-300), 0., 1.);
+            d                            = std::min(d, (x - (crack[k] + t * a)).norm());
           }
       return d;
     };
@@ -662,15 +660,15 @@ namespace pdfe::simulator
           break;
         refine_once(ids);
       }
-    pcout << "  coupling: the cells within " << reach << " m of the pre-cracks refined " << levels << " times: "
-          << before << " -> " << tria.n_active_cells() << " cells\n";
+    pcout << "  coupling: the cells within " << reach << " m of the pre-cracks refined " << levels
+          << " times: " << before << " -> " << tria.n_active_cells() << " cells\n";
   }
 
   void
   Simulator::remesh()
   {
     dealii::TimerOutput::Scope t(timer, "remesh");
-    const auto start = std::chrono::steady_clock::now();
+    const auto                 start = std::chrono::steady_clock::now();
     // what the run holds, by cell: the PD flags and switch factors, the load
     // and displacement of each particle, the broken bonds and the crack's as
     // pairs of cells
@@ -681,11 +679,11 @@ namespace pdfe::simulator
     std::map<dealii::CellId, unsigned int> old_cell;
     for (unsigned int c = 0; c < n_old; ++c)
       old_cell.emplace(old_id[c], c);
-    const auto  request   = hybrid->refinement();
-    const auto  old_pd    = hybrid->pd_flags();
-    const auto  old_since = hybrid->switch_factors();
-    const auto  events    = hybrid->switches();
-    const auto  old_load  = body->load;
+    const auto request   = hybrid->refinement();
+    const auto old_pd    = hybrid->pd_flags();
+    const auto old_since = hybrid->switch_factors();
+    const auto events    = hybrid->switches();
+    const auto old_load  = body->load;
     // (the hybrid's own, with the rigid motion that displacement has not for a free body)
     const auto  old_u     = hybrid->system().particle_displacement(hybrid->unknowns());
     const auto &particles = model->particles;
@@ -700,16 +698,16 @@ namespace pdfe::simulator
         broken.push_back(pair_of(b));
     for (const std::size_t b : body->crack_bonds)
       crack.push_back(pair_of(b));
-    const auto broken_bonds      = body->broken_bonds;
-    const auto dissipated_energy = body->dissipated_energy;
-    const auto fracture_work     = body->fracture_work;
-    const auto n_pieces          = body->n_pieces;
+    const auto               broken_bonds      = body->broken_bonds;
+    const auto               dissipated_energy = body->dissipated_energy;
+    const auto               fracture_work     = body->fracture_work;
+    const auto               n_pieces          = body->n_pieces;
     std::vector<std::size_t> old_particle(n_old);
     for (unsigned int c = 0; c < n_old; ++c)
       old_particle[c] = particles.particle_of_cell[c];
     // the FE field at the vertices (the Q1 values of the FE unknowns there), to interpolate on the refined cells
-    const bool breaking = hybrid->interrupted_while_breaking();
-    using Key           = std::pair<double, double>;
+    const bool breaking    = hybrid->interrupted_while_breaking();
+    using Key              = std::pair<double, double>;
     const auto vertex_keys = [&]() {
       std::map<Key, unsigned int> at;
       const auto                 &vertices = tria.get_vertices();
@@ -774,9 +772,9 @@ namespace pdfe::simulator
     // the model and hybrid anew, the cells' state carried over: a cell of the
     // old mesh keeps its particle's values, a refined one takes the FE field
     // at its centre (else its parent's particle's)
-    std::vector<std::uint8_t> pd(tria.n_active_cells());
-    std::vector<double>       since(tria.n_active_cells());
-    std::vector<unsigned int> from(tria.n_active_cells());
+    std::vector<std::uint8_t>              pd(tria.n_active_cells());
+    std::vector<double>                    since(tria.n_active_cells());
+    std::vector<unsigned int>              from(tria.n_active_cells());
     std::map<dealii::CellId, unsigned int> new_cell;
     std::vector<dealii::CellId>            new_id(tria.n_active_cells());
     for (const auto &cell : tria.active_cell_iterators())
@@ -823,9 +821,9 @@ namespace pdfe::simulator
       if (a == new_cell.end() || b == new_cell.end())
         return std::numeric_limits<std::size_t>::max();
       const unsigned int i = m.particles.particle_of_cell[a->second], j = m.particles.particle_of_cell[b->second];
-      const auto first = m.family.neighbours.begin() + static_cast<std::ptrdiff_t>(m.family.offsets[i]);
-      const auto last  = m.family.neighbours.begin() + static_cast<std::ptrdiff_t>(m.family.offsets[i + 1]);
-      const auto found = std::find(first, last, j);
+      const auto         first = m.family.neighbours.begin() + static_cast<std::ptrdiff_t>(m.family.offsets[i]);
+      const auto         last  = m.family.neighbours.begin() + static_cast<std::ptrdiff_t>(m.family.offsets[i + 1]);
+      const auto         found = std::find(first, last, j);
       AssertThrow(found != last, dealii::ExcMessage("remesh: a bond of the old model is not in the new one"));
       return static_cast<std::size_t>(found - m.family.neighbours.begin());
     };
@@ -861,8 +859,8 @@ namespace pdfe::simulator
       breaking);
     pcout << "    refined: " << n_old << " -> " << tria.n_active_cells() << " cells (" << m.particles.size()
           << " particles, " << m.family.n_entries() / 2 << " bonds), " << hybrid->n_pd_cells() << " PD cells, "
-          << hybrid->system().n_unknowns() << " hybrid unknowns, in " << std::setprecision(3)
-          << seconds_since(start) << " s" << std::setprecision(6) << std::endl;
+          << hybrid->system().n_unknowns() << " hybrid unknowns, in " << std::setprecision(3) << seconds_since(start)
+          << " s" << std::setprecision(6) << std::endl;
   }
 
   unsigned int
@@ -882,9 +880,9 @@ namespace pdfe::simulator
         return first;
       }
     dealii::TimerOutput::Scope t(timer, "elastic shortcut");
-    solvers::Parameters linear = scene.solver;
-    linear.method              = "implicit";
-    linear.tolerance           = 1e-10;
+    solvers::Parameters        linear = scene.solver;
+    linear.method                     = "implicit";
+    linear.tolerance                  = 1e-10;
     if (linear.linear_solver == solvers::LinearSolver::gmres_amg)
       linear.linear_solver = solvers::LinearSolver::cg_amg;
     const auto result = solver->linear_response(*body, linear);
@@ -900,17 +898,17 @@ namespace pdfe::simulator
       }
     std::vector<double> unit;
     solver->elastic_state(1, unit);
-    const auto  &m     = *model;
-    const double ratio = pd::largest_stretch_ratio(m.particles, m.family, m.bonds, unit, m.law,
-                                                   m.unbreakable, pd::Kinematics::linearized)
-                           .first;
+    const auto  &m = *model;
+    const double ratio =
+      pd::largest_stretch_ratio(m.particles, m.family, m.bonds, unit, m.law, m.unbreakable, pd::Kinematics::linearized)
+        .first;
     // the steps below the first bond's s0 by a margin, for what the
     // linearisation leaves out (about 1e-3 of the stretch here); with
     // Coupling/Adaptive also below the first switch
-    constexpr double margin = 0.01;
-    const double     onset  = ratio > 0 ? 1 / ratio : std::numeric_limits<double>::infinity();
-    const double     switch_onset = hybrid != nullptr ? hybrid->switch_onset() : std::numeric_limits<double>::infinity();
-    unsigned int     last   = first;
+    constexpr double margin   = 0.01;
+    const double     onset    = ratio > 0 ? 1 / ratio : std::numeric_limits<double>::infinity();
+    const double switch_onset = hybrid != nullptr ? hybrid->switch_onset() : std::numeric_limits<double>::infinity();
+    unsigned int last         = first;
     while (last < stages.size() && stages[last].factor <= (1 - margin) * std::min(onset, switch_onset))
       ++last;
     pcout << "  elastic shortcut: the response at load factor 1 in " << result.seconds << " s ("
@@ -936,7 +934,7 @@ namespace pdfe::simulator
   {
     if (equilibrium)
       track_switch_indicator(factor);
-    std::vector<double> row{double(history.rows.size() + 1), factor, double(iterations), double(equilibrium)};
+    std::vector<double>      row{double(history.rows.size() + 1), factor, double(iterations), double(equilibrium)};
     const postprocess::State state{*body, displacement, factor};
     for (const auto &p : postprocessors)
       for (const double v : p->execute(state))
@@ -994,7 +992,7 @@ namespace pdfe::simulator
     s.n_particles       = model->particles.size();
     s.n_entries         = static_cast<unsigned int>(model->family.n_entries());
     s.n_refinements     = static_cast<unsigned int>(refinements.size());
-    s.kappa = model->bonds.kappa;
+    s.kappa             = model->bonds.kappa;
     s.broken_entries.clear();
     const auto &intact = model->bonds.intact;
     for (std::size_t b = 0; b < intact.size(); ++b)
@@ -1010,7 +1008,8 @@ namespace pdfe::simulator
       {
         make_node_averaging();
         pd_nodal_displacement = vector_averaging->average(displacement, model->particles);
-        pd_nodal_damage = scalar_averaging->average(pd::damage(model->particles, model->family, model->bonds), model->particles);
+        pd_nodal_damage =
+          scalar_averaging->average(pd::damage(model->particles, model->family, model->bonds), model->particles);
       }
     if (scene.peridynamics.enabled && scene.fe_reference.enabled)
       {
@@ -1035,8 +1034,8 @@ namespace pdfe::simulator
     for (const auto &p : post.stress_points)
       {
         if (scene.fe_reference.enabled)
-          fe_ratio.push_back(fe::stress_at_point(fe_solver->mapping(), fe_solver->dof_handler(),
-                                                 fe_solver->solution(), scene.material, p)[1][1] /
+          fe_ratio.push_back(fe::stress_at_point(fe_solver->mapping(), fe_solver->dof_handler(), fe_solver->solution(),
+                                                 scene.material, p)[1][1] /
                              post.nominal_stress);
         if (scene.peridynamics.enabled)
           pd_ratio.push_back(fe::stress_at_point(vector_averaging->mapping(), vector_averaging->dof_handler(),
@@ -1068,7 +1067,8 @@ namespace pdfe::simulator
     if (post.stress_points.size() > 1)
       pcout << "  stress concentration sigma_yy/sigma, mean of the points:"
             << (fe_ratio.empty() ? "" : " FE " + scene::to_text(mean(fe_ratio)))
-            << (pd_ratio.empty() ? "" : std::string(fe_ratio.empty() ? "" : ",") + " PD " + scene::to_text(mean(pd_ratio)))
+            << (pd_ratio.empty() ? "" :
+                                   std::string(fe_ratio.empty() ? "" : ",") + " PD " + scene::to_text(mean(pd_ratio)))
             << "\n";
   }
 
@@ -1089,7 +1089,7 @@ namespace pdfe::simulator
         if (r.bond_evaluations > 0 && r.solve_seconds > 0)
           summary.set("bond_evaluations_per_second", r.bond_evaluations / r.solve_seconds);
         summary.set("load_steps", static_cast<unsigned int>(history.rows.size()));
-        double carried = 0, last_factor = 0;  // the largest load factor in equilibrium
+        double carried = 0, last_factor = 0; // the largest load factor in equilibrium
         for (const auto &row : history.rows)
           {
             if (row[3] > 0)

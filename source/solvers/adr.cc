@@ -70,14 +70,15 @@ namespace pdfe::solvers
       , rank(dealii::Utilities::MPI::this_mpi_process(communicator))
       , first(ranges.first.at(rank))
       , last(ranges.first.at(rank + 1))
-      , local(pd::distribute(pd::particle_range(model.particles, first, last), first, model.family.horizon,
-                             communicator))
+      , local(
+          pd::distribute(pd::particle_range(model.particles, first, last), first, model.family.horizon, communicator))
       , halo(local, communicator)
       , first_entry(model.family.offsets[first])
       , last_entry(model.family.offsets[last])
       , bonds(slice(model.bonds, first_entry, last_entry))
     {
-      if (ranges.first.back() != model.particles.size() || ranges.n_ranks() != dealii::Utilities::MPI::n_mpi_processes(communicator))
+      if (ranges.first.back() != model.particles.size() ||
+          ranges.n_ranks() != dealii::Utilities::MPI::n_mpi_processes(communicator))
         throw std::logic_error("AdrSolver: ranges for " + std::to_string(ranges.first.back()) + " particles on " +
                                std::to_string(ranges.n_ranks()) + " ranks");
       // the rows are the model's (the same search and criterion), entry for entry
@@ -127,25 +128,22 @@ namespace pdfe::solvers
                      halo.communicator());
     }
 
-    const pd::Model         &model;
-    const unsigned int       rank;
-    const std::uint64_t      first, last;
-    const pd::LocalParticles local;
-    const pd::Halo           halo;
-    const std::size_t        first_entry, last_entry;  ///< the model's family entries of the owned rows
-    pd::Bonds                bonds;
-    std::vector<int>         counts, starts;  ///< of the displacements of each rank, for MPI_Allgatherv
-    std::vector<std::uint64_t> gid;           ///< of the local particles
-    std::vector<double>      u;  ///< the local state of the last or current solve (owned, then ghosts)
+    const pd::Model           &model;
+    const unsigned int         rank;
+    const std::uint64_t        first, last;
+    const pd::LocalParticles   local;
+    const pd::Halo             halo;
+    const std::size_t          first_entry, last_entry; ///< the model's family entries of the owned rows
+    pd::Bonds                  bonds;
+    std::vector<int>           counts, starts; ///< of the displacements of each rank, for MPI_Allgatherv
+    std::vector<std::uint64_t> gid;            ///< of the local particles
+    std::vector<double>        u;              ///< the local state of the last or current solve (owned, then ghosts)
   };
 
   AdrSolver::~AdrSolver() = default;
 
-  AdrSolver::AdrSolver(const pd::Particles &particles_,
-                       const pd::Family    &family_,
-                       const pd::Bonds     &bonds_,
-                       const Parameters    &parameters_,
-                       const double         peak_micromodulus)
+  AdrSolver::AdrSolver(const pd::Particles &particles_, const pd::Family &family_, const pd::Bonds &bonds_,
+                       const Parameters &parameters_, const double peak_micromodulus)
     : particles(particles_)
     , family(family_)
     , bonds(bonds_)
@@ -223,7 +221,7 @@ namespace pdfe::solvers
     if (state.size() != 1 + n)
       throw InputError("the checkpoint's ADR state has " + std::to_string(state.size()) + " values, not " +
                        std::to_string(1 + n));
-    reference_floor = state.front();
+    reference_floor         = state.front();
     const std::size_t first = share ? share->first : 0;
     std::copy(state.begin() + 1 + first, state.begin() + 1 + first + lambda.size(), lambda.begin());
   }
@@ -237,8 +235,8 @@ namespace pdfe::solvers
         // (19): lambda = 1/4 dt^2 pi delta^2 t C / dx_r
         const double delta = family.horizon;
         std::fill(lambda.begin(), lambda.end(),
-                  0.25 * M_PI * delta * delta * particles.thickness *
-                    peak_micromodulus / particles.reference_spacing());
+                  0.25 * M_PI * delta * delta * particles.thickness * peak_micromodulus /
+                    particles.reference_spacing());
         return;
       }
     // Gershgorin: row a of the bond stiffness has |diagonal block| +
@@ -263,8 +261,9 @@ namespace pdfe::solvers
     });
     // a particle without bonds (rejected at set-up, possible after fracture)
     // keeps a finite density: the largest, over all ranks
-    const double largest = dealii::Utilities::MPI::max(
-      lambda.empty() ? 0. : *std::max_element(lambda.begin(), lambda.end()), communicator());
+    const double largest =
+      dealii::Utilities::MPI::max(lambda.empty() ? 0. : *std::max_element(lambda.begin(), lambda.end()),
+                                  communicator());
     for (auto &l : lambda)
       if (!(l > 0))
         l = largest > 0 ? largest : 1.;
@@ -283,11 +282,8 @@ namespace pdfe::solvers
   }
 
   Result
-  AdrSolver::solve(const std::vector<double> &body_force,
-                   const FixedDofs           &fixed,
-                   const bool                 remove_rigid_modes,
-                   std::vector<double>       &u,
-                   std::ostream *)
+  AdrSolver::solve(const std::vector<double> &body_force, const FixedDofs &fixed, const bool remove_rigid_modes,
+                   std::vector<double> &u, std::ostream *)
   {
     if (share)
       return solve_share(body_force, fixed, remove_rigid_modes, u, nullptr);
@@ -295,12 +291,8 @@ namespace pdfe::solvers
   }
 
   Result
-  AdrSolver::solve(const std::vector<double> &body_force,
-                   const FixedDofs           &fixed,
-                   const bool                 remove_rigid_modes,
-                   std::vector<double>       &u,
-                   std::ostream *,
-                   const IterationControl    &control)
+  AdrSolver::solve(const std::vector<double> &body_force, const FixedDofs &fixed, const bool remove_rigid_modes,
+                   std::vector<double> &u, std::ostream *, const IterationControl &control)
   {
     if (share)
       return solve_share(body_force, fixed, remove_rigid_modes, u, &control);
@@ -308,11 +300,8 @@ namespace pdfe::solvers
   }
 
   Result
-  AdrSolver::solve_share(const std::vector<double> &body_force_all,
-                         const FixedDofs           &fixed_all,
-                         const bool                 remove_rigid_modes,
-                         std::vector<double>       &u_all,
-                         const IterationControl    *control_all)
+  AdrSolver::solve_share(const std::vector<double> &body_force_all, const FixedDofs &fixed_all,
+                         const bool remove_rigid_modes, std::vector<double> &u_all, const IterationControl *control_all)
   {
     Share              &s  = *share;
     const std::uint64_t d0 = 2 * s.first, d1 = 2 * s.last;
@@ -353,7 +342,7 @@ namespace pdfe::solvers
       }
     std::vector<double> &u = s.u;
     u                      = s.local_values(u_all, 2);
-    Result               result;
+    Result result;
     try
       {
         result = iterate(body_force, fixed, remove_rigid_modes, u, control_all != nullptr ? &control : nullptr);
@@ -372,9 +361,9 @@ namespace pdfe::solvers
   Result
   AdrSolver::linear_response(const pd::LoadedBody &body, const Parameters &linear)
   {
-    const Result start  = QuasiStaticSolver::linear_response(body, linear);
-    Result       result = solve(body.load, {body.model.constraints.dofs(), body.held_values(1)}, body.free_body,
-                                unit_response, nullptr);
+    const Result start = QuasiStaticSolver::linear_response(body, linear);
+    Result       result =
+      solve(body.load, {body.model.constraints.dofs(), body.held_values(1)}, body.free_body, unit_response, nullptr);
     result.linear_iterations = start.linear_iterations;
     result.seconds += start.seconds;
     return result;
@@ -393,9 +382,9 @@ namespace pdfe::solvers
     for (const std::size_t b : entries)
       if (b >= share->first_entry && b < share->last_entry)
         {
-          const std::size_t l         = b - share->first_entry;
-          share->bonds.stiffness[l]   = share->model.bonds.stiffness[b];
-          share->bonds.intact[l]      = share->model.bonds.intact[b];
+          const std::size_t l       = b - share->first_entry;
+          share->bonds.stiffness[l] = share->model.bonds.stiffness[b];
+          share->bonds.intact[l]    = share->model.bonds.intact[b];
           if (!share->bonds.kappa.empty())
             share->bonds.kappa[l] = share->model.bonds.kappa[b];
           kernel.update(share->local.family, share->bonds, l);
@@ -403,14 +392,11 @@ namespace pdfe::solvers
   }
 
   Result
-  AdrSolver::iterate(const std::vector<double> &body_force_1,
-                     const FixedDofs           &fixed,
-                     const bool                 remove_rigid_modes,
-                     std::vector<double>       &u,
-                     const IterationControl    *control)
+  AdrSolver::iterate(const std::vector<double> &body_force_1, const FixedDofs &fixed, const bool remove_rigid_modes,
+                     std::vector<double> &u, const IterationControl *control)
   {
     const auto        start  = std::chrono::steady_clock::now();
-    const std::size_t n      = family.n_particles();  // the rows: all particles, or this rank's
+    const std::size_t n      = family.n_particles(); // the rows: all particles, or this rank's
     const std::size_t n_dofs = 2 * n;
     const auto       &x      = particles.position;
     const MPI_Comm    comm   = communicator();
@@ -444,12 +430,14 @@ namespace pdfe::solvers
     // ||F_ext||^2 over the free degrees of freedom at load factor 1
     double body_force_norm_1 = std::sqrt(parallel::sum<1>(
       n_dofs,
-      [&](const std::size_t d, std::array<double, 1> &acc) { acc[0] += is_free[d] * body_force_1[d] * body_force_1[d]; },
+      [&](const std::size_t d, std::array<double, 1> &acc) {
+        acc[0] += is_free[d] * body_force_1[d] * body_force_1[d];
+      },
       comm)[0]);
     // under a protocol, b = factor x b_1 and the held values follow the factor
-    std::vector<double>  scaled_body_force;
-    double               factor = 1, body_force_norm = body_force_norm_1;
-    std::vector<std::size_t> broken;
+    std::vector<double>        scaled_body_force;
+    double                     factor = 1, body_force_norm = body_force_norm_1;
+    std::vector<std::size_t>   broken;
     const std::vector<double> &body_force = control ? scaled_body_force : body_force_1;
 
     // the divergence guard: no displacement may exceed the body's size
@@ -482,7 +470,7 @@ namespace pdfe::solvers
                 scaled_body_force.resize(n_dofs);
                 for (std::size_t d = 0; d < n_dofs; ++d)
                   scaled_body_force[d] = factor * body_force_1[d];
-                body_force_norm = factor * body_force_norm_1;
+                body_force_norm                = factor * body_force_norm_1;
                 const std::vector<double> held = control->fixed_values(factor);
                 for (std::size_t k = 0; k < fixed.dofs.size(); ++k)
                   {
@@ -512,24 +500,27 @@ namespace pdfe::solvers
           }
 
         // ||F||^2 (free), ||reaction||^2 (fixed), U^T K U, U^T U
-        const auto s = parallel::sum<4>(n, [&](const std::size_t i, std::array<double, 4> &acc) {
-          for (std::size_t d = 2 * i; d < 2 * i + 2; ++d)
-            {
-              if (remove_rigid_modes)
-                f[d] -= reaction(x[2 * i], x[2 * i + 1], d - 2 * i);
-              const double total = f[d];
-              if (!is_free[d])
-                {
-                  acc[1] += total * total;
-                  continue;
-                }
-              acc[0] += total * total;
-              // (20): K_ii = -(F^n - F^(n-1)) / (lambda v^(n-1/2)), skipped where v = 0
-              if (it > 0 && v[d] != 0)
-                acc[2] += u[d] * u[d] * (f_old[d] - total) * inverse_lambda[i] / v[d];
-              acc[3] += u[d] * u[d];
-            }
-        }, comm);
+        const auto s = parallel::sum<4>(
+          n,
+          [&](const std::size_t i, std::array<double, 4> &acc) {
+            for (std::size_t d = 2 * i; d < 2 * i + 2; ++d)
+              {
+                if (remove_rigid_modes)
+                  f[d] -= reaction(x[2 * i], x[2 * i + 1], d - 2 * i);
+                const double total = f[d];
+                if (!is_free[d])
+                  {
+                    acc[1] += total * total;
+                    continue;
+                  }
+                acc[0] += total * total;
+                // (20): K_ii = -(F^n - F^(n-1)) / (lambda v^(n-1/2)), skipped where v = 0
+                if (it > 0 && v[d] != 0)
+                  acc[2] += u[d] * u[d] * (f_old[d] - total) * inverse_lambda[i] / v[d];
+                acc[3] += u[d] * u[d];
+              }
+          },
+          comm);
         const double residual_norm = std::sqrt(s[0]);
         result.reference           = std::max(body_force_norm, std::sqrt(s[1]));
         if (control)
@@ -537,8 +528,7 @@ namespace pdfe::solvers
             largest_reference = std::max(largest_reference, result.reference);
             result.reference  = largest_reference;
           }
-        result.residual = result.reference > 0 ? residual_norm / result.reference :
-                                                 residual_norm;
+        result.residual   = result.reference > 0 ? residual_norm / result.reference : residual_norm;
         result.iterations = it;
 
         if (!std::isfinite(residual_norm))
@@ -549,7 +539,9 @@ namespace pdfe::solvers
               if (!std::isfinite(u[d]) || !std::isfinite(f[d]))
                 {
                   const std::uint64_t dof = 2 * gid(d / 2) + d % 2;
-                  bad = {-static_cast<double>(dof), dof, {std::isfinite(u[d]) ? 0. : 1., x[d - d % 2], x[d - d % 2 + 1]}};
+                  bad                     = {-static_cast<double>(dof),
+                                             dof,
+                                             {std::isfinite(u[d]) ? 0. : 1., x[d - d % 2], x[d - d % 2 + 1]}};
                   break;
                 }
             bad = best_over_ranks(bad, comm);
@@ -582,8 +574,9 @@ namespace pdfe::solvers
               {
                 std::ostringstream message;
                 message << "ADR diverged: the displacement of particle " << worst.gid << " (x = " << worst.payload[0]
-                        << ", y = " << worst.payload[1] << ") reached " << worst.value << " m, more than the body's size "
-                        << body_size << " m, in iteration " << it << " (residual " << result.residual
+                        << ", y = " << worst.payload[1] << ") reached " << worst.value
+                        << " m, more than the body's size " << body_size << " m, in iteration " << it << " (residual "
+                        << result.residual
                         << "): a mechanism, a loaded piece without support, or a load beyond what the "
                            "body can carry";
                 throw NumericalFailure(message.str());
@@ -601,21 +594,24 @@ namespace pdfe::solvers
         const double  keep = damping.keep, push = damping.push;
 
         // (23) at the start, (21) after, then (22); with the rigid moments of u and v
-        const auto m = parallel::sum<6>(n, [&](const std::size_t i, std::array<double, 6> &acc) {
-          const double inverse_l = inverse_lambda[i];
-          for (std::size_t d = 2 * i; d < 2 * i + 2; ++d)
-            {
-              const double total = is_free[d] ? f[d] : 0.;
-              v[d] = it == 0 ? 0.5 * total * inverse_l : keep * v[d] + push * total * inverse_l;
-              u[d]    += v[d];
-              f_old[d] = total;
-            }
-          if (remove_rigid_modes)
-            {
-              modes.add_moments(i, u[2 * i], u[2 * i + 1], acc.data());
-              modes.add_moments(i, v[2 * i], v[2 * i + 1], acc.data() + 3);
-            }
-        }, comm);
+        const auto m = parallel::sum<6>(
+          n,
+          [&](const std::size_t i, std::array<double, 6> &acc) {
+            const double inverse_l = inverse_lambda[i];
+            for (std::size_t d = 2 * i; d < 2 * i + 2; ++d)
+              {
+                const double total = is_free[d] ? f[d] : 0.;
+                v[d]               = it == 0 ? 0.5 * total * inverse_l : keep * v[d] + push * total * inverse_l;
+                u[d] += v[d];
+                f_old[d] = total;
+              }
+            if (remove_rigid_modes)
+              {
+                modes.add_moments(i, u[2 * i], u[2 * i + 1], acc.data());
+                modes.add_moments(i, v[2 * i], v[2 * i + 1], acc.data() + 3);
+              }
+          },
+          comm);
         const pd::RigidMotion drift_u = modes.motion(m.data()), drift_v = modes.motion(m.data() + 3);
         parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
           for (std::size_t i = begin; i < end; ++i)
@@ -654,8 +650,7 @@ namespace pdfe::solvers
               }
           }
       }
-    result.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    result.seconds       = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     result.solve_seconds = result.seconds;
     return result;
   }
@@ -664,8 +659,7 @@ namespace pdfe::solvers
 namespace pdfe::solvers
 {
   StageResult
-  AdrSolver::run_stage(const LoadStage &stage, pd::LoadedBody &body, std::vector<double> &u,
-                       StageObserver &observer)
+  AdrSolver::run_stage(const LoadStage &stage, pd::LoadedBody &body, std::vector<double> &u, StageObserver &observer)
   {
     StageResult  r;
     std::size_t  broken_in_stage = 0;
@@ -677,7 +671,7 @@ namespace pdfe::solvers
       stage.ramp() ? std::max(1u, static_cast<unsigned int>((stage.factor - stage.start) / stage.ramp_rate / 200)) : 0;
 
     IterationControl control;
-    control.reads_state = [&](const unsigned int it) { return every > 0 && it % every == 0; };
+    control.reads_state     = [&](const unsigned int it) { return every > 0 && it % every == 0; };
     control.final_factor    = stage.factor;
     control.reference_floor = reference_floor;
     control.load_factor     = [&](const unsigned int it) {
@@ -702,9 +696,9 @@ namespace pdfe::solvers
         }
       if (unchecked && (!checked || it - last_check >= 20))
         {
-          checked    = true;
-          unchecked  = false;
-          last_check = it;
+          checked           = true;
+          unchecked         = false;
+          last_check        = it;
           bool load_changed = false;
           if (!body.check_pieces(factor, load_changed))
             return IterationControl::Next::stop;
@@ -728,7 +722,7 @@ namespace pdfe::solvers
             IterationControl elastic = control;
             elastic.reads_state      = [](unsigned int) { return false; };
             elastic.after_iteration  = [&](const unsigned int it, const double factor, const double residual,
-                                           const std::vector<double> &, std::vector<std::size_t> &) {
+                                          const std::vector<double> &, std::vector<std::size_t> &) {
               if (stop_requested())
                 {
                   r.stopped = true;
@@ -798,12 +792,12 @@ namespace pdfe::solvers
   StageResult &
   AdrSolver::finish(StageResult &r, const LoadStage &stage) const
   {
-    r.factor      = stage.ramp() ? std::min(stage.factor, stage.start + stage.ramp_rate * (r.last.iterations + 1)) :
-                                   stage.factor;
+    r.factor =
+      stage.ramp() ? std::min(stage.factor, stage.start + stage.ramp_rate * (r.last.iterations + 1)) : stage.factor;
     r.equilibrium = r.last.converged && !r.last.stopped && !r.stopped;
     if (!r.last.converged && !r.last.stopped)
-      r.failure = "adr did not converge within " + std::to_string(r.last.iterations) +
-                  " iterations at load factor " + std::to_string(r.factor) + (stage.ramp() ? " (the ramp)" : "");
+      r.failure = "adr did not converge within " + std::to_string(r.last.iterations) + " iterations at load factor " +
+                  std::to_string(r.factor) + (stage.ramp() ? " (the ramp)" : "");
     return r;
   }
 } // namespace pdfe::solvers

@@ -43,16 +43,14 @@ namespace pdfe::solvers
     constexpr double max_direct_residual = 1e-8;
 
     /// What a failed solve says about the system.
-    const char *const singular_hint =
-      "the stiffness is singular or ill-conditioned (a mechanism, or particles held by "
-      "too few bonds or supports)";
+    const char *const singular_hint = "the stiffness is singular or ill-conditioned (a mechanism, or particles held by "
+                                      "too few bonds or supports)";
 
     std::string
     particle_text(const pd::Particles &particles, const unsigned int i)
     {
       std::ostringstream s;
-      s << "particle " << i << " at (" << particles.position[2 * i] << ", "
-        << particles.position[2 * i + 1] << ")";
+      s << "particle " << i << " at (" << particles.position[2 * i] << ", " << particles.position[2 * i + 1] << ")";
       return s.str();
     }
 
@@ -103,8 +101,8 @@ namespace pdfe::solvers
       // Kept for the stage's next solves (doc/theory.md §6): their matrices
       // differ by broken bonds and holds only, and it is rebuilt once CG needs
       // twice the iterations it took when it was new.
-      const bool rebuild = !cache.amg || cache.n_rows != rows.n_rows() ||
-                           cache.last_iterations > 2 * cache.first_iterations + 10;
+      const bool rebuild =
+        !cache.amg || cache.n_rows != rows.n_rows() || cache.last_iterations > 2 * cache.first_iterations + 10;
       if (rebuild)
         {
           TrilinosWrappers::PreconditionAMG::AdditionalData data;
@@ -132,9 +130,9 @@ namespace pdfe::solvers
           if (start_value.size() == rows.n_rows())
             du[d] = start_value[d];
         }
-      const double                 rhs_norm = rhs.l2_norm();
-      SolverControl                control(max_cg_iterations, tolerance * rhs_norm);
-      TrilinosWrappers::SolverCG   cg(control);
+      const double               rhs_norm = rhs.l2_norm();
+      SolverControl              control(max_cg_iterations, tolerance * rhs_norm);
+      TrilinosWrappers::SolverCG cg(control);
       try
         {
           cg.solve(matrix ? *matrix : *cache.matrix, du, rhs, *cache.amg);
@@ -143,9 +141,8 @@ namespace pdfe::solvers
         {
           cache.amg.reset();
           std::ostringstream message;
-          message << "implicit: CG did not converge in " << failure.last_step
-                  << " iterations (relative residual " << failure.last_residual / rhs_norm
-                  << ", tolerance " << tolerance << "): " << singular_hint;
+          message << "implicit: CG did not converge in " << failure.last_step << " iterations (relative residual "
+                  << failure.last_residual / rhs_norm << ", tolerance " << tolerance << "): " << singular_hint;
           throw NumericalFailure(message.str());
         }
       catch (const dealii::ExceptionBase &)
@@ -158,8 +155,8 @@ namespace pdfe::solvers
       cache.last_iterations = control.last_step();
       if (rebuild)
         cache.first_iterations = control.last_step();
-      result.iterations = control.last_step();
-      result.du = pd::gather_in_rank_order(std::vector<double>(du.begin(), du.end()), communicator);
+      result.iterations    = control.last_step();
+      result.du            = pd::gather_in_rank_order(std::vector<double>(du.begin(), du.end()), communicator);
       result.solve_seconds = seconds_since(start);
       return result;
     }
@@ -171,8 +168,8 @@ namespace pdfe::solvers
   {
     cholmod_common            common;
     cholmod_factor           *L = nullptr;
-    std::vector<double>       w;     ///< the pair weights it holds
-    std::vector<std::uint8_t> held;  ///< the held degrees of freedom (rows of the diagonal only)
+    std::vector<double>       w;    ///< the pair weights it holds
+    std::vector<std::uint8_t> held; ///< the held degrees of freedom (rows of the diagonal only)
 
     DirectFactor()
     {
@@ -221,24 +218,25 @@ namespace pdfe::solvers
       const std::size_t n = held.size();
       if (fallen.size() > n / 50)
         return false;
-      const int  *perm = static_cast<const int *>(f.L->Perm);
+      const int       *perm = static_cast<const int *>(f.L->Perm);
       std::vector<int> inverse(n);
       for (std::size_t k = 0; k < n; ++k)
         inverse[perm[k]] = static_cast<int>(k);
-      cholmod_sparse *C = cholmod_allocate_sparse(n, fallen.size(), 4 * fallen.size(), 1, 1, 0, CHOLMOD_REAL, &f.common);
+      cholmod_sparse *C =
+        cholmod_allocate_sparse(n, fallen.size(), 4 * fallen.size(), 1, 1, 0, CHOLMOD_REAL, &f.common);
       if (!C)
         return false;
-      auto *p = static_cast<int *>(C->p);
-      auto *r = static_cast<int *>(C->i);
-      auto *x = static_cast<double *>(C->x);
+      auto *p  = static_cast<int *>(C->p);
+      auto *r  = static_cast<int *>(C->i);
+      auto *x  = static_cast<double *>(C->x);
       int   nz = 0;
       for (std::size_t k = 0; k < fallen.size(); ++k)
         {
-          const auto [b, dw]    = fallen[k];
-          const std::size_t  i  = family.owner(b);
-          const unsigned int j  = family.neighbours[b];
-          const auto         e  = direction(particles, family, i, b);
-          const double       root = std::sqrt(dw);
+          const auto [b, dw]                       = fallen[k];
+          const std::size_t                   i    = family.owner(b);
+          const unsigned int                  j    = family.neighbours[b];
+          const auto                          e    = direction(particles, family, i, b);
+          const double                        root = std::sqrt(dw);
           std::vector<std::pair<int, double>> column;
           for (unsigned int c = 0; c < 2; ++c)
             {
@@ -253,15 +251,15 @@ namespace pdfe::solvers
             r[nz] = row, x[nz++] = value;
         }
       p[fallen.size()] = nz;
-      const int ok = cholmod_updown(0, C, f.L, &f.common);
+      const int ok     = cholmod_updown(0, C, f.L, &f.common);
       cholmod_free_sparse(&C, &f.common);
       // LDL': the pivot D_k is the first entry of column k
       bool positive = ok && f.common.status == CHOLMOD_OK;
       if (positive)
         {
-          const auto  *lp = static_cast<const int *>(f.L->p);
-          const auto  *lx = static_cast<const double *>(f.L->x);
-          double       largest = 0, smallest = std::numeric_limits<double>::infinity();
+          const auto *lp      = static_cast<const int *>(f.L->p);
+          const auto *lx      = static_cast<const double *>(f.L->x);
+          double      largest = 0, smallest = std::numeric_limits<double>::infinity();
           for (std::size_t k = 0; k < n; ++k)
             {
               largest  = std::max(largest, lx[lp[k]]);
@@ -308,14 +306,14 @@ namespace pdfe::solvers
             cholmod_factorize(&K, f.L, &f.common);
           if (!f.L || f.common.status != CHOLMOD_OK)
             {
-              const bool not_positive = f.L && f.common.status == CHOLMOD_NOT_POSDEF;
+              const bool         not_positive = f.L && f.common.status == CHOLMOD_NOT_POSDEF;
               std::ostringstream message;
               message << "implicit: the Cholesky factorisation failed ("
                       << (not_positive ? "not positive definite at column " + std::to_string(f.L->minor) :
                                          "CHOLMOD status " + std::to_string(f.common.status))
                       << "): " << singular_hint;
               const unsigned int column =
-                not_positive ? static_cast<const int *>(f.L->Perm)[f.L->minor] : 0;  // the original row
+                not_positive ? static_cast<const int *>(f.L->Perm)[f.L->minor] : 0; // the original row
               if (f.L)
                 cholmod_free_factor(&f.L, &f.common);
               if (not_positive)
@@ -342,11 +340,8 @@ namespace pdfe::solvers
     }
   } // namespace
 
-  ImplicitSolver::ImplicitSolver(const pd::Particles             &particles_,
-                                 const pd::Family                &family_,
-                                 const pd::Bonds                 &bonds_,
-                                 const Parameters                &parameters_,
-                                 const std::vector<unsigned int> &model_reverse)
+  ImplicitSolver::ImplicitSolver(const pd::Particles &particles_, const pd::Family &family_, const pd::Bonds &bonds_,
+                                 const Parameters &parameters_, const std::vector<unsigned int> &model_reverse)
     : particles(particles_)
     , family(family_)
     , bonds(bonds_)
@@ -355,17 +350,13 @@ namespace pdfe::solvers
     , reverse(model_reverse.empty() ? own_reverse : model_reverse)
   {}
 
-  ImplicitSolver::ImplicitSolver(const pd::Particles &particles_,
-                                 const pd::Family    &family_,
-                                 const pd::Bonds     &bonds_,
-                                 const Parameters    &parameters_)
+  ImplicitSolver::ImplicitSolver(const pd::Particles &particles_, const pd::Family &family_, const pd::Bonds &bonds_,
+                                 const Parameters &parameters_)
     : ImplicitSolver(particles_, family_, bonds_, parameters_, {})
   {}
 
-  ImplicitSolver::ImplicitSolver(const pd::Model  &model,
-                                 const Parameters &parameters_,
-                                 const Loading    &loading_,
-                                 const MPI_Comm    communicator_)
+  ImplicitSolver::ImplicitSolver(const pd::Model &model, const Parameters &parameters_, const Loading &loading_,
+                                 const MPI_Comm communicator_)
     : ImplicitSolver(model.particles, model.family, model.bonds, parameters_, model.reverse)
   {
     loading      = loading_;
@@ -389,33 +380,28 @@ namespace pdfe::solvers
             const std::size_t  first = lower ? b : reverse[b], second = lower ? reverse[b] : b;
             const double       v_first = v[lower ? i : j], v_second = v[lower ? j : i];
             w[b] = (v_first * static_cast<double>(bonds.stiffness[first]) +
-                    v_second * static_cast<double>(bonds.stiffness[second])) / 2;
+                    v_second * static_cast<double>(bonds.stiffness[second])) /
+                   2;
           }
     });
     return w;
   }
 
   StiffnessRows
-  ImplicitSolver::assemble(const std::vector<std::uint8_t> &held,
-                           const std::vector<double>       &values,
-                           const std::vector<double>       &force,
-                           const std::size_t                first,
-                           const std::size_t                last) const
+  ImplicitSolver::assemble(const std::vector<std::uint8_t> &held, const std::vector<double> &values,
+                           const std::vector<double> &force, const std::size_t first, const std::size_t last) const
   {
     return assemble(pair_stiffness(), held, values, force, first, std::min<std::size_t>(last, particles.size()));
   }
 
   StiffnessRows
-  ImplicitSolver::assemble(const std::vector<double>       &w,
-                           const std::vector<std::uint8_t> &held,
-                           const std::vector<double>       &values,
-                           const std::vector<double>       &force,
-                           const std::size_t                first,
-                           const std::size_t                last) const
+  ImplicitSolver::assemble(const std::vector<double> &w, const std::vector<std::uint8_t> &held,
+                           const std::vector<double> &values, const std::vector<double> &force, const std::size_t first,
+                           const std::size_t last) const
   {
-    const std::size_t         n      = particles.size();
-    const auto               &nb     = family.neighbours;
-    StiffnessRows             rows;
+    const std::size_t n  = particles.size();
+    const auto       &nb = family.neighbours;
+    StiffnessRows     rows;
     rows.offsets.assign(2 * n + 1, 0);
     rows.rhs.resize(2 * n);
 
@@ -474,7 +460,7 @@ namespace pdfe::solvers
                     ++pos;
                   }
               };
-              bool own_done = false;  // columns in increasing order: i among its neighbours
+              bool own_done = false; // columns in increasing order: i among its neighbours
               for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
                 if (w[b] > 0)
                   {
@@ -503,10 +489,8 @@ namespace pdfe::solvers
   }
 
   std::unique_ptr<Epetra_CrsMatrix>
-  ImplicitSolver::to_epetra(const StiffnessRows &rows,
-                            const std::size_t    first,
-                            std::size_t          last,
-                            const MPI_Comm       communicator)
+  ImplicitSolver::to_epetra(const StiffnessRows &rows, const std::size_t first, std::size_t last,
+                            const MPI_Comm communicator)
   {
     // The compressed rows copied into Epetra's own arrays (the EpetraExt
     // way; the row-by-row insertion searches each row for duplicates), with
@@ -527,7 +511,7 @@ namespace pdfe::solvers
     for (std::size_t k = rows.offsets[first]; k < rows.offsets[last]; ++k)
       if (local[rows.columns[k]] == -1)
         {
-          local[rows.columns[k]] = -2;  // seen; numbered below
+          local[rows.columns[k]] = -2; // seen; numbered below
           others.push_back(static_cast<int>(rows.columns[k]));
         }
     std::sort(others.begin(), others.end());
@@ -550,10 +534,10 @@ namespace pdfe::solvers
     columns.Resize(static_cast<int>(nnz));
     delete[] values;
     values = new double[nnz];
-    std::vector<std::pair<int, double>> row;  // an owned row, by local column index
+    std::vector<std::pair<int, double>> row; // an owned row, by local column index
     for (std::size_t d = first; d < last; ++d)
       {
-        const std::size_t begin = rows.offsets[d] - rows.offsets[first];
+        const std::size_t begin              = rows.offsets[d] - rows.offsets[first];
         offsets[static_cast<int>(d - first)] = static_cast<int>(begin);
         row.clear();
         for (std::size_t k = rows.offsets[d]; k < rows.offsets[d + 1]; ++k)
@@ -597,10 +581,8 @@ namespace pdfe::solvers
   }
 
   ImplicitSolver::Holds
-  ImplicitSolver::hold_pieces(const std::vector<double>       &w,
-                              const std::vector<std::uint8_t> &prescribed,
-                              const std::vector<double>       &body_force,
-                              const bool                       free_body) const
+  ImplicitSolver::hold_pieces(const std::vector<double> &w, const std::vector<std::uint8_t> &prescribed,
+                              const std::vector<double> &body_force, const bool free_body) const
   {
     // Pieces joined by intact bonds (doc/theory.md §13). A piece that its
     // supports hold needs nothing; the largest piece of a free body gets
@@ -634,9 +616,10 @@ namespace pdfe::solvers
           {
             std::ostringstream message;
             message << "implicit: " << p.size << " particle" << (p.size > 1 ? "s" : "")
-                    << " (the first: " << particle_text(particles, p.first) << ") "
-                    << (p.size > 1 ? "are" : "is")
-                    << (p.supported ? " held only partly" : free_body ? " detached from the body" : " detached from the supports")
+                    << " (the first: " << particle_text(particles, p.first) << ") " << (p.size > 1 ? "are" : "is")
+                    << (p.supported ? " held only partly" :
+                        free_body   ? " detached from the body" :
+                                      " detached from the supports")
                     << " and loaded along a free rigid motion, so no equilibrium exists";
             throw NumericalFailure(message.str());
           }
@@ -682,9 +665,8 @@ namespace pdfe::solvers
   }
 
   double
-  ImplicitSolver::residual_norm(const std::vector<double>       &force,
-                                const std::vector<std::uint8_t> &prescribed,
-                                const std::vector<double>       &u) const
+  ImplicitSolver::residual_norm(const std::vector<double> &force, const std::vector<std::uint8_t> &prescribed,
+                                const std::vector<double> &u) const
   {
     const std::vector<double> f_int = internal_force(u);
     double                    sum   = 0;
@@ -702,9 +684,7 @@ namespace pdfe::solvers
      * of the gauge (as in ADR), so that f is self-equilibrated on the body.
      */
     std::vector<double>
-    load(const pd::Particles             &particles,
-         const std::vector<double>       &body_force,
-         const bool                       remove_rigid_modes,
+    load(const pd::Particles &particles, const std::vector<double> &body_force, const bool remove_rigid_modes,
          const std::vector<std::uint8_t> &frozen)
     {
       const std::size_t   n = particles.size();
@@ -747,14 +727,11 @@ namespace pdfe::solvers
   } // namespace
 
   Result
-  ImplicitSolver::solve(const std::vector<double> &body_force,
-                        const FixedDofs           &fixed,
-                        const bool                 remove_rigid_modes,
-                        std::vector<double>       &u,
-                        std::ostream              *log)
+  ImplicitSolver::solve(const std::vector<double> &body_force, const FixedDofs &fixed, const bool remove_rigid_modes,
+                        std::vector<double> &u, std::ostream *log)
   {
-    const auto        start  = Clock::now();
-    const std::size_t n_dofs = 2 * particles.size();
+    const auto                start  = Clock::now();
+    const std::size_t         n_dofs = 2 * particles.size();
     std::vector<std::uint8_t> prescribed(n_dofs, 0);
     std::vector<double>       values(n_dofs, 0.);
     for (std::size_t k = 0; k < fixed.dofs.size(); ++k)
@@ -762,10 +739,10 @@ namespace pdfe::solvers
         prescribed[fixed.dofs[k]] = 1;
         values[fixed.dofs[k]]     = fixed.values[k];
       }
-    const std::vector<double> w     = pair_stiffness();
-    const Holds               holds = hold_pieces(w, prescribed, body_force, remove_rigid_modes);
-    const auto               &frozen = holds.frozen;
-    std::vector<std::uint8_t> held   = prescribed;
+    const std::vector<double> w        = pair_stiffness();
+    const Holds               holds    = hold_pieces(w, prescribed, body_force, remove_rigid_modes);
+    const auto               &frozen   = holds.frozen;
+    std::vector<std::uint8_t> held     = prescribed;
     const unsigned int        n_pinned = holds.pins.size();
     // pins of a partly held piece keep it where it is; the gauge's are at 0
     for (const unsigned int d : holds.pins)
@@ -781,21 +758,21 @@ namespace pdfe::solvers
             held[2 * i + c]   = 1;
             values[2 * i + c] = u.size() == n_dofs ? u[2 * i + c] : 0.;
           }
-    const std::vector<double> force    = load(particles, body_force, remove_rigid_modes, frozen);
+    const std::vector<double> force = load(particles, body_force, remove_rigid_modes, frozen);
     for (std::size_t d = 0; d < n_dofs; ++d)
       if (!std::isfinite(force[d]) || !std::isfinite(values[d]))
         throw NumericalFailure("implicit: the load is not finite at " + particle_text(particles, d / 2));
     // The rows of K of the particles [first, last): with CG over more than
     // one rank, this rank's share (doc/theory.md §18.7); else all of them.
     // The right-hand side is gathered whole.
-    const bool shared = Utilities::MPI::n_mpi_processes(communicator) > 1 &&
-                        parameters.linear_solver == LinearSolver::cg_amg;
+    const bool shared =
+      Utilities::MPI::n_mpi_processes(communicator) > 1 && parameters.linear_solver == LinearSolver::cg_amg;
     const auto assemble_rows = [&](const std::pair<std::size_t, std::size_t> range, const bool gather) {
       StiffnessRows rows = assemble(w, held, values, force, range.first, range.second);
       if (gather)
-        rows.rhs = pd::gather_in_rank_order(
-          std::vector<double>(rows.rhs.begin() + 2 * range.first, rows.rhs.begin() + 2 * range.second),
-          communicator);
+        rows.rhs = pd::gather_in_rank_order(std::vector<double>(rows.rhs.begin() + 2 * range.first,
+                                                                rows.rhs.begin() + 2 * range.second),
+                                            communicator);
       // the spring to ground of a particle with collinear bonds: 1e-6 of the
       // trace of its own 2 x 2 block, on both components
       const auto diagonal = [&](const std::size_t d) -> double & {
@@ -812,14 +789,13 @@ namespace pdfe::solvers
       return rows;
     };
     const std::pair<std::size_t, std::size_t> all_particles(0, particles.size());
-    const auto    share = particle_share(particles.size(), communicator);  // all_particles on one rank
-    StiffnessRows rows  = shared ? assemble_rows(share, true) : assemble_rows(all_particles, false);
+    const auto        share   = particle_share(particles.size(), communicator); // all_particles on one rank
+    StiffnessRows     rows    = shared ? assemble_rows(share, true) : assemble_rows(all_particles, false);
     const std::size_t entries = shared ? Utilities::MPI::sum(rows.columns.size(), communicator) : rows.columns.size();
     const double      assembly_seconds = seconds_since(start);
     if (log)
-      *log << "  implicit: " << n_dofs << " unknowns, " << entries
-           << " matrix entries, " << n_pinned << " pinned against rigid motion; assembled in "
-           << assembly_seconds << " s" << std::endl;
+      *log << "  implicit: " << n_dofs << " unknowns, " << entries << " matrix entries, " << n_pinned
+           << " pinned against rigid motion; assembled in " << assembly_seconds << " s" << std::endl;
 
     LinearSolve linear;
     bool        cg = parameters.linear_solver == LinearSolver::cg_amg;
@@ -834,7 +810,8 @@ namespace pdfe::solvers
                 if (held[d])
                   start_value[d] = 0; // a held row solves K_dd x = 0
             }
-          linear = solve_cg_amg(rows, particles, share, parameters.tolerance, preconditioner, start_value, communicator);
+          linear =
+            solve_cg_amg(rows, particles, share, parameters.tolerance, preconditioner, start_value, communicator);
         }
       catch (const NumericalFailure &e)
         {
@@ -843,7 +820,7 @@ namespace pdfe::solvers
             *log << "  (" << e.what() << "; solved directly instead)" << std::endl;
           cg = false;
           if (shared)
-            rows = assemble_rows(all_particles, false);  // the direct solver is serial on every rank
+            rows = assemble_rows(all_particles, false); // the direct solver is serial on every rank
         }
     bool downdated = false;
     if (!cg)
@@ -851,9 +828,9 @@ namespace pdfe::solvers
         // after broken bonds only, the last factor downdated (doc/theory.md §6)
         if (!direct)
           direct = std::make_shared<DirectFactor>();
-        const auto   update_start = Clock::now();
-        const bool   springs      = std::any_of(frozen.begin(), frozen.end(), [](const auto v) { return v == 2; });
-        downdated = !springs && downdate(*direct, w, held, particles, family);
+        const auto update_start     = Clock::now();
+        const bool springs          = std::any_of(frozen.begin(), frozen.end(), [](const auto v) { return v == 2; });
+        downdated                   = !springs && downdate(*direct, w, held, particles, family);
         const double update_seconds = seconds_since(update_start);
         n_factorisations += !downdated;
         linear = solve_direct(rows, *direct, !downdated);
@@ -887,7 +864,7 @@ namespace pdfe::solvers
 
     Result result;
     result.reference = std::sqrt(std::inner_product(rows.rhs.begin(), rows.rhs.end(), rows.rhs.begin(), 0.));
-    std::vector<std::uint8_t> excluded = prescribed;  // from the residual: held and frozen
+    std::vector<std::uint8_t> excluded = prescribed; // from the residual: held and frozen
     for (std::size_t d = 0; d < n_dofs; ++d)
       excluded[d] = excluded[d] || frozen[d / 2] != 0;
     const double residual = residual_norm(force, excluded, u);
@@ -902,8 +879,8 @@ namespace pdfe::solvers
     if (!(result.residual <= bound))
       {
         std::ostringstream message;
-        message << "implicit: the solution leaves a relative residual " << result.residual
-                << " (accepted: " << bound << "): "
+        message << "implicit: the solution leaves a relative residual " << result.residual << " (accepted: " << bound
+                << "): "
                 << (n_pinned > 0 && !remove_rigid_modes ?
                       "the load is not in equilibrium along the rigid motions the supports "
                       "leave free, or " :
@@ -922,10 +899,9 @@ namespace pdfe::solvers
     result.solve_seconds     = linear.solve_seconds;
     result.seconds           = seconds_since(start);
     if (log)
-      *log << "  implicit: " << (cg ? "cg-amg" : "direct") << " set-up "
-           << linear.setup_seconds << " s, solve " << linear.solve_seconds << " s, "
-           << linear.iterations << " linear iterations, relative residual " << result.residual
-           << std::endl;
+      *log << "  implicit: " << (cg ? "cg-amg" : "direct") << " set-up " << linear.setup_seconds << " s, solve "
+           << linear.solve_seconds << " s, " << linear.iterations << " linear iterations, relative residual "
+           << result.residual << std::endl;
     return result;
   }
 } // namespace pdfe::solvers
@@ -936,26 +912,26 @@ namespace pdfe::solvers
   ImplicitSolver::run_stage(const LoadStage &stage, pd::LoadedBody &body, std::vector<double> &u,
                             StageObserver &observer)
   {
-    StageResult        r;
-    const auto        &m      = body.model;
+    StageResult r;
+    const auto &m = body.model;
     // the AMG hierarchy and the CHOLMOD factor serve the re-solves of one
     // stage only: a run restarted at a stage (its checkpoint) then repeats
     // the uninterrupted one bit for bit
     preconditioner = Preconditioner();
     direct.reset();
     // the linear model's stretch decides (a rotation of a piece stretches no bond)
-    body.kinematics = pd::Kinematics::linearized;
-    const double       factor = stage.factor;
-    const std::size_t  n_dofs = 2 * particles.size();
-    const FixedDofs    fixed{m.constraints.dofs(), body.held_values(factor)};
+    body.kinematics          = pd::Kinematics::linearized;
+    const double      factor = stage.factor;
+    const std::size_t n_dofs = 2 * particles.size();
+    const FixedDofs   fixed{m.constraints.dofs(), body.held_values(factor)};
     // under load control with nothing held away from 0, the solution is
     // linear in the load factor: a state at another load is a scaled one
     const bool scalable = std::any_of(body.load.begin(), body.load.end(), [](const double b) { return b != 0; }) &&
                           std::all_of(fixed.values.begin(), fixed.values.end(), [](const double v) { return v == 0; });
-    std::size_t        batch = loading.bonds_per_solve, broken_in_stage = 0;
-    double             start_capacity = -1;  // the capacity at the stage's first solve
-    unsigned int       releases = 0;
-    r.factor = factor;
+    std::size_t  batch = loading.bonds_per_solve, broken_in_stage = 0;
+    double       start_capacity = -1; // the capacity at the stage's first solve
+    unsigned int releases       = 0;
+    r.factor                    = factor;
     for (unsigned int resolve = 0;; ++resolve)
       {
         std::vector<double> b(n_dofs);
@@ -970,8 +946,7 @@ namespace pdfe::solvers
             // after fracture: a particle or a small group turning freely;
             // release the particle where it showed, re-solve
             const unsigned int i = mechanism.particle;
-            if (body.breaking && body.broken_bonds > 0 && ++releases <= loading.max_resolves &&
-                !body.loaded_or_held(i))
+            if (body.breaking && body.broken_bonds > 0 && ++releases <= loading.max_resolves && !body.loaded_or_held(i))
               {
                 body.release(i, u);
                 continue;
@@ -1021,9 +996,9 @@ namespace pdfe::solvers
         if (scalable && batch > 0)
           {
             // the damaged body's capacity: s / s0 scales with the load
-            const double ratio    = pd::largest_stretch_ratio(particles, family, bonds, u, m.law,
-                                                              m.unbreakable, pd::Kinematics::linearized)
-                                   .first;
+            const double ratio =
+              pd::largest_stretch_ratio(particles, family, bonds, u, m.law, m.unbreakable, pd::Kinematics::linearized)
+                .first;
             const double capacity = ratio > 0 ? factor / ratio : std::numeric_limits<double>::infinity();
             if (start_capacity < 0)
               start_capacity = capacity;
@@ -1034,9 +1009,9 @@ namespace pdfe::solvers
             if (capacity < std::min(start_capacity, factor) * (1 - margin) && resolve >= 10)
               {
                 std::ostringstream message;
-                message << "unstable crack growth under load control at load factor " << factor
-                        << ": after " << resolve + 1 << " re-solves the damaged body can carry only load factor "
-                        << capacity << " (its bonds' thresholds over their largest stretch), less than at the start of the step ("
+                message << "unstable crack growth under load control at load factor " << factor << ": after "
+                        << resolve + 1 << " re-solves the damaged body can carry only load factor " << capacity
+                        << " (its bonds' thresholds over their largest stretch), less than at the start of the step ("
                         << start_capacity << "): the specimen has failed";
                 body.specimen_failure = message.str();
                 body.specimen_failed  = true;

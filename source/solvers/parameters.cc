@@ -19,8 +19,7 @@ namespace pdfe::solvers
                       "residual ||f - K u||_2 / ||f||_2.");
     prm.declare_entry("Maximum iterations", "200000", Patterns::Integer(1),
                       "ADR iterations before giving up (exit status 1).");
-    prm.declare_entry("Fictitious density", "gershgorin",
-                      Patterns::Selection(enum_names<FictitiousDensity>()),
+    prm.declare_entry("Fictitious density", "gershgorin", Patterns::Selection(enum_names<FictitiousDensity>()),
                       "ADR: gershgorin = per particle, safe on irregular meshes; paper = "
                       "the global estimate (19).");
     prm.declare_entry("Linear solver", "cg-amg", Patterns::Selection(enum_names<LinearSolver>()),
@@ -47,11 +46,11 @@ namespace pdfe::solvers
     tolerance = entries.get_double_above("Tolerance", 0);
     if (tolerance >= 1)
       entries.fail("Tolerance", "must be < 1");
-    max_iterations    = entries.get_integer("Maximum iterations", 1);
-    density           = enum_value<FictitiousDensity>(entries.get("Fictitious density"));
-    linear_solver     = enum_value<LinearSolver>(entries.get("Linear solver"));
-    partition         = enum_value<Partition>(entries.get("Partition"));
-    partition_seed    = static_cast<unsigned int>(entries.get_integer("Partition seed", 0));
+    max_iterations = entries.get_integer("Maximum iterations", 1);
+    density        = enum_value<FictitiousDensity>(entries.get("Fictitious density"));
+    linear_solver  = enum_value<LinearSolver>(entries.get("Linear solver"));
+    partition      = enum_value<Partition>(entries.get("Partition"));
+    partition_seed = static_cast<unsigned int>(entries.get_integer("Partition seed", 0));
     entries.leave_subsection();
   }
 
@@ -67,8 +66,7 @@ namespace pdfe::solvers
     prm.declare_entry("Final load factor", "1", Patterns::Double(),
                       "The last load factor: tractions and the t of prescribed "
                       "displacements are scaled by it [-], > 0.");
-    prm.declare_entry("Ramp rate", "1e-4", Patterns::Double(),
-                      "ramp: load factor added per ADR iteration [-], > 0.");
+    prm.declare_entry("Ramp rate", "1e-4", Patterns::Double(), "ramp: load factor added per ADR iteration [-], > 0.");
     prm.declare_entry("Bonds per solve", "10", Patterns::Integer(0),
                       "implicit with fracture: bonds broken per re-solve, the most "
                       "over-stretched first (sequentially linear analysis); 0 = every "
@@ -88,12 +86,12 @@ namespace pdfe::solvers
   Loading::parse_parameters(scene::Entries &entries, const std::string &method)
   {
     entries.enter_subsection("Loading");
-    protocol        = entries.get("Protocol");
-    steps           = entries.get_integer("Load steps", 1);
-    final_factor    = entries.get_double_above("Final load factor", 0);
-    ramp_rate       = entries.get_double_above("Ramp rate", 0);
-    bonds_per_solve = entries.get_integer("Bonds per solve", 0);
-    max_resolves    = entries.get_integer("Maximum re-solves", 1);
+    protocol         = entries.get("Protocol");
+    steps            = entries.get_integer("Load steps", 1);
+    final_factor     = entries.get_double_above("Final load factor", 0);
+    ramp_rate        = entries.get_double_above("Ramp rate", 0);
+    bonds_per_solve  = entries.get_integer("Bonds per solve", 0);
+    max_resolves     = entries.get_integer("Maximum re-solves", 1);
     elastic_shortcut = entries.get_bool("Elastic shortcut");
     for (const auto &stage : LoadProtocolRegistry::create(protocol, *this)->stages())
       if (stage.ramp() && method != "adr")

@@ -70,13 +70,13 @@ TEST(ExactSum, IsIndependentOfOrderAndSplit)
 
 TEST(ExactSum, RoundsOnceToNearestEven)
 {
-  EXPECT_EQ(exact_sum({0x1p53, 1.}), 0x1p53);                  // tie: to even
-  EXPECT_EQ(exact_sum({0x1p53, 1., 0x1p-60}), 0x1p53 + 2);     // just above the tie
-  EXPECT_EQ(exact_sum({0x1p53, 3.}), 0x1p53 + 4);              // tie: to even, up
-  EXPECT_EQ(exact_sum({1., 0x1p-53, 0x1p-53}), 1. + 0x1p-52);  // a left fold gives 1
-  EXPECT_EQ(exact_sum({1e308, 1e308, -1e308}), 1e308);         // no overflow in between
-  EXPECT_EQ(exact_sum({0.1, 0.2, -0.3}), 0x1p-55);               // the doubles' exact sum (a fold: 2^-54)
-  EXPECT_EQ(exact_sum({0x1p-1074, 0x1p-1074}), 0x1p-1073);     // subnormals, exactly
+  EXPECT_EQ(exact_sum({0x1p53, 1.}), 0x1p53);                 // tie: to even
+  EXPECT_EQ(exact_sum({0x1p53, 1., 0x1p-60}), 0x1p53 + 2);    // just above the tie
+  EXPECT_EQ(exact_sum({0x1p53, 3.}), 0x1p53 + 4);             // tie: to even, up
+  EXPECT_EQ(exact_sum({1., 0x1p-53, 0x1p-53}), 1. + 0x1p-52); // a left fold gives 1
+  EXPECT_EQ(exact_sum({1e308, 1e308, -1e308}), 1e308);        // no overflow in between
+  EXPECT_EQ(exact_sum({0.1, 0.2, -0.3}), 0x1p-55);            // the doubles' exact sum (a fold: 2^-54)
+  EXPECT_EQ(exact_sum({0x1p-1074, 0x1p-1074}), 0x1p-1073);    // subnormals, exactly
   EXPECT_EQ(exact_sum({0x1p-1022, -0x1p-1074}), 0x1p-1022 - 0x1p-1074);
   EXPECT_EQ(exact_sum({-2.5, 2.5}), 0.);
   EXPECT_EQ(exact_sum({}), 0.);

@@ -13,9 +13,9 @@ namespace pdfe::test
     const char   *name;
     std::uint64_t seed;
     std::size_t   n;
-    int           low, high;  ///< biased exponents
-    bool          mirrored;   ///< each term followed by -x (1 + 2^-52)
-    std::uint64_t reference;  ///< bits of the rounded exact sum
+    int           low, high; ///< biased exponents
+    bool          mirrored;  ///< each term followed by -x (1 + 2^-52)
+    std::uint64_t reference; ///< bits of the rounded exact sum
   };
 
   inline const ExactSumCase exact_sum_cases[] = {

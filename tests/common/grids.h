@@ -10,15 +10,10 @@ namespace pdfe::test
 {
   /// A colorized nx x ny grid of square cells of size h with lower left corner at the origin.
   inline void
-  uniform_grid(dealii::Triangulation<2> &tria,
-               const unsigned int        nx,
-               const unsigned int        ny,
-               const double              h)
+  uniform_grid(dealii::Triangulation<2> &tria, const unsigned int nx, const unsigned int ny, const double h)
   {
-    dealii::GridGenerator::subdivided_hyper_rectangle(tria, {nx, ny},
-                                                      dealii::Point<2>(0, 0),
-                                                      dealii::Point<2>(nx * h, ny * h),
-                                                      true);
+    dealii::GridGenerator::subdivided_hyper_rectangle(tria, {nx, ny}, dealii::Point<2>(0, 0),
+                                                      dealii::Point<2>(nx * h, ny * h), true);
   }
 
   /// The particle closest to @p p.
@@ -29,8 +24,7 @@ namespace pdfe::test
     double       d    = 1e300;
     for (unsigned int i = 0; i < particles.size(); ++i)
       {
-        const double e = std::hypot(particles.position[2 * i] - p[0],
-                                    particles.position[2 * i + 1] - p[1]);
+        const double e = std::hypot(particles.position[2 * i] - p[0], particles.position[2 * i + 1] - p[1]);
         if (e < d)
           {
             d    = e;

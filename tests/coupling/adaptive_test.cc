@@ -26,11 +26,11 @@ namespace
    */
   struct Plate
   {
-    scene::Scene                     scene;
-    dealii::Triangulation<2>         tria;
-    std::ostringstream               log;
-    std::unique_ptr<pd::Model>       model;
-    std::unique_ptr<pd::LoadedBody>  body;
+    scene::Scene                    scene;
+    dealii::Triangulation<2>        tria;
+    std::ostringstream              log;
+    std::unique_ptr<pd::Model>      model;
+    std::unique_ptr<pd::LoadedBody> body;
 
     explicit Plate(const std::string &method)
       : scene(scene::read_scene(std::string(PDFE_SOURCE_DIR) + "/benchmarks/b2_plate_hole_brittle/b2_coarse.prm",
@@ -56,7 +56,7 @@ namespace
     solve(coupling::HybridSolver &h)
     {
       std::vector<double> u;
-      const auto          result = h.solve(body->load, {model->constraints.dofs(), body->held_values(1)}, true, u, nullptr);
+      const auto result = h.solve(body->load, {model->constraints.dofs(), body->held_values(1)}, true, u, nullptr);
       EXPECT_TRUE(result.converged);
       return u;
     }
@@ -90,7 +90,7 @@ TEST(Adaptive, SwitchedStateEqualsAFreshHybridOnTheSameCells)
   for (const std::string method : {"implicit", "adr"})
     {
       Plate      plate(method);
-      const auto h = plate.hybrid();
+      const auto h        = plate.hybrid();
       const auto n_before = h->n_pd_cells();
       plate.solve(*h);
       h->switch_cells(band(plate.tria, 0.012), 0.5);

@@ -90,9 +90,9 @@ namespace
   /// The patch-test figures (doc/theory.md §17.5).
   struct Patch
   {
-    double error       = 0; ///< max |q - q_exact| / max |q_exact| over all unknowns
-    double ghost_force = 0; ///< max |K q_exact| over the free rows / (|sigma| h t)
-    double fe_ghost_force = 0; ///< the same over the free FE rows only
+    double       error          = 0; ///< max |q - q_exact| / max |q_exact| over all unknowns
+    double       ghost_force    = 0; ///< max |K q_exact| over the free rows / (|sigma| h t)
+    double       fe_ghost_force = 0; ///< the same over the free FE rows only
     unsigned int n_ghosts = 0, n_layer = 0, n_fe = 0;
   };
 
@@ -102,18 +102,18 @@ namespace
   {
     const coupling::SpliceSystem system(plate.tria, plate.particles, plate.family, plate.w, plate.is_pd, degree,
                                         {E, 1. / 3, t}, variant);
-    const unsigned int   n = system.n_unknowns();
-    std::vector<double>  q_exact(n), zero(n, 0.);
-    std::vector<uint8_t> held(n);
-    double               largest = 0;
+    const unsigned int           n = system.n_unknowns();
+    std::vector<double>          q_exact(n), zero(n, 0.);
+    std::vector<uint8_t>         held(n);
+    double                       largest = 0;
     for (unsigned int r = 0; r < n; ++r)
       {
         q_exact[r] = exact(system.unknown_point(r))[system.unknown_component(r)];
         held[r]    = system.on_boundary(r);
         largest    = std::max(largest, std::abs(q_exact[r]));
       }
-    Patch              patch;
-    const double       h = 2 * half_width / std::sqrt(plate.tria.n_active_cells());
+    Patch                  patch;
+    const double           h = 2 * half_width / std::sqrt(plate.tria.n_active_cells());
     dealii::Vector<double> kq(n);
     system.matrix().vmult(kq, dealii::Vector<double>(q_exact.begin(), q_exact.end()));
     for (unsigned int r = 0; r < n; ++r)
@@ -136,7 +136,7 @@ namespace
   dealii::Tensor<1, 2>
   affine(const dealii::Point<2> &x)
   {
-    const double exx = 1e-3, eyy = -4e-4, gxy = 6e-4, rotation = 1e-3;
+    const double         exx = 1e-3, eyy = -4e-4, gxy = 6e-4, rotation = 1e-3;
     dealii::Tensor<1, 2> u;
     u[0] = exx * x[0] + (gxy / 2 - rotation) * x[1];
     u[1] = (gxy / 2 + rotation) * x[0] + eyy * x[1];
@@ -163,15 +163,14 @@ TEST(Splice, AffinePatchTestUniform)
       Plate plate(n);
       plate.build();
       for (const unsigned int degree : {1u, 2u})
-        expect_exact(patch_test(plate, degree, affine, E * 1e-3),
-                     std::to_string(n) + "^2, Q" + std::to_string(degree));
+        expect_exact(patch_test(plate, degree, affine, E * 1e-3), std::to_string(n) + "^2, Q" + std::to_string(degree));
     }
 }
 
 // PT-2: the FE region distorted (0.3), the PD disc, its ghost band and layer not
 TEST(Splice, AffinePatchTestDistortedFeRegion)
 {
-  Plate plate(32);
+  Plate        plate(32);
   const double h = 2 * half_width / 32;
   plate.distort_beyond(disc_radius + 3 * h + 3 * h, 0.3);
   plate.build();
@@ -210,8 +209,8 @@ TEST(Splice, AffinePatchTestLevelChangeOnInterface)
       plate.build();
       // K q_exact of PD everywhere, at the particles
       const std::vector<std::uint8_t> all(plate.tria.n_active_cells(), 1);
-      const coupling::SpliceSystem    all_pd(plate.tria, plate.particles, plate.family, plate.w, all, 1, {E, 1. / 3, t});
-      const auto residual = [](const coupling::SpliceSystem &system) {
+      const coupling::SpliceSystem all_pd(plate.tria, plate.particles, plate.family, plate.w, all, 1, {E, 1. / 3, t});
+      const auto                   residual = [](const coupling::SpliceSystem &system) {
         dealii::Vector<double> q(system.n_unknowns()), kq(system.n_unknowns());
         for (unsigned int r = 0; r < q.size(); ++r)
           q[r] = affine(system.unknown_point(r))[system.unknown_component(r)];
@@ -224,17 +223,18 @@ TEST(Splice, AffinePatchTestLevelChangeOnInterface)
         {
           const coupling::SpliceSystem system(plate.tria, plate.particles, plate.family, plate.w, plate.is_pd, degree,
                                               {E, 1. / 3, t});
-          const auto   hybrid_residual = residual(system);
-          double       difference = 0, pd_own = 0;
+          const auto                   hybrid_residual = residual(system);
+          double                       difference = 0, pd_own = 0;
           for (unsigned int i = 0; i < plate.particles.size(); ++i)
             for (unsigned int k = 0; k < 2; ++k)
               if (const unsigned int r = system.particle_unknown(i, k); r < system.n_unknowns())
                 {
-                  difference = std::max(difference, std::abs(hybrid_residual[r] - pd_residual[all_pd.particle_unknown(i, k)]));
-                  pd_own     = std::max(pd_own, std::abs(hybrid_residual[r]));
+                  difference =
+                    std::max(difference, std::abs(hybrid_residual[r] - pd_residual[all_pd.particle_unknown(i, k)]));
+                  pd_own = std::max(pd_own, std::abs(hybrid_residual[r]));
                 }
-          const Patch patch = patch_test(plate, degree, affine, E * 1e-3);
-          const std::string what = "level change at " + std::to_string(offset / h) + " h, Q" + std::to_string(degree);
+          const Patch       patch = patch_test(plate, degree, affine, E * 1e-3);
+          const std::string what  = "level change at " + std::to_string(offset / h) + " h, Q" + std::to_string(degree);
           EXPECT_GT(system.n_ghosts(), 0u) << what;
           EXPECT_LE(patch.fe_ghost_force, 1e-12) << what;
           EXPECT_LE(difference / scale, 1e-12) << what;
@@ -266,8 +266,8 @@ TEST(Splice, AffinePatchTestFullyDistortedConsistent)
   // PT-5: with 'tensor' at m = 3 the error is the PD rows' own; the FE rows see no ghost force
   EXPECT_LE(tensor.fe_ghost_force, 1e-12);
   EXPECT_LE(consistent.fe_ghost_force, 1e-12);
-  EXPECT_GE(tensor4.error, 1e-4);          // the PD rows' own error, so the test can fail
-  EXPECT_LE(consistent.error, 1e-8);       // float bond stiffnesses: measured 1.4e-9, not 1e-10
+  EXPECT_GE(tensor4.error, 1e-4);    // the PD rows' own error, so the test can fail
+  EXPECT_LE(consistent.error, 1e-8); // float bond stiffnesses: measured 1.4e-9, not 1e-10
   EXPECT_LE(consistent.error, 1e-2 * tensor4.error);
   EXPECT_THROW(run(3, "tensor+consistent"), InputError);
 }
@@ -281,12 +281,12 @@ TEST(Splice, FePrincipalStrainOfAnAffineField)
   plate.distort_beyond(disc_radius + 6 * 2 * half_width / 32, 0.3);
   plate.build();
   const double exx = 1e-3, eyy = -4e-4, exy = 3e-4; // affine()'s strain
-  const double e1  = (exx + eyy) / 2 + std::hypot((exx - eyy) / 2, exy);
+  const double e1 = (exx + eyy) / 2 + std::hypot((exx - eyy) / 2, exy);
   for (const unsigned int degree : {1u, 2u})
     {
       const coupling::SpliceSystem system(plate.tria, plate.particles, plate.family, plate.w, plate.is_pd, degree,
                                           {E, 1. / 3, t});
-      std::vector<double> q(system.n_unknowns());
+      std::vector<double>          q(system.n_unknowns());
       for (unsigned int r = 0; r < q.size(); ++r)
         q[r] = affine(system.unknown_point(r))[system.unknown_component(r)];
       const auto   largest = system.fe_principal_strain(q);
@@ -302,8 +302,8 @@ TEST(Splice, FePrincipalStrainOfAnAffineField)
           }
       EXPECT_GT(n_fe, 0u);
       EXPECT_LE(worst, 1e-10) << "Q" << degree;
-      std::cout << "Q" << degree << ": largest principal strain in " << n_fe << " FE cells within " << worst
-                << " of " << e1 << "\n";
+      std::cout << "Q" << degree << ": largest principal strain in " << n_fe << " FE cells within " << worst << " of "
+                << e1 << "\n";
     }
 }
 
@@ -312,7 +312,7 @@ TEST(Splice, QuadraticBendingWithQ2)
 {
   Plate plate(32);
   plate.build();
-  const double kappa = 0.04;
+  const double kappa   = 0.04;
   const auto   bending = [kappa](const dealii::Point<2> &x) {
     dealii::Tensor<1, 2> u;
     u[0] = kappa * x[0] * x[1];
@@ -342,7 +342,8 @@ TEST(Splice, AllPdEqualsImplicitSolver)
 {
   Plate plate(32);
   plate.build(3, true);
-  const coupling::SpliceSystem system(plate.tria, plate.particles, plate.family, plate.w, plate.is_pd, 1, {E, 1. / 3, t});
+  const coupling::SpliceSystem system(plate.tria, plate.particles, plate.family, plate.w, plate.is_pd, 1,
+                                      {E, 1. / 3, t});
   ASSERT_EQ(system.n_fe_unknowns(), 0u);
   ASSERT_EQ(system.n_ghosts(), 0u);
   const unsigned int   n = system.n_unknowns();

@@ -53,27 +53,25 @@ TEST(Transfer, RoundTripOfLinearFieldIsExactAtInteriorNodes)
   for (unsigned int i = 0; i < particles.size(); ++i)
     for (unsigned int c = 0; c < 2; ++c)
       EXPECT_NEAR(at_particles[2 * i + c],
-                  linear.value(dealii::Point<2>(particles.position[2 * i], particles.position[2 * i + 1]), c),
-                  1e-15);
+                  linear.value(dealii::Point<2>(particles.position[2 * i], particles.position[2 * i + 1]), c), 1e-15);
 
   // PD -> FE: interior vertices are exact; a boundary vertex averages the
   // barycentres on one side only, which is the field half a cell inwards
   const coupling::NodeAveraging averaging(tria, 2);
-  const auto                    nodal = averaging.average(at_particles, particles);
+  const auto                    nodal      = averaging.average(at_particles, particles);
   unsigned int                  n_interior = 0, n_boundary = 0;
   for (const auto &cell : averaging.dof_handler().active_cell_iterators())
     for (const unsigned int v : cell->vertex_indices())
       {
         const dealii::Point<2> x = cell->vertex(v);
-        dealii::Point<2>       mean_of_cells;  // mean barycentre of the cells at the vertex
-        const bool on_x = std::abs(x[0]) < 1e-12 || std::abs(x[0] - 12 * h) < 1e-12;
-        const bool on_y = std::abs(x[1]) < 1e-12 || std::abs(x[1] - 9 * h) < 1e-12;
-        mean_of_cells[0] = on_x ? x[0] + (x[0] < 1e-12 ? h / 2 : -h / 2) : x[0];
-        mean_of_cells[1] = on_y ? x[1] + (x[1] < 1e-12 ? h / 2 : -h / 2) : x[1];
+        dealii::Point<2>       mean_of_cells; // mean barycentre of the cells at the vertex
+        const bool             on_x = std::abs(x[0]) < 1e-12 || std::abs(x[0] - 12 * h) < 1e-12;
+        const bool             on_y = std::abs(x[1]) < 1e-12 || std::abs(x[1] - 9 * h) < 1e-12;
+        mean_of_cells[0]            = on_x ? x[0] + (x[0] < 1e-12 ? h / 2 : -h / 2) : x[0];
+        mean_of_cells[1]            = on_y ? x[1] + (x[1] < 1e-12 ? h / 2 : -h / 2) : x[1];
         (on_x || on_y) ? ++n_boundary : ++n_interior;
         for (unsigned int c = 0; c < 2; ++c)
-          EXPECT_NEAR(nodal[cell->vertex_dof_index(v, c)], linear.value(mean_of_cells, c), 1e-15)
-            << "vertex " << x;
+          EXPECT_NEAR(nodal[cell->vertex_dof_index(v, c)], linear.value(mean_of_cells, c), 1e-15) << "vertex " << x;
       }
   EXPECT_GT(n_interior, 0u);
   EXPECT_GT(n_boundary, 0u);

@@ -14,9 +14,8 @@
 namespace pdfe::fe::testing
 {
   inline scene::Material
-  make_material(const double youngs_modulus = 30e9,
-                const double poissons_ratio = 1. / 3.,
-                const double thickness      = 1e-3)
+  make_material(const double youngs_modulus = 30e9, const double poissons_ratio = 1. / 3.,
+                const double thickness = 1e-3)
   {
     scene::Material m;
     m.youngs_modulus = youngs_modulus;
@@ -37,9 +36,7 @@ namespace pdfe::fe::testing
   }
 
   inline scene::DisplacementLoad
-  prescribed_displacement(const std::string &boundary,
-                          const std::string &ux,
-                          const std::string &uy)
+  prescribed_displacement(const std::string &boundary, const std::string &ux, const std::string &uy)
   {
     scene::DisplacementLoad load;
     load.where      = "test displacement on " + boundary;
@@ -50,9 +47,7 @@ namespace pdfe::fe::testing
   }
 
   inline fe::Parameters
-  make_parameters(const unsigned int degree,
-                  const unsigned int refinements,
-                  const double       tolerance = 1e-12)
+  make_parameters(const unsigned int degree, const unsigned int refinements, const double tolerance = 1e-12)
   {
     fe::Parameters p;
     p.degree      = degree;

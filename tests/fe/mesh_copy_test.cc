@@ -40,9 +40,8 @@ namespace
     for (unsigned int i = 0; i < tria.n_vertices(); ++i)
       if (tria.get_used_vertices()[i])
         v.push_back(tria.get_vertices()[i]);
-    std::sort(v.begin(), v.end(), [](const Point<2> &a, const Point<2> &b) {
-      return a[0] < b[0] || (a[0] == b[0] && a[1] < b[1]);
-    });
+    std::sort(v.begin(), v.end(),
+              [](const Point<2> &a, const Point<2> &b) { return a[0] < b[0] || (a[0] == b[0] && a[1] < b[1]); });
     return v;
   }
 
@@ -66,10 +65,9 @@ TEST(MeshCopy, CopyRefinesLikeTheOriginal)
   EXPECT_EQ(max_distance(sorted_vertices(copy), sorted_vertices(*source)), 0);
 
   source->refine_global(2);
-  const auto refined_source = sorted_vertices(*source);
-  const double area_source =
-    dealii::GridTools::volume(*source, dealii::MappingQ<2>(2));
-  source.reset();  // the copy must not depend on it
+  const auto   refined_source = sorted_vertices(*source);
+  const double area_source    = dealii::GridTools::volume(*source, dealii::MappingQ<2>(2));
+  source.reset(); // the copy must not depend on it
 
   copy.refine_global(2);
   ASSERT_EQ(copy.n_used_vertices(), refined_source.size());

@@ -101,21 +101,18 @@ TEST(FEParameters, BadEntriesAreInputErrors)
 TEST(FEParameters, PreconditionerIsOneOfTheNamedOnes)
 {
   EXPECT_EQ(parse("").preconditioner, fe::Preconditioner::amg_rigid);
-  EXPECT_EQ(parse("subsection FE reference\n set Preconditioner = amg-translations\nend\n")
-              .preconditioner,
+  EXPECT_EQ(parse("subsection FE reference\n set Preconditioner = amg-translations\nend\n").preconditioner,
             fe::Preconditioner::amg_translations);
   for (const std::string bad : {"amg", "amg-rigid|amg-translations", "", "AMG-rigid"})
     EXPECT_EQ(parse_error("subsection FE reference\nset Preconditioner = " + bad + "\nend\n"),
-              "a.prm:2: FE reference/Preconditioner = " + bad +
-                ": must be amg-rigid or amg-translations");
+              "a.prm:2: FE reference/Preconditioner = " + bad + ": must be amg-rigid or amg-translations");
 }
 
 TEST(FEParameters, TractionOnMissingBoundaryIdListsTheIds)
 {
   dealii::Triangulation<2> mesh;
-  dealii::GridGenerator::hyper_rectangle(mesh, dealii::Point<2>(0, 0),
-                                         dealii::Point<2>(0.02, 0.01), /*colorize=*/true);
-  const auto loads = parse_loads("id 7: normal 1e6", "id 0: 0, 0");
+  dealii::GridGenerator::hyper_rectangle(mesh, dealii::Point<2>(0, 0), dealii::Point<2>(0.02, 0.01), /*colorize=*/true);
+  const auto           loads = parse_loads("id 7: normal 1e6", "id 0: 0, 0");
   fe::ElasticitySolver solver(mesh, make_parameters(1, 0), make_material(), loads);
   try
     {
@@ -132,9 +129,8 @@ TEST(FEParameters, TractionOnMissingBoundaryIdListsTheIds)
 TEST(FEParameters, DisplacementOnMissingLineIsInputError)
 {
   dealii::Triangulation<2> mesh;
-  dealii::GridGenerator::hyper_rectangle(mesh, dealii::Point<2>(0, 0),
-                                         dealii::Point<2>(0.02, 0.01));
-  const auto loads = parse_loads("x=max: normal 1e6", "x=0.5: 0, 0");
+  dealii::GridGenerator::hyper_rectangle(mesh, dealii::Point<2>(0, 0), dealii::Point<2>(0.02, 0.01));
+  const auto           loads = parse_loads("x=max: normal 1e6", "x=0.5: 0, 0");
   fe::ElasticitySolver solver(mesh, make_parameters(1, 0), make_material(), loads);
   EXPECT_THROW(solver.run(), InputError);
 }

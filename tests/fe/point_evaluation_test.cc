@@ -39,10 +39,8 @@ namespace
   /// A linear field, interpolated as FE_Q(degree)^2 with @p mapping.
   struct InterpolatedField
   {
-    InterpolatedField(const dealii::Triangulation<2> &tria,
-                      const unsigned int              degree,
-                      const dealii::Mapping<2>       &mapping,
-                      const LinearField              &field)
+    InterpolatedField(const dealii::Triangulation<2> &tria, const unsigned int degree,
+                      const dealii::Mapping<2> &mapping, const LinearField &field)
       : fe(dealii::FE_Q<2>(degree), 2)
       , dofs(tria)
     {
@@ -57,15 +55,13 @@ namespace
 
   /// Points outside the mesh: no cell contains them (tolerance 1e-10).
   unsigned int
-  n_outside(const dealii::Triangulation<2> &tria,
-            const dealii::Mapping<2>       &mapping,
-            const std::vector<Point<2>>    &points)
+  n_outside(const dealii::Triangulation<2> &tria, const dealii::Mapping<2> &mapping,
+            const std::vector<Point<2>> &points)
   {
     const dealii::GridTools::Cache<2> cache(tria, mapping);
     unsigned int                      n = 0;
     for (const auto &p : points)
-      n += dealii::GridTools::find_active_cell_around_point(cache, p).first.state() !=
-           dealii::IteratorState::valid;
+      n += dealii::GridTools::find_active_cell_around_point(cache, p).first.state() != dealii::IteratorState::valid;
     return n;
   }
 } // namespace
@@ -86,8 +82,7 @@ TEST(PointEvaluation, Q1OnUnrefinedSceneMeshIsExactForLinearField)
     {
       points.push_back(cell->center());
       for (unsigned int i = 0; i < 10; ++i)
-        points.push_back(mapping.transform_unit_to_real_cell(
-          cell, Point<2>(unit(random), unit(random))));
+        points.push_back(mapping.transform_unit_to_real_cell(cell, Point<2>(unit(random), unit(random))));
     }
   for (const auto &v : tria.get_vertices())
     points.push_back(v);
@@ -146,7 +141,7 @@ TEST(PointEvaluation, FarPointTakesNearestValueWithoutThrowing)
   const auto                field = generic_linear_field();
   const InterpolatedField   u(tria, 2, mapping, field);
   // 1 m away, and at the hole centre
-  const std::vector<Point<2>> points{Point<2>(1, 1), Point<2>(0, 0), Point<2>(0.03, 0)};
+  const std::vector<Point<2>>       points{Point<2>(1, 1), Point<2>(0, 0), Point<2>(0.03, 0)};
   std::vector<dealii::Tensor<1, 2>> values;
   ASSERT_NO_THROW(values = fe::displacement_at_points(mapping, u.dofs, u.values, points));
   // the corner (25, 25) mm is the nearest point of the mesh to (1, 1) m
@@ -156,8 +151,7 @@ TEST(PointEvaluation, FarPointTakesNearestValueWithoutThrowing)
   // x = 30 mm is 5 mm beyond the edge x = 25 mm: projected onto it
   EXPECT_NEAR(values[2][0], field.at(Point<2>(0.025, 0))[0], 1e-15);
 
-  ASSERT_NO_THROW(fe::stress_at_point(mapping, u.dofs, u.values, make_material(),
-                                      Point<2>(0, 0)));
+  ASSERT_NO_THROW(fe::stress_at_point(mapping, u.dofs, u.values, make_material(), Point<2>(0, 0)));
 }
 
 TEST(PointEvaluation, StressAtHoleEdgeVertexAveragesAdjacentCells)
@@ -169,28 +163,26 @@ TEST(PointEvaluation, StressAtHoleEdgeVertexAveragesAdjacentCells)
   const auto                field    = generic_linear_field();
   const auto                material = make_material();
   const InterpolatedField   u(tria, 2, mapping, field);
-  const auto exact = fe::stress(material, dealii::symmetrize(field.A));
+  const auto                exact = fe::stress(material, dealii::symmetrize(field.A));
   for (const auto &p : {Point<2>(0.005, 0), Point<2>(0, -0.005), Point<2>(0.025, 0.025)})
-    EXPECT_LT((fe::stress_at_point(mapping, u.dofs, u.values, material, p) - exact).norm(),
-              1e-8 * exact.norm())
+    EXPECT_LT((fe::stress_at_point(mapping, u.dofs, u.values, material, p) - exact).norm(), 1e-8 * exact.norm())
       << "at " << p;
 }
 
 TEST(StressPostprocessor, PlaneStressAndVonMises)
 {
-  const auto                  material = make_material(30e9, 0.25, 1e-3);
+  const auto                    material = make_material(30e9, 0.25, 1e-3);
   const fe::StressPostprocessor postprocessor(material);
-  EXPECT_EQ(postprocessor.get_names(),
-            (std::vector<std::string>{"sigma_xx", "sigma_yy", "sigma_xy", "von_mises"}));
+  EXPECT_EQ(postprocessor.get_names(), (std::vector<std::string>{"sigma_xx", "sigma_yy", "sigma_xy", "von_mises"}));
 
   // uniaxial stress sigma: strain (sigma/E, -nu sigma/E); pure shear tau
-  const double sigma = 10e6, E = material.youngs_modulus, nu = material.poissons_ratio;
-  const double tau   = 4e6, G = material.lame_mu();
+  const double                               sigma = 10e6, E = material.youngs_modulus, nu = material.poissons_ratio;
+  const double                               tau = 4e6, G = material.lame_mu();
   dealii::DataPostprocessorInputs::Vector<2> inputs;
   inputs.solution_gradients.assign(2, std::vector<dealii::Tensor<1, 2>>(2));
   inputs.solution_gradients[0][0][0] = sigma / E;
   inputs.solution_gradients[0][1][1] = -nu * sigma / E;
-  inputs.solution_gradients[1][0][1] = tau / G;  // du_x/dy = 2 eps_xy
+  inputs.solution_gradients[1][0][1] = tau / G; // du_x/dy = 2 eps_xy
   std::vector<dealii::Vector<double>> out(2, dealii::Vector<double>(4));
   postprocessor.evaluate_vector_field(inputs, out);
 
@@ -206,8 +198,8 @@ TEST(StressPostprocessor, WritesFieldsThroughDataOut)
 {
   dealii::Triangulation<2> tria;
   dealii::GridGenerator::hyper_cube(tria, 0, 0.01);
-  const dealii::MappingQ<2> mapping(1);
-  const InterpolatedField   u(tria, 1, mapping, generic_linear_field());
+  const dealii::MappingQ<2>     mapping(1);
+  const InterpolatedField       u(tria, 1, mapping, generic_linear_field());
   const fe::StressPostprocessor postprocessor(make_material());
   dealii::DataOut<2>            data_out;
   data_out.attach_dof_handler(u.dofs);

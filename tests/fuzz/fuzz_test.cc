@@ -54,7 +54,7 @@ namespace
 {
   constexpr std::uint32_t default_seed       = 20240917;
   constexpr unsigned int  default_scene_runs = 2000;
-  constexpr unsigned int  default_mesh_runs  = 1000;  // each forks a reader (source/mesh/mesh.cc): ~40 ms
+  constexpr unsigned int  default_mesh_runs  = 1000; // each forks a reader (source/mesh/mesh.cc): ~40 ms
 
   /// A run longer than this is asked to stop (status 3): mutated load steps and iteration limits.
   constexpr auto time_budget = std::chrono::milliseconds(500);
@@ -256,8 +256,8 @@ end
   };
 
   /// Small valid mesh files (tests/data), each run with mesh_scene.
-  const std::vector<std::string> mesh_corpus = {"rectangle_3x2_mm.msh", "rectangle_3x2_mm.inp",
-                                                "rectangle_3x2_mm.ucd", "rectangle_3x2_mm.vtk",
+  const std::vector<std::string> mesh_corpus = {"rectangle_3x2_mm.msh",     "rectangle_3x2_mm.inp",
+                                                "rectangle_3x2_mm.ucd",     "rectangle_3x2_mm.vtk",
                                                 "rectangle_4x2_mm_v41.msh", "rectangle_3x2_mm_sets.inp"};
 
   /// The scene of a mutated mesh file @MESH@ (in mm): boundaries by position, which every format has.
@@ -328,13 +328,54 @@ end
   const std::vector<std::string> &
   special_values()
   {
-    static const std::vector<std::string> values = {
-      "0", "-1", "1", "1e308", "-1e308", "1e-300", "nan", "inf", "-inf", "", "100000", "4294967296",
-      "18446744073709551616", "-2147483648", "0x10", "1,", ",", ";", ":", "|", "=", "1, 2, 3",
-      std::string(5000, 'x'), "../../x", "/dev/zero", "\xc3\xa4\xe2\x82\xac", "\xff\xfe", std::string("1\0" "2", 3),
-      "true", "false", "auto", "free", "x=max", "y=min: 0, 0", "id 4294967295", "x=1e308: normal 1",
-      "t/0", "sqrt(-1)*t", "steps", "ramp", "implicit", "cg-amg", "file", "plate with hole", "hdf5",
-      "every step"};
+    static const std::vector<std::string> values = {"0",
+                                                    "-1",
+                                                    "1",
+                                                    "1e308",
+                                                    "-1e308",
+                                                    "1e-300",
+                                                    "nan",
+                                                    "inf",
+                                                    "-inf",
+                                                    "",
+                                                    "100000",
+                                                    "4294967296",
+                                                    "18446744073709551616",
+                                                    "-2147483648",
+                                                    "0x10",
+                                                    "1,",
+                                                    ",",
+                                                    ";",
+                                                    ":",
+                                                    "|",
+                                                    "=",
+                                                    "1, 2, 3",
+                                                    std::string(5000, 'x'),
+                                                    "../../x",
+                                                    "/dev/zero",
+                                                    "\xc3\xa4\xe2\x82\xac",
+                                                    "\xff\xfe",
+                                                    std::string("1\0"
+                                                                "2",
+                                                                3),
+                                                    "true",
+                                                    "false",
+                                                    "auto",
+                                                    "free",
+                                                    "x=max",
+                                                    "y=min: 0, 0",
+                                                    "id 4294967295",
+                                                    "x=1e308: normal 1",
+                                                    "t/0",
+                                                    "sqrt(-1)*t",
+                                                    "steps",
+                                                    "ramp",
+                                                    "implicit",
+                                                    "cg-amg",
+                                                    "file",
+                                                    "plate with hole",
+                                                    "hdf5",
+                                                    "every step"};
     return values;
   }
 
@@ -342,24 +383,41 @@ end
   const std::vector<std::string> &
   special_numbers()
   {
-    static const std::vector<std::string> numbers = {
-      "0", "-1", "1", "2", "3", "100000", "4294967296", "4294967295", "2147483648", "-2147483648",
-      "99999999999999999999", "1e308", "-1e308", "1e-300", "nan", "inf", "-inf", "1.5", "", "x"};
+    static const std::vector<std::string> numbers = {"0",
+                                                     "-1",
+                                                     "1",
+                                                     "2",
+                                                     "3",
+                                                     "100000",
+                                                     "4294967296",
+                                                     "4294967295",
+                                                     "2147483648",
+                                                     "-2147483648",
+                                                     "99999999999999999999",
+                                                     "1e308",
+                                                     "-1e308",
+                                                     "1e-300",
+                                                     "nan",
+                                                     "inf",
+                                                     "-inf",
+                                                     "1.5",
+                                                     "",
+                                                     "x"};
     return numbers;
   }
 
   /// Bytes that mean something to a parameter file or a mesh reader.
-  constexpr std::array<char, 14> special_bytes = {'\0', '\n', '\r', '\t', ' ', '=', ';', ',', '#', '\\',
-                                                  '$',  '*',  '-',  '\xff'};
+  constexpr std::array<char, 14> special_bytes = {'\0', '\n', '\r', '\t', ' ', '=', ';',
+                                                  ',',  '#',  '\\', '$',  '*', '-', '\xff'};
 
   /// One input of the fuzz test: a scene (and a mesh file), and the extra command-line arguments.
   struct Case
   {
     std::string              scene;
-    std::string              mesh;            ///< empty: the scene names its mesh itself
-    std::string              mesh_extension;  ///< of the mesh file, which selects its reader
+    std::string              mesh;           ///< empty: the scene names its mesh itself
+    std::string              mesh_extension; ///< of the mesh file, which selects its reader
     std::vector<std::string> arguments;
-    std::string              description;     ///< corpus entry and mutations, for the report
+    std::string              description; ///< corpus entry and mutations, for the report
   };
 
   /**
@@ -490,8 +548,8 @@ end
               if (sections.size() < 2)
                 return mutate_scene(c);
               const std::size_t a = sections[below(sections.size())], b = sections[below(sections.size())];
-              c.description += ", sections of lines " + std::to_string(a + 1) + " and " + std::to_string(b + 1) +
-                               " swapped";
+              c.description +=
+                ", sections of lines " + std::to_string(a + 1) + " and " + std::to_string(b + 1) + " swapped";
               std::swap(lines[a], lines[b]);
               break;
             }
@@ -508,10 +566,9 @@ end
             }
           case 8:
             {
-              static const std::vector<std::string> options = {"--threads=1", "--threads=0", "--threads=2",
-                                                               "--stop-after=1", "--print-parameters", "--help",
-                                                               "--version", "--colour", "--set", "--restart=.",
-                                                               "--stop-after=4294967296"};
+              static const std::vector<std::string> options = {
+                "--threads=1", "--threads=0", "--threads=2", "--stop-after=1", "--print-parameters",     "--help",
+                "--version",   "--colour",    "--set",       "--restart=.",    "--stop-after=4294967296"};
               const std::string &option = pick(options);
               c.description += ", option " + option;
               c.arguments.push_back(option);
@@ -565,17 +622,23 @@ end
                               std::to_string(std::stoull(old) > 0 ? std::stoull(old) - 1 : 0) :
                               old + "0";
                 }
-              c.description += ", number '" + old + "' of line " + std::to_string(l + 1) + " = '" +
-                               printable(value) + "'";
+              c.description +=
+                ", number '" + old + "' of line " + std::to_string(l + 1) + " = '" + printable(value) + "'";
               lines[l].replace(at, length, value);
               break;
             }
           case 7:
             {
-              static const std::vector<std::string> garbage = {"", "1 2 3", "$EndNodes", "$Elements",
-                                                               "*ELEMENT, TYPE=CPS4", "CELLS 1 5",
-                                                               "1 0 quad 1 2 3 4", "$EndElements", "end"};
-              const std::string &line = pick(garbage);
+              static const std::vector<std::string> garbage = {"",
+                                                               "1 2 3",
+                                                               "$EndNodes",
+                                                               "$Elements",
+                                                               "*ELEMENT, TYPE=CPS4",
+                                                               "CELLS 1 5",
+                                                               "1 0 quad 1 2 3 4",
+                                                               "$EndElements",
+                                                               "end"};
+              const std::string                    &line    = pick(garbage);
               c.description += ", line '" + line + "' inserted before line " + std::to_string(l + 1);
               lines.insert(lines.begin() + l, line);
               break;
@@ -645,7 +708,7 @@ end
               std::string path;
               for (const auto &s : sections)
                 path += s + "/";
-              const auto equal = rest.find('=');
+              const auto  equal = rest.find('=');
               std::string entry = rest.substr(0, equal);
               while (!entry.empty() && entry.back() == ' ')
                 entry.pop_back();
@@ -731,7 +794,7 @@ end
     std::condition_variable wake;
     bool                    done = false;
     std::atomic<bool>       stopped{false};
-    std::thread             thread;  // last: starts when the rest is ready
+    std::thread             thread; // last: starts when the rest is ready
 
     void
     watch()
@@ -757,7 +820,7 @@ end
     {
 #ifndef __SANITIZE_ADDRESS__
       getrlimit(RLIMIT_AS, &old);
-      rlimit limited = old;
+      rlimit limited   = old;
       limited.rlim_cur = std::min(old.rlim_cur, address_space_limit);
       setrlimit(RLIMIT_AS, &limited);
 #endif
@@ -813,14 +876,15 @@ end
         cells          = 8 + (2 * n + 2) * (2 * n + 2);
       }
     else
-      cells = count_lines(read_file(m.file));  // a cell takes a line in every format
+      cells = count_lines(read_file(m.file)); // a cell takes a line in every format
     const double local = m.refinement_box.empty() ? 1 : std::pow(4., m.refinement_levels);
     cells *= std::pow(4., m.global_refinements) * local;
-    const auto  &pd         = scene.peridynamics;
-    const double neighbours = pd.horizon > 0 ? cells : std::min(cells, 4 * pd.horizon_factor * pd.horizon_factor * local);
-    const double fe_dofs    = scene.fe_reference.enabled ?
-                                cells * std::pow(4., scene.fe_reference.refinements) * 2 * std::pow(scene.fe_reference.degree + 1, 2) :
-                                0;
+    const auto  &pd = scene.peridynamics;
+    const double neighbours =
+      pd.horizon > 0 ? cells : std::min(cells, 4 * pd.horizon_factor * pd.horizon_factor * local);
+    const double fe_dofs = scene.fe_reference.enabled ? cells * std::pow(4., scene.fe_reference.refinements) * 2 *
+                                                          std::pow(scene.fe_reference.degree + 1, 2) :
+                                                        0;
     return !(cells <= max_cells) || (pd.enabled && !(cells * neighbours <= max_bonds)) || !(fe_dofs <= max_fe_dofs);
   }
 
@@ -871,13 +935,13 @@ end
 
     pdfe::clear_stop_request();
     std::ostringstream out, err;
-    std::string        captured;  // what the run printed on std::cerr and std::cout
+    std::string        captured; // what the run printed on std::cerr and std::cout
     int                status = -1;
     bool               stopped_by_watchdog;
     std::string        escaped;
     {
       const pdfe::StreamCapture cerr_capture(std::cerr), cout_capture(std::cout);
-      Watchdog watchdog(label);
+      Watchdog                  watchdog(label);
       try
         {
           status = pdfe::simulator::run_command_line(arguments, MPI_COMM_WORLD, out, err);
@@ -901,11 +965,10 @@ end
 
     const std::string error_text = err.str();
     std::string       problem;
-    const bool        informational =
-      std::any_of(c.arguments.begin(), c.arguments.end(), [](const std::string &a) {
-        return a == "--help" || a == "--version" || a == "--print-parameters";
-      });
-    const fs::path summary = output / "summary.json";
+    const bool        informational = std::any_of(c.arguments.begin(), c.arguments.end(), [](const std::string &a) {
+      return a == "--help" || a == "--version" || a == "--print-parameters";
+    });
+    const fs::path    summary       = output / "summary.json";
     if (!escaped.empty())
       problem = "exception escaped run_command_line: " + escaped;
     else if (status < 0 || status > 3)
@@ -951,7 +1014,7 @@ end
         // the input, to reproduce the finding with pdfe
         const fs::path findings = work / "fuzz_findings";
         fs::create_directories(findings);
-        const std::string stem = label.substr(0, label.find(' ')) + "_" + label.substr(label.rfind(' ') + 1);
+        const std::string stem      = label.substr(0, label.find(' ')) + "_" + label.substr(label.rfind(' ') + 1);
         const fs::path    mesh_copy = findings / (stem + c.mesh_extension);
         write_file(findings / (stem + ".prm"),
                    replace_all(c.scene, "@MESH@", c.mesh.empty() ? "" : mesh_copy.filename().string()));
@@ -972,9 +1035,9 @@ end
   void
   fuzz(const std::string &suite, const unsigned int default_runs, MakeCase make)
   {
-    const auto    seed = static_cast<std::uint32_t>(from_environment("PDFE_FUZZ_SEED", default_seed));
-    const auto    n    = from_environment("PDFE_FUZZ_RUNS", default_runs);
-    const auto    only = from_environment("PDFE_FUZZ_CASE", ~0ul);
+    const auto              seed = static_cast<std::uint32_t>(from_environment("PDFE_FUZZ_SEED", default_seed));
+    const auto              n    = from_environment("PDFE_FUZZ_RUNS", default_runs);
+    const auto              only = from_environment("PDFE_FUZZ_CASE", ~0ul);
     std::set<unsigned long> skip;
     if (const char *list = std::getenv("PDFE_FUZZ_SKIP"))
       for (std::istringstream in(list); in.good();)
@@ -1028,7 +1091,10 @@ TEST(Corpus, EveryEntryRuns)
   for (const auto &[name, text] : scene_corpus)
     cases.push_back({replace_all(text, "@DATA@", PDFE_TEST_DATA), "", "", {}, "scene '" + name + "'"});
   for (const auto &name : mesh_corpus)
-    cases.push_back({mesh_scene, read_file(fs::path(PDFE_TEST_DATA) / name), fs::path(name).extension().string(), {},
+    cases.push_back({mesh_scene,
+                     read_file(fs::path(PDFE_TEST_DATA) / name),
+                     fs::path(name).extension().string(),
+                     {},
                      "mesh '" + name + "'"});
   for (const auto &c : cases)
     {
@@ -1064,8 +1130,8 @@ TEST(InProcess, RunsAgainIntoTheSameFolderAndLeavesNoFileOpen)
   for (int run = 0; run < 2; ++run)
     {
       std::ostringstream out, err;
-      EXPECT_EQ(pdfe::simulator::run_command_line(arguments, MPI_COMM_WORLD, out, err), 0) << "run " << run << ": "
-                                                                                          << err.str();
+      EXPECT_EQ(pdfe::simulator::run_command_line(arguments, MPI_COMM_WORLD, out, err), 0)
+        << "run " << run << ": " << err.str();
     }
   fs::remove_all(work / "out");
   EXPECT_EQ(open_file_descriptors(), open_before);

@@ -95,10 +95,10 @@ TEST(PlotCsv, AFullDiskLeavesNoPlot)
 {
   const auto folder = fresh_folder("full_disk");
   write_table(folder + "/t.csv");
-  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);  // write() fails with EFBIG instead
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN); // write() fails with EFBIG instead
   rlimit     old_limit;
   getrlimit(RLIMIT_FSIZE, &old_limit);
-  rlimit limit = old_limit;
+  rlimit limit   = old_limit;
   limit.rlim_cur = 3000;
   ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &limit), 0);
   const std::string why =

@@ -14,8 +14,7 @@ using namespace pdfe;
 
 namespace
 {
-  const std::string b1_folder =
-    std::string(PDFE_SOURCE_DIR) + "/benchmarks/b1_plate_hole_elastic";
+  const std::string b1_folder = std::string(PDFE_SOURCE_DIR) + "/benchmarks/b1_plate_hole_elastic";
 
   std::string
   read_text(const std::string &file)
@@ -47,19 +46,11 @@ namespace
           longest_hole_edge = std::max(longest_hole_edge, cell->face(f)->measure());
     const double t_max = 2 * std::asin(longest_hole_edge / (2 * r));
     EXPECT_GT(test::total_area(tria), exact) << scheme;
-    EXPECT_LT(test::total_area(tria), exact + 2 * M_PI * r * r * t_max * t_max / 12)
-      << scheme;
+    EXPECT_LT(test::total_area(tria), exact + 2 * M_PI * r * r * t_max * t_max / 12) << scheme;
 
-    EXPECT_EQ(mesh::boundary_ids(tria),
-              (std::vector<dealii::types::boundary_id>{0, 1, 2, 3, 4}))
-      << scheme;
-    EXPECT_EQ(test::misplaced_edge_faces(tria, {-0.025, -0.025}, {0.025, 0.025},
-                                         {0, 1, 2, 3}),
-              0u)
-      << scheme;
-    EXPECT_EQ(test::misplaced_faces(tria, 4,
-                                    [&](const auto &c) { return c.norm() < r * 1.001; }),
-              0u);
+    EXPECT_EQ(mesh::boundary_ids(tria), (std::vector<dealii::types::boundary_id>{0, 1, 2, 3, 4})) << scheme;
+    EXPECT_EQ(test::misplaced_edge_faces(tria, {-0.025, -0.025}, {0.025, 0.025}, {0, 1, 2, 3}), 0u) << scheme;
+    EXPECT_EQ(test::misplaced_faces(tria, 4, [&](const auto &c) { return c.norm() < r * 1.001; }), 0u);
 
     double smallest = 1, largest = 0;
     for (const auto &cell : tria.active_cell_iterators())
@@ -67,9 +58,8 @@ namespace
         smallest = std::min(smallest, cell->measure());
         largest  = std::max(largest, cell->measure());
       }
-    std::cout << scheme << ": " << tria.n_active_cells() << " cells, areas "
-              << smallest * 1e6 << " .. " << largest * 1e6 << " mm^2 (ratio "
-              << largest / smallest << ")" << std::endl;
+    std::cout << scheme << ": " << tria.n_active_cells() << " cells, areas " << smallest * 1e6 << " .. "
+              << largest * 1e6 << " mm^2 (ratio " << largest / smallest << ")" << std::endl;
   }
 } // namespace
 
@@ -97,8 +87,7 @@ TEST(B1Meshes, RefinedIrregularHoleFollowsTheCircle)
 {
   // Circular boundaries = 4: 0, 0 puts the imported polygonal hole on a circle
   dealii::Triangulation<2> tria;
-  mesh::build(test::parse_mesh(read_text(b1_folder + "/b1_irregular_sparse.prm"), b1_folder, true),
-              tria);
+  mesh::build(test::parse_mesh(read_text(b1_folder + "/b1_irregular_sparse.prm"), b1_folder, true), tria);
   tria.refine_global(1);
   unsigned int n_new = 0;
   for (const auto &cell : tria.active_cell_iterators())

@@ -50,16 +50,12 @@ TEST(MeshGenerate, DefaultIsTheLocallyRefinedB1Plate)
   EXPECT_GT(test::total_area(tria), exact);
   EXPECT_LT(test::total_area(tria), exact + 1.01 * chord_error);
 
-  EXPECT_EQ(mesh::boundary_ids(tria),
-            (std::vector<dealii::types::boundary_id>{0, 1, 2, 3, 4}));
-  EXPECT_EQ(test::misplaced_edge_faces(tria, {-0.025, -0.025}, {0.025, 0.025},
-                                       {0, 1, 2, 3}),
-            0u);
+  EXPECT_EQ(mesh::boundary_ids(tria), (std::vector<dealii::types::boundary_id>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(test::misplaced_edge_faces(tria, {-0.025, -0.025}, {0.025, 0.025}, {0, 1, 2, 3}), 0u);
   // a hole face's midpoint lies inside the circle by at most the sagitta of a 1/32 arc
   EXPECT_EQ(test::misplaced_faces(tria, 4,
                                   [&](const auto &c) {
-                                    return c.norm() <= r * (1 + 1e-12) &&
-                                           c.norm() > r * std::cos(M_PI / 64);
+                                    return c.norm() <= r * (1 + 1e-12) && c.norm() > r * std::cos(M_PI / 64);
                                   }),
             0u);
 }
@@ -79,8 +75,7 @@ TEST(MeshGenerate, FineBandLiesInTheBoxAndKeepsFineCells)
       if (cell->level() > 4)
         {
           ++n_refined;
-          n_refined_outside +=
-            in_box(p.refinement_box, cell->parent()->barycenter()) ? 0 : 1;
+          n_refined_outside += in_box(p.refinement_box, cell->parent()->barycenter()) ? 0 : 1;
         }
     }
   // every band cell is at most 0.55 of the largest cell; only band cells were refined
@@ -102,8 +97,7 @@ TEST(MeshGenerate, OrientedPlateHasRowsAlongTheCrackPlane)
   double length_on_x_axis = 0;
   for (const auto &cell : tria.active_cell_iterators())
     for (const auto f : cell->face_indices())
-      if (std::abs(cell->face(f)->vertex(0)[1]) < 1e-12 &&
-          std::abs(cell->face(f)->vertex(1)[1]) < 1e-12)
+      if (std::abs(cell->face(f)->vertex(0)[1]) < 1e-12 && std::abs(cell->face(f)->vertex(1)[1]) < 1e-12)
         length_on_x_axis += cell->face(f)->measure() / 2; // each face seen from 2 cells
   EXPECT_NEAR(length_on_x_axis, 0.040, 1e-12);
 }
@@ -113,8 +107,7 @@ TEST(MeshGenerate, RectangleIsColorized)
   dealii::Triangulation<2> tria;
   mesh::build(unit_square(4), tria);
   EXPECT_EQ(tria.n_active_cells(), 16u);
-  EXPECT_EQ(mesh::boundary_ids(tria),
-            (std::vector<dealii::types::boundary_id>{0, 1, 2, 3}));
+  EXPECT_EQ(mesh::boundary_ids(tria), (std::vector<dealii::types::boundary_id>{0, 1, 2, 3}));
   EXPECT_EQ(test::misplaced_edge_faces(tria, {0, 0}, {1, 1}, {0, 1, 2, 3}), 0u);
 }
 
@@ -129,8 +122,7 @@ TEST(MeshGenerate, LocalRefinementRefinesExactlyTheBox)
   EXPECT_TRUE(tria.has_hanging_nodes());
   EXPECT_EQ(tria.n_active_cells(), 75u + 4 * 25u);
   for (const auto &cell : tria.active_cell_iterators())
-    EXPECT_EQ(cell->level() == 1, in_box(p.refinement_box, cell->barycenter()))
-      << cell->barycenter();
+    EXPECT_EQ(cell->level() == 1, in_box(p.refinement_box, cell->barycenter())) << cell->barycenter();
 }
 
 TEST(MeshGenerate, TwoLevelsMakeCellsSixteenTimesSmaller)
@@ -159,9 +151,8 @@ TEST(MeshGenerate, BoxWithoutCellsIsAnError)
     }
   catch (const InputError &e)
     {
-      EXPECT_NE(std::string(e.what()).find(
-                  "Mesh/Local refinement/Box = 2, 2, 3, 3: no cell "
-                  "barycentre lies in the box"),
+      EXPECT_NE(std::string(e.what()).find("Mesh/Local refinement/Box = 2, 2, 3, 3: no cell "
+                                           "barycentre lies in the box"),
                 std::string::npos)
         << e.what();
     }
@@ -181,11 +172,10 @@ TEST(MeshGenerate, DistortionKeepsAreaBoundaryAndValidity)
   double largest_boundary_move = 0, largest_move = 0;
   for (unsigned int v = 0; v < straight.n_vertices(); ++v)
     {
-      const double move  = straight.get_vertices()[v].distance(distorted.get_vertices()[v]);
-      const auto  &x     = straight.get_vertices()[v];
-      const bool   outer = x[0] == 0 || x[0] == 1 || x[1] == 0 || x[1] == 1;
-      (outer ? largest_boundary_move : largest_move) =
-        std::max(outer ? largest_boundary_move : largest_move, move);
+      const double move                              = straight.get_vertices()[v].distance(distorted.get_vertices()[v]);
+      const auto  &x                                 = straight.get_vertices()[v];
+      const bool   outer                             = x[0] == 0 || x[0] == 1 || x[1] == 0 || x[1] == 1;
+      (outer ? largest_boundary_move : largest_move) = std::max(outer ? largest_boundary_move : largest_move, move);
     }
   EXPECT_EQ(largest_boundary_move, 0.);
   EXPECT_NEAR(largest_move, 0.3 / 20,
@@ -237,10 +227,8 @@ TEST(MeshGenerate, InvertingDistortionIsRejected)
   catch (const InputError &e)
     {
       const std::string message = e.what();
-      EXPECT_EQ(message.rfind("scene.prm:9: Mesh/Random distortion = 0.6: ", 0), 0u)
-        << message;
-      EXPECT_NE(message.find("of 400 cells are inverted or not convex"), std::string::npos)
-        << message;
+      EXPECT_EQ(message.rfind("scene.prm:9: Mesh/Random distortion = 0.6: ", 0), 0u) << message;
+      EXPECT_NE(message.find("of 400 cells are inverted or not convex"), std::string::npos) << message;
     }
 }
 

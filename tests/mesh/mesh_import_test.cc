@@ -13,9 +13,7 @@ namespace
   /// Checks a w x h rectangle (in metres) with boundary ids 5 6 7 8 = x=min, x=max, y=min,
   /// y=max.
   void
-  expect_tagged_rectangle(const dealii::Triangulation<2> &tria,
-                          const double                    w,
-                          const double                    h)
+  expect_tagged_rectangle(const dealii::Triangulation<2> &tria, const double w, const double h)
   {
     EXPECT_NEAR(test::total_area(tria), w * h, 1e-12 * w * h);
     const auto ids = mesh::boundary_ids(tria);
@@ -121,15 +119,13 @@ TEST(MeshImport, TrianglesAreRejectedAndCounted)
 {
   const auto        p       = test::file_mesh("triangles.msh", 1);
   const std::string message = build_error(p);
-  EXPECT_EQ(message, "the mesh in '" + p.file +
-                       "' has 2 triangular cells; pdfe needs quadrilaterals");
+  EXPECT_EQ(message, "the mesh in '" + p.file + "' has 2 triangular cells; pdfe needs quadrilaterals");
 }
 
 TEST(MeshImport, NonConvexCellIsRejected)
 {
   const std::string message = build_error(test::file_mesh("nonconvex_cell.msh", 1));
-  EXPECT_NE(message.find("1 of 1 cells are inverted or not convex"), std::string::npos)
-    << message;
+  EXPECT_NE(message.find("1 of 1 cells are inverted or not convex"), std::string::npos) << message;
 }
 
 TEST(MeshImport, MissingFileNamesPathAndOrigin)
@@ -152,9 +148,7 @@ TEST(MeshImport, UnknownExtensionNamesPath)
 {
   mesh::Parameters  p       = test::file_mesh("plate.xyz", 1);
   const std::string message = build_error(p);
-  EXPECT_NE(message.find("mesh file '" + p.file + "' has an unknown extension '.xyz'"),
-            std::string::npos)
-    << message;
+  EXPECT_NE(message.find("mesh file '" + p.file + "' has an unknown extension '.xyz'"), std::string::npos) << message;
 }
 
 // Abaqus node sets, element sets and surfaces select boundary faces by name,
@@ -175,16 +169,16 @@ TEST(MeshImport, AbaqusSetNamesSelectBoundaries)
     EXPECT_EQ(on, faces.size()) << name;
     return faces.size();
   };
-  EXPECT_EQ(faces_on("Bottom", 1, 0), 6u);          // *NSET, listed
-  EXPECT_EQ(faces_on("left", 0, 0), 4u);            // *NSET, GENERATE; any case
+  EXPECT_EQ(faces_on("Bottom", 1, 0), 6u); // *NSET, listed
+  EXPECT_EQ(faces_on("left", 0, 0), 4u);   // *NSET, GENERATE; any case
   EXPECT_EQ(faces_on("RIGHT", 0, 0.030), 4u);
-  EXPECT_EQ(faces_on(" TopEdge ", 1, 0.020), 6u);   // *SURFACE on an element set's S3
+  EXPECT_EQ(faces_on(" TopEdge ", 1, 0.020), 6u); // *SURFACE on an element set's S3
   const auto count = [&](const std::string &name) {
     return mesh::BoundarySelector::parse(name, "test", p.boundary_names).select(tria).size();
   };
-  EXPECT_EQ(count("top_row"), 6u + 2u + 2u);        // *ELSET, GENERATE: its elements' boundary edges
+  EXPECT_EQ(count("top_row"), 6u + 2u + 2u);            // *ELSET, GENERATE: its elements' boundary edges
   EXPECT_EQ(count("right_column_nodes"), 2u + 4u + 2u); // *NSET, ELSET=: edges with both nodes in it
-  EXPECT_EQ(count("allnodes"), 20u);                // *NODE, NSET=
+  EXPECT_EQ(count("allnodes"), 20u);                    // *NODE, NSET=
   try
     {
       count("Corner");

@@ -58,10 +58,9 @@ TEST(MeshParameters, AutoMeansNoRefinementForRectangles)
 
 TEST(MeshParameters, AutoBandFollowsThePlate)
 {
-  const auto p =
-    test::parse_mesh("subsection Mesh\n  subsection Plate with hole\n"
-                     "    set Centre = 0.06, 0.01\n    set Hole radius = 0.004\n"
-                     "    set Half width = 0.05\n  end\nend\n");
+  const auto p = test::parse_mesh("subsection Mesh\n  subsection Plate with hole\n"
+                                  "    set Centre = 0.06, 0.01\n    set Hole radius = 0.004\n"
+                                  "    set Half width = 0.05\n  end\nend\n");
   EXPECT_EQ(p.hole_block_half_width, 0.008);
   const std::vector<double> band{0.01, 0.006, 0.11, 0.014};
   ASSERT_EQ(p.refinement_box.size(), 4u);
@@ -71,9 +70,8 @@ TEST(MeshParameters, AutoBandFollowsThePlate)
 
 TEST(MeshParameters, RelativeFileIsResolvedAgainstTheSceneFolder)
 {
-  const auto p = test::parse_mesh(
-    "subsection Mesh\n  set Source = file\n"
-    "  set File = ./rectangle_3x2_mm.msh\n  set Length unit = 1e-3\nend\n");
+  const auto p = test::parse_mesh("subsection Mesh\n  set Source = file\n"
+                                  "  set File = ./rectangle_3x2_mm.msh\n  set Length unit = 1e-3\nend\n");
   EXPECT_EQ(p.file, std::string(PDFE_TEST_DATA) + "/rectangle_3x2_mm.msh");
   EXPECT_EQ(p.file_origin, "scene.prm:3: Mesh/File");
   EXPECT_EQ(p.length_unit, 1e-3);
@@ -83,11 +81,9 @@ TEST(MeshParameters, RelativeFileIsResolvedAgainstTheSceneFolder)
 
 TEST(MeshParameters, MissingFileFailsWhileParsing)
 {
-  EXPECT_EQ(
-    parse_error(
-      "subsection Mesh\n  set Source = file\n  set File = /nonexistent/plate.msh\nend\n"),
-    "cannot read mesh file '/nonexistent/plate.msh' (from scene.prm:3: Mesh/File): "
-    "no such file");
+  EXPECT_EQ(parse_error("subsection Mesh\n  set Source = file\n  set File = /nonexistent/plate.msh\nend\n"),
+            "cannot read mesh file '/nonexistent/plate.msh' (from scene.prm:3: Mesh/File): "
+            "no such file");
   EXPECT_EQ(parse_error("subsection Mesh\n  set Source = file\nend\n"),
             "default: Mesh/File = : is empty; Source = file needs a mesh file");
 }
@@ -112,10 +108,9 @@ TEST(MeshParameters, RangeErrorsNameEntryValueAndLine)
             "scene.prm:2: Mesh/Global refinements = two: must be a whole number");
   EXPECT_EQ(parse_error("subsection Mesh\n  set Random distortion = 1.5\nend\n"),
             "scene.prm:2: Mesh/Random distortion = 1.5: must lie in [0, 1)");
-  EXPECT_EQ(
-    parse_error("subsection Mesh\n  subsection Rectangle\n"
-                "    set Subdivisions = 4, 0\n  end\nend\n"),
-    "scene.prm:3: Mesh/Rectangle/Subdivisions = 4, 0: '0' is not a whole number >= 1");
+  EXPECT_EQ(parse_error("subsection Mesh\n  subsection Rectangle\n"
+                        "    set Subdivisions = 4, 0\n  end\nend\n"),
+            "scene.prm:3: Mesh/Rectangle/Subdivisions = 4, 0: '0' is not a whole number >= 1");
   EXPECT_EQ(parse_error("subsection Mesh\n  subsection Rectangle\n"
                         "    set Upper right corner = 0.1, -0.03\n  end\nend\n"),
             "scene.prm:3: Mesh/Rectangle/Upper right corner = 0.1, -0.03: must lie above "

@@ -17,9 +17,7 @@ namespace pdfe::test
   /// The Mesh parameters of the scene @p text, read as file "scene.prm" in @p folder;
   /// with @p whole_scene the other subsections of a full scene are skipped.
   inline mesh::Parameters
-  parse_mesh(const std::string &text,
-             const std::string &folder      = PDFE_TEST_DATA,
-             const bool         whole_scene = false)
+  parse_mesh(const std::string &text, const std::string &folder = PDFE_TEST_DATA, const bool whole_scene = false)
   {
     dealii::ParameterHandler prm;
     mesh::Parameters::declare_parameters(prm);
@@ -58,15 +56,12 @@ namespace pdfe::test
   /// centre).
   template <typename Predicate>
   unsigned int
-  misplaced_faces(const dealii::Triangulation<2>  &tria,
-                  const dealii::types::boundary_id id,
-                  const Predicate                 &on_edge)
+  misplaced_faces(const dealii::Triangulation<2> &tria, const dealii::types::boundary_id id, const Predicate &on_edge)
   {
     unsigned int n = 0;
     for (const auto &cell : tria.active_cell_iterators())
       for (const auto f : cell->face_indices())
-        if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == id &&
-            !on_edge(cell->face(f)->center()))
+        if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == id && !on_edge(cell->face(f)->center()))
           ++n;
     return n;
   }
@@ -76,21 +71,17 @@ namespace pdfe::test
    * y=min, y=max) that do not lie on that edge of the box @p lower -- @p upper.
    */
   inline unsigned int
-  misplaced_edge_faces(const dealii::Triangulation<2>                  &tria,
-                       const dealii::Point<2>                          &lower,
-                       const dealii::Point<2>                          &upper,
-                       const std::array<dealii::types::boundary_id, 4> &ids)
+  misplaced_edge_faces(const dealii::Triangulation<2> &tria, const dealii::Point<2> &lower,
+                       const dealii::Point<2> &upper, const std::array<dealii::types::boundary_id, 4> &ids)
   {
     const double tol = 1e-9 * lower.distance(upper);
     unsigned int n   = 0;
     for (unsigned int axis = 0; axis < 2; ++axis)
       {
-        n += misplaced_faces(tria, ids[2 * axis], [&](const dealii::Point<2> &c) {
-          return std::abs(c[axis] - lower[axis]) < tol;
-        });
-        n += misplaced_faces(tria, ids[2 * axis + 1], [&](const dealii::Point<2> &c) {
-          return std::abs(c[axis] - upper[axis]) < tol;
-        });
+        n += misplaced_faces(tria, ids[2 * axis],
+                             [&](const dealii::Point<2> &c) { return std::abs(c[axis] - lower[axis]) < tol; });
+        n += misplaced_faces(tria, ids[2 * axis + 1],
+                             [&](const dealii::Point<2> &c) { return std::abs(c[axis] - upper[axis]) < tol; });
       }
     return n;
   }

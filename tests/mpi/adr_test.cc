@@ -60,7 +60,7 @@ namespace
   struct Relaxation
   {
     pdfe::solvers::Result result;
-    std::vector<double>   u;  ///< of the owned particles (serial: all)
+    std::vector<double>   u; ///< of the owned particles (serial: all)
   };
 
   /// ADR on the plate with a hole: traction sigma on x = max, and on x = min (pure traction) or x = min clamped
@@ -70,9 +70,9 @@ namespace
   {
     dealii::Triangulation<2> tria;
     pdfe::test::plate_with_hole(tria);
-    const pdfe::pd::Particles all   = pdfe::pd::make_particles(tria, thickness);
-    const double              delta = 3 * all.reference_spacing();
-    const pdfe::pd::Micromodulus c("huang", E, thickness, delta);
+    const pdfe::pd::Particles              all   = pdfe::pd::make_particles(tria, thickness);
+    const double                           delta = 3 * all.reference_spacing();
+    const pdfe::pd::Micromodulus           c("huang", E, thickness, delta);
     std::vector<pdfe::scene::TractionLoad> tractions(clamped ? 1 : 2);
     tractions[0].boundary      = pdfe::mesh::BoundarySelector::parse("x=max", "test");
     tractions[0].normal_stress = sigma;
@@ -97,7 +97,7 @@ namespace
     parameters.tolerance = 1e-8;
     if (change != nullptr)
       {
-        parameters.tolerance      = 0;  // a particle without bonds under a force: no equilibrium
+        parameters.tolerance      = 0; // a particle without bonds under a force: no equilibrium
         parameters.max_iterations = change->iterations;
       }
 
@@ -110,13 +110,14 @@ namespace
     serial.result = pdfe::solvers::AdrSolver(all, family, bonds, parameters, c.peak())
                       .solve(body_force, {held, std::vector<double>(held.size(), 0.)}, !clamped, serial.u, nullptr);
 
-    const auto ranges = pdfe::pd::Ranges::aligned(all.size(), dealii::Utilities::MPI::n_mpi_processes(world),
-                                                  pdfe::parallel::reduction_block);
-    const unsigned int  rank  = dealii::Utilities::MPI::this_mpi_process(world);
+    const auto          ranges = pdfe::pd::Ranges::aligned(all.size(), dealii::Utilities::MPI::n_mpi_processes(world),
+                                                           pdfe::parallel::reduction_block);
+    const unsigned int  rank   = dealii::Utilities::MPI::this_mpi_process(world);
     const std::uint64_t first = ranges.first[rank], last = ranges.first[rank + 1];
     local = pdfe::pd::distribute(pdfe::pd::particle_range(all, first, last), first, delta, world);
     const pdfe::pd::Halo halo(local, world);
-    pdfe::pd::Bonds      local_bonds = pdfe::pd::make_bonds(local.particles, local.family, c, pdfe::pd::PartialVolume::paper);
+    pdfe::pd::Bonds      local_bonds =
+      pdfe::pd::make_bonds(local.particles, local.family, c, pdfe::pd::PartialVolume::paper);
     pdfe::pd::apply_stiffness_correction("tensor", local.particles, local.family, E, local_bonds, &halo);
     if (change != nullptr)
       change->apply(local.family, local_bonds, [&](const unsigned int l) { return local.gid(l); });
@@ -126,9 +127,9 @@ namespace
       if (d / 2 >= first && d / 2 < last)
         local_held.push_back(d - 2 * first);
     std::vector<double> u(2 * (local.n_owned + local.n_ghosts()), 0.);
-    distributed.result = pdfe::solvers::AdrSolver(local, local_bonds, parameters, c.peak(), halo)
-                           .solve(local_force, {local_held, std::vector<double>(local_held.size(), 0.)}, !clamped, u,
-                                  nullptr);
+    distributed.result =
+      pdfe::solvers::AdrSolver(local, local_bonds, parameters, c.peak(), halo)
+        .solve(local_force, {local_held, std::vector<double>(local_held.size(), 0.)}, !clamped, u, nullptr);
     distributed.u.assign(u.begin(), u.begin() + 2 * local.n_owned);
   }
 } // namespace
@@ -137,7 +138,7 @@ TEST(DistributedAdr, RelaxesToTheSerialBits)
 {
   for (const bool clamped : {true, false})
     {
-      Relaxation                      serial, distributed;
+      Relaxation               serial, distributed;
       pdfe::pd::LocalParticles local;
       relax(clamped, serial, distributed, local);
       const std::string what = clamped ? "clamped" : "pure traction";
@@ -149,8 +150,8 @@ TEST(DistributedAdr, RelaxesToTheSerialBits)
       EXPECT_EQ(distributed.u.size(), 2 * local.n_owned) << what;
       if (distributed.u.size() == 2 * local.n_owned)
         {
-          EXPECT_TRUE(pdfe::test::same_bits(distributed.u.data(), serial.u.data() + 2 * local.first_owned,
-                                            distributed.u.size()))
+          EXPECT_TRUE(
+            pdfe::test::same_bits(distributed.u.data(), serial.u.data() + 2 * local.first_owned, distributed.u.size()))
             << what;
         }
     }
@@ -170,8 +171,8 @@ TEST(DistributedAdr, UnbondedParticleHasTheSerialDensity)
     dealii::Triangulation<2> tria;
     pdfe::test::plate_with_hole(tria);
     const std::uint64_t n = tria.n_active_cells();
-    change.unbonded = n / 10;
-    change.stiff    = n - n / 10;
+    change.unbonded       = n / 10;
+    change.stiff          = n - n / 10;
   }
   relax(true, serial, distributed, local, &change);
   EXPECT_EQ(serial.result.iterations, change.iterations);
@@ -193,16 +194,17 @@ TEST(DistributedAdr, UnbondedParticleHasTheSerialDensity)
 TEST(DistributedAdr, DiameterIsTheSerialBits)
 {
   dealii::Triangulation<2> tria;
-  pdfe::test::refined_distorted_rectangle(tria);  // distorted: the extremes are single particles
+  pdfe::test::refined_distorted_rectangle(tria); // distorted: the extremes are single particles
   const pdfe::pd::Particles all   = pdfe::pd::make_particles(tria, thickness);
   const double              whole = all.diameter();
   const unsigned int        ranks = dealii::Utilities::MPI::n_mpi_processes(world);
   const unsigned int        rank  = dealii::Utilities::MPI::this_mpi_process(world);
   for (const std::uint64_t seed : {0, 1, 2, 3})
     {
-      const auto ranges = seed == 0 ? pdfe::pd::Ranges::aligned(all.size(), ranks, pdfe::parallel::reduction_block) :
-                                      pdfe::pd::Ranges::random(all.size(), ranks, pdfe::parallel::reduction_block, seed);
-      const std::uint64_t first = ranges.first[rank], last = ranges.first[rank + 1];
+      const auto                ranges = seed == 0 ?
+                                           pdfe::pd::Ranges::aligned(all.size(), ranks, pdfe::parallel::reduction_block) :
+                                           pdfe::pd::Ranges::random(all.size(), ranks, pdfe::parallel::reduction_block, seed);
+      const std::uint64_t       first = ranges.first[rank], last = ranges.first[rank + 1];
       const pdfe::pd::Particles owned = pdfe::pd::particle_range(all, first, last);
       const double              d     = owned.diameter(owned.size(), world);
       EXPECT_EQ(std::memcmp(&d, &whole, sizeof(double)), 0) << "seed " << seed << ": " << d << " against " << whole;

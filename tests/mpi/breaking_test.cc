@@ -24,7 +24,7 @@
 
 namespace
 {
-  const MPI_Comm world = MPI_COMM_WORLD;
+  const MPI_Comm   world = MPI_COMM_WORLD;
   constexpr double E = 72e9, thickness = 0.01, strain = 1e-3;
 
   bool
@@ -43,11 +43,11 @@ namespace
   check(const dealii::Triangulation<2> &tria, pdfe::pd::BondLaw law, const double band, const double kappa,
         const std::string &what)
   {
-    const auto   all   = pdfe::pd::make_particles(tria, thickness);
-    const double delta = 3 * all.reference_spacing();
-    const auto   family = pdfe::pd::build_family(all, delta);
+    const auto                   all    = pdfe::pd::make_particles(tria, thickness);
+    const double                 delta  = 3 * all.reference_spacing();
+    const auto                   family = pdfe::pd::build_family(all, delta);
     const pdfe::pd::Micromodulus c("huang", E, thickness, delta);
-    auto bonds = pdfe::pd::make_bonds(all, family, c, pdfe::pd::PartialVolume::paper);
+    auto                         bonds = pdfe::pd::make_bonds(all, family, c, pdfe::pd::PartialVolume::paper);
     law.critical.assign(family.n_entries(), law.critical.empty() ? 0.6 * strain : law.critical.front());
     if (law.kind == pdfe::pd::BondLaw::Kind::bilinear)
       {
@@ -67,11 +67,11 @@ namespace
     const auto serial = pdfe::pd::overstretched(all, family, bonds, u, law, unbreakable);
 
     // this rank's share: its rows, the bonds of its entries, its u (the ghosts' by the halo)
-    const auto ranges = pdfe::pd::Ranges::aligned(all.size(), dealii::Utilities::MPI::n_mpi_processes(world),
-                                                  pdfe::parallel::reduction_block);
-    const unsigned int  rank  = dealii::Utilities::MPI::this_mpi_process(world);
-    const std::uint64_t first = ranges.first[rank], last = ranges.first[rank + 1];
-    const auto local = pdfe::pd::distribute(pdfe::pd::particle_range(all, first, last), first, delta, world);
+    const auto           ranges = pdfe::pd::Ranges::aligned(all.size(), dealii::Utilities::MPI::n_mpi_processes(world),
+                                                            pdfe::parallel::reduction_block);
+    const unsigned int   rank   = dealii::Utilities::MPI::this_mpi_process(world);
+    const std::uint64_t  first = ranges.first[rank], last = ranges.first[rank + 1];
+    const auto           local = pdfe::pd::distribute(pdfe::pd::particle_range(all, first, last), first, delta, world);
     const pdfe::pd::Halo halo(local, world);
     const std::size_t    e0 = family.offsets[first], e1 = family.offsets[last];
     ASSERT_EQ(local.family.n_entries(), e1 - e0);
@@ -85,10 +85,10 @@ namespace
     std::vector<std::uint64_t> gid;
     for (unsigned int l = 0; l < local.particles.size(); ++l)
       gid.push_back(local.gid(l));
-    const auto gathered = pdfe::pd::gather_in_rank_order(
-      pdfe::pd::overstretched(local.particles, local.family, local_bonds, local_u, law, unbreakable,
-                              pdfe::pd::Kinematics::nonlinear, gid, e0),
-      world);
+    const auto gathered =
+      pdfe::pd::gather_in_rank_order(pdfe::pd::overstretched(local.particles, local.family, local_bonds, local_u, law,
+                                                             unbreakable, pdfe::pd::Kinematics::nonlinear, gid, e0),
+                                     world);
 
     ASSERT_EQ(gathered.size(), serial.size()) << what;
     ASSERT_GT(serial.size(), 100u) << what << ": too few candidates to test";
@@ -109,8 +109,8 @@ namespace
         auto                     b1 = bonds, b2 = bonds;
         std::vector<std::size_t> c1, c2;
         const auto               reverse = pdfe::pd::reverse_entries(family);
-        const auto r1 = pdfe::pd::break_bonds(all, family, reverse, law, serial, b1, c1, max_count);
-        const auto r2 = pdfe::pd::break_bonds(all, family, reverse, law, gathered, b2, c2, max_count);
+        const auto               r1      = pdfe::pd::break_bonds(all, family, reverse, law, serial, b1, c1, max_count);
+        const auto               r2 = pdfe::pd::break_bonds(all, family, reverse, law, gathered, b2, c2, max_count);
         EXPECT_EQ(c1, c2) << what << ", at most " << max_count;
         EXPECT_EQ(r1.carrying, r2.carrying) << what;
         EXPECT_EQ(std::memcmp(&r1.energy, &r2.energy, sizeof(double)), 0) << what;
@@ -129,7 +129,7 @@ TEST(DistributedBreaking, TheRanksFindTheSerialCandidates)
                                                     dealii::Point<2>(0.024, 0.024));
   dealii::Triangulation<2> plate;
   pdfe::test::plate_with_hole(plate);
-  const auto brittle = pdfe::pd::BondLaw::brittle(0.6 * strain, 1);
+  const auto brittle  = pdfe::pd::BondLaw::brittle(0.6 * strain, 1);
   auto       bilinear = brittle;
   bilinear.kind       = pdfe::pd::BondLaw::Kind::bilinear;
   check(square, brittle, 0, 0, "square lattice, brittle");

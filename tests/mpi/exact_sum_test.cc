@@ -39,10 +39,10 @@ TEST(ExactSum, OverRanksEqualsTheRoundedRationalSumForEverySplit)
 
 TEST(ExactSum, ParallelSumOverAlignedRangesEqualsOneRank)
 {
-  const unsigned int        rank  = dealii::Utilities::MPI::this_mpi_process(world);
-  const unsigned int        np    = dealii::Utilities::MPI::n_mpi_processes(world);
-  const std::vector<double> terms = pdfe::test::exact_sum_terms(pdfe::test::exact_sum_cases[2]);
-  const auto add_all = [&](const std::size_t first) {
+  const unsigned int        rank    = dealii::Utilities::MPI::this_mpi_process(world);
+  const unsigned int        np      = dealii::Utilities::MPI::n_mpi_processes(world);
+  const std::vector<double> terms   = pdfe::test::exact_sum_terms(pdfe::test::exact_sum_cases[2]);
+  const auto                add_all = [&](const std::size_t first) {
     return [&terms, first](const std::size_t i, std::array<double, 1> &s) { s[0] += terms[first + i]; };
   };
   const double one_rank = pdfe::parallel::sum<1>(terms.size(), add_all(0), MPI_COMM_SELF)[0];
@@ -51,7 +51,7 @@ TEST(ExactSum, ParallelSumOverAlignedRangesEqualsOneRank)
   const std::size_t first  = std::min(terms.size(), rank * rank * blocks / (np * np) * pdfe::parallel::reduction_block);
   const std::size_t last =
     std::min(terms.size(), (rank + 1) * (rank + 1) * blocks / (np * np) * pdfe::parallel::reduction_block);
-  const double all_ranks = pdfe::parallel::sum<1>(rank + 1 == np ? terms.size() - first : last - first,
-                                                  add_all(first), world)[0];
+  const double all_ranks =
+    pdfe::parallel::sum<1>(rank + 1 == np ? terms.size() - first : last - first, add_all(first), world)[0];
   EXPECT_EQ(pdfe::test::bits(all_ranks), pdfe::test::bits(one_rank));
 }

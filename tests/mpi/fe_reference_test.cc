@@ -57,14 +57,18 @@ namespace
     std::vector<dealii::Point<2>> barycentres;
     for (const auto &cell : mesh.active_cell_iterators())
       barycentres.push_back(cell->center());
-    const auto u_alone  = fe::displacement_at_points(alone.mapping(), alone.dof_handler(), alone.solution(), barycentres);
-    const auto u_shared = fe::displacement_at_points(shared.mapping(), shared.dof_handler(), shared.solution(), barycentres);
+    const auto u_alone =
+      fe::displacement_at_points(alone.mapping(), alone.dof_handler(), alone.solution(), barycentres);
+    const auto u_shared =
+      fe::displacement_at_points(shared.mapping(), shared.dof_handler(), shared.solution(), barycentres);
     EXPECT_LE(relative_distance(u_shared, u_alone), 1e-8);
 
     // the stress concentration at the hole (radius 0.25) to 6 digits
     const dealii::Point<2> side(0.25, 0);
-    const double s_alone  = fe::stress_at_point(alone.mapping(), alone.dof_handler(), alone.solution(), material, side)[0][0];
-    const double s_shared = fe::stress_at_point(shared.mapping(), shared.dof_handler(), shared.solution(), material, side)[0][0];
+    const double           s_alone =
+      fe::stress_at_point(alone.mapping(), alone.dof_handler(), alone.solution(), material, side)[0][0];
+    const double s_shared =
+      fe::stress_at_point(shared.mapping(), shared.dof_handler(), shared.solution(), material, side)[0][0];
     EXPECT_NEAR(s_shared / s_alone, 1, 1e-6);
   }
 } // namespace

@@ -39,20 +39,21 @@ TEST(FullyDistributedMesh, OwnedCellsGiveTheSerialParticlesAndFamilies)
 {
   const unsigned int ranks = dealii::Utilities::MPI::n_mpi_processes(world);
   const unsigned int rank  = dealii::Utilities::MPI::this_mpi_process(world);
-  for (const std::uint64_t seed : {0, 3, 11})  // 0: even ranges, else random block-aligned ones
+  for (const std::uint64_t seed : {0, 3, 11}) // 0: even ranges, else random block-aligned ones
     {
       dealii::Triangulation<2> serial;
       pdfe::test::refined_distorted_rectangle(serial);
-      const pdfe::pd::Particles all = pdfe::pd::make_particles(serial, thickness);
-      const auto ranges = seed == 0 ? pdfe::pd::Ranges::aligned(all.size(), ranks, pdfe::parallel::reduction_block) :
-                                      pdfe::pd::Ranges::random(all.size(), ranks, pdfe::parallel::reduction_block, seed);
+      const pdfe::pd::Particles all    = pdfe::pd::make_particles(serial, thickness);
+      const auto                ranges = seed == 0 ?
+                                           pdfe::pd::Ranges::aligned(all.size(), ranks, pdfe::parallel::reduction_block) :
+                                           pdfe::pd::Ranges::random(all.size(), ranks, pdfe::parallel::reduction_block, seed);
       pdfe::pd::impose_partition(serial, all, ranges);
       dealii::parallel::fullydistributed::Triangulation<2> pft(world);
       fully_distributed(serial, pft);
 
       const std::string   what  = "partition seed " + std::to_string(seed) + ", rank " + std::to_string(rank);
       const std::uint64_t first = ranges.first[rank], last = ranges.first[rank + 1];
-      const auto          owned = pdfe::pd::owned_particles(pft, thickness, world);
+      const auto          owned    = pdfe::pd::owned_particles(pft, thickness, world);
       const auto          expected = pdfe::pd::particle_range(all, first, last);
       // (no ASSERT: every rank must go on to the collective calls below)
       EXPECT_EQ(owned.particles.size(), last - first) << what;
@@ -67,7 +68,7 @@ TEST(FullyDistributedMesh, OwnedCellsGiveTheSerialParticlesAndFamilies)
       for (const auto &cell : serial.active_cell_iterators())
         serial_id[cell->active_cell_index()] = cell->id();
       for (const auto &cell : pft.active_cell_iterators())
-        if (cell->is_locally_owned())  // (a rank without cells holds a dummy cell, which has no CellId)
+        if (cell->is_locally_owned()) // (a rank without cells holds a dummy cell, which has no CellId)
           local_id[cell->active_cell_index()] = cell->id();
       unsigned int other_cell = 0;
       for (unsigned int i = 0; i < p.size(); ++i)

@@ -31,13 +31,14 @@ namespace
     const pdfe::pd::Family    serial = pdfe::pd::build_family(all, delta);
     const std::uint64_t       first = ranges.first[rank], last = ranges.first[rank + 1];
 
-    const pdfe::pd::LocalParticles local = pdfe::pd::distribute(pdfe::pd::particle_range(all, first, last), first, delta, world);
+    const pdfe::pd::LocalParticles local =
+      pdfe::pd::distribute(pdfe::pd::particle_range(all, first, last), first, delta, world);
     EXPECT_EQ(local.n_owned, last - first) << what;
     EXPECT_EQ(local.family.n_particles(), last - first) << what;
     std::set<std::uint64_t> referenced;
     for (std::uint64_t g = first; g < last; ++g)
       {
-        const unsigned int          i = static_cast<unsigned int>(g - first);
+        const unsigned int         i = static_cast<unsigned int>(g - first);
         std::vector<std::uint64_t> row, expected;
         for (std::size_t b = local.family.offsets[i]; b < local.family.offsets[i + 1]; ++b)
           row.push_back(local.gid(local.family.neighbours[b]));
@@ -57,7 +58,7 @@ namespace
       {
         const unsigned int  l = local.n_owned + k;
         const std::uint64_t g = local.ghost_gid[k];
-        same_bits = local.particles.position[2 * l] == all.position[2 * g] &&
+        same_bits             = local.particles.position[2 * l] == all.position[2 * g] &&
                     local.particles.position[2 * l + 1] == all.position[2 * g + 1] &&
                     local.particles.area[l] == all.area[g] && local.particles.volume[l] == all.volume[g] &&
                     local.particles.radius[l] == all.radius[g];
@@ -114,7 +115,7 @@ TEST(Halo, AThinMiddleRankLeavesTheOuterRanksNeighbours)
   pdfe::test::plate_with_hole(tria);
   const std::uint64_t n = tria.n_active_cells();
   pdfe::pd::Ranges    ranges;
-  ranges.first = {0, n / 2, n / 2 + 16, n};
+  ranges.first              = {0, n / 2, n / 2 + 16, n};
   const unsigned int from_2 = check(tria, 3., ranges, 2, "middle rank of 16");
   if (rank == 0)
     {

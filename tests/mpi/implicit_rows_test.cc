@@ -15,9 +15,9 @@
 TEST(DistributedImplicitRows, EpetraRowsOfTheRanksMultiplyAsTheSerialRows)
 {
   // a random symmetric pattern over 2 x 301 unknowns, sorted columns, coupling far rows
-  const std::size_t                   n = 602;
-  pdfe::solvers::StiffnessRows        rows;
-  std::mt19937                        random(7);
+  const std::size_t                          n = 602;
+  pdfe::solvers::StiffnessRows               rows;
+  std::mt19937                               random(7);
   std::uniform_int_distribution<std::size_t> column(0, n - 1);
   std::uniform_real_distribution<double>     value(-1, 1);
   rows.offsets.push_back(0);
@@ -54,7 +54,7 @@ TEST(DistributedImplicitRows, EpetraRowsOfTheRanksMultiplyAsTheSerialRows)
   ASSERT_EQ(matrix->Multiply(false, in, out), 0);
   for (std::size_t d = first; d < last; ++d)
     {
-      double expected = 0;  // the same terms; Epetra adds them in the order of its local columns
+      double expected = 0; // the same terms; Epetra adds them in the order of its local columns
       for (std::size_t k = rows.offsets[d]; k < rows.offsets[d + 1]; ++k)
         expected += rows.values[k] * x[rows.columns[k]];
       EXPECT_NEAR(out[static_cast<int>(d - first)], expected, 1e-14 * (1 + std::abs(expected))) << "row " << d;

@@ -20,17 +20,17 @@
 
 namespace
 {
-  const MPI_Comm world = MPI_COMM_WORLD;
+  const MPI_Comm   world = MPI_COMM_WORLD;
   constexpr double E = 72e9, thickness = 0.01;
 
   /// The serial model and this rank's share of it, with bonds corrected by @p correction.
   struct Both
   {
-    pdfe::pd::Particles      all;
-    pdfe::pd::Family         family;
-    pdfe::pd::Bonds          bonds;
-    pdfe::pd::LocalParticles local;
-    pdfe::pd::Bonds          local_bonds;
+    pdfe::pd::Particles        all;
+    pdfe::pd::Family           family;
+    pdfe::pd::Bonds            bonds;
+    pdfe::pd::LocalParticles   local;
+    pdfe::pd::Bonds            local_bonds;
     pdfe::pd::CorrectionReport report, local_report;
 
     Both(const dealii::Triangulation<2> &tria, const double m, const std::string &correction,
@@ -43,14 +43,15 @@ namespace
       bonds  = pdfe::pd::make_bonds(all, family, c, partial_volume);
       report = pdfe::pd::apply_stiffness_correction(correction, all, family, E, bonds);
 
-      const auto ranges = pdfe::pd::Ranges::aligned(all.size(), dealii::Utilities::MPI::n_mpi_processes(world),
-                                                    pdfe::parallel::reduction_block);
-      const unsigned int rank  = dealii::Utilities::MPI::this_mpi_process(world);
+      const auto          ranges = pdfe::pd::Ranges::aligned(all.size(), dealii::Utilities::MPI::n_mpi_processes(world),
+                                                             pdfe::parallel::reduction_block);
+      const unsigned int  rank   = dealii::Utilities::MPI::this_mpi_process(world);
       const std::uint64_t first = ranges.first[rank], last = ranges.first[rank + 1];
-      local        = pdfe::pd::distribute(pdfe::pd::particle_range(all, first, last), first, delta, world);
+      local = pdfe::pd::distribute(pdfe::pd::particle_range(all, first, last), first, delta, world);
       const pdfe::pd::Halo halo(local, world);
-      local_bonds  = pdfe::pd::make_bonds(local.particles, local.family, c, partial_volume);
-      local_report = pdfe::pd::apply_stiffness_correction(correction, local.particles, local.family, E, local_bonds, &halo);
+      local_bonds = pdfe::pd::make_bonds(local.particles, local.family, c, partial_volume);
+      local_report =
+        pdfe::pd::apply_stiffness_correction(correction, local.particles, local.family, E, local_bonds, &halo);
     }
 
     /// The serial family entry of local entry @p b of local row @p i.
@@ -70,8 +71,9 @@ TEST(DistributedModel, BondsOfTheOwnedRowsAreTheSerialBits)
     for (const auto partial_volume : {pdfe::pd::PartialVolume::paper, pdfe::pd::PartialVolume::symmetric})
       for (const double m : {3., 4.})
         {
-          const Both b(plate, m, correction, partial_volume);
-          const std::string what = correction + (partial_volume == pdfe::pd::PartialVolume::paper ? ", paper" : ", symmetric") +
+          const Both        b(plate, m, correction, partial_volume);
+          const std::string what = correction +
+                                   (partial_volume == pdfe::pd::PartialVolume::paper ? ", paper" : ", symmetric") +
                                    ", m = " + std::to_string(m);
           unsigned int differ = 0;
           for (unsigned int i = 0; i < b.local.n_owned; ++i)
@@ -116,6 +118,7 @@ TEST(DistributedModel, ForceAtARandomDisplacementIsTheSerialForce)
   std::vector<double> local_current(2 * n_local), local_zero(2 * n_local, 0.), local_force(2 * n_local);
   for (std::size_t d = 0; d < 2 * n_local; ++d)
     local_current[d] = b.local.particles.position[d] + u[d];
-  pdfe::pd::ForceKernel(b.local.particles, b.local.family, b.local_bonds).compute(local_current, local_zero, local_force);
+  pdfe::pd::ForceKernel(b.local.particles, b.local.family, b.local_bonds)
+    .compute(local_current, local_zero, local_force);
   EXPECT_TRUE(pdfe::test::same_bits(local_force.data(), force.data() + 2 * b.local.first_owned, 2 * b.local.n_owned));
 }

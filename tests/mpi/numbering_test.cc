@@ -22,8 +22,8 @@ namespace
 
 TEST(Numbering, RanksWithDifferentCellsNumberThemAsOneProcess)
 {
-  const unsigned int rank = dealii::Utilities::MPI::this_mpi_process(world);
-  const unsigned int np   = dealii::Utilities::MPI::n_mpi_processes(world);
+  const unsigned int       rank = dealii::Utilities::MPI::this_mpi_process(world);
+  const unsigned int       np   = dealii::Utilities::MPI::n_mpi_processes(world);
   dealii::Triangulation<2> plate, rectangle;
   pdfe::test::plate_with_hole(plate);
   pdfe::test::gmsh_rectangle(rectangle);

@@ -21,9 +21,9 @@ using namespace pdfe;
 
 namespace
 {
-  constexpr double E         = 30e9;  // [Pa]
-  constexpr double thickness = 1e-3;  // [m]
-  constexpr double G0        = 100;   // [J/m^2]
+  constexpr double E         = 30e9; // [Pa]
+  constexpr double thickness = 1e-3; // [m]
+  constexpr double G0        = 100;  // [J/m^2]
 
   pd::BondLaw
   bilinear(const double s_star, const double alpha, const double peak = 0)
@@ -47,8 +47,8 @@ namespace
   area(const pd::BondLaw &law, const double kappa)
   {
     const auto simpson = [&](const double a, const double b) {
-      constexpr int n = 20000;
-      const double  h = (b - a) / n;
+      constexpr int n   = 20000;
+      const double  h   = (b - a) / n;
       double        sum = envelope(law, a) + envelope(law, b);
       for (int k = 1; k < n; ++k)
         sum += (k % 2 ? 4 : 2) * envelope(law, a + k * h);
@@ -78,11 +78,11 @@ namespace
     if (distortion > 0)
       dealii::GridTools::distort_random(distortion, tria, true, 7);
     Lattice l;
-    l.width                = nx * h;
-    l.height               = ny * h;
-    l.particles            = pd::make_particles(tria, thickness);
-    const double delta     = m * l.particles.reference_spacing();
-    l.family               = pd::build_family(l.particles, delta);
+    l.width            = nx * h;
+    l.height           = ny * h;
+    l.particles        = pd::make_particles(tria, thickness);
+    const double delta = m * l.particles.reference_spacing();
+    l.family           = pd::build_family(l.particles, delta);
     const pd::Micromodulus c("huang", E, thickness, delta);
     l.bonds = pd::make_bonds(l.particles, l.family, c, pd::PartialVolume::paper);
     pd::apply_stiffness_correction(correction, l.particles, l.family, E, l.bonds);
@@ -96,9 +96,9 @@ namespace
   pair_scale(const Lattice &l, const std::size_t b)
   {
     const unsigned int i = l.family.owner(b), j = l.family.neighbours[b];
-    const double       k = (l.particles.volume[i] * l.bonds.stiffness[b] +
-                      l.particles.volume[j] * l.bonds.stiffness[l.reverse[b]]) / 2;
-    const double       xi = pdfe::pd::reference_length(l.particles.position, i, j);
+    const double       k =
+      (l.particles.volume[i] * l.bonds.stiffness[b] + l.particles.volume[j] * l.bonds.stiffness[l.reverse[b]]) / 2;
+    const double xi = pdfe::pd::reference_length(l.particles.position, i, j);
     return k * xi * xi;
   }
 
@@ -109,11 +109,11 @@ namespace
    * where they cross it.
    */
   double
-  cut_energy(const Lattice &l, const std::vector<double> &critical, const dealii::Point<2> &centre,
-             const double angle, const double half_length)
+  cut_energy(const Lattice &l, const std::vector<double> &critical, const dealii::Point<2> &centre, const double angle,
+             const double half_length)
   {
     const double tx = std::cos(angle), ty = std::sin(angle);
-    const auto  &x  = l.particles.position;
+    const auto  &x      = l.particles.position;
     double       energy = 0;
     for (unsigned int i = 0; i < l.particles.size(); ++i)
       for (std::size_t b = l.family.offsets[i]; b < l.family.offsets[i + 1]; ++b)
@@ -129,7 +129,8 @@ namespace
           const double w  = di / (di - dj);
           const double cx = x[2 * i] + w * (x[2 * j] - x[2 * i]), cy = x[2 * i + 1] + w * (x[2 * j + 1] - x[2 * i + 1]);
           // half open: a window of whole lattice periods counts each kind of bond as often
-          if (const double along = (cx - centre[0]) * tx + (cy - centre[1]) * ty; -half_length <= along && along < half_length)
+          if (const double along = (cx - centre[0]) * tx + (cy - centre[1]) * ty;
+              - half_length <= along && along < half_length)
             energy += pair_scale(l, b) * critical[b] * critical[b] / 2;
         }
     return energy / (2 * half_length * thickness);
@@ -139,8 +140,8 @@ namespace
 TEST(BondLaw, BilinearEnvelopeHasTheBrittleFractureEnergy)
 {
   const double s_star = 1.3e-3;
-  for (const auto &law : {bilinear(s_star, 0.5), bilinear(s_star, 0.35), bilinear(s_star, 0.7),
-                          bilinear(s_star, 0.5, 0.4e-3)})
+  for (const auto &law :
+       {bilinear(s_star, 0.5), bilinear(s_star, 0.35), bilinear(s_star, 0.7), bilinear(s_star, 0.5, 0.4e-3)})
     {
       const double s_p = law.peak(0), s_f = law.final(0);
       // the strength route: s_p = f_t / E, s_f = s*^2 / s_p; else alpha s*, s* / alpha
@@ -187,8 +188,8 @@ TEST(BondLaw, SawToothDissipatesTheEnvelopesEnergyToothByTooth)
 {
   const double s_star = 1.3e-3;
   for (const unsigned int teeth : {2u, 8u, 16u, 32u})
-    for (auto law : {bilinear(s_star, 0.5), bilinear(s_star, 0.35), bilinear(s_star, 0.7),
-                     bilinear(s_star, 0.5, 0.4e-3)})
+    for (auto law :
+         {bilinear(s_star, 0.5), bilinear(s_star, 0.35), bilinear(s_star, 0.7), bilinear(s_star, 0.5, 0.4e-3)})
       {
         law.teeth        = teeth;
         const double s_p = law.peak(0), s_f = law.final(0);
@@ -203,8 +204,8 @@ TEST(BondLaw, SawToothDissipatesTheEnvelopesEnergyToothByTooth)
             const double peak = law.threshold(0, kappa), fraction = law.integrity(0, kappa);
             EXPECT_GT(peak, last_peak) << teeth << " teeth: the peaks rise";
             EXPECT_LT(fraction, last_fraction) << teeth << " teeth: the secants fall";
-            constexpr int n = 200;
-            const double  h = (peak - last_peak) / n;
+            constexpr int n   = 200;
+            const double  h   = (peak - last_peak) / n;
             double        sum = last_peak + peak;
             for (int k = 1; k < n; ++k)
               sum += (k % 2 ? 4 : 2) * (last_peak + k * h);
@@ -245,12 +246,12 @@ TEST(BondLaw, SofteningIsIrreversibleWithSecantUnloading)
   law.kind              = pd::BondLaw::Kind::bilinear;
   law.softening_ratio   = 0.5;
   l.bonds.kappa.assign(n, 0.);
-  l.bonds.undamaged_stiffness = l.bonds.stiffness;
-  const Lattice undamaged     = l;  // pair_scale() of the undamaged stiffness
-  const double  s_p = law.peak(0), s_f = law.final(0);
+  l.bonds.undamaged_stiffness               = l.bonds.stiffness;
+  const Lattice                   undamaged = l; // pair_scale() of the undamaged stiffness
+  const double                    s_p = law.peak(0), s_f = law.final(0);
   const std::vector<std::uint8_t> no_mask;
   std::vector<std::size_t>        changed;
-  const auto stretched = [&](const double eps) {
+  const auto                      stretched = [&](const double eps) {
     std::vector<double> u(2 * l.particles.size(), 0.);
     for (unsigned int i = 0; i < l.particles.size(); ++i)
       u[2 * i] = eps * l.particles.position[2 * i];
@@ -351,8 +352,7 @@ TEST(BondLaw, SofteningIsIrreversibleWithSecantUnloading)
       double lost = 0, all = 0;
       for (std::size_t b = l.family.offsets[i]; b < l.family.offsets[i + 1]; ++b)
         {
-          const double left =
-            after_first.undamaged_stiffness[b] > 0 ? law.integrity(b, after_first.kappa[b]) : 1.;
+          const double left = after_first.undamaged_stiffness[b] > 0 ? law.integrity(b, after_first.kappa[b]) : 1.;
           lost += (1 - left) * pdfe::pd::damage_weight(l.particles, l.family, i, b);
           all += pdfe::pd::damage_weight(l.particles, l.family, i, b);
         }

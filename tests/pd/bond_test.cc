@@ -19,32 +19,32 @@ TEST(Bond, TwoParticleForceMatchesHandFormula)
   // two unit-thickness cells side by side; horizon covers the pair
   pd::Particles p;
   p.thickness = 0.01;
-  p.position  = {0, 0, 0.003, 0.004};  // |xi| = 5 mm
+  p.position  = {0, 0, 0.003, 0.004}; // |xi| = 5 mm
   p.area      = {1e-5, 2e-5};
   for (const double s : p.area)
     {
       p.volume.push_back(s * p.thickness);
       p.radius.push_back(std::sqrt(s / M_PI));
     }
-  const double       delta = 0.008, E = 70e9;
-  const pd::Family   family = pd::build_family(p, delta);
+  const double     delta = 0.008, E = 70e9;
+  const pd::Family family = pd::build_family(p, delta);
   ASSERT_EQ(family.n_entries(), 2u);
   const pd::Micromodulus c("huang", E, p.thickness, delta);
   const pd::Bonds        bonds = pd::make_bonds(p, family, c, pd::PartialVolume::paper);
 
-  const double u[4]  = {1e-6, -2e-6, 4e-6, 3e-6};
-  double       y[2]  = {0.003 + u[2] - u[0], 0.004 + u[3] - u[1]};
-  const double xi    = 0.005, l = std::hypot(y[0], y[1]);
-  const double s     = (l - xi) / xi;
+  const double u[4] = {1e-6, -2e-6, 4e-6, 3e-6};
+  double       y[2] = {0.003 + u[2] - u[0], 0.004 + u[3] - u[1]};
+  const double xi = 0.005, l = std::hypot(y[0], y[1]);
+  const double s = (l - xi) / xi;
   // (8) and (14): |xi| <= delta - R_j, so beta = 1
-  const double c_xi  = 315 * E / (8 * M_PI * p.thickness * std::pow(delta, 3)) *
-                      std::pow(1 - std::pow(xi / delta, 2), 2);
+  const double c_xi =
+    315 * E / (8 * M_PI * p.thickness * std::pow(delta, 3)) * std::pow(1 - std::pow(xi / delta, 2), 2);
   // the stored stiffness c V_j / |xi| is kept in single precision
   EXPECT_NEAR(bonds.stiffness[0], c_xi * p.volume[1] / xi, 1e-7 * c_xi * p.volume[1] / xi);
   EXPECT_NEAR(bonds.stiffness[1], c_xi * p.volume[0] / xi, 1e-7 * c_xi * p.volume[0] / xi);
   // (7): f = c s V_j along y / |y|, with the stored stiffness
-  const double expected_on_0 = bonds.stiffness[0] * xi * s;
-  const std::vector<double> current = {u[0], u[1], 0.003 + u[2], 0.004 + u[3]};
+  const double              expected_on_0 = bonds.stiffness[0] * xi * s;
+  const std::vector<double> current       = {u[0], u[1], 0.003 + u[2], 0.004 + u[3]};
   std::vector<double>       f(4);
   pd::ForceKernel(p, family, bonds).compute(current, std::vector<double>(4, 0.), f);
   EXPECT_NEAR(f[0], expected_on_0 * y[0] / l, 1e-10 * std::abs(expected_on_0));
@@ -60,8 +60,8 @@ TEST(Bond, ReferenceStateIsForceFree)
   dealii::Triangulation<2> tria;
   test::uniform_grid(tria, 20, 20, 1e-3);
   dealii::GridTools::distort_random(0.3, tria, true, 3);
-  const pd::Particles    p     = pd::make_particles(tria, 1e-3);
-  const double           delta = 4 * p.reference_spacing();
+  const pd::Particles    p      = pd::make_particles(tria, 1e-3);
+  const double           delta  = 4 * p.reference_spacing();
   const pd::Family       family = pd::build_family(p, delta);
   const pd::Micromodulus c("huang", 30e9, 1e-3, delta);
   const pd::Bonds        bonds = pd::make_bonds(p, family, c, pd::PartialVolume::paper);
@@ -103,8 +103,8 @@ namespace
           {
             const double w  = q.point(b)[0];
             const double xi = z + (delta - z) * w * w;
-            g += q.weight(a) * delta * q.weight(b) * 2 * (delta - z) * w *
-                 c(xi) * s0 * s0 * xi / 2 * xi * std::acos(z / xi);
+            g += q.weight(a) * delta * q.weight(b) * 2 * (delta - z) * w * c(xi) * s0 * s0 * xi / 2 * xi *
+                 std::acos(z / xi);
           }
       }
     return 2 * t * g;
@@ -118,13 +118,11 @@ TEST(Bond, CriticalStretchClosedFormsMatchIntegral)
     {
       const pd::Micromodulus c(kernel.name, E, t, delta);
       const double           s0 = c.critical_stretch(G0);
-      EXPECT_NEAR(integrated_fracture_energy(c, delta, s0, t), G0, 1e-6 * G0)
-        << kernel.name;
+      EXPECT_NEAR(integrated_fracture_energy(c, delta, s0, t), G0, 1e-6 * G0) << kernel.name;
     }
   // the paper's rounded constant gives a 1.3 % larger s0 for the Huang kernel
   const pd::Micromodulus huang("huang", E, t, delta);
-  EXPECT_NEAR(huang.critical_stretch(G0, true) / huang.critical_stretch(G0),
-              std::sqrt((105. / 64) / (8. / 5)), 1e-12);
+  EXPECT_NEAR(huang.critical_stretch(G0, true) / huang.critical_stretch(G0), std::sqrt((105. / 64) / (8. / 5)), 1e-12);
   EXPECT_NEAR(huang.critical_stretch(G0, true) / huang.critical_stretch(G0), 1.0127, 1e-4);
 }
 
@@ -133,20 +131,16 @@ namespace
   /// W_PD / W_continuum of the centre particle of a uniform grid under the
   /// uniform strain (exx, eyy, exy).
   double
-  energy_ratio(const double       m,
-               const std::string &correction,
-               const double       exx,
-               const double       eyy,
-               const double       exy = 0)
+  energy_ratio(const double m, const std::string &correction, const double exx, const double eyy, const double exy = 0)
   {
     const double             h = 1e-3, E = 30e9, t = 1e-3, nu = 1. / 3.;
     dealii::Triangulation<2> tria;
     test::uniform_grid(tria, 31, 31, h);
-    const pd::Particles p      = pd::make_particles(tria, t);
-    const double        delta  = m * p.reference_spacing();
-    const pd::Family    family = pd::build_family(p, delta);
+    const pd::Particles    p      = pd::make_particles(tria, t);
+    const double           delta  = m * p.reference_spacing();
+    const pd::Family       family = pd::build_family(p, delta);
     const pd::Micromodulus c("huang", E, t, delta);
-    pd::Bonds bonds = pd::make_bonds(p, family, c, pd::PartialVolume::paper);
+    pd::Bonds              bonds = pd::make_bonds(p, family, c, pd::PartialVolume::paper);
     pd::apply_stiffness_correction(correction, p, family, E, bonds);
     std::vector<double> u(2 * p.size());
     for (unsigned int i = 0; i < p.size(); ++i)
@@ -156,8 +150,8 @@ namespace
       }
     const unsigned int centre = test::closest_particle(p, dealii::Point<2>(15.5 * h, 15.5 * h));
     const double       w      = pd::energy_density(p, family, bonds, u)[centre];
-    const double w_cont = E / (2 * (1 - nu * nu)) * (exx * exx + eyy * eyy + 2 * nu * exx * eyy) +
-                          2 * E / (2 * (1 + nu)) * exy * exy;
+    const double       w_cont =
+      E / (2 * (1 - nu * nu)) * (exx * exx + eyy * eyy + 2 * nu * exx * eyy) + 2 * E / (2 * (1 + nu)) * exy * exy;
     return w / w_cont;
   }
 } // namespace
@@ -165,8 +159,7 @@ namespace
 TEST(Bond, DiscreteBulkStiffnessMatchesSpecTable)
 {
   // doc/theory.md §9: Huang kernel with partial volumes, isotropic strain, uniform grid
-  const std::vector<std::pair<double, double>> table = {
-    {2, 0.16}, {3, 0.90}, {4, 0.90}, {5, 0.99}, {8, 0.99}};
+  const std::vector<std::pair<double, double>> table = {{2, 0.16}, {3, 0.90}, {4, 0.90}, {5, 0.99}, {8, 0.99}};
   for (const auto &[m, expected] : table)
     {
       const double ratio = energy_ratio(m, "none", 1e-6, 1e-6);
@@ -186,8 +179,9 @@ TEST(Bond, EnergyCorrectionGivesContinuumEnergy)
       EXPECT_NEAR(energy_ratio(m, energy, 0, 1e-3), 1.0, 1e-7) << "m = " << m;
       // isotropic strain is not a calibration state: the square lattice's
       // effective Poisson ratio stays low (printed, for the record)
-      std::cout << "m = " << m << ": energy-corrected W_PD/W under isotropic strain = "
-                << energy_ratio(m, energy, 1e-3, 1e-3) << std::endl;
+      std::cout << "m = " << m
+                << ": energy-corrected W_PD/W under isotropic strain = " << energy_ratio(m, energy, 1e-3, 1e-3)
+                << std::endl;
     }
 }
 

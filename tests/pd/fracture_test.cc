@@ -24,9 +24,9 @@ using namespace pdfe;
 
 namespace
 {
-  constexpr double E         = 30e9;   // [Pa]
-  constexpr double thickness = 1e-3;   // [m]
-  constexpr double G0        = 100;    // [J/m^2]
+  constexpr double E         = 30e9; // [Pa]
+  constexpr double thickness = 1e-3; // [m]
+  constexpr double G0        = 100;  // [J/m^2]
 
   /// Particles, families and bonds of an nx x ny grid of cells of size h,
   /// optionally distorted; horizon m dx_r; s0 from G0.
@@ -37,7 +37,7 @@ namespace
     pd::Bonds     bonds;
     double        s0 = 0;
     double        h  = 0;
-    pd::BondLaw   law;  ///< brittle at s0
+    pd::BondLaw   law; ///< brittle at s0
 
     unsigned int
     size() const
@@ -57,21 +57,18 @@ namespace
   };
 
   Body
-  make_body(const unsigned int nx,
-            const unsigned int ny,
-            const double       h,
-            const double       distortion = 0,
-            const double       m          = 5)
+  make_body(const unsigned int nx, const unsigned int ny, const double h, const double distortion = 0,
+            const double m = 5)
   {
     dealii::Triangulation<2> tria;
     test::uniform_grid(tria, nx, ny, h);
     if (distortion > 0)
       dealii::GridTools::distort_random(distortion, tria, true, 5);
     Body body;
-    body.h                 = h;
-    body.particles         = pd::make_particles(tria, thickness);
-    const double delta     = m * body.particles.reference_spacing();
-    body.family            = pd::build_family(body.particles, delta);
+    body.h             = h;
+    body.particles     = pd::make_particles(tria, thickness);
+    const double delta = m * body.particles.reference_spacing();
+    body.family        = pd::build_family(body.particles, delta);
     const pd::Micromodulus c("huang", E, thickness, delta);
     body.bonds = pd::make_bonds(body.particles, body.family, c, pd::PartialVolume::paper);
     body.s0    = c.critical_stretch(G0);
@@ -135,13 +132,10 @@ namespace
 
   /// Whether [p, q] and [a, b] properly cross (each strictly separates the other's end points).
   bool
-  proper_crossing(const dealii::Point<2> &p,
-                  const dealii::Point<2> &q,
-                  const dealii::Point<2> &a,
+  proper_crossing(const dealii::Point<2> &p, const dealii::Point<2> &q, const dealii::Point<2> &a,
                   const dealii::Point<2> &b)
   {
-    return orientation(p, q, a) * orientation(p, q, b) < 0 &&
-           orientation(a, b, p) * orientation(a, b, q) < 0;
+    return orientation(p, q, a) * orientation(p, q, b) < 0 && orientation(a, b, p) * orientation(a, b, q) < 0;
   }
 
   /// Distance from c to the segment [a, b].
@@ -149,7 +143,7 @@ namespace
   distance_to_segment(const dealii::Point<2> &a, const dealii::Point<2> &b, const dealii::Point<2> &c)
   {
     const dealii::Tensor<1, 2> ab = b - a;
-    const double t = std::clamp((c - a) * ab / ab.norm_square(), 0., 1.);
+    const double               t  = std::clamp((c - a) * ab / ab.norm_square(), 0., 1.);
     return (c - (a + t * ab)).norm();
   }
 
@@ -182,9 +176,9 @@ namespace
 
 TEST(Fracture, ReverseEntriesPairTheTwoDirections)
 {
-  const Body body    = make_body(12, 10, 1e-3, 0.3);
-  const auto &family = body.family;
-  const auto reverse = pd::reverse_entries(family);
+  const Body  body    = make_body(12, 10, 1e-3, 0.3);
+  const auto &family  = body.family;
+  const auto  reverse = pd::reverse_entries(family);
   ASSERT_EQ(reverse.size(), family.n_entries());
   ASSERT_GT(family.n_entries(), 0u);
   std::vector<unsigned int> hits(family.n_entries(), 0);
@@ -208,10 +202,10 @@ TEST(Fracture, ReverseEntriesPairTheTwoDirections)
 
 TEST(Fracture, BondBreaksExactlyAtCriticalStretchAndNeverHeals)
 {
-  const Body  base    = make_body(10, 8, 1e-3);
-  const auto &family  = base.family;
-  const double s0     = base.s0;
-  const auto reverse  = pd::reverse_entries(family);
+  const Body                      base    = make_body(10, 8, 1e-3);
+  const auto                     &family  = base.family;
+  const double                    s0      = base.s0;
+  const auto                      reverse = pd::reverse_entries(family);
   const std::vector<std::uint8_t> no_mask;
   ASSERT_GT(s0, 0);
   const auto stretched = [&](const double eps) {
@@ -226,9 +220,9 @@ TEST(Fracture, BondBreaksExactlyAtCriticalStretchAndNeverHeals)
 
   // just below s0: the bonds along x are the most stretched, s = eps < s0
   {
-    pd::Bonds bonds = base.bonds;
-    const auto b    = pd::break_overstretched(base.particles, family, reverse, stretched((1 - 1e-9) * s0),
-                                              base.law, no_mask, bonds, broken);
+    pd::Bonds  bonds = base.bonds;
+    const auto b     = pd::break_overstretched(base.particles, family, reverse, stretched((1 - 1e-9) * s0), base.law,
+                                               no_mask, bonds, broken);
     EXPECT_EQ(b.n_broken, 0u);
     EXPECT_EQ(b.energy, 0.);
     EXPECT_TRUE(broken.empty());
@@ -236,8 +230,8 @@ TEST(Fracture, BondBreaksExactlyAtCriticalStretchAndNeverHeals)
   }
 
   // just above s0: exactly the bonds whose stretch exceeds s0
-  const double eps = (1 + 1e-9) * s0;
-  pd::Bonds    bonds = base.bonds;
+  const double          eps   = (1 + 1e-9) * s0;
+  pd::Bonds             bonds = base.bonds;
   std::set<std::size_t> expected_entries;
   std::size_t           expected_pairs = 0, along_x = 0, expected_carrying = 0;
   for (unsigned int i = 0; i < base.size(); ++i)
@@ -260,8 +254,8 @@ TEST(Fracture, BondBreaksExactlyAtCriticalStretchAndNeverHeals)
   ASSERT_GT(expected_pairs, 0u);
   ASSERT_LT(expected_pairs, family.n_entries() / 2);
 
-  const auto first = pd::break_overstretched(base.particles, family, reverse, stretched(eps), base.law, no_mask,
-                                             bonds, broken);
+  const auto first =
+    pd::break_overstretched(base.particles, family, reverse, stretched(eps), base.law, no_mask, bonds, broken);
   // every over-stretched pair breaks; only the force-carrying ones count
   ASSERT_LT(expected_carrying, expected_pairs);
   EXPECT_EQ(first.n_broken, expected_carrying);
@@ -280,16 +274,16 @@ TEST(Fracture, BondBreaksExactlyAtCriticalStretchAndNeverHeals)
 
   // back to the reference state: no healing, nothing new
   const pd::Bonds after_first = bonds;
-  const auto      unloaded    = pd::break_overstretched(base.particles, family, reverse,
-                                                        std::vector<double>(2 * base.size(), 0.), base.law,
-                                                        no_mask, bonds, broken);
+  const auto      unloaded =
+    pd::break_overstretched(base.particles, family, reverse, std::vector<double>(2 * base.size(), 0.), base.law,
+                            no_mask, bonds, broken);
   EXPECT_EQ(unloaded.n_broken, 0u);
   EXPECT_TRUE(broken.empty());
   EXPECT_EQ(bonds.intact, after_first.intact);
   EXPECT_EQ(bonds.stiffness, after_first.stiffness);
   // reloading does not break the broken bonds a second time
-  const auto reloaded = pd::break_overstretched(base.particles, family, reverse, stretched(eps), base.law,
-                                                no_mask, bonds, broken);
+  const auto reloaded =
+    pd::break_overstretched(base.particles, family, reverse, stretched(eps), base.law, no_mask, bonds, broken);
   EXPECT_EQ(reloaded.n_broken, 0u);
   EXPECT_EQ(reloaded.energy, 0.);
   EXPECT_EQ(bonds.intact, after_first.intact);
@@ -298,17 +292,15 @@ TEST(Fracture, BondBreaksExactlyAtCriticalStretchAndNeverHeals)
   for (const double c : {-10 * s0, -1000 * s0, -0.5, -0.9})
     {
       pd::Bonds  fresh = base.bonds;
-      const auto b     = pd::break_overstretched(base.particles, family, reverse, stretched(c), base.law,
-                                                 no_mask, fresh, broken);
+      const auto b =
+        pd::break_overstretched(base.particles, family, reverse, stretched(c), base.law, no_mask, fresh, broken);
       EXPECT_EQ(b.n_broken, 0u) << "eps = " << c;
       EXPECT_EQ(std::count(fresh.intact.begin(), fresh.intact.end(), 0), 0) << "eps = " << c;
     }
   // isotropic compression too
   {
     pd::Bonds  fresh = base.bonds;
-    const auto u     = displacement(base, [](const double x, const double y) {
-      return std::pair(-0.3 * x, -0.3 * y);
-    });
+    const auto u     = displacement(base, [](const double x, const double y) { return std::pair(-0.3 * x, -0.3 * y); });
     EXPECT_EQ(pd::break_overstretched(base.particles, family, reverse, u, base.law, no_mask, fresh, broken).n_broken,
               0u);
   }
@@ -317,16 +309,16 @@ TEST(Fracture, BondBreaksExactlyAtCriticalStretchAndNeverHeals)
 TEST(Fracture, BreakingEnergyIsTheStrainEnergyOfTheBrokenPairs)
 {
   // distorted cells: V_i != V_j and k_ij != k_ji (paper partial volumes)
-  const Body  base   = make_body(14, 12, 1e-3, 0.3);
-  const auto &family = base.family;
-  const double s0    = base.s0;
-  const double L     = 14e-3;
+  const Body   base    = make_body(14, 12, 1e-3, 0.3);
+  const auto  &family  = base.family;
+  const double s0      = base.s0;
+  const double L       = 14e-3;
   const auto   reverse = pd::reverse_entries(family);
   // a non-uniform field: stretch up to ~3 s0, a spread of broken stretches
-  const auto u = displacement(base, [&](const double x, const double y) {
+  const auto u     = displacement(base, [&](const double x, const double y) {
     return std::pair(1.5 * s0 * x * x / L + 0.4 * s0 * y, 0.7 * s0 * x * y / L - 0.2 * s0 * y);
   });
-  pd::Bonds bonds = base.bonds;
+  pd::Bonds  bonds = base.bonds;
 
   double                expected_energy = 0;
   std::size_t           expected_pairs  = 0;
@@ -343,9 +335,9 @@ TEST(Fracture, BreakingEnergyIsTheStrainEnergyOfTheBrokenPairs)
         expected_entries.insert(b);
         if (j < i)
           continue;
-        const std::size_t r  = entry_of(family, j, i);
-        const double      xi = std::hypot(base.x(j) - base.x(i), base.y(j) - base.y(i));
-        const double      e  = s * xi;  // |y| - |xi|
+        const std::size_t r   = entry_of(family, j, i);
+        const double      xi  = std::hypot(base.x(j) - base.x(i), base.y(j) - base.y(i));
+        const double      e   = s * xi; // |y| - |xi|
         const double      kij = base.bonds.stiffness[b], kji = base.bonds.stiffness[r];
         asymmetric |= std::abs(base.particles.volume[i] * kij - base.particles.volume[j] * kji) >
                       1e-3 * base.particles.volume[i] * kij;
@@ -354,11 +346,10 @@ TEST(Fracture, BreakingEnergyIsTheStrainEnergyOfTheBrokenPairs)
       }
   ASSERT_GT(expected_pairs, 10u);
   ASSERT_LT(expected_pairs, family.n_entries() / 2);
-  ASSERT_TRUE(asymmetric);  // the two halves of the energy differ somewhere
+  ASSERT_TRUE(asymmetric); // the two halves of the energy differ somewhere
 
   std::vector<std::size_t> broken;
-  const auto               breakage =
-    pd::break_overstretched(base.particles, family, reverse, u, base.law, {}, bonds, broken);
+  const auto breakage = pd::break_overstretched(base.particles, family, reverse, u, base.law, {}, bonds, broken);
   EXPECT_EQ(breakage.n_broken, expected_pairs);
   EXPECT_EQ(std::set<std::size_t>(broken.begin(), broken.end()), expected_entries);
   EXPECT_GT(breakage.energy, 0);
@@ -371,8 +362,8 @@ TEST(Fracture, BreakingEnergyIsTheStrainEnergyOfTheBrokenPairs)
 
 TEST(Fracture, PreCrackCutsExactlyTheBondsThatCrossIt)
 {
-  const double h    = 1e-3;
-  const Body   base = make_body(16, 14, h, 0.3);
+  const double h      = 1e-3;
+  const Body   base   = make_body(16, 14, h, 0.3);
   const auto  &family = base.family;
   // a kinked crack entering from the left edge, tip inside the body, and a
   // second, straight one in the upper right
@@ -395,8 +386,8 @@ TEST(Fracture, PreCrackCutsExactlyTheBondsThatCrossIt)
             }
         }
 
-  pd::Bonds         bonds = base.bonds;
-  const std::size_t n     = pd::cut_bonds(base.particles, family, cracks, bonds);
+  pd::Bonds         bonds          = base.bonds;
+  const std::size_t n              = pd::cut_bonds(base.particles, family, cracks, bonds);
   std::size_t       expected_pairs = 0, broken_entries = 0;
   for (unsigned int i = 0; i < base.size(); ++i)
     for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
@@ -417,8 +408,8 @@ TEST(Fracture, PreCrackCutsExactlyTheBondsThatCrossIt)
   // cracks outside the body (one bending round its lower right corner) cut nothing
   pd::Bonds                       untouched = base.bonds;
   const std::vector<pd::Polyline> outside   = {
-    {dealii::Point<2>(-3 * h, -2 * h), dealii::Point<2>(20 * h, -0.7 * h), dealii::Point<2>(25 * h, 18 * h)},
-    {dealii::Point<2>(-0.2 * h, 14.3 * h), dealii::Point<2>(16.4 * h, 15.1 * h)}};
+      {dealii::Point<2>(-3 * h, -2 * h), dealii::Point<2>(20 * h, -0.7 * h), dealii::Point<2>(25 * h, 18 * h)},
+      {dealii::Point<2>(-0.2 * h, 14.3 * h), dealii::Point<2>(16.4 * h, 15.1 * h)}};
   EXPECT_EQ(pd::cut_bonds(base.particles, family, outside, untouched), 0u);
   EXPECT_EQ(untouched.intact, base.bonds.intact);
   EXPECT_EQ(untouched.stiffness, base.bonds.stiffness);
@@ -428,11 +419,11 @@ TEST(Fracture, PreCrackCutsExactlyTheBondsThatCrossIt)
 
 TEST(Fracture, DamageCountsTheBrokenFamilyVolume)
 {
-  const double h  = 1e-3;
+  const double       h  = 1e-3;
   const unsigned int nx = 20, ny = 20;
-  const Body   base   = make_body(nx, ny, h);
-  const auto  &family = base.family;
-  const double delta  = family.horizon;
+  const Body         base   = make_body(nx, ny, h);
+  const auto        &family = base.family;
+  const double       delta  = family.horizon;
 
   // intact: no damage anywhere
   for (const double d : pd::damage(base.particles, family, base.bonds))
@@ -454,23 +445,24 @@ TEST(Fracture, DamageCountsTheBrokenFamilyVolume)
       {
         if (i == p)
           continue;
-        const std::size_t r = entry_of(family, i, p);
+        const std::size_t r     = entry_of(family, i, p);
         double            total = 0;
         for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
-          total += beta(pd::reference_length(base.particles.position, i, family.neighbours[b]), delta, base.particles.radius[family.neighbours[b]]) *
+          total += beta(pd::reference_length(base.particles.position, i, family.neighbours[b]), delta,
+                        base.particles.radius[family.neighbours[b]]) *
                    base.particles.volume[family.neighbours[b]];
-        const double expected =
-          r == family.n_entries() ?
-            0. :
-            beta(pd::reference_length(base.particles.position, i, p), delta, base.particles.radius[p]) * base.particles.volume[p] / total;
+        const double expected = r == family.n_entries() ? 0. :
+                                                          beta(pd::reference_length(base.particles.position, i, p),
+                                                               delta, base.particles.radius[p]) *
+                                                            base.particles.volume[p] / total;
         EXPECT_NEAR(d[i], expected, 1e-12) << "particle " << i;
       }
   }
 
   // a straight crack through the middle, x = nx h / 2, across the whole height
-  const double              xc = nx / 2 * h;
+  const double                    xc     = nx / 2 * h;
   const std::vector<pd::Polyline> cracks = {{dealii::Point<2>(xc, -h), dealii::Point<2>(xc, (ny + 1) * h)}};
-  pd::Bonds                 bonds = base.bonds;
+  pd::Bonds                       bonds  = base.bonds;
   ASSERT_GT(pd::cut_bonds(base.particles, family, cracks, bonds), 0u);
   const auto d = pd::damage(base.particles, family, bonds);
   // on both sides, an interior particle next to the crack and one further away
@@ -495,10 +487,11 @@ TEST(Fracture, DamageCountsTheBrokenFamilyVolume)
       EXPECT_NEAR(d[i], fraction, 1e-12) << "x = " << x / h << " h";
       // and close to the continuum value: the circular segment of the horizon
       // disc beyond the crack, at distance a from its centre
-      const double a         = std::abs(base.x(i) - xc);
-      const double continuum = a >= delta ? 0. :
-                                 (delta * delta * std::acos(a / delta) - a * std::sqrt(delta * delta - a * a)) /
-                                   (M_PI * delta * delta);
+      const double a = std::abs(base.x(i) - xc);
+      const double continuum =
+        a >= delta ?
+          0. :
+          (delta * delta * std::acos(a / delta) - a * std::sqrt(delta * delta - a * a)) / (M_PI * delta * delta);
       std::cout << "distance " << a / h << " h: damage " << d[i] << ", continuum " << continuum << std::endl;
       EXPECT_NEAR(d[i], continuum, 0.03) << "x = " << x / h << " h";
       if (a > delta + h)
@@ -514,8 +507,8 @@ TEST(Fracture, DamageCountsTheBrokenFamilyVolume)
 
 TEST(Fracture, UnbreakableParticlesKeepTheirBonds)
 {
-  const double h    = 1e-3;
-  const Body   base = make_body(12, 10, h, 0.2);
+  const double h       = 1e-3;
+  const Body   base    = make_body(12, 10, h, 0.2);
   const auto  &family  = base.family;
   const double s0      = base.s0;
   const auto   reverse = pd::reverse_entries(family);
@@ -528,7 +521,8 @@ TEST(Fracture, UnbreakableParticlesKeepTheirBonds)
 
   pd::Bonds                bonds = base.bonds;
   std::vector<std::size_t> broken;
-  const auto breakage = pd::break_overstretched(base.particles, family, reverse, u, base.law, unbreakable, bonds, broken);
+  const auto               breakage =
+    pd::break_overstretched(base.particles, family, reverse, u, base.law, unbreakable, bonds, broken);
   std::size_t expected_pairs = 0, expected_all = 0, protected_overstretched = 0;
   for (unsigned int i = 0; i < base.size(); ++i)
     for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
@@ -564,15 +558,15 @@ TEST(Fracture, UnbreakableParticlesKeepTheirBonds)
 
 TEST(Fracture, LargestStretchRatioIsTheWorstIntactBreakableBond)
 {
-  const double h    = 1e-3;
-  const Body   base = make_body(14, 12, h, 0.3);
+  const double h      = 1e-3;
+  const Body   base   = make_body(14, 12, h, 0.3);
   const auto  &family = base.family;
   const double s0     = base.s0;
   const double L      = 14e-3;
 
   // the brute-force maximum of s / s0 over the bonds that pass the filter
-  const auto brute = [&](const pd::Bonds &bonds, const std::vector<double> &u,
-                         const std::vector<std::uint8_t> &mask, const bool all) {
+  const auto brute = [&](const pd::Bonds &bonds, const std::vector<double> &u, const std::vector<std::uint8_t> &mask,
+                         const bool all) {
     double best = -std::numeric_limits<double>::infinity();
     for (unsigned int i = 0; i < base.size(); ++i)
       for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
@@ -584,8 +578,8 @@ TEST(Fracture, LargestStretchRatioIsTheWorstIntactBreakableBond)
         }
     return best;
   };
-  const auto check = [&](const pd::Bonds &bonds, const std::vector<double> &u,
-                         const std::vector<std::uint8_t> &mask, const char *what) {
+  const auto check = [&](const pd::Bonds &bonds, const std::vector<double> &u, const std::vector<std::uint8_t> &mask,
+                         const char *what) {
     const auto [ratio, b] = pd::largest_stretch_ratio(base.particles, family, bonds, u, base.law, mask);
     const double expected = brute(bonds, u, mask, false);
     EXPECT_NEAR(ratio, expected, 1e-12 * std::abs(expected)) << what;
@@ -603,11 +597,11 @@ TEST(Fracture, LargestStretchRatioIsTheWorstIntactBreakableBond)
   };
 
   // stretch growing with x (du_x/dx = 2 a x / L) plus some shear
-  const auto u = displacement(base, [&](const double x, const double y) {
+  const auto                      u = displacement(base, [&](const double x, const double y) {
     return std::pair(0.8 * s0 * x * x / L + 0.1 * s0 * y, 0.3 * s0 * x * y / L);
   });
   const std::vector<std::uint8_t> none;
-  const double all_max = brute(base.bonds, u, none, true);
+  const double                    all_max = brute(base.bonds, u, none, true);
   EXPECT_GT(check(base.bonds, u, none, "all bonds"), 0);
 
   // protect the right edge, where the worst bonds are
@@ -617,7 +611,7 @@ TEST(Fracture, LargestStretchRatioIsTheWorstIntactBreakableBond)
   EXPECT_LT(check(base.bonds, u, right, "right edge unbreakable"), all_max - 1e-6);
 
   // break the worst bonds by a crack near the right edge instead
-  pd::Bonds cut = base.bonds;
+  pd::Bonds                       cut         = base.bonds;
   const std::vector<pd::Polyline> right_crack = {
     pd::Polyline{dealii::Point<2>(13.02 * h, -h), dealii::Point<2>(12.97 * h, 13 * h)}};
   ASSERT_GT(pd::cut_bonds(base.particles, family, right_crack, cut), 0u);
@@ -630,9 +624,8 @@ TEST(Fracture, LargestStretchRatioIsTheWorstIntactBreakableBond)
   check(cut, v, right, "cut, right edge unbreakable, field v");
 
   // no bond in tension: the largest ratio is still that of an intact bond
-  const auto compressed = displacement(base, [&](const double x, const double y) {
-    return std::pair(-2 * s0 * x, -s0 * y);
-  });
+  const auto compressed =
+    displacement(base, [&](const double x, const double y) { return std::pair(-2 * s0 * x, -s0 * y); });
   EXPECT_LT(check(base.bonds, compressed, none, "compression"), 0);
 }
 
@@ -642,12 +635,12 @@ TEST(Fracture, CriticalStretchScalesWithFractureEnergyAndHorizon)
   for (const auto &kernel : pd::MicromodulusRegistry::entries())
     {
       const double           delta = 1.5e-3;
-      const pd::Micromodulus c(kernel.name, E, thickness, delta),
-        c2(kernel.name, E, 2 * thickness, 4 * delta), stiff(kernel.name, 9 * E, thickness, delta);
+      const pd::Micromodulus c(kernel.name, E, thickness, delta), c2(kernel.name, E, 2 * thickness, 4 * delta),
+        stiff(kernel.name, 9 * E, thickness, delta);
       const double s0 = c.critical_stretch(G0);
       ASSERT_GT(s0, 0);
       EXPECT_NEAR(c.critical_stretch(4 * G0), 2 * s0, 1e-14 * s0);
-      EXPECT_NEAR(c2.critical_stretch(G0), s0 / 2, 1e-14 * s0);  // independent of thickness
+      EXPECT_NEAR(c2.critical_stretch(G0), s0 / 2, 1e-14 * s0); // independent of thickness
       EXPECT_NEAR(stiff.critical_stretch(G0), s0 / 3, 1e-14 * s0);
     }
 }
@@ -665,7 +658,7 @@ TEST(Fracture, PreTestNeverHidesAnOverstretchedBond)
   const pd::Particles particles = pd::make_particles(tria, thickness);
   const pd::Family    family    = pd::build_family(particles, 3.5 * particles.reference_spacing());
   std::uint64_t       state     = 88172645463325252ull;
-  const auto          uniform   = [&] {  // xorshift: the same numbers everywhere
+  const auto          uniform   = [&] { // xorshift: the same numbers everywhere
     state ^= state << 13;
     state ^= state >> 7;
     state ^= state << 17;

@@ -26,9 +26,8 @@ namespace
     const auto                index = dealii::Utilities::inverse_Hilbert_space_filling_curve<2>(grid, 16);
     std::vector<unsigned int> order(n);
     std::iota(order.begin(), order.end(), 0u);
-    std::stable_sort(order.begin(), order.end(), [&](const unsigned int a, const unsigned int b) {
-      return index[a] < index[b];
-    });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](const unsigned int a, const unsigned int b) { return index[a] < index[b]; });
     return order;
   }
 } // namespace
@@ -45,12 +44,12 @@ TEST(Numbering, TheFinerGridKeepsTheOrderOfTheFormerOne)
   for (std::size_t i = 0; i < 2000; ++i)
     for (unsigned int d = 0; d < 2; ++d)
       points[2 * i + d] = 0.1 + 1e-7 * coordinate(random);
-  const auto                square = pdfe::pd::HilbertSquare::around(points, MPI_COMM_SELF);
-  const auto                keys   = pdfe::pd::hilbert_keys(points, square);
-  const auto                former = order_on_a_2_16_grid(points, square);
+  const auto                 square = pdfe::pd::HilbertSquare::around(points, MPI_COMM_SELF);
+  const auto                 keys   = pdfe::pd::hilbert_keys(points, square);
+  const auto                 former = order_on_a_2_16_grid(points, square);
   std::vector<std::uint64_t> coarse(keys.size());
   for (std::size_t i = 0; i < keys.size(); ++i)
-    coarse[i] = keys[i] >> 32;  // the key on the 2^16 grid
+    coarse[i] = keys[i] >> 32; // the key on the 2^16 grid
   unsigned int out_of_order = 0, refined = 0;
   for (std::size_t k = 0; k + 1 < former.size(); ++k)
     {
@@ -59,7 +58,7 @@ TEST(Numbering, TheFinerGridKeepsTheOrderOfTheFormerOne)
       refined += coarse[a] == coarse[b] && keys[a] != keys[b];
     }
   EXPECT_EQ(out_of_order, 0u);
-  EXPECT_GT(refined, 1000u);  // the clusters: ordered now, by the finer grid
+  EXPECT_GT(refined, 1000u); // the clusters: ordered now, by the finer grid
 }
 
 // on meshes of the tests, the particles keep the former numbering
@@ -69,7 +68,8 @@ TEST(Numbering, MeshesKeepTheirFormerNumbering)
   dealii::GridGenerator::hyper_cube_with_cylindrical_hole(plate, 0.25, 1.0);
   plate.refine_global(4);
   dealii::GridTools::distort_random(0.3, plate, true);
-  dealii::GridGenerator::subdivided_hyper_rectangle(strip, {400, 50}, dealii::Point<2>(0, 0), dealii::Point<2>(0.8, 0.1));
+  dealii::GridGenerator::subdivided_hyper_rectangle(strip, {400, 50}, dealii::Point<2>(0, 0),
+                                                    dealii::Point<2>(0.8, 0.1));
   for (const auto *tria : {&plate, &strip})
     {
       const pdfe::pd::Particles p = pdfe::pd::make_particles(*tria, 1.);
@@ -81,4 +81,3 @@ TEST(Numbering, MeshesKeepTheirFormerNumbering)
         << tria->n_active_cells() << " cells";
     }
 }
-

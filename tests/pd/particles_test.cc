@@ -20,8 +20,10 @@ TEST(Particles, FarthestMovedTiesGoToTheLowestId)
       u[2 * i + 1] = -1e-3 * (i % 5);
     }
   // |u| = 5 exactly at four particles, by (3, 4) in either order and sign and (0, 5)
-  const std::vector<std::pair<unsigned int, std::pair<double, double>>> tied = {
-    {913, {0., 5.}}, {40, {-4., 3.}}, {700, {3., 4.}}, {41, {4., -3.}}};
+  const std::vector<std::pair<unsigned int, std::pair<double, double>>> tied = {{913, {0., 5.}},
+                                                                                {40, {-4., 3.}},
+                                                                                {700, {3., 4.}},
+                                                                                {41, {4., -3.}}};
   for (const auto &[i, v] : tied)
     {
       u[2 * i]     = v.first;

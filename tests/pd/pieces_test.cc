@@ -16,7 +16,7 @@ using namespace pdfe;
 
 namespace
 {
-  constexpr double h = 1e-3;  // cell size [m]
+  constexpr double h = 1e-3; // cell size [m]
 
   /// A 12 x 4 grid cut in two at x = 6 h: the left half clamped, the right on a roller at y = 0.
   struct CutStrip
@@ -33,17 +33,16 @@ namespace
       particles          = pd::make_particles(tria, 1e-3);
       const double delta = 3 * particles.reference_spacing();
       family             = pd::build_family(particles, delta);
-      bonds = pd::make_bonds(particles, family, pd::Micromodulus("huang", 30e9, 1e-3, delta),
-                             pd::PartialVolume::paper);
+      bonds = pd::make_bonds(particles, family, pd::Micromodulus("huang", 30e9, 1e-3, delta), pd::PartialVolume::paper);
       pd::cut_bonds(particles, family, {{dealii::Point<2>(6 * h, -h), dealii::Point<2>(6 * h, 5 * h)}}, bonds);
       held.assign(2 * particles.size(), 0);
       for (unsigned int i = 0; i < particles.size(); ++i)
         {
           const double x = particles.position[2 * i], y = particles.position[2 * i + 1];
           if (x < h)
-            held[2 * i] = held[2 * i + 1] = 1;  // the left edge clamped
+            held[2 * i] = held[2 * i + 1] = 1; // the left edge clamped
           if (x > 6 * h && y < h)
-            held[2 * i + 1] = 1;  // the right half's bottom row on a roller
+            held[2 * i + 1] = 1; // the right half's bottom row on a roller
         }
     }
 
@@ -83,7 +82,7 @@ namespace
 TEST(Pieces, ARollerLeavesTheTranslationAlongItFree)
 {
   const CutStrip strip;
-  const auto     along  = strip.pieces(strip.pull(1., 0.));
+  const auto     along = strip.pieces(strip.pull(1., 0.));
   ASSERT_EQ(along.size(), 2u);
   const auto &left  = along.list[1 - strip.right_piece(along)];
   const auto &right = along.list[strip.right_piece(along)];

@@ -16,8 +16,7 @@ TEST(Entries, OriginsNameFileAndLine)
   EXPECT_EQ(origins.origin("Name"), "a.prm:4");
   EXPECT_EQ(origins.origin("Material/Density"), "default");
   origins.mark_command_line("Material/Density");
-  EXPECT_EQ(origins.origin("Material/Density"),
-            "command line (--set Material/Density)");
+  EXPECT_EQ(origins.origin("Material/Density"), "command line (--set Material/Density)");
 }
 
 TEST(Entries, RangeErrorNamesValueAndOrigin)
@@ -37,7 +36,6 @@ TEST(Entries, RangeErrorNamesValueAndOrigin)
     }
   catch (const InputError &e)
     {
-      EXPECT_EQ(std::string(e.what()),
-                "b.prm:2: Material/Thickness = -1: must be > 0");
+      EXPECT_EQ(std::string(e.what()), "b.prm:2: Material/Thickness = -1: must be > 0");
     }
 }

@@ -19,7 +19,7 @@ namespace
 {
   struct Bar
   {
-    static constexpr double L = 0.1, H = 0.02, h = 2e-3, E = 1e9, t = 1e-3, sigma = 1e6;
+    static constexpr double  L = 0.1, H = 0.02, h = 2e-3, E = 1e9, t = 1e-3, sigma = 1e6;
     dealii::Triangulation<2> tria;
     pd::Particles            particles;
     pd::Family               family;
@@ -30,9 +30,9 @@ namespace
     explicit Bar(const bool corrected)
     {
       test::uniform_grid(tria, 50, 10, h);
-      particles    = pd::make_particles(tria, t);
+      particles          = pd::make_particles(tria, t);
       const double delta = 3 * particles.reference_spacing();
-      family       = pd::build_family(particles, delta);
+      family             = pd::build_family(particles, delta);
       const pd::Micromodulus c("huang", E, t, delta);
       c0    = c.peak();
       bonds = pd::make_bonds(particles, family, c, pd::PartialVolume::paper);
@@ -42,7 +42,7 @@ namespace
       tractions[0].boundary      = mesh::BoundarySelector::parse("x=max", "test");
       tractions[1].boundary      = mesh::BoundarySelector::parse("x=min", "test");
       tractions[0].normal_stress = tractions[1].normal_stress = sigma;
-      body_force = pd::traction_body_force(tria, particles, tractions);
+      body_force                                              = pd::traction_body_force(tria, particles, tractions);
     }
 
     solvers::Result
@@ -76,13 +76,13 @@ TEST(Adr, BarUnderTractionMatchesAnalyticDisplacement)
   std::vector<double> body_force = bar.body_force;
   for (unsigned int i = 0; i < p.size(); ++i)
     if (p.position[2 * i] < Bar::h)
-      body_force[2 * i] = 0;  // the fixed end carries the reaction
+      body_force[2 * i] = 0; // the fixed end carries the reaction
 
   solvers::Parameters prm;
   prm.tolerance = 1e-8;
-  solvers::AdrSolver adr(p, bar.family, bar.bonds, prm, bar.c0);
-  std::vector<double>      u(2 * p.size(), 0.);
-  const auto               result = adr.solve(body_force, fixed, false, u, nullptr);
+  solvers::AdrSolver  adr(p, bar.family, bar.bonds, prm, bar.c0);
+  std::vector<double> u(2 * p.size(), 0.);
+  const auto          result = adr.solve(body_force, fixed, false, u, nullptr);
   ASSERT_TRUE(result.converged) << "residual " << result.residual;
 
   // the interior strain: least-squares slope of u_x over 0.02 < x < 0.08
@@ -101,8 +101,8 @@ TEST(Adr, BarUnderTractionMatchesAnalyticDisplacement)
     }
   const double error  = std::sqrt(num / den);
   const double strain = (n * sxu - sx * su) / (n * sxx - sx * sx);
-  std::cout << "bar: " << result.iterations << " iterations, interior strain "
-            << strain / (Bar::sigma / c11) << " x analytic, relative L2 error " << error << std::endl;
+  std::cout << "bar: " << result.iterations << " iterations, interior strain " << strain / (Bar::sigma / c11)
+            << " x analytic, relative L2 error " << error << std::endl;
   EXPECT_NEAR(strain, Bar::sigma / c11, 0.01 * Bar::sigma / c11);
   // measured 1.5 %: the gap between the held column and its neighbours is
   // stiffer than the bulk (a PD boundary-layer effect), shifting u by ~0.7 h eps

@@ -39,11 +39,8 @@ namespace
     double                   c0 = 0;
 
     void
-    build(const double                            m,
-          const pd::PartialVolume                 partial_volume,
-          const std::string                      &correction,
-          const std::vector<scene::TractionLoad> &tractions,
-          const double                            youngs_modulus = E)
+    build(const double m, const pd::PartialVolume partial_volume, const std::string &correction,
+          const std::vector<scene::TractionLoad> &tractions, const double youngs_modulus = E)
     {
       particles          = pd::make_particles(tria, t);
       const double delta = m * particles.reference_spacing();
@@ -56,15 +53,13 @@ namespace
     }
 
     solvers::Result
-    solve_implicit(const solvers::LinearSolver linear,
-                   const solvers::FixedDofs   &fixed,
-                   const bool                  remove_rigid_modes,
-                   std::vector<double>        &u) const
+    solve_implicit(const solvers::LinearSolver linear, const solvers::FixedDofs &fixed, const bool remove_rigid_modes,
+                   std::vector<double> &u) const
     {
       solvers::Parameters prm;
-      prm.method           = "implicit";
-      prm.linear_solver    = linear;
-      prm.tolerance        = 1e-12;
+      prm.method        = "implicit";
+      prm.linear_solver = linear;
+      prm.tolerance     = 1e-12;
       return solvers::ImplicitSolver(particles, family, bonds, prm)
         .solve(body_force, fixed, remove_rigid_modes, u, nullptr);
     }
@@ -148,10 +143,10 @@ TEST(Implicit, StiffnessIsSymmetricForPaperPartialVolumes)
   const solvers::ImplicitSolver solver(model.particles, model.family, model.bonds, {});
 
   // the paper's bonds are not symmetric here: V_i k_ij != V_j k_ji
-  const auto  &p = model.particles;
-  const auto  &f = model.family;
-  const auto   w = solver.pair_stiffness();
-  double       largest_asymmetry = 0, largest = 0;
+  const auto &p                 = model.particles;
+  const auto &f                 = model.family;
+  const auto  w                 = solver.pair_stiffness();
+  double      largest_asymmetry = 0, largest = 0;
   for (unsigned int i = 0; i < p.size(); ++i)
     for (std::size_t b = f.offsets[i]; b < f.offsets[i + 1]; ++b)
       {
@@ -162,11 +157,11 @@ TEST(Implicit, StiffnessIsSymmetricForPaperPartialVolumes)
                                                                      p.volume[j] * model.bonds.stiffness[r]));
         largest = std::max(largest, w[b]);
       }
-  EXPECT_GT(largest_asymmetry, 1e-3 * largest);  // measured 1.4e-2
+  EXPECT_GT(largest_asymmetry, 1e-3 * largest); // measured 1.4e-2
 
   const std::size_t n_dofs = 2 * p.size();
-  const auto rows = solver.assemble(std::vector<std::uint8_t>(n_dofs, 0), std::vector<double>(n_dofs, 0.),
-                                    std::vector<double>(n_dofs, 0.));
+  const auto        rows   = solver.assemble(std::vector<std::uint8_t>(n_dofs, 0), std::vector<double>(n_dofs, 0.),
+                                             std::vector<double>(n_dofs, 0.));
   // K_ij against K_ji, looked up in row j (columns sorted)
   double max_difference = 0, max_entry = 0;
   for (std::size_t r = 0; r < rows.n_rows(); ++r)
@@ -180,8 +175,8 @@ TEST(Implicit, StiffnessIsSymmetricForPaperPartialVolumes)
         max_difference = std::max(max_difference, std::abs(rows.values[k] - rows.values[found - rows.columns.begin()]));
         max_entry      = std::max(max_entry, std::abs(rows.values[k]));
       }
-  std::cout << "K: " << rows.n_rows() << " rows, " << rows.columns.size() << " entries, max |K_ij - K_ji| = "
-            << max_difference << " (max |K_ij| = " << max_entry << ")" << std::endl;
+  std::cout << "K: " << rows.n_rows() << " rows, " << rows.columns.size()
+            << " entries, max |K_ij - K_ji| = " << max_difference << " (max |K_ij| = " << max_entry << ")" << std::endl;
   // the entries of (i, j) and (j, i) are computed by the same operations
   EXPECT_EQ(max_difference, 0.);
 
@@ -198,7 +193,7 @@ TEST(Implicit, StiffnessIsSymmetricForPaperPartialVolumes)
     }
   const auto        whole = solver.assemble(held, values, force);
   const std::size_t first = p.size() / 3, last = 2 * p.size() / 3;
-  const auto        part  = solver.assemble(held, values, force, first, last);
+  const auto        part = solver.assemble(held, values, force, first, last);
   ASSERT_EQ(part.n_rows(), whole.n_rows());
   for (std::size_t r = 0; r < whole.n_rows(); ++r)
     {
@@ -209,7 +204,8 @@ TEST(Implicit, StiffnessIsSymmetricForPaperPartialVolumes)
       for (std::size_t k = 0; mine && k < length; ++k)
         {
           ASSERT_EQ(part.columns[part.offsets[r] + k], whole.columns[whole.offsets[r] + k]);
-          ASSERT_EQ(std::memcmp(&part.values[part.offsets[r] + k], &whole.values[whole.offsets[r] + k], sizeof(double)), 0);
+          ASSERT_EQ(std::memcmp(&part.values[part.offsets[r] + k], &whole.values[whole.offsets[r] + k], sizeof(double)),
+                    0);
         }
     }
 
@@ -225,7 +221,7 @@ TEST(Implicit, StiffnessIsSymmetricForPaperPartialVolumes)
   const double scale = max_entry * norm(rigid);
   EXPECT_LT(norm(solver.internal_force(rigid)), 1e-12 * scale);
   // K u from the rows, through the Trilinos matrix the solvers use
-  const auto K = solvers::ImplicitSolver::to_epetra(rows);
+  const auto    K = solvers::ImplicitSolver::to_epetra(rows);
   Epetra_Vector uu(K->RowMap()), Ku(K->RowMap());
   for (std::size_t d = 0; d < n_dofs; ++d)
     uu[d] = u[d];
@@ -247,8 +243,7 @@ namespace
     Bar()
     {
       test::uniform_grid(tria, 50, 10, h);
-      build(3, pd::PartialVolume::paper, "energy",
-            normal_tractions({"x=max", "x=min"}, sigma));
+      build(3, pd::PartialVolume::paper, "energy", normal_tractions({"x=max", "x=min"}, sigma));
     }
   };
 } // namespace
@@ -266,7 +261,7 @@ TEST(Implicit, BarUnderTractionMatchesAnalyticDisplacement)
       if (p.position[2 * i] < Bar::h)
         {
           fixed.dofs.push_back(2 * i);
-          bar.body_force[2 * i] = 0;  // the fixed end carries the reaction
+          bar.body_force[2 * i] = 0; // the fixed end carries the reaction
         }
       fixed.dofs.push_back(2 * i + 1);
     }
@@ -290,9 +285,8 @@ TEST(Implicit, BarUnderTractionMatchesAnalyticDisplacement)
             sx += x, su += u[2 * i], sxx += x * x, sxu += x * u[2 * i], n += 1;
         }
       const double strain = (n * sxu - sx * su) / (n * sxx - sx * sx);
-      std::cout << enum_name(linear) << ": " << result.linear_iterations
-                << " linear iterations, residual " << result.residual << ", interior strain "
-                << strain / (Bar::sigma / c11) << " x analytic" << std::endl;
+      std::cout << enum_name(linear) << ": " << result.linear_iterations << " linear iterations, residual "
+                << result.residual << ", interior strain " << strain / (Bar::sigma / c11) << " x analytic" << std::endl;
       EXPECT_NEAR(strain, Bar::sigma / c11, 0.01 * Bar::sigma / c11);
       EXPECT_LT(result.residual, 1e-10);
     }
@@ -337,15 +331,15 @@ TEST(Implicit, DowndatedFactorEqualsAFreshOne)
   const auto updated = solver.solve(bar.body_force, fixed, false, u, nullptr);
   EXPECT_EQ(solver.factorisations(), 1u);
   std::vector<double> fresh;
-  const auto          reference = bar.solve_implicit(solvers::LinearSolver::direct, fixed, false, fresh);
-  double difference = 0, size = 0;
+  const auto          reference  = bar.solve_implicit(solvers::LinearSolver::direct, fixed, false, fresh);
+  double              difference = 0, size = 0;
   for (std::size_t d = 0; d < u.size(); ++d)
     {
       difference = std::max(difference, std::abs(u[d] - fresh[d]));
       size       = std::max(size, std::abs(fresh[d]));
     }
-  std::cout << cut << " pairs cut: downdated against fresh, largest difference " << difference / size
-            << ", residuals " << updated.residual << " and " << reference.residual << "\n";
+  std::cout << cut << " pairs cut: downdated against fresh, largest difference " << difference / size << ", residuals "
+            << updated.residual << " and " << reference.residual << "\n";
   EXPECT_LE(difference, 1e-10 * size);
   // another hold (the last particle's y, the largest DoF: the list stays sorted): a new factorisation
   fixed.dofs.push_back(2 * (p.size() - 1) + 1);
@@ -360,11 +354,10 @@ TEST(Implicit, PureTractionPlateHasNoRigidMotionAndBothSolversAgree)
   // paper partial volumes: no supports
   Model model;
   distorted_refined_plate(model.tria);
-  model.build(3, pd::PartialVolume::paper, "tensor",
-              normal_tractions({"x=max", "x=min"}, 1e6));
+  model.build(3, pd::PartialVolume::paper, "tensor", normal_tractions({"x=max", "x=min"}, 1e6));
   std::vector<double> u_cg, u_lu;
-  const auto cg = model.solve_implicit(solvers::LinearSolver::cg_amg, {}, true, u_cg);
-  const auto lu = model.solve_implicit(solvers::LinearSolver::direct, {}, true, u_lu);
+  const auto          cg = model.solve_implicit(solvers::LinearSolver::cg_amg, {}, true, u_cg);
+  const auto          lu = model.solve_implicit(solvers::LinearSolver::direct, {}, true, u_lu);
   ASSERT_TRUE(cg.converged && lu.converged);
   EXPECT_GT(cg.linear_iterations, 0u);
   EXPECT_EQ(lu.linear_iterations, 1u);
@@ -375,13 +368,12 @@ TEST(Implicit, PureTractionPlateHasNoRigidMotionAndBothSolversAgree)
   for (const double v : u_lu)
     u_max = std::max(u_max, std::abs(v));
   const double difference = relative_difference(u_cg, u_lu);
-  std::cout << "plate: CG " << cg.linear_iterations << " iterations (residual " << cg.residual
-            << "), LU residual " << lu.residual << "; |u_CG - u_LU| / |u_LU| = " << difference
-            << "; rigid motion (" << gauge.translation[0] << ", " << gauge.translation[1] << ", "
-            << gauge.rotation << "), max |u| " << u_max << std::endl;
+  std::cout << "plate: CG " << cg.linear_iterations << " iterations (residual " << cg.residual << "), LU residual "
+            << lu.residual << "; |u_CG - u_LU| / |u_LU| = " << difference << "; rigid motion (" << gauge.translation[0]
+            << ", " << gauge.translation[1] << ", " << gauge.rotation << "), max |u| " << u_max << std::endl;
   EXPECT_LT(difference, 1e-8);
   EXPECT_LT(std::hypot(gauge.translation[0], gauge.translation[1]), 1e-12 * u_max);
-  EXPECT_LT(std::abs(gauge.rotation) * 0.016, 1e-12 * u_max);  // 16 mm: the plate's length
+  EXPECT_LT(std::abs(gauge.rotation) * 0.016, 1e-12 * u_max); // 16 mm: the plate's length
   // the plate stretches along x: u_x grows with x on the whole
   const unsigned int left = test::closest_particle(p, {0, 4e-3}), right = test::closest_particle(p, {16e-3, 4e-3});
   EXPECT_GT(u_lu[2 * right] - u_lu[2 * left], 0.5 * u_max);
@@ -390,16 +382,16 @@ TEST(Implicit, PureTractionPlateHasNoRigidMotionAndBothSolversAgree)
 TEST(Implicit, AgreesWithAdrOnCoarseB1)
 {
   // a small load, so that ADR's nonlinear bonds stay in the linear range
-  const std::string sigma = "3e3";
-  const scene::Scene scene = scene::read_scene(
-    std::string(PDFE_SOURCE_DIR) + "/benchmarks/b1_plate_hole_elastic/b1_locally_refined.prm",
-    {"Mesh/Global refinements=2", "Loads/Traction=y=max: normal " + sigma + "; y=min: normal " + sigma},
-    "/tmp/pdfe_implicit_test_unused");
+  const std::string  sigma = "3e3";
+  const scene::Scene scene =
+    scene::read_scene(std::string(PDFE_SOURCE_DIR) + "/benchmarks/b1_plate_hole_elastic/b1_locally_refined.prm",
+                      {"Mesh/Global refinements=2",
+                       "Loads/Traction=y=max: normal " + sigma + "; y=min: normal " + sigma},
+                      "/tmp/pdfe_implicit_test_unused");
   Model model;
   mesh::build(scene.mesh, model.tria);
   ASSERT_EQ(model.tria.n_active_cells(), 868u);
-  model.build(3, pd::PartialVolume::symmetric, "tensor", scene.loads.tractions,
-              scene.material.youngs_modulus);
+  model.build(3, pd::PartialVolume::symmetric, "tensor", scene.loads.tractions, scene.material.youngs_modulus);
 
   std::vector<double> u_implicit, u_adr(2 * model.particles.size(), 0.);
   const auto          implicit = model.solve_implicit(solvers::LinearSolver::direct, {}, true, u_implicit);
@@ -407,11 +399,11 @@ TEST(Implicit, AgreesWithAdrOnCoarseB1)
   // ADR's own floor on this mesh is a residual of ~1e-7 (rounding in the force sums)
   prm.tolerance = 1e-7;
   solvers::AdrSolver adr(model.particles, model.family, model.bonds, prm, model.c0);
-  const auto               relaxed = adr.solve(model.body_force, {}, true, u_adr, nullptr);
-  const double difference = relative_difference(u_adr, u_implicit);
+  const auto         relaxed    = adr.solve(model.body_force, {}, true, u_adr, nullptr);
+  const double       difference = relative_difference(u_adr, u_implicit);
   std::cout << "B1 coarse: implicit residual " << implicit.residual << "; ADR " << relaxed.iterations
-            << " iterations, residual " << relaxed.residual << "; |u_ADR - u_implicit| / |u_implicit| = "
-            << difference << std::endl;
+            << " iterations, residual " << relaxed.residual << "; |u_ADR - u_implicit| / |u_implicit| = " << difference
+            << std::endl;
   EXPECT_TRUE(relaxed.converged);
   // agreement to the ADR tolerance: measured 2.1e-7 (1.3e-7 at ADR's floor)
   EXPECT_LT(difference, 10 * prm.tolerance);
@@ -421,9 +413,9 @@ TEST(Implicit, DetachedPiecesAreReportedNotSolved)
 {
   // a crack across the bar at x = 50 mm (between two columns of particles)
   // leaves its right half without supports, or, without supports, two bodies
-  Bar bar;
-  const std::size_t n_cut = pd::cut_bonds(bar.particles, bar.family,
-                                          {{dealii::Point<2>(0.05, -1), dealii::Point<2>(0.05, 1)}}, bar.bonds);
+  Bar               bar;
+  const std::size_t n_cut =
+    pd::cut_bonds(bar.particles, bar.family, {{dealii::Point<2>(0.05, -1), dealii::Point<2>(0.05, 1)}}, bar.bonds);
   ASSERT_GT(n_cut, 0u);
   solvers::FixedDofs fixed;
   for (unsigned int i = 0; i < bar.particles.size(); ++i)
@@ -435,7 +427,7 @@ TEST(Implicit, DetachedPiecesAreReportedNotSolved)
   for (const auto linear : {solvers::LinearSolver::cg_amg, solvers::LinearSolver::direct})
     {
       std::vector<double> u;
-      const std::string supported = failure_of([&] { bar.solve_implicit(linear, fixed, false, u); });
+      const std::string   supported = failure_of([&] { bar.solve_implicit(linear, fixed, false, u); });
       std::cout << supported << std::endl;
       EXPECT_NE(supported.find("250 particles"), std::string::npos);
       EXPECT_NE(supported.find("detached from the supports"), std::string::npos);
@@ -446,7 +438,7 @@ TEST(Implicit, DetachedPiecesAreReportedNotSolved)
 
   // a particle with every bond broken: frozen where it is when it carries
   // no load, no equilibrium when it does
-  Bar lonely;
+  Bar        lonely;
   const auto cut_all = [&](const unsigned int i) {
     for (std::size_t b = lonely.family.offsets[i]; b < lonely.family.offsets[i + 1]; ++b)
       lonely.cut(i, lonely.family.neighbours[b]);
@@ -454,8 +446,8 @@ TEST(Implicit, DetachedPiecesAreReportedNotSolved)
   const unsigned int inner = test::closest_particle(lonely.particles, {0.03, 0.01});
   cut_all(inner);
   std::vector<double> u(2 * lonely.particles.size(), 0.);
-  u[2 * inner]     = 1e-7;
-  u[2 * inner + 1] = -2e-7;
+  u[2 * inner]      = 1e-7;
+  u[2 * inner + 1]  = -2e-7;
   const auto result = lonely.solve_implicit(solvers::LinearSolver::direct, fixed, false, u);
   EXPECT_TRUE(result.converged);
   EXPECT_EQ(u[2 * inner], 1e-7);

@@ -20,24 +20,26 @@
 #include <set>
 #include <string>
 
-static double rss_mib()
+static double
+rss_mib()
 {
   malloc_trim(0);
   std::ifstream in("/proc/self/status");
-  std::string line;
+  std::string   line;
   while (std::getline(in, line))
     if (line.rfind("VmRSS:", 0) == 0)
       return std::stod(line.substr(6)) / 1024;
   return 0;
 }
 
-int main(int argc, char **argv)
+int
+main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  const unsigned int side = argc > 1 ? std::stoi(argv[1]) : 1000;
-  const unsigned int refinements = argc > 2 ? std::stoi(argv[2]) : 0;
-  const unsigned int coarse = side >> refinements;
-  double r0 = rss_mib();
+  const unsigned int                       side        = argc > 1 ? std::stoi(argv[1]) : 1000;
+  const unsigned int                       refinements = argc > 2 ? std::stoi(argv[2]) : 0;
+  const unsigned int                       coarse      = side >> refinements;
+  double                                   r0          = rss_mib();
   std::printf("sizeof(CellId) = %zu\n", sizeof(dealii::CellId));
   dealii::Triangulation<2> tria;
   dealii::GridGenerator::subdivided_hyper_rectangle(tria, {coarse, coarse}, dealii::Point<2>(0, 0),
@@ -52,11 +54,12 @@ int main(int argc, char **argv)
         if (!cell->face(f)->at_boundary())
           cell->face(f)->set_manifold_id(dealii::numbers::flat_manifold_id);
     }
-  double r1 = rss_mib();
-  const double n = tria.n_active_cells();
+  double       r1 = rss_mib();
+  const double n  = tria.n_active_cells();
   std::printf("cells %.0f (all levels %u), vertices %u\n", n, tria.n_cells(), tria.n_vertices());
-  std::printf("Triangulation: RSS %.1f MiB (%.0f B/cell; after the coarse mesh %.0f B/cell), memory_consumption %.0f B/cell\n",
-              r1 - r0, (r1 - r0) * 1048576 / n, (r_coarse - r0) * 1048576 / n, tria.memory_consumption() / n);
+  std::printf(
+    "Triangulation: RSS %.1f MiB (%.0f B/cell; after the coarse mesh %.0f B/cell), memory_consumption %.0f B/cell\n",
+    r1 - r0, (r1 - r0) * 1048576 / n, (r_coarse - r0) * 1048576 / n, tria.memory_consumption() / n);
 
   std::set<dealii::CellId> ids;
   for (const auto &cell : tria.active_cell_iterators())
@@ -66,9 +69,9 @@ int main(int argc, char **argv)
 
   for (unsigned int nc : {2u, 1u})
     {
-      double a = rss_mib();
-      auto *fe = new dealii::FESystem<2>(dealii::FE_Q<2>(1), nc);
-      auto *dofs = new dealii::DoFHandler<2>(tria);
+      double a    = rss_mib();
+      auto  *fe   = new dealii::FESystem<2>(dealii::FE_Q<2>(1), nc);
+      auto  *dofs = new dealii::DoFHandler<2>(tria);
       dofs->distribute_dofs(*fe);
       dealii::AffineConstraints<double> hanging;
       dealii::DoFTools::make_hanging_node_constraints(*dofs, hanging);
@@ -92,7 +95,7 @@ int main(int argc, char **argv)
     out.build_patches();
     double r4 = rss_mib();
     std::printf("DataOut with 3 cell fields, after build_patches: RSS %.0f B/cell\n", (r4 - r3) * 1048576 / n);
-    std::ofstream o("/tmp/probe_mesh_out.vtu");
+    std::ofstream                 o("/tmp/probe_mesh_out.vtu");
     dealii::DataOutBase::VtkFlags flags;
     flags.print_date_and_time = false;
     flags.compression_level   = dealii::DataOutBase::VtkFlags::best_speed;

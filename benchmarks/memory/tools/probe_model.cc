@@ -21,34 +21,50 @@
 
 using namespace pdfe;
 
-static double status_kib(const char *field)
+static double
+status_kib(const char *field)
 {
   std::ifstream in("/proc/self/status");
-  std::string line;
+  std::string   line;
   while (std::getline(in, line))
     if (line.rfind(std::string(field) + ":", 0) == 0)
       return std::stod(line.substr(std::string(field).size() + 1));
   return 0;
 }
-static double rss() { malloc_trim(0); return status_kib("VmRSS") * 1024; }
-static void reset_hwm() { std::ofstream("/proc/self/clear_refs") << "5"; }
-static double hwm() { return status_kib("VmHWM") * 1024; }
+static double
+rss()
+{
+  malloc_trim(0);
+  return status_kib("VmRSS") * 1024;
+}
+static void
+reset_hwm()
+{
+  std::ofstream("/proc/self/clear_refs") << "5";
+}
+static double
+hwm()
+{
+  return status_kib("VmHWM") * 1024;
+}
 
-int main(int argc, char **argv)
+int
+main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  const unsigned int side = argc > 1 ? std::stoi(argv[1]) : 1000;
-  const double m = argc > 2 ? std::stod(argv[2]) : 3;
+  const unsigned int                       side = argc > 1 ? std::stoi(argv[1]) : 1000;
+  const double                             m    = argc > 2 ? std::stod(argv[2]) : 3;
   std::printf("sizeof(Patch<2,2>) = %zu\n", sizeof(dealii::DataOutBase::Patch<2, 2>));
   double r = rss(), r0 = r;
-  auto step = [&](const char *what, double per) {
+  auto   step = [&](const char *what, double per) {
     const double now = rss();
     std::printf("%-44s RSS +%8.1f MiB  %7.1f B/particle\n", what, (now - r) / 1048576, (now - r) / per);
     r = now;
   };
   reset_hwm();
   dealii::Triangulation<2> tria;
-  dealii::GridGenerator::subdivided_hyper_rectangle(tria, {side, side}, dealii::Point<2>(0, 0), dealii::Point<2>(1, 1), true);
+  dealii::GridGenerator::subdivided_hyper_rectangle(tria, {side, side}, dealii::Point<2>(0, 0), dealii::Point<2>(1, 1),
+                                                    true);
   dealii::GridTools::distort_random(0.25, tria, true, 1);
   const double n = tria.n_active_cells();
   std::printf("mesh build transient peak above the start: %.1f B/cell\n", (hwm() - r0) / n);
@@ -60,20 +76,20 @@ int main(int argc, char **argv)
   const double delta = m * particles.reference_spacing();
   reset_hwm();
   const double before_family = r;
-  pd::Family family = pd::build_family(particles, delta);
-  const double family_peak = hwm();
+  pd::Family   family        = pd::build_family(particles, delta);
+  const double family_peak   = hwm();
   {
     const double untrimmed = status_kib("VmRSS") * 1024;
-    const double trimmed = rss();
+    const double trimmed   = rss();
     std::printf("after build_family: RSS %.1f B/particle above its start without malloc_trim, %.1f with\n",
                 (untrimmed - before_family) / n, (trimmed - before_family) / n);
   }
   step("Family (CSR)", n);
   std::printf("build_family transient peak above its start: %.1f B/particle (the CSR itself included)\n",
               (family_peak - before_family) / n);
-  const double entries = family.n_entries();
+  const double           entries = family.n_entries();
   const pd::Micromodulus c("huang", 30e9, 1e-3, delta);
-  pd::Bonds bonds = pd::make_bonds(particles, family, c, pd::PartialVolume::paper);
+  pd::Bonds              bonds = pd::make_bonds(particles, family, c, pd::PartialVolume::paper);
   step("Bonds (stiffness, intact)", n);
   const auto reverse = pd::reverse_entries(family);
   step("reverse entries", n);

@@ -51,10 +51,10 @@ namespace pdfe
 } // namespace pdfe
 
 /// Specialises pdfe::enum_table for @p Enum, at global scope: PDFE_ENUM_NAMES(Kind, {Kind::a, "a"}, {Kind::b, "b"})
-#define PDFE_ENUM_NAMES(Enum, ...)                                                    \
-  template <>                                                                         \
-  inline const std::vector<std::pair<Enum, const char *>> &pdfe::enum_table<Enum>()   \
-  {                                                                                   \
-    static const std::vector<std::pair<Enum, const char *>> table{__VA_ARGS__};       \
-    return table;                                                                     \
+#define PDFE_ENUM_NAMES(Enum, ...)                                                  \
+  template <>                                                                       \
+  inline const std::vector<std::pair<Enum, const char *>> &pdfe::enum_table<Enum>() \
+  {                                                                                 \
+    static const std::vector<std::pair<Enum, const char *>> table{__VA_ARGS__};     \
+    return table;                                                                   \
   }

@@ -39,7 +39,7 @@ namespace pdfe
       : NumericalFailure(message)
       , particle(particle_)
     {}
-    unsigned int particle;  ///< the particle where the mechanism was found
+    unsigned int particle; ///< the particle where the mechanism was found
   };
 
   /// Throws InputError(message) unless @p condition holds.

@@ -21,9 +21,7 @@ namespace pdfe::parallel
   for_each_range(const std::size_t n, const Work &work, const std::size_t grain = 512)
   {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, grain),
-                      [&](const tbb::blocked_range<std::size_t> &r) {
-                        work(r.begin(), r.end());
-                      });
+                      [&](const tbb::blocked_range<std::size_t> &r) { work(r.begin(), r.end()); });
   }
 
   /// Items per block of a deterministic reduction: independent of the
@@ -44,18 +42,16 @@ namespace pdfe::parallel
   {
     const std::size_t                  n_blocks = (n + reduction_block - 1) / reduction_block;
     std::vector<std::array<double, N>> partial(n_blocks);
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_blocks, 1),
-                      [&](const tbb::blocked_range<std::size_t> &r) {
-                        for (std::size_t b = r.begin(); b < r.end(); ++b)
-                          {
-                            std::array<double, N> s{};
-                            const std::size_t     end =
-                              std::min(n, (b + 1) * reduction_block);
-                            for (std::size_t i = b * reduction_block; i < end; ++i)
-                              add(i, s);
-                            partial[b] = s;
-                          }
-                      });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_blocks, 1), [&](const tbb::blocked_range<std::size_t> &r) {
+      for (std::size_t b = r.begin(); b < r.end(); ++b)
+        {
+          std::array<double, N> s{};
+          const std::size_t     end = std::min(n, (b + 1) * reduction_block);
+          for (std::size_t i = b * reduction_block; i < end; ++i)
+            add(i, s);
+          partial[b] = s;
+        }
+    });
     std::array<ExactSum, N> exact;
     for (const auto &s : partial)
       for (std::size_t k = 0; k < N; ++k)

@@ -10,7 +10,7 @@ namespace pdfe
   /// nanoflann's view of points given as (x0, y0, x1, y1, ...): all of them, or those of @p subset.
   struct PointCloud
   {
-    const std::vector<double>       &position;  ///< the points' coordinates, 2 per point
+    const std::vector<double>       &position;         ///< the points' coordinates, 2 per point
     const std::vector<unsigned int> *subset = nullptr; ///< the points in the cloud, in order; null: all
 
     /// The number of points (nanoflann's adaptor interface).

@@ -31,9 +31,9 @@ namespace pdfe
     /// One registered model.
     struct Entry
     {
-      std::string name;  ///< the name a scene gives
-      std::string description;  ///< one line for the help text
-      Factory     create;  ///< makes the model
+      std::string name;        ///< the name a scene gives
+      std::string description; ///< one line for the help text
+      Factory     create;      ///< makes the model
     };
 
     /// Adds a model; returns true (for the registering static).
@@ -104,7 +104,7 @@ namespace pdfe
   std::vector<typename Registry<Interface, Arguments...>::Entry> &
   Registry<Interface, Arguments...>::storage()
   {
-    static std::vector<Entry> e;  // constructed on first use: safe from any static initialiser
+    static std::vector<Entry> e; // constructed on first use: safe from any static initialiser
     return e;
   }
 } // namespace pdfe
@@ -126,11 +126,10 @@ namespace pdfe
  * one line in the model's own .cc file, at namespace scope. The class is
  * constructed from the registry's arguments.
  */
-#define PDFE_REGISTER(RegistryType, Class, name, description)                                   \
-  namespace                                                                                     \
-  {                                                                                             \
-    [[maybe_unused]] const bool PDFE_REGISTRY_CONCAT(pdfe_registered_, __LINE__) =              \
-      RegistryType::add(name, description, [](auto &&...arguments) {                            \
-        return std::make_unique<Class>(std::forward<decltype(arguments)>(arguments)...);        \
-      });                                                                                       \
+#define PDFE_REGISTER(RegistryType, Class, name, description)                                                        \
+  namespace                                                                                                          \
+  {                                                                                                                  \
+    [[maybe_unused]] const bool PDFE_REGISTRY_CONCAT(pdfe_registered_, __LINE__) = RegistryType::add(                \
+      name, description,                                                                                             \
+      [](auto &&...arguments) { return std::make_unique<Class>(std::forward<decltype(arguments)>(arguments)...); }); \
   }

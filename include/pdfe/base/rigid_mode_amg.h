@@ -19,8 +19,7 @@ namespace pdfe
    * @param positions x_0, y_0, x_1, y_1, ...: point k of unknowns 2k and 2k + 1
    */
   void
-  initialize_rigid_mode_amg(dealii::TrilinosWrappers::PreconditionAMG                       &amg,
-                            const Epetra_RowMatrix                                          &matrix,
+  initialize_rigid_mode_amg(dealii::TrilinosWrappers::PreconditionAMG &amg, const Epetra_RowMatrix &matrix,
                             const dealii::TrilinosWrappers::PreconditionAMG::AdditionalData &data,
                             const std::vector<double>                                       &positions);
 } // namespace pdfe

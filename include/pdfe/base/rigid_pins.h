@@ -12,15 +12,15 @@ namespace pdfe
   /// A degree of freedom at a point: the point's index and the component (0: x, 1: y).
   struct PointComponent
   {
-    unsigned int point;  ///< the point (a vertex or particle index)
-    unsigned int component;  ///< the displacement component held (0: x, 1: y)
+    unsigned int point;     ///< the point (a vertex or particle index)
+    unsigned int component; ///< the displacement component held (0: x, 1: y)
   };
 
   /// The pins that rigid_motion_pins() chose.
   struct RigidPins
   {
-    std::vector<PointComponent> pins;  ///< the pinned components
-    bool complete = false;  ///< false: some rigid motion is still free
+    std::vector<PointComponent> pins;             ///< the pinned components
+    bool                        complete = false; ///< false: some rigid motion is still free
   };
 
   /**
@@ -31,9 +31,8 @@ namespace pdfe
    * rigid motion.
    */
   std::vector<dealii::Tensor<1, 3>>
-  free_rigid_motions(const std::vector<std::pair<dealii::Point<2>, unsigned int>> &held,
-                     const dealii::Point<2>                                     &centre,
-                     double                                                      length);
+  free_rigid_motions(const std::vector<std::pair<dealii::Point<2>, unsigned int>> &held, const dealii::Point<2> &centre,
+                     double length);
 
   /**
    * Degrees of freedom to hold at zero so that no small rigid motion
@@ -54,7 +53,6 @@ namespace pdfe
    * @param held     where components are held already, and which
    */
   RigidPins
-  rigid_motion_pins(const std::vector<dealii::Point<2>>                      &points,
-                    const std::vector<std::uint8_t>                          &can_pin,
+  rigid_motion_pins(const std::vector<dealii::Point<2>> &points, const std::vector<std::uint8_t> &can_pin,
                     const std::vector<std::pair<dealii::Point<2>, unsigned int>> &held);
 } // namespace pdfe

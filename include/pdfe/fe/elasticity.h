@@ -25,8 +25,8 @@ namespace pdfe::fe
   /// The AMG preconditioner's near null space (doc/theory.md §7).
   enum class Preconditioner
   {
-    amg_rigid,         ///< the three rigid-body modes: translations and rotation
-    amg_translations,  ///< the two translations only (the FE reference before issue 15)
+    amg_rigid,        ///< the three rigid-body modes: translations and rotation
+    amg_translations, ///< the two translations only (the FE reference before issue 15)
   };
 
   /**
@@ -39,11 +39,11 @@ namespace pdfe::fe
    */
   struct Parameters
   {
-    bool           enabled        = true;  ///< FE reference/Enabled
-    unsigned int   degree         = 2;      ///< p of FE_Q(p)^2 and MappingQ(p) (1 or 2)
-    unsigned int   refinements    = 1;      ///< global refinements of the scene mesh
-    double         tolerance      = 1e-10;  ///< relative residual of CG
-    Preconditioner preconditioner = Preconditioner::amg_rigid;  ///< the AMG's near null space
+    bool           enabled        = true;                      ///< FE reference/Enabled
+    unsigned int   degree         = 2;                         ///< p of FE_Q(p)^2 and MappingQ(p) (1 or 2)
+    unsigned int   refinements    = 1;                         ///< global refinements of the scene mesh
+    double         tolerance      = 1e-10;                     ///< relative residual of CG
+    Preconditioner preconditioner = Preconditioner::amg_rigid; ///< the AMG's near null space
 
     /// The largest accepted `Refinements`: each one quadruples the DoFs.
     static constexpr unsigned int max_refinements = 8;
@@ -59,14 +59,14 @@ namespace pdfe::fe
   /// What one FE solve cost.
   struct Statistics
   {
-    unsigned int n_dofs        = 0;  ///< degrees of freedom
-    unsigned int n_owned_dofs  = 0;  ///< the rows of this rank (all of them on one rank)
-    unsigned int cg_iterations = 0;  ///< CG iterations of the solve
-    unsigned int n_pinned_dofs = 0;  ///< pinned against free rigid motions (0 to 3)
-    double       setup_seconds     = 0;  ///< mesh copy and refinement, DoFs, constraints, sparsity
-    double       assemble_seconds  = 0;  ///< assembly of the matrix and right-hand side
-    double       solve_seconds     = 0;  ///< AMG set-up and CG
-    double       amg_setup_seconds = 0;  ///< of solve_seconds: the AMG set-up
+    unsigned int n_dofs            = 0; ///< degrees of freedom
+    unsigned int n_owned_dofs      = 0; ///< the rows of this rank (all of them on one rank)
+    unsigned int cg_iterations     = 0; ///< CG iterations of the solve
+    unsigned int n_pinned_dofs     = 0; ///< pinned against free rigid motions (0 to 3)
+    double       setup_seconds     = 0; ///< mesh copy and refinement, DoFs, constraints, sparsity
+    double       assemble_seconds  = 0; ///< assembly of the matrix and right-hand side
+    double       solve_seconds     = 0; ///< AMG set-up and CG
+    double       amg_setup_seconds = 0; ///< of solve_seconds: the AMG set-up
   };
 
   /**
@@ -106,11 +106,8 @@ namespace pdfe::fe
      * @param communicator the ranks that share the linear system (all call
      *   run() together)
      */
-    ElasticitySolver(const dealii::Triangulation<2> &mesh,
-                     const Parameters               &parameters,
-                     const scene::Material          &material,
-                     const scene::Loads             &loads,
-                     MPI_Comm                        communicator = MPI_COMM_SELF);
+    ElasticitySolver(const dealii::Triangulation<2> &mesh, const Parameters &parameters,
+                     const scene::Material &material, const scene::Loads &loads, MPI_Comm communicator = MPI_COMM_SELF);
 
     /**
      * setup_system, assemble_system, solve (load factor 1). Throws
@@ -170,8 +167,7 @@ namespace pdfe::fe
     /// Dirichlet constraints at the support points on the faces @p load
     /// selects; appends the constrained DoFs to @p prescribed.
     void
-    constrain_prescribed_displacement(const scene::DisplacementLoad &load,
-                                      std::vector<PrescribedDoF>    &prescribed);
+    constrain_prescribed_displacement(const scene::DisplacementLoad &load, std::vector<PrescribedDoF> &prescribed);
     /// Pins DoFs at two far-apart vertices against the rigid motions that
     /// the @p prescribed DoFs leave free (all three for pure traction).
     void
@@ -180,20 +176,20 @@ namespace pdfe::fe
     void
     assemble_tractions();
 
-    const Parameters               parameters;
-    const scene::Material          material;
-    const scene::Loads             loads;
-    const MPI_Comm                 communicator;
-    dealii::Triangulation<2>       tria;
-    dealii::FESystem<2>            fe;
+    const Parameters                     parameters;
+    const scene::Material                material;
+    const scene::Loads                   loads;
+    const MPI_Comm                       communicator;
+    dealii::Triangulation<2>             tria;
+    dealii::FESystem<2>                  fe;
     std::unique_ptr<dealii::MappingQ<2>> mapping_q;
-    dealii::DoFHandler<2>          dofs;
-    dealii::IndexSet               owned_dofs;  ///< the rows of this rank
-    dealii::AffineConstraints<double> constraints;
-    dealii::Vector<double>         displacement;
-    Statistics                     stats;
+    dealii::DoFHandler<2>                dofs;
+    dealii::IndexSet                     owned_dofs; ///< the rows of this rank
+    dealii::AffineConstraints<double>    constraints;
+    dealii::Vector<double>               displacement;
+    Statistics                           stats;
     struct LinearSystem;
-    std::shared_ptr<LinearSystem>  system;
+    std::shared_ptr<LinearSystem> system;
   };
 
   /// Plane-stress Cauchy stress of the strain @p strain.
@@ -215,10 +211,8 @@ namespace pdfe::fe
    * the point takes the value at the nearest point of the closest cell.
    */
   std::vector<dealii::Tensor<1, 2>>
-  displacement_at_points(const dealii::Mapping<2>            &mapping,
-                         const dealii::DoFHandler<2>         &dofs,
-                         const dealii::Vector<double>        &field,
-                         const std::vector<dealii::Point<2>> &points);
+  displacement_at_points(const dealii::Mapping<2> &mapping, const dealii::DoFHandler<2> &dofs,
+                         const dealii::Vector<double> &field, const std::vector<dealii::Point<2>> &points);
 
   /**
    * The Cauchy stress of the displacement field at @p point, averaged over all
@@ -228,11 +222,8 @@ namespace pdfe::fe
    * mesh afresh).
    */
   dealii::SymmetricTensor<2, 2>
-  stress_at_point(const dealii::Mapping<2>     &mapping,
-                  const dealii::DoFHandler<2>  &dofs,
-                  const dealii::Vector<double> &field,
-                  const scene::Material        &material,
-                  const dealii::Point<2>       &point);
+  stress_at_point(const dealii::Mapping<2> &mapping, const dealii::DoFHandler<2> &dofs,
+                  const dealii::Vector<double> &field, const scene::Material &material, const dealii::Point<2> &point);
 } // namespace pdfe::fe
 
 PDFE_ENUM_NAMES(pdfe::fe::Preconditioner, {pdfe::fe::Preconditioner::amg_rigid, "amg-rigid"},

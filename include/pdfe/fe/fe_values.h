@@ -21,8 +21,8 @@ namespace pdfe::fe
     if (const auto similarity = values->get_cell_similarity();
         similarity == dealii::CellSimilarity::translation || similarity == dealii::CellSimilarity::inverted_translation)
       {
-        values = std::make_unique<dealii::FEValues<2>>(values->get_mapping(), values->get_fe(), values->get_quadrature(),
-                                                       values->get_update_flags());
+        values = std::make_unique<dealii::FEValues<2>>(values->get_mapping(), values->get_fe(),
+                                                       values->get_quadrature(), values->get_update_flags());
         values->reinit(cell);
       }
   }

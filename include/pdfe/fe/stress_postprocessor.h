@@ -25,14 +25,12 @@ namespace pdfe::fe
   {
   public:
     /// @param prefix put before every name, e.g. "pd_" for the PD stress
-    explicit StressPostprocessor(const scene::Material &material,
-                                 const std::string     &prefix = "");
+    explicit StressPostprocessor(const scene::Material &material, const std::string &prefix = "");
 
     /// The strain and stress components at the evaluation points.
     void
-    evaluate_vector_field(
-      const dealii::DataPostprocessorInputs::Vector<2> &inputs,
-      std::vector<dealii::Vector<double>> &computed_quantities) const override;
+    evaluate_vector_field(const dealii::DataPostprocessorInputs::Vector<2> &inputs,
+                          std::vector<dealii::Vector<double>>              &computed_quantities) const override;
 
     /// The names of the output fields.
     std::vector<std::string>

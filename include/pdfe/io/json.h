@@ -56,7 +56,7 @@ namespace pdfe::io
 
   private:
     void
-    set_raw(const std::string &key, const std::string &json);
+                                                     set_raw(const std::string &key, const std::string &json);
     std::vector<std::pair<std::string, std::string>> entries;
   };
 

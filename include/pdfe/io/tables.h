@@ -8,8 +8,8 @@ namespace pdfe::io
   /// A table of numbers with named columns, written as CSV.
   struct Table
   {
-    std::vector<std::string>         columns;  ///< the column names
-    std::vector<std::vector<double>> rows;  ///< the rows, one value per column
+    std::vector<std::string>         columns; ///< the column names
+    std::vector<std::vector<double>> rows;    ///< the rows, one value per column
 
     /// Writes the table to @p path (atomically), %.10g per number.
     void
@@ -19,10 +19,10 @@ namespace pdfe::io
   /// One curve of a plot: columns of a CSV file (1-based, as gnuplot counts).
   struct Curve
   {
-    unsigned int x_column;  ///< the column of the abscissa
-    unsigned int y_column;  ///< the column of the ordinate
-    std::string  title;  ///< the curve's key in the plot
-    std::string  style = "lines";  ///< gnuplot style: lines, points, linespoints
+    unsigned int x_column;        ///< the column of the abscissa
+    unsigned int y_column;        ///< the column of the ordinate
+    std::string  title;           ///< the curve's key in the plot
+    std::string  style = "lines"; ///< gnuplot style: lines, points, linespoints
   };
 
   /**
@@ -31,12 +31,8 @@ namespace pdfe::io
    * Returns an empty string on success, else why there is no plot.
    */
   std::string
-  plot_csv(const std::string        &csv,
-           const std::string        &png,
-           const std::string        &title,
-           const std::string        &x_label,
-           const std::string        &y_label,
-           const std::vector<Curve> &curves);
+  plot_csv(const std::string &csv, const std::string &png, const std::string &title, const std::string &x_label,
+           const std::string &y_label, const std::vector<Curve> &curves);
 
   /**
    * A map of a particle field: the CSV @p csv has columns x, y, value (one
@@ -46,10 +42,6 @@ namespace pdfe::io
    * blue. As plot_csv(): the script is kept, an empty string on success.
    */
   std::string
-  plot_map(const std::string &csv,
-           const std::string &png,
-           const std::string &title,
-           const std::string &value_label,
-           double             value_max,
-           bool               zone = false);
+  plot_map(const std::string &csv, const std::string &png, const std::string &title, const std::string &value_label,
+           double value_max, bool zone = false);
 } // namespace pdfe::io

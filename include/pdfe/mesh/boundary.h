@@ -35,9 +35,9 @@ namespace pdfe::mesh
    */
   struct NamedBoundary
   {
-    dealii::types::boundary_id id = dealii::numbers::invalid_boundary_id; ///< Gmsh
-    std::shared_ptr<const std::set<EdgeKey>> edges; ///< Abaqus; null for Gmsh
-    double                                   step = 1; ///< of the edges' grid [m]
+    dealii::types::boundary_id               id = dealii::numbers::invalid_boundary_id; ///< Gmsh
+    std::shared_ptr<const std::set<EdgeKey>> edges;                                     ///< Abaqus; null for Gmsh
+    double                                   step = 1;                                  ///< of the edges' grid [m]
   };
 
   /// The boundaries a mesh file names, by name.
@@ -97,13 +97,13 @@ namespace pdfe::mesh
       min,
       max
     };
-    Kind                         kind    = Kind::boundary_id;
-    Extreme                      extreme = Extreme::none;
-    double                       value   = 0;
-    dealii::types::boundary_id   id      = 0;
-    NamedBoundary                named; ///< for named_edges
-    std::string                  text;
-    std::string                  where;
+    Kind                       kind    = Kind::boundary_id;
+    Extreme                    extreme = Extreme::none;
+    double                     value   = 0;
+    dealii::types::boundary_id id      = 0;
+    NamedBoundary              named; ///< for named_edges
+    std::string                text;
+    std::string                where;
   };
 
   /// The boundary ids that occur on active boundary faces of @p tria, sorted.

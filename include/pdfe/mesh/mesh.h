@@ -32,40 +32,40 @@ namespace pdfe::mesh
       rectangle,
       file
     };
-    Source source = Source::plate_with_hole;  ///< Mesh/Source
+    Source source = Source::plate_with_hole; ///< Mesh/Source
 
     // plate with a hole: square plate centred at `centre`
-    dealii::Point<2> centre;  ///< of the plate (and its hole) [m]
-    double           hole_radius = 0.005;  ///< [m]
-    double           half_width  = 0.025;  ///< of the square plate [m]
+    dealii::Point<2> centre;              ///< of the plate (and its hole) [m]
+    double           hole_radius = 0.005; ///< [m]
+    double           half_width  = 0.025; ///< of the square plate [m]
     /// half side of the square around the hole whose cells follow the circle
     /// (GridGenerator::plate_with_a_hole's `outer_radius`); sets the cell count
     double hole_block_half_width = 0.010;
 
     // rectangle
-    dealii::Point<2>          lower_left{-0.025, -0.025};  ///< of the rectangle [m]
+    dealii::Point<2>          lower_left{-0.025, -0.025}; ///< of the rectangle [m]
     dealii::Point<2>          upper_right{0.025, 0.025};  ///< of the rectangle [m]
-    std::vector<unsigned int> subdivisions{10, 10};  ///< cells of the rectangle in x and y
+    std::vector<unsigned int> subdivisions{10, 10};       ///< cells of the rectangle in x and y
 
     // file: Gmsh .msh (ASCII 2.2 or 4.1), Abaqus .inp, UCD .ucd, VTK .vtk
-    std::string file;                 ///< absolute, or resolved against the scene's folder
-    std::string file_format = "auto"; ///< auto | msh | abaqus | ucd | vtk
-    double      length_unit = 1;      ///< metres per mesh-file unit
-    std::string file_origin;          ///< where the file entry came from, for messages
-    BoundaryNames boundary_names;     ///< of a Gmsh file's physical groups of dimension 1
+    std::string   file;                 ///< absolute, or resolved against the scene's folder
+    std::string   file_format = "auto"; ///< auto | msh | abaqus | ucd | vtk
+    double        length_unit = 1;      ///< metres per mesh-file unit
+    std::string   file_origin;          ///< where the file entry came from, for messages
+    BoundaryNames boundary_names;       ///< of a Gmsh file's physical groups of dimension 1
     /// file: boundary ids whose faces lie on a circle of the given centre [m];
     /// refinement (e.g. of the FE reference) then follows the circle
     std::vector<std::pair<dealii::types::boundary_id, dealii::Point<2>>> circular_boundaries;
 
     unsigned int global_refinements = 4; ///< "auto": 4 for the plate with hole, else 0
     double       random_distortion  = 0; ///< fraction of the shortest adjacent edge
-    unsigned int distortion_seed    = 1;  ///< of the random distortion
-    std::string  distortion_origin; ///< where the distortion came from, for messages
+    unsigned int distortion_seed    = 1; ///< of the random distortion
+    std::string  distortion_origin;      ///< where the distortion came from, for messages
 
     // local refinement: the active cells whose barycentre lies in the box, `levels` times
     /// xmin, ymin, xmax, ymax [m]; empty = none; default: the B1 band |y| <= 5 mm
     std::vector<double> refinement_box{-0.025, -0.005, 0.025, 0.005};
-    unsigned int        refinement_levels = 1;  ///< times the cells in the box are refined
+    unsigned int        refinement_levels = 1; ///< times the cells in the box are refined
     /// at level k only cells larger than this fraction of S_max / 4^k are refined
     /// (S_max: largest cell before local refinement); 0 = every cell in the box
     double      refinement_area_fraction = 0.55;
@@ -131,7 +131,6 @@ namespace pdfe::mesh
   constexpr double mesh_bytes_per_cell = 1500;
 } // namespace pdfe::mesh
 
-PDFE_ENUM_NAMES(pdfe::mesh::Parameters::Source,
-                {pdfe::mesh::Parameters::Source::plate_with_hole, "plate with hole"},
+PDFE_ENUM_NAMES(pdfe::mesh::Parameters::Source, {pdfe::mesh::Parameters::Source::plate_with_hole, "plate with hole"},
                 {pdfe::mesh::Parameters::Source::rectangle, "rectangle"},
                 {pdfe::mesh::Parameters::Source::file, "file"})

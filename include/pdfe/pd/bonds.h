@@ -15,8 +15,8 @@ namespace pdfe::pd
   /// How the partial volume of a neighbour enters a bond (doc/theory.md §2, §6).
   enum class PartialVolume
   {
-    paper,     ///< beta_ij V_j as in (14): not momentum-conserving where R_i != R_j
-    symmetric  ///< (beta_ij + beta_ji) / 2 V_j: a symmetric stiffness
+    paper,    ///< beta_ij V_j as in (14): not momentum-conserving where R_i != R_j
+    symmetric ///< (beta_ij + beta_ji) / 2 V_j: a symmetric stiffness
   };
 
   /**
@@ -47,13 +47,13 @@ namespace pdfe::pd
    */
   struct Bonds
   {
-    std::vector<float>        stiffness;      ///< mu c g Vc / |xi| [N/m^4]
-    std::vector<std::uint8_t> intact;         ///< mu_ij: 1 intact, 0 broken for ever
+    std::vector<float>        stiffness; ///< mu c g Vc / |xi| [N/m^4]
+    std::vector<std::uint8_t> intact;    ///< mu_ij: 1 intact, 0 broken for ever
     /// softening bonds (Fracture/Bond law = bilinear; empty otherwise): the
     /// largest stretch reached beyond the peak (0 before), and the stiffness
     /// before any damage, of which the stiffness is the fraction 1 - d
     std::vector<double> kappa;
-    std::vector<float>  undamaged_stiffness;  ///< the stiffness before any softening (bilinear law)
+    std::vector<float>  undamaged_stiffness; ///< the stiffness before any softening (bilinear law)
   };
 
   /// |xi_ij| = |x_j - x_i| [m], the reference length of bond (i, j) for the positions @p x (2 per particle).
@@ -86,10 +86,8 @@ namespace pdfe::pd
 
   /// Bond constants without energy correction.
   Bonds
-  make_bonds(const Particles    &particles,
-             const Family       &family,
-             const Micromodulus &micromodulus,
-             PartialVolume       partial_volume);
+  make_bonds(const Particles &particles, const Family &family, const Micromodulus &micromodulus,
+             PartialVolume partial_volume);
 
   /**
    * PD strain energy density of every particle (doc/theory.md §2)
@@ -97,9 +95,7 @@ namespace pdfe::pd
    * for the displacement @p displacement (2 per particle).
    */
   std::vector<double>
-  energy_density(const Particles           &particles,
-                 const Family              &family,
-                 const Bonds               &bonds,
+  energy_density(const Particles &particles, const Family &family, const Bonds &bonds,
                  const std::vector<double> &displacement);
 
   /**
@@ -117,15 +113,12 @@ namespace pdfe::pd
    * particles is a mechanism.
    */
   std::vector<unsigned int>
-  particles_without_shear_stiffness(const Particles &particles,
-                                    const Family    &family,
-                                    const Bonds     &bonds);
+  particles_without_shear_stiffness(const Particles &particles, const Family &family, const Bonds &bonds);
 
   /// Particles with no force-carrying bond (stiffness > 0).
   std::vector<unsigned int>
   particles_without_bonds(const Family &family, const Bonds &bonds);
 } // namespace pdfe::pd
 
-PDFE_ENUM_NAMES(pdfe::pd::PartialVolume,
-                {pdfe::pd::PartialVolume::paper, "paper"},
+PDFE_ENUM_NAMES(pdfe::pd::PartialVolume, {pdfe::pd::PartialVolume::paper, "paper"},
                 {pdfe::pd::PartialVolume::symmetric, "symmetric"})

@@ -22,7 +22,7 @@ namespace pdfe::pd
    */
   struct Ranges
   {
-    std::vector<std::uint64_t> first;  ///< P + 1 cut points, first[0] = 0, first[P] = N
+    std::vector<std::uint64_t> first; ///< P + 1 cut points, first[0] = 0, first[P] = N
 
     /// Cuts [0, @p n) into @p ranks ranges at multiples of @p block
     /// (parallel::reduction_block), as even as the block allows.
@@ -58,11 +58,11 @@ namespace pdfe::pd
    */
   struct LocalParticles
   {
-    Particles                  particles;  ///< the owned particles, then the ghosts
-    Family                     family;  ///< the rows of the owned particles, in local indices
-    std::uint64_t              first_owned = 0;  ///< the gid of local particle 0
-    unsigned int               n_owned     = 0;  ///< the owned particles: local 0 ... n_owned - 1
-    std::vector<std::uint64_t> ghost_gid;  ///< sorted
+    Particles                  particles;       ///< the owned particles, then the ghosts
+    Family                     family;          ///< the rows of the owned particles, in local indices
+    std::uint64_t              first_owned = 0; ///< the gid of local particle 0
+    unsigned int               n_owned     = 0; ///< the owned particles: local 0 ... n_owned - 1
+    std::vector<std::uint64_t> ghost_gid;       ///< sorted
 
     /// The number of ghosts.
     unsigned int
@@ -117,8 +117,8 @@ namespace pdfe::pd
   /// A rank's owned particles and the gid of the first of them.
   struct OwnedParticles
   {
-    Particles     particles;  ///< in gid order
-    std::uint64_t first_gid = 0;  ///< the gid of the first
+    Particles     particles;     ///< in gid order
+    std::uint64_t first_gid = 0; ///< the gid of the first
   };
 
   /**
@@ -186,6 +186,6 @@ namespace pdfe::pd
     /// by values per particle, made on first use (collectively: every rank
     /// asks for the same counts in the same order)
     mutable std::map<unsigned int, std::unique_ptr<dealii::Utilities::MPI::Partitioner>> partitioners;
-    mutable std::vector<double>                                                         buffer;
+    mutable std::vector<double>                                                          buffer;
   };
 } // namespace pdfe::pd

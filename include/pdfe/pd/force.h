@@ -55,25 +55,20 @@ namespace pdfe::pd
     }
 
     /// Bytes the force kernel reads per stored bond.
-    static constexpr std::size_t bytes_per_bond =
-      sizeof(unsigned int) + sizeof(double) + sizeof(float);
+    static constexpr std::size_t bytes_per_bond = sizeof(unsigned int) + sizeof(double) + sizeof(float);
 
     /**
      * force[2i..2i+1] = body_force[2i..2i+1] + internal force density, for the
      * particles of slices [slice_begin, slice_end). @p current: p = x + u.
      */
     void
-    compute(const double *current,
-            const double *body_force,
-            double       *force,
-            std::size_t   slice_begin,
-            std::size_t   slice_end) const;
+    compute(const double *current, const double *body_force, double *force, std::size_t slice_begin,
+            std::size_t slice_end) const;
 
     /// The whole force, in parallel over slices.
     void
-    compute(const std::vector<double> &current,
-            const std::vector<double> &body_force,
-            std::vector<double>       &force) const;
+    compute(const std::vector<double> &current, const std::vector<double> &body_force,
+            std::vector<double> &force) const;
 
     /**
      * Copies the stiffness of family entry @p b of @p family from @p bonds.
@@ -85,8 +80,8 @@ namespace pdfe::pd
 
   private:
     std::size_t               n_particles;
-    std::vector<std::size_t>  slice_offsets;  ///< first stored bond of each slice
-    std::vector<unsigned int> width;          ///< bonds per lane in each slice
+    std::vector<std::size_t>  slice_offsets; ///< first stored bond of each slice
+    std::vector<unsigned int> width;         ///< bonds per lane in each slice
     std::vector<unsigned int> neighbour;
     std::vector<double>       length;
     std::vector<float>        stiffness;
@@ -99,9 +94,6 @@ namespace pdfe::pd
    * ForceKernel.
    */
   std::array<double, 2>
-  internal_force_density(const std::vector<double> &position,
-                         const Family              &family,
-                         const Bonds               &bonds,
-                         const std::vector<double> &u,
-                         unsigned int               i);
+  internal_force_density(const std::vector<double> &position, const Family &family, const Bonds &bonds,
+                         const std::vector<double> &u, unsigned int i);
 } // namespace pdfe::pd

@@ -29,18 +29,12 @@ namespace pdfe::pd
    * @p cracks (doc/theory.md §3). Returns the number of bonds (pairs) broken.
    */
   std::size_t
-  cut_bonds(const Particles             &particles,
-            const Family                &family,
-            const std::vector<Polyline> &cracks,
-            Bonds                       &bonds);
+  cut_bonds(const Particles &particles, const Family &family, const std::vector<Polyline> &cracks, Bonds &bonds);
 
   /// The bond stretch s = (|y| - |xi|) / |xi| of entry @p b = (i, j) (6).
   inline double
-  stretch(const Particles           &particles,
-          const Family              &family,
-          const std::vector<double> &u,
-          const unsigned int         i,
-          const std::size_t          b)
+  stretch(const Particles &particles, const Family &family, const std::vector<double> &u, const unsigned int i,
+          const std::size_t b)
   {
     const unsigned int j  = family.neighbours[b];
     const auto        &x  = particles.position;
@@ -56,16 +50,14 @@ namespace pdfe::pd
    * a rotation does not change (doc/theory.md §12).
    */
   inline double
-  linearized_stretch(const Particles           &particles,
-                     const Family              &family,
-                     const std::vector<double> &u,
-                     const unsigned int         i,
-                     const std::size_t          b)
+  linearized_stretch(const Particles &particles, const Family &family, const std::vector<double> &u,
+                     const unsigned int i, const std::size_t b)
   {
     const unsigned int j = family.neighbours[b];
     const auto        &x = particles.position;
     const double       l = reference_length(x, i, j);
-    return ((x[2 * j] - x[2 * i]) * (u[2 * j] - u[2 * i]) + (x[2 * j + 1] - x[2 * i + 1]) * (u[2 * j + 1] - u[2 * i + 1])) /
+    return ((x[2 * j] - x[2 * i]) * (u[2 * j] - u[2 * i]) +
+            (x[2 * j + 1] - x[2 * i + 1]) * (u[2 * j + 1] - u[2 * i + 1])) /
            (l * l);
   }
 
@@ -78,8 +70,8 @@ namespace pdfe::pd
 
   /// The stretch of entry @p b = (i, j) under @p kinematics.
   inline double
-  stretch(const Kinematics kinematics, const Particles &particles, const Family &family,
-          const std::vector<double> &u, const unsigned int i, const std::size_t b)
+  stretch(const Kinematics kinematics, const Particles &particles, const Family &family, const std::vector<double> &u,
+          const unsigned int i, const std::size_t b)
   {
     return kinematics == Kinematics::linearized ? linearized_stretch(particles, family, u, i, b) :
                                                   stretch(particles, family, u, i, b);
@@ -120,12 +112,9 @@ namespace pdfe::pd
    */
   template <typename Weights>
   bool
-  bonds_along_one_line(const Particles &particles,
-                       const Family    &family,
-                       const Weights   &weight,
-                       const unsigned int i)
+  bonds_along_one_line(const Particles &particles, const Family &family, const Weights &weight, const unsigned int i)
   {
-    const auto &x = particles.position;
+    const auto &x    = particles.position;
     double      t[3] = {0, 0, 0};
     for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
       if (weight[b] > 0)
@@ -148,13 +137,8 @@ namespace pdfe::pd
    * (V_i k_ij + V_j k_ji) e^2 / 4 (doc/theory.md §12, (40)).
    */
   inline double
-  pair_energy(const Particles   &particles,
-              const Bonds       &bonds,
-              const unsigned int i,
-              const unsigned int j,
-              const std::size_t  b,
-              const std::size_t  r,
-              const double       e)
+  pair_energy(const Particles &particles, const Bonds &bonds, const unsigned int i, const unsigned int j,
+              const std::size_t b, const std::size_t r, const double e)
   {
     return (particles.volume[i] * bonds.stiffness[b] + particles.volume[j] * bonds.stiffness[r]) * e * e / 4;
   }
@@ -187,11 +171,11 @@ namespace pdfe::pd
       brittle,
       bilinear
     };
-    Kind                kind            = Kind::brittle;  ///< brittle or bilinear (doc/theory.md §3.2)
-    double              softening_ratio = 0.5; ///< alpha (bilinear, without a peak stretch)
-    double              peak_stretch    = 0;   ///< f_t / E; 0: alpha s*
-    unsigned int        teeth           = 0;   ///< bilinear: N teeth of the saw-tooth; 0: the envelope itself
-    std::vector<double> critical;              ///< s* per family entry
+    Kind                kind            = Kind::brittle; ///< brittle or bilinear (doc/theory.md §3.2)
+    double              softening_ratio = 0.5;           ///< alpha (bilinear, without a peak stretch)
+    double              peak_stretch    = 0;             ///< f_t / E; 0: alpha s*
+    unsigned int        teeth           = 0;             ///< bilinear: N teeth of the saw-tooth; 0: the envelope itself
+    std::vector<double> critical;                        ///< s* per family entry
 
     /// The same s* for all @p n_entries entries.
     static BondLaw
@@ -250,9 +234,9 @@ namespace pdfe::pd
     /// Tooth j of a bond's saw-tooth: its peak and the stiffness fraction on it.
     struct Tooth
     {
-      unsigned int index    = 0;  ///< j, 0 ... teeth
-      double       peak     = 0;  ///< sigma_j
-      double       fraction = 1;  ///< d_j (1 on tooth 0)
+      unsigned int index    = 0; ///< j, 0 ... teeth
+      double       peak     = 0; ///< sigma_j
+      double       fraction = 1; ///< d_j (1 on tooth 0)
     };
     /// The tooth entry @p b is on with largest stretch @p kappa (index teeth: broken).
     Tooth
@@ -279,12 +263,8 @@ namespace pdfe::pd
    * G0. A particle without a force-carrying bond takes @p continuum (s0).
    */
   std::vector<double>
-  discrete_critical_stretch(const Particles                 &particles,
-                            const Family                    &family,
-                            const Bonds                     &bonds,
-                            const std::vector<unsigned int> &reverse,
-                            double                           fracture_energy,
-                            double                           continuum);
+  discrete_critical_stretch(const Particles &particles, const Family &family, const Bonds &bonds,
+                            const std::vector<unsigned int> &reverse, double fracture_energy, double continuum);
 
   /// What one breaking pass did.
   struct Breakage
@@ -321,23 +301,17 @@ namespace pdfe::pd
    * The same bonds change for any number of threads.
    */
   Breakage
-  break_overstretched(const Particles                 &particles,
-                      const Family                    &family,
-                      const std::vector<unsigned int> &reverse,
-                      const std::vector<double>       &u,
-                      const BondLaw                   &law,
-                      const std::vector<std::uint8_t> &unbreakable,
-                      Bonds                           &bonds,
-                      std::vector<std::size_t>        &changed_entries,
-                      std::size_t                      max_count  = 0,
-                      Kinematics                       kinematics = Kinematics::nonlinear);
+  break_overstretched(const Particles &particles, const Family &family, const std::vector<unsigned int> &reverse,
+                      const std::vector<double> &u, const BondLaw &law, const std::vector<std::uint8_t> &unbreakable,
+                      Bonds &bonds, std::vector<std::size_t> &changed_entries, std::size_t max_count = 0,
+                      Kinematics kinematics = Kinematics::nonlinear);
 
   /// A bond (i, j) above its threshold (BondLaw::threshold), i < j by global id.
   struct Overstretched
   {
-    double      ratio;    ///< s / threshold
-    double      stretch;  ///< s
-    std::size_t entry;    ///< the family entry (i, j) of the whole model
+    double      ratio;   ///< s / threshold
+    double      stretch; ///< s
+    std::size_t entry;   ///< the family entry (i, j) of the whole model
   };
 
   /**
@@ -350,26 +324,16 @@ namespace pdfe::pd
    * by global id); empty and 0: the whole model.
    */
   std::vector<Overstretched>
-  overstretched(const Particles                  &particles,
-                const Family                     &family,
-                const Bonds                      &bonds,
-                const std::vector<double>        &u,
-                const BondLaw                    &law,
-                const std::vector<std::uint8_t>  &unbreakable,
-                Kinematics                        kinematics  = Kinematics::nonlinear,
-                const std::vector<std::uint64_t> &gid         = {},
-                std::size_t                       first_entry = 0);
+  overstretched(const Particles &particles, const Family &family, const Bonds &bonds, const std::vector<double> &u,
+                const BondLaw &law, const std::vector<std::uint8_t> &unbreakable,
+                Kinematics kinematics = Kinematics::nonlinear, const std::vector<std::uint64_t> &gid = {},
+                std::size_t first_entry = 0);
 
   /// break_overstretched() with the candidates found (overstretched()).
   Breakage
-  break_bonds(const Particles                 &particles,
-              const Family                    &family,
-              const std::vector<unsigned int> &reverse,
-              const BondLaw                   &law,
-              std::vector<Overstretched>       candidates,
-              Bonds                           &bonds,
-              std::vector<std::size_t>        &changed_entries,
-              std::size_t                      max_count = 0);
+  break_bonds(const Particles &particles, const Family &family, const std::vector<unsigned int> &reverse,
+              const BondLaw &law, std::vector<Overstretched> candidates, Bonds &bonds,
+              std::vector<std::size_t> &changed_entries, std::size_t max_count = 0);
 
   /**
    * The largest s / threshold over the intact breakable bonds (BondLaw::threshold:
@@ -379,11 +343,7 @@ namespace pdfe::pd
    * there is none.
    */
   std::pair<double, std::size_t>
-  largest_stretch_ratio(const Particles                 &particles,
-                        const Family                    &family,
-                        const Bonds                     &bonds,
-                        const std::vector<double>       &u,
-                        const BondLaw                   &law,
-                        const std::vector<std::uint8_t> &unbreakable,
-                        Kinematics                       kinematics = Kinematics::nonlinear);
+  largest_stretch_ratio(const Particles &particles, const Family &family, const Bonds &bonds,
+                        const std::vector<double> &u, const BondLaw &law, const std::vector<std::uint8_t> &unbreakable,
+                        Kinematics kinematics = Kinematics::nonlinear);
 } // namespace pdfe::pd

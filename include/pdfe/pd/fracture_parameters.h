@@ -13,28 +13,28 @@ namespace pdfe::pd
   struct NoFailZone
   {
     mesh::BoundarySelector boundary;  ///< the boundary the zone lies along
-    double                 depth = 0;  ///< [m]
+    double                 depth = 0; ///< [m]
   };
 
   /// Where the critical stretch s* comes from (doc/theory.md §3).
   enum class CriticalStretch
   {
-    exact,    ///< s0 of the kernel's closed form
-    paper,    ///< the paper's rounded constant
-    discrete  ///< per bond, from the particles' own bonds (§3.3)
+    exact,   ///< s0 of the kernel's closed form
+    paper,   ///< the paper's rounded constant
+    discrete ///< per bond, from the particles' own bonds (§3.3)
   };
 
   /// Failure (subsection "Fracture", doc/theory.md §3).
   struct FractureParameters
   {
-    bool                    enabled          = false;  ///< Fracture/Enabled
-    CriticalStretch         critical_stretch = CriticalStretch::exact;  ///< how s0 follows from G0
-    bool                    bilinear         = false;  ///< Bond law = bilinear (§3.2)
-    double                  softening_ratio  = 0.5;    ///< alpha
-    double                  tensile_strength = 0;      ///< f_t [Pa]; 0: from alpha
-    unsigned int            teeth            = 32;     ///< the implicit solver's saw-tooth (§3.4); the scene sets 0 for ADR
-    std::vector<Polyline>   pre_cracks;     ///< cut at set-up, also when breaking is off
-    std::vector<NoFailZone> no_fail_zones;  ///< bands along boundaries where no bond breaks
+    bool                    enabled          = false;                  ///< Fracture/Enabled
+    CriticalStretch         critical_stretch = CriticalStretch::exact; ///< how s0 follows from G0
+    bool                    bilinear         = false;                  ///< Bond law = bilinear (§3.2)
+    double                  softening_ratio  = 0.5;                    ///< alpha
+    double                  tensile_strength = 0;                      ///< f_t [Pa]; 0: from alpha
+    unsigned int            teeth = 32;    ///< the implicit solver's saw-tooth (§3.4); the scene sets 0 for ADR
+    std::vector<Polyline>   pre_cracks;    ///< cut at set-up, also when breaking is off
+    std::vector<NoFailZone> no_fail_zones; ///< bands along boundaries where no bond breaks
 
     /// Declares the entries of the subsection Fracture.
     static void

@@ -27,23 +27,23 @@ namespace pdfe::pd
      */
     LoadedBody(Model &model, bool breaking, bool free_body);
 
-    Model     &model;  ///< the model whose bonds break
+    Model     &model;     ///< the model whose bonds break
     const bool breaking;  ///< bonds break at the critical stretch
-    const bool free_body;  ///< no supports: the gauge holds the largest piece
+    const bool free_body; ///< no supports: the gauge holds the largest piece
     /// the stretch that decides breaking: the implicit solver's is the linearised one
     Kinematics kinematics = Kinematics::nonlinear;
 
-    std::vector<double>       load;  ///< body force density at load factor 1 [N/m^3], 2 per particle
-    std::vector<std::uint8_t> held;  ///< per degree of freedom: prescribed
-    std::size_t               broken_bonds      = 0;  ///< force-carrying pairs broken in loading
-    double                    dissipated_energy = 0;  ///< their energy when they broke [J]
-    double                    fracture_work     = 0;  ///< their energy at the critical stretch [J]
-    unsigned int              n_pieces          = 1;  ///< pieces of the body
-    bool                      specimen_failed   = false;  ///< a piece is free and loaded: no equilibrium
-    std::string               specimen_failure;  ///< how, one line
-    std::vector<std::size_t>  last_broken;       ///< the entries the last break_bonds() broke
+    std::vector<double>       load;                  ///< body force density at load factor 1 [N/m^3], 2 per particle
+    std::vector<std::uint8_t> held;                  ///< per degree of freedom: prescribed
+    std::size_t               broken_bonds      = 0; ///< force-carrying pairs broken in loading
+    double                    dissipated_energy = 0; ///< their energy when they broke [J]
+    double                    fracture_work     = 0; ///< their energy at the critical stretch [J]
+    unsigned int              n_pieces          = 1; ///< pieces of the body
+    bool                      specimen_failed   = false; ///< a piece is free and loaded: no equilibrium
+    std::string               specimen_failure;          ///< how, one line
+    std::vector<std::size_t>  last_broken;               ///< the entries the last break_bonds() broke
     /// every force-carrying pair broken in loading, as its entry (i, j) with i < j, in order
-    std::vector<std::size_t>  crack_bonds;
+    std::vector<std::size_t> crack_bonds;
 
     /// The values of model.constraints.dofs() at load factor @p factor.
     std::vector<double>
@@ -100,7 +100,7 @@ namespace pdfe::pd
 
   private:
     std::vector<double> held_at_0, held_at_1;
-    bool                held_linear = true;  ///< the held values are linear in the load factor
-    double              total_load  = 0;     ///< sum |f_i| at load factor 1 [N]
+    bool                held_linear = true; ///< the held values are linear in the load factor
+    double              total_load  = 0;    ///< sum |f_i| at load factor 1 [N]
   };
 } // namespace pdfe::pd

@@ -20,10 +20,8 @@ namespace pdfe::pd
    * one of its faces (1 = in the layer).
    */
   std::vector<std::uint8_t>
-  boundary_layer(const dealii::Triangulation<2> &tria,
-                 const Particles                &particles,
-                 const mesh::BoundarySelector   &boundary,
-                 double                          depth);
+  boundary_layer(const dealii::Triangulation<2> &tria, const Particles &particles,
+                 const mesh::BoundarySelector &boundary, double depth);
 
   /**
    * The body force density b (2 per particle, load factor 1) of the tractions
@@ -31,8 +29,7 @@ namespace pdfe::pd
    * b_i = sum_faces traction L_f t / V_i, so that sum_i b_i V_i = traction L t.
    */
   std::vector<double>
-  traction_body_force(const dealii::Triangulation<2>        &tria,
-                      const Particles                       &particles,
+  traction_body_force(const dealii::Triangulation<2> &tria, const Particles &particles,
                       const std::vector<scene::TractionLoad> &tractions);
 
   /**
@@ -45,10 +42,8 @@ namespace pdfe::pd
   {
   public:
     /// The particles that @p loads hold, within @p layer_depth of their boundaries (0: the cells on them).
-    DisplacementConstraints(const dealii::Triangulation<2>            &tria,
-                            const Particles                           &particles,
-                            const std::vector<scene::DisplacementLoad> &loads,
-                            double                                     layer_depth);
+    DisplacementConstraints(const dealii::Triangulation<2> &tria, const Particles &particles,
+                            const std::vector<scene::DisplacementLoad> &loads, double layer_depth);
 
     /// Constrained degrees of freedom 2 i + component, sorted.
     /// The load that prescribes each of dofs().
@@ -77,9 +72,9 @@ namespace pdfe::pd
     }
 
   private:
-    const Particles                           &particles;
+    const Particles                            &particles;
     const std::vector<scene::DisplacementLoad> &loads;
-    std::vector<unsigned int>                 constrained;
-    std::vector<unsigned int>                 load_of;  ///< which load sets each dof
+    std::vector<unsigned int>                   constrained;
+    std::vector<unsigned int>                   load_of; ///< which load sets each dof
   };
 } // namespace pdfe::pd

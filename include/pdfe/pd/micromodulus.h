@@ -46,10 +46,7 @@ namespace pdfe::pd
   {
   public:
     /// @p kernel: a name in MicromodulusRegistry
-    Micromodulus(const std::string &kernel,
-                 double             youngs_modulus,
-                 double             thickness,
-                 double             horizon);
+    Micromodulus(const std::string &kernel, double youngs_modulus, double thickness, double horizon);
 
     /// c(|xi|) [N/m^6].
     double

@@ -48,31 +48,27 @@ namespace pdfe::pd
      *   and it is in one piece with the others of them that share a vertex
      *   with it (links). Empty: none.
      */
-    Model(const dealii::Triangulation<2>  &tria,
-          const scene::Material           &material,
-          const Parameters                &parameters,
-          const FractureParameters        &fracture,
-          const scene::Loads              &loads,
-          std::ostream                    &log,
+    Model(const dealii::Triangulation<2> &tria, const scene::Material &material, const Parameters &parameters,
+          const FractureParameters &fracture, const scene::Loads &loads, std::ostream &log,
           const std::vector<std::uint8_t> &fe_cells = {});
     Model(const Model &) = delete;
     Model &
     operator=(const Model &) = delete;
 
-    Particles                particles;  ///< at the cell barycentres
-    Family                   family;  ///< the family of every particle
-    Bonds                    bonds;  ///< stiffness and state of every family entry
-    double                   peak_micromodulus = 0;  ///< c0
-    CorrectionReport         correction;  ///< what the stiffness correction did
-    std::vector<double>      body_force;  ///< at load factor 1, 2 per particle
-    DisplacementConstraints  constraints;  ///< the particles that follow prescribed displacements
+    Particles               particles;             ///< at the cell barycentres
+    Family                  family;                ///< the family of every particle
+    Bonds                   bonds;                 ///< stiffness and state of every family entry
+    double                  peak_micromodulus = 0; ///< c0
+    CorrectionReport        correction;            ///< what the stiffness correction did
+    std::vector<double>     body_force;            ///< at load factor 1, 2 per particle
+    DisplacementConstraints constraints;           ///< the particles that follow prescribed displacements
 
     // fracture
-    double                    critical_stretch = 0;  ///< s0 of Material/Fracture energy (the continuum's)
-    BondLaw                   law;          ///< how each bond fails (with fracture; doc/theory.md §3.2)
-    std::vector<unsigned int> reverse;      ///< the family entry (j, i) of each (i, j); with fracture only
-    std::vector<std::uint8_t> unbreakable;  ///< per particle: in a no-fail zone (empty: none)
-    std::size_t               n_precut = 0; ///< bonds (pairs) cut by the pre-cracks
+    double                    critical_stretch = 0; ///< s0 of Material/Fracture energy (the continuum's)
+    BondLaw                   law;                  ///< how each bond fails (with fracture; doc/theory.md §3.2)
+    std::vector<unsigned int> reverse;              ///< the family entry (j, i) of each (i, j); with fracture only
+    std::vector<std::uint8_t> unbreakable;          ///< per particle: in a no-fail zone (empty: none)
+    std::size_t               n_precut = 0;         ///< bonds (pairs) cut by the pre-cracks
     /// pairs of particles in one piece whatever their bonds (the FE cells of a hybrid sharing a vertex)
     std::vector<std::pair<unsigned int, unsigned int>> links;
 

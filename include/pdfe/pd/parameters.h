@@ -10,13 +10,13 @@ namespace pdfe::pd
   /// The PD model of a scene (subsection "Peridynamics").
   struct Parameters
   {
-    bool             enabled        = true;  ///< Peridynamics/Enabled
-    double           horizon_factor = 3;  ///< m in delta = m dx_r
-    double           horizon        = 0;  ///< absolute delta [m]; 0 = from the factor
-    std::string      micromodulus   = "huang";  ///< a name in MicromodulusRegistry
-    PartialVolume    partial_volume = PartialVolume::paper;  ///< how a neighbour's volume is cut at the horizon
-    std::string      correction     = "none";   ///< a name in StiffnessCorrectionRegistry
-    std::string      horizon_origin;      ///< where the horizon came from, for messages
+    bool          enabled        = true;                 ///< Peridynamics/Enabled
+    double        horizon_factor = 3;                    ///< m in delta = m dx_r
+    double        horizon        = 0;                    ///< absolute delta [m]; 0 = from the factor
+    std::string   micromodulus   = "huang";              ///< a name in MicromodulusRegistry
+    PartialVolume partial_volume = PartialVolume::paper; ///< how a neighbour's volume is cut at the horizon
+    std::string   correction     = "none";               ///< a name in StiffnessCorrectionRegistry
+    std::string   horizon_origin;                        ///< where the horizon came from, for messages
 
     /// delta for reference spacing @p dx_r.
     double

@@ -18,13 +18,13 @@ namespace pdfe::pd
    */
   struct Particles
   {
-    std::vector<unsigned int> cell;              ///< active cell index of particle i
-    std::vector<unsigned int> particle_of_cell;  ///< particle of active cell c
-    std::vector<double> position;  ///< reference position x_i [m], 2 per particle
-    std::vector<double> area;      ///< S_i = cell->measure() [m^2]
-    std::vector<double> volume;    ///< V_i = S_i t [m^3]
-    std::vector<double> radius;    ///< equivalent radius R_i = sqrt(S_i / pi) [m]
-    double              thickness = 0;  ///< t [m]
+    std::vector<unsigned int> cell;             ///< active cell index of particle i
+    std::vector<unsigned int> particle_of_cell; ///< particle of active cell c
+    std::vector<double>       position;         ///< reference position x_i [m], 2 per particle
+    std::vector<double>       area;             ///< S_i = cell->measure() [m^2]
+    std::vector<double>       volume;           ///< V_i = S_i t [m^3]
+    std::vector<double>       radius;           ///< equivalent radius R_i = sqrt(S_i / pi) [m]
+    double                    thickness = 0;    ///< t [m]
 
     /// The number of particles.
     unsigned int
@@ -66,8 +66,8 @@ namespace pdfe::pd
   /// The square over which particles are numbered: the points' bounding box, widened to its longer side.
   struct HilbertSquare
   {
-    double low[2] = {0, 0};  ///< the lower left corner [m]
-    double side   = 1;  ///< the side [m]
+    double low[2] = {0, 0}; ///< the lower left corner [m]
+    double side   = 1;      ///< the side [m]
 
     /// Around @p points (2 per point) of all ranks of @p communicator: the same bits for any split of them.
     static HilbertSquare
@@ -86,16 +86,15 @@ namespace pdfe::pd
   /// A small rigid motion u(x) = translation + rotation e_z x (x - centre).
   struct RigidMotion
   {
-    double centre[2]      = {0, 0};  ///< the volume-weighted centre [m]
-    double translation[2] = {0, 0};  ///< [m]
-    double rotation       = 0;  ///< about the centre [rad]
+    double centre[2]      = {0, 0}; ///< the volume-weighted centre [m]
+    double translation[2] = {0, 0}; ///< [m]
+    double rotation       = 0;      ///< about the centre [rad]
 
     /// Component @p c of the motion at (x, y).
     double
     operator()(const double x, const double y, const unsigned int c) const
     {
-      return c == 0 ? translation[0] - rotation * (y - centre[1]) :
-                      translation[1] + rotation * (x - centre[0]);
+      return c == 0 ? translation[0] - rotation * (y - centre[1]) : translation[1] + rotation * (x - centre[0]);
     }
   };
 
@@ -109,9 +108,8 @@ namespace pdfe::pd
   {
   public:
     /// Distributed: of the first @p n_owned particles of every rank of @p communicator.
-    explicit RigidModes(const Particles &particles,
-                        unsigned int     n_owned      = static_cast<unsigned int>(-1),
-                        MPI_Comm         communicator = MPI_COMM_SELF);
+    explicit RigidModes(const Particles &particles, unsigned int n_owned = static_cast<unsigned int>(-1),
+                        MPI_Comm communicator = MPI_COMM_SELF);
 
     /// Adds particle @p i's terms of the three sums for the value (u0, u1).
     void
@@ -141,7 +139,7 @@ namespace pdfe::pd
     const std::vector<double> &volume;
     double                     centre[2];
     double                     total_volume;
-    double                     polar_moment;  ///< sum V |r|^2
+    double                     polar_moment; ///< sum V |r|^2
   };
 
   /**

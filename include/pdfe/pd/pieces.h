@@ -13,21 +13,21 @@ namespace pdfe::pd
   /// One piece of the body: particles joined by force-carrying bonds (doc/theory.md §13).
   struct Piece
   {
-    unsigned int first = 0;  ///< its lowest particle
-    unsigned int size  = 0;  ///< its particles
-    bool         supported = false;  ///< it has a held degree of freedom
-    bool         held      = false;  ///< its held degrees of freedom rule out every rigid motion
+    unsigned int first     = 0;     ///< its lowest particle
+    unsigned int size      = 0;     ///< its particles
+    bool         supported = false; ///< it has a held degree of freedom
+    bool         held      = false; ///< its held degrees of freedom rule out every rigid motion
     /// the largest generalised force of the load along a rigid motion the piece is free to make [N]
     double driving_force = 0;
-    double load          = 0;  ///< sum of |f_i| over its particles [N]
+    double load          = 0; ///< sum of |f_i| over its particles [N]
   };
 
   /// The pieces of the body and the piece of every particle.
   struct Pieces
   {
-    std::vector<unsigned int> of;  ///< the piece of each particle, numbered from the lowest particle
-    std::vector<Piece>        list;  ///< the pieces, by number
-    unsigned int              largest = 0;  ///< the piece with the most particles
+    std::vector<unsigned int> of;          ///< the piece of each particle, numbered from the lowest particle
+    std::vector<Piece>        list;        ///< the pieces, by number
+    unsigned int              largest = 0; ///< the piece with the most particles
 
     /// The number of pieces.
     std::size_t
@@ -45,9 +45,7 @@ namespace pdfe::pd
    */
   template <typename Weights>
   std::vector<unsigned int>
-  connected_pieces(const Family                                          &family,
-                   const Weights                                         &weight,
-                   unsigned int                                          &n_pieces,
+  connected_pieces(const Family &family, const Weights &weight, unsigned int &n_pieces,
                    const std::vector<std::pair<unsigned int, unsigned int>> &links = {})
   {
     constexpr unsigned int    none = std::numeric_limits<unsigned int>::max();
@@ -102,9 +100,6 @@ namespace pdfe::pd
    * pulled across it is not driven.
    */
   Pieces
-  describe_pieces(const Particles                 &particles,
-                  std::vector<unsigned int>        of,
-                  unsigned int                     n_pieces,
-                  const std::vector<std::uint8_t> &held,
-                  const std::vector<double>       &force);
+  describe_pieces(const Particles &particles, std::vector<unsigned int> of, unsigned int n_pieces,
+                  const std::vector<std::uint8_t> &held, const std::vector<double> &force);
 } // namespace pdfe::pd

@@ -15,10 +15,10 @@ namespace pdfe::pd
   /// What a correction did.
   struct CorrectionReport
   {
-    bool         applied    = false;              ///< the bonds were scaled
-    double       min_factor = 1;                  ///< the smallest bond factor
-    double       max_factor = 1;                  ///< the largest bond factor
-    unsigned int n_limited  = 0;  ///< tensor: particles whose fit was limited to keep bonds stiff
+    bool         applied    = false; ///< the bonds were scaled
+    double       min_factor = 1;     ///< the smallest bond factor
+    double       max_factor = 1;     ///< the largest bond factor
+    unsigned int n_limited  = 0;     ///< tensor: particles whose fit was limited to keep bonds stiff
   };
 
   /**
@@ -45,12 +45,8 @@ namespace pdfe::pd
      * per-particle values through it. Serial: @p halo is null.
      */
     virtual std::vector<double>
-    bond_factors(const Particles  &particles,
-                 const Family     &family,
-                 double            youngs_modulus,
-                 const Bonds      &bonds,
-                 CorrectionReport &report,
-                 const Halo       *halo) const = 0;
+    bond_factors(const Particles &particles, const Family &family, double youngs_modulus, const Bonds &bonds,
+                 CorrectionReport &report, const Halo *halo) const = 0;
   };
 
   /// The stiffness corrections by name (Peridynamics/Stiffness correction).
@@ -60,12 +56,8 @@ namespace pdfe::pd
   /// @p correction (a name in StiffnessCorrectionRegistry); with a @p halo,
   /// the rows of this rank, and the report over all ranks.
   CorrectionReport
-  apply_stiffness_correction(const std::string &correction,
-                             const Particles   &particles,
-                             const Family      &family,
-                             double             youngs_modulus,
-                             Bonds             &bonds,
-                             const Halo        *halo = nullptr);
+  apply_stiffness_correction(const std::string &correction, const Particles &particles, const Family &family,
+                             double youngs_modulus, Bonds &bonds, const Halo *halo = nullptr);
 } // namespace pdfe::pd
 
 PDFE_DECLARE_REGISTRY(pdfe::Registry<pdfe::pd::StiffnessCorrection>)

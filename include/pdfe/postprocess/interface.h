@@ -18,16 +18,16 @@ namespace pdfe::postprocess
   /// What a postprocessor is made from: the scene and the PD model of the run.
   struct Context
   {
-    const scene::Scene             &scene;  ///< the scene of the run
+    const scene::Scene             &scene; ///< the scene of the run
     const dealii::Triangulation<2> &tria;  ///< its mesh
-    const pd::Model                &model;  ///< its PD model
+    const pd::Model                &model; ///< its PD model
   };
 
   /// One state of the load history, as a postprocessor sees it.
   struct State
   {
-    const pd::LoadedBody      &body;  ///< the loaded body (broken bonds, pieces)
-    const std::vector<double> &displacement;  ///< 2 per particle [m]
+    const pd::LoadedBody      &body;         ///< the loaded body (broken bonds, pieces)
+    const std::vector<double> &displacement; ///< 2 per particle [m]
     double                     load_factor;  ///< of the step
   };
 

@@ -64,9 +64,7 @@ namespace pdfe::scene
     get_double(const std::string &name) const;
     /// A finite double greater than @p lower (or >= when @p inclusive).
     double
-    get_double_above(const std::string &name,
-                     double             lower,
-                     bool               inclusive = false) const;
+    get_double_above(const std::string &name, double lower, bool inclusive = false) const;
     /**
      * Fails unless @p value of entry @p name lies in [@p lower, @p upper] @p unit:
      * the sanity range of a material constant in SI units, inside which every

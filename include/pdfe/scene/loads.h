@@ -20,11 +20,11 @@ namespace pdfe::scene
    */
   struct TractionLoad
   {
-    mesh::BoundarySelector boundary;  ///< where the traction acts
-    bool                   normal = true;  ///< along the outward normal (normal_stress), or a vector
-    double                 normal_stress = 0;   ///< [Pa], when normal
-    dealii::Tensor<1, 2>   vector;              ///< [Pa], when not normal
-    std::string            where;               ///< origin, for messages
+    mesh::BoundarySelector boundary;             ///< where the traction acts
+    bool                   normal        = true; ///< along the outward normal (normal_stress), or a vector
+    double                 normal_stress = 0;    ///< [Pa], when normal
+    dealii::Tensor<1, 2>   vector;               ///< [Pa], when not normal
+    std::string            where;                ///< origin, for messages
 
     /// The traction [Pa] at load factor 1 on a face with outward @p normal_vector.
     dealii::Tensor<1, 2>
@@ -43,11 +43,11 @@ namespace pdfe::scene
    */
   struct DisplacementLoad
   {
-    mesh::BoundarySelector    boundary;  ///< where the displacement is prescribed
-    bool                      at_point = false;  ///< a support on a point ('point X, Y: ...'), not a boundary
-    dealii::Point<2>          point;             ///< [m], when at_point
-    std::array<std::string, 2> expression;  ///< empty = component free
-    std::string               where;  ///< origin, for messages
+    mesh::BoundarySelector     boundary;         ///< where the displacement is prescribed
+    bool                       at_point = false; ///< a support on a point ('point X, Y: ...'), not a boundary
+    dealii::Point<2>           point;            ///< [m], when at_point
+    std::array<std::string, 2> expression;       ///< empty = component free
+    std::string                where;            ///< origin, for messages
 
     /// "y=min", "id 3", "point 0.03 0": what it holds, for messages and column names (no comma: CSV).
     std::string
@@ -64,9 +64,7 @@ namespace pdfe::scene
     }
     /// The prescribed component @p component at @p point and load factor @p t.
     double
-    value(const dealii::Point<2> &point,
-          unsigned int            component,
-          double                  t) const;
+    value(const dealii::Point<2> &point, unsigned int component, double t) const;
 
     /// Compiles the expressions; throws InputError naming `where` if invalid.
     void
@@ -83,8 +81,8 @@ namespace pdfe::scene
    */
   struct Loads
   {
-    std::vector<TractionLoad>     tractions;  ///< Loads/Traction
-    std::vector<DisplacementLoad> displacements;  ///< Loads/Prescribed displacement
+    std::vector<TractionLoad>     tractions;     ///< Loads/Traction
+    std::vector<DisplacementLoad> displacements; ///< Loads/Prescribed displacement
     /// Depth [m] of the PD boundary layer that follows a prescribed
     /// displacement; 0 = the cells with a face on the boundary.
     double layer_depth = 0;

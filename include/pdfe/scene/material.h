@@ -7,17 +7,16 @@ namespace pdfe::scene
   /// The solid: linear elastic, plane stress, SI units.
   struct Material
   {
-    double youngs_modulus  = 30e9;      ///< E [Pa]
-    double poissons_ratio  = 1. / 3.;   ///< nu [-]
-    double thickness       = 1e-3;      ///< t [m]
-    double fracture_energy = 110;       ///< G0 [J/m^2]
+    double youngs_modulus  = 30e9;    ///< E [Pa]
+    double poissons_ratio  = 1. / 3.; ///< nu [-]
+    double thickness       = 1e-3;    ///< t [m]
+    double fracture_energy = 110;     ///< G0 [J/m^2]
 
     /// Plane-stress Lame constant lambda* = E nu / (1 - nu^2).
     double
     lame_lambda() const
     {
-      return youngs_modulus * poissons_ratio /
-             (1 - poissons_ratio * poissons_ratio);
+      return youngs_modulus * poissons_ratio / (1 - poissons_ratio * poissons_ratio);
     }
     /// Shear modulus mu = E / (2 (1 + nu)).
     double

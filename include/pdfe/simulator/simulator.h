@@ -34,11 +34,11 @@ namespace pdfe::simulator
   /// How a run ended (summary.json `status`).
   enum class Status
   {
-    done,               ///< exit 0
-    specimen_failed,    ///< exit 0: a fracture test that ended with the specimen broken
-    numerical_failure,  ///< exit 1: no convergence, divergence, a singular system
-    internal_error,     ///< exit 1: a bug or a failure of the machine (a full disk)
-    stopped             ///< exit 3: SIGINT or SIGTERM
+    done,              ///< exit 0
+    specimen_failed,   ///< exit 0: a fracture test that ended with the specimen broken
+    numerical_failure, ///< exit 1: no convergence, divergence, a singular system
+    internal_error,    ///< exit 1: a bug or a failure of the machine (a full disk)
+    stopped            ///< exit 3: SIGINT or SIGTERM
   };
 
   /**
@@ -130,11 +130,11 @@ namespace pdfe::simulator
     /// The largest switching indicator over the equilibrium states.
     struct SwitchIndicator
     {
-      double       largest      = -1;  ///< max eps_1 / s0 of an FE cell (-1: not evaluated)
+      double       largest      = -1; ///< max eps_1 / s0 of an FE cell (-1: not evaluated)
       unsigned int cell         = 0;
-      double       factor       = 0;   ///< the load factor of that state
-      double       first_factor = -1;  ///< the first state with a cell at alpha s0
-      unsigned int most_cells   = 0;   ///< the most cells at alpha s0 in one state
+      double       factor       = 0;  ///< the load factor of that state
+      double       first_factor = -1; ///< the first state with a cell at alpha s0
+      unsigned int most_cells   = 0;  ///< the most cells at alpha s0 in one state
     } switch_indicator;
     /// The elastic shortcut (doc/theory.md §12): the first stage the solver must run.
     unsigned int
@@ -186,52 +186,52 @@ namespace pdfe::simulator
 
     const scene::Scene                         &scene;
     const MPI_Comm                              communicator;
-    dealii::ConditionalOStream                  pcout;  ///< progress, on rank 0
+    dealii::ConditionalOStream                  pcout; ///< progress, on rank 0
     std::ostream                               &err;
-    int                                         folder_lock = -1;  ///< the locked .pdfe.lock, open while the run lasts
-    std::vector<mesh::BoundarySelector>         edge_profiles;  ///< of Output/Edge profiles, those on this mesh
+    int                                         folder_lock = -1; ///< the locked .pdfe.lock, open while the run lasts
+    std::vector<mesh::BoundarySelector>         edge_profiles;    ///< of Output/Edge profiles, those on this mesh
     const std::string                           restart_folder;
     const unsigned int                          stop_after;
     const std::chrono::steady_clock::time_point start;
     dealii::TimerOutput                         timer;
     dealii::Triangulation<2>                    tria;
     /// the PD parameters of the model (with Coupling/Refinement levels: the horizon of the refined cells)
-    pd::Parameters                              pd_parameters;
-    std::set<dealii::CellId>                    initial_cells;  ///< the active cells of the mesh as built
-    std::vector<std::vector<dealii::CellId>>    refinements;    ///< the cells refined, per refinement
+    pd::Parameters                           pd_parameters;
+    std::set<dealii::CellId>                 initial_cells; ///< the active cells of the mesh as built
+    std::vector<std::vector<dealii::CellId>> refinements;   ///< the cells refined, per refinement
 
     // peridynamics and its load protocol
-    std::unique_ptr<pd::Model>                              model;
-    std::unique_ptr<pd::LoadedBody>                         body;
-    std::unique_ptr<solvers::QuasiStaticSolver>             solver;
+    std::unique_ptr<pd::Model>                  model;
+    std::unique_ptr<pd::LoadedBody>             body;
+    std::unique_ptr<solvers::QuasiStaticSolver> solver;
     /// the solver when it is the PD/FE hybrid's (Coupling/Method = splice), else null
-    const coupling::HybridSolver                           *hybrid = nullptr;
-    std::vector<std::unique_ptr<postprocess::Interface>>    postprocessors;
-    std::vector<double>                                     displacement;
-    unsigned int                                            next_stage = 0;  ///< the first stage not run
-    solvers::StageResult                                    totals;  ///< of every stage
-    io::Table                                               history;
-    std::vector<std::pair<double, std::string>>             frames;  ///< load factor, file
-    std::vector<double>                                     pending_maps;  ///< damage-map load factors ahead
-    unsigned int                                            last_frame_step = 0;
+    const coupling::HybridSolver                        *hybrid = nullptr;
+    std::vector<std::unique_ptr<postprocess::Interface>> postprocessors;
+    std::vector<double>                                  displacement;
+    unsigned int                                         next_stage = 0; ///< the first stage not run
+    solvers::StageResult                                 totals;         ///< of every stage
+    io::Table                                            history;
+    std::vector<std::pair<double, std::string>>          frames;       ///< load factor, file
+    std::vector<double>                                  pending_maps; ///< damage-map load factors ahead
+    unsigned int                                         last_frame_step = 0;
     /// frames of the load history are written (fracture, or more than one stage)
-    bool                                                    frame_series = false;
+    bool frame_series = false;
     /// the state after the last completed stage, for a checkpoint on a stop request
     struct Snapshot
     {
       std::vector<double>      displacement, load, solver_state;
       std::vector<std::size_t> broken_entries, crack_bonds;
-      std::vector<double>      kappa;  ///< of softening bonds (empty: brittle)
-      std::size_t              broken_bonds = 0;
+      std::vector<double>      kappa; ///< of softening bonds (empty: brittle)
+      std::size_t              broken_bonds      = 0;
       double                   dissipated_energy = 0, fracture_work = 0;
       unsigned int             n_pieces = 1, next_stage = 0, iterations = 0, linear_iterations = 0;
-      unsigned int             n_particles = 0, n_entries = 0, n_refinements = 0;  ///< of the model it holds
+      unsigned int             n_particles = 0, n_entries = 0, n_refinements = 0; ///< of the model it holds
       double                   bond_evaluations = 0;
       io::Table                history;
       std::vector<std::pair<double, std::string>> frames;
-      std::vector<double>      pending_maps;
-      unsigned int             last_frame_step = 0;
-      SwitchIndicator          switch_indicator;
+      std::vector<double>                         pending_maps;
+      unsigned int                                last_frame_step = 0;
+      SwitchIndicator                             switch_indicator;
     };
     Snapshot snapshot;
     void
@@ -244,19 +244,19 @@ namespace pdfe::simulator
     make_node_averaging();
 
     // FE reference and comparison
-    std::unique_ptr<fe::ElasticitySolver>     fe_solver;
-    std::vector<double>                       fe_at_particles;  ///< in the PD gauge
-    pd::RigidMotion                           fe_rigid_motion;  ///< removed from the FE field
-    std::unique_ptr<coupling::NodeAveraging>  vector_averaging;
-    std::unique_ptr<coupling::NodeAveraging>  scalar_averaging;
-    dealii::Vector<double>                    pd_nodal_displacement;
-    dealii::Vector<double>                    pd_nodal_damage;
+    std::unique_ptr<fe::ElasticitySolver>    fe_solver;
+    std::vector<double>                      fe_at_particles; ///< in the PD gauge
+    pd::RigidMotion                          fe_rigid_motion; ///< removed from the FE field
+    std::unique_ptr<coupling::NodeAveraging> vector_averaging;
+    std::unique_ptr<coupling::NodeAveraging> scalar_averaging;
+    dealii::Vector<double>                   pd_nodal_displacement;
+    dealii::Vector<double>                   pd_nodal_damage;
 
     io::JsonObject summary;
     Status         status = Status::done;
-    std::string    exit_reason;  ///< one line
-    std::string    phase = "the set-up";  ///< what the run is doing, for a stop's exit_reason
-    bool           folder_ready = false;  ///< the output folder exists and is ours
+    std::string    exit_reason;                 ///< one line
+    std::string    phase        = "the set-up"; ///< what the run is doing, for a stop's exit_reason
+    bool           folder_ready = false;        ///< the output folder exists and is ours
   };
 } // namespace pdfe::simulator
 

@@ -30,8 +30,8 @@ namespace pdfe::solvers
   /// The velocity-Verlet factors of a damping c: v <- keep v + push F / lambda.
   struct Damping
   {
-    double keep = 1;  ///< the factor of v
-    double push = 1;  ///< the factor of F / lambda
+    double keep = 1; ///< the factor of v
+    double push = 1; ///< the factor of F / lambda
   };
 
   /**
@@ -62,11 +62,8 @@ namespace pdfe::solvers
     /**
      * @param peak_micromodulus c0, for the paper's global density
      */
-    AdrSolver(const pd::Particles &particles,
-              const pd::Family    &family,
-              const pd::Bonds     &bonds,
-              const Parameters    &parameters,
-              double               peak_micromodulus);
+    AdrSolver(const pd::Particles &particles, const pd::Family &family, const pd::Bonds &bonds,
+              const Parameters &parameters, double peak_micromodulus);
 
     /// On the PD model @p model (the registry's constructor).
     AdrSolver(const pd::Model &model, const Parameters &parameters, const Loading &loading);
@@ -92,8 +89,7 @@ namespace pdfe::solvers
      * that breaks bonds (which the replicated model then does, the same on
      * every rank). Collective, as are its solves.
      */
-    AdrSolver(const pd::Model &model, const Parameters &parameters, const pd::Ranges &ranges,
-              MPI_Comm communicator);
+    AdrSolver(const pd::Model &model, const Parameters &parameters, const pd::Ranges &ranges, MPI_Comm communicator);
     ~AdrSolver() override;
 
     /// The ghosts of every rank (0 in serial). Collective on a shared model.
@@ -112,11 +108,8 @@ namespace pdfe::solvers
      * Throws NumericalFailure on non-finite values, naming particle and iteration.
      */
     Result
-    solve(const std::vector<double> &body_force,
-          const FixedDofs           &fixed,
-          bool                       remove_rigid_modes,
-          std::vector<double>       &displacement,
-          std::ostream              *log) override;
+    solve(const std::vector<double> &body_force, const FixedDofs &fixed, bool remove_rigid_modes,
+          std::vector<double> &displacement, std::ostream *log) override;
 
     /**
      * A per-iteration protocol (the paper's): the load factor of iteration n
@@ -126,7 +119,7 @@ namespace pdfe::solvers
     {
       /// the load factor of iteration n; converged only once it reaches final_factor
       std::function<double(unsigned int)> load_factor;
-      double                              final_factor = 1;  ///< the load factor at the end
+      double                              final_factor = 1; ///< the load factor at the end
       /**
        * The smallest reference of the convergence test, and under the control
        * the largest reference met so far: once a crack has cut the body, the
@@ -139,7 +132,7 @@ namespace pdfe::solvers
       enum class Next
       {
         go_on,
-        reload,  ///< the body force changed (debris lost its load): read it again
+        reload, ///< the body force changed (debris lost its load): read it again
         stop
       };
       /**
@@ -163,12 +156,8 @@ namespace pdfe::solvers
      * @p body_force, the fixed values those of fixed_values(load_factor(n)).
      */
     Result
-    solve(const std::vector<double> &body_force,
-          const FixedDofs           &fixed,
-          bool                       remove_rigid_modes,
-          std::vector<double>       &displacement,
-          std::ostream              *log,
-          const IterationControl    &control);
+    solve(const std::vector<double> &body_force, const FixedDofs &fixed, bool remove_rigid_modes,
+          std::vector<double> &displacement, std::ostream *log, const IterationControl &control);
 
     void
     bonds_broken(const std::vector<std::size_t> &entries) override;
@@ -180,8 +169,7 @@ namespace pdfe::solvers
      * The pieces are checked at most every 20 iterations after bonds broke.
      */
     StageResult
-    run_stage(const LoadStage &stage, pd::LoadedBody &body, std::vector<double> &u,
-              StageObserver &observer) override;
+    run_stage(const LoadStage &stage, pd::LoadedBody &body, std::vector<double> &u, StageObserver &observer) override;
 
     /**
      * ADR's own model at load factor 1 (doc/theory.md §12): ADR relaxes from
@@ -257,17 +245,11 @@ namespace pdfe::solvers
 
     /// solve() on a shared model: the whole vectors to this rank's share and back.
     Result
-    solve_share(const std::vector<double> &body_force,
-                const FixedDofs           &fixed,
-                bool                       remove_rigid_modes,
-                std::vector<double>       &displacement,
-                const IterationControl    *control);
+    solve_share(const std::vector<double> &body_force, const FixedDofs &fixed, bool remove_rigid_modes,
+                std::vector<double> &displacement, const IterationControl *control);
     Result
-    iterate(const std::vector<double> &body_force,
-            const FixedDofs           &fixed,
-            bool                       remove_rigid_modes,
-            std::vector<double>       &displacement,
-            const IterationControl    *control);
+    iterate(const std::vector<double> &body_force, const FixedDofs &fixed, bool remove_rigid_modes,
+            std::vector<double> &displacement, const IterationControl *control);
   };
 
 } // namespace pdfe::solvers

@@ -23,10 +23,10 @@ namespace pdfe::solvers
    */
   struct StiffnessRows
   {
-    std::vector<std::size_t>  offsets;  ///< 2n + 1 row starts
-    std::vector<unsigned int> columns;  ///< sorted within each row
+    std::vector<std::size_t>  offsets; ///< 2n + 1 row starts
+    std::vector<unsigned int> columns; ///< sorted within each row
     std::vector<double>       values;  ///< the entries, in the order of columns
-    std::vector<double>       rhs;  ///< the right-hand side of the rows
+    std::vector<double>       rhs;     ///< the right-hand side of the rows
 
     /// The number of rows.
     std::size_t
@@ -71,24 +71,20 @@ namespace pdfe::solvers
     /// CG's AMG hierarchy, kept within a load stage (doc/theory.md §6).
     struct Preconditioner
     {
-      std::unique_ptr<Epetra_CrsMatrix>                          matrix;  ///< the one it was built from (ML keeps a pointer)
-      std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> amg;  ///< ML's hierarchy
-      std::size_t  n_rows           = 0;  ///< the size of the matrix it was built for
-      unsigned int first_iterations = 0;  ///< CG iterations of the first solve with it
-      unsigned int last_iterations  = 0;  ///< CG iterations of the last solve with it
+      std::unique_ptr<Epetra_CrsMatrix> matrix; ///< the one it was built from (ML keeps a pointer)
+      std::unique_ptr<dealii::TrilinosWrappers::PreconditionAMG> amg; ///< ML's hierarchy
+      std::size_t  n_rows           = 0;                              ///< the size of the matrix it was built for
+      unsigned int first_iterations = 0;                              ///< CG iterations of the first solve with it
+      unsigned int last_iterations  = 0;                              ///< CG iterations of the last solve with it
     };
 
     /// The implicit solver of the bonds @p bonds of @p family.
-    ImplicitSolver(const pd::Particles &particles,
-                   const pd::Family    &family,
-                   const pd::Bonds     &bonds,
-                   const Parameters    &parameters);
+    ImplicitSolver(const pd::Particles &particles, const pd::Family &family, const pd::Bonds &bonds,
+                   const Parameters &parameters);
 
     /// On the PD model @p model (the registry's constructor), CG over the ranks of @p communicator.
-    ImplicitSolver(const pd::Model &model,
-                   const Parameters &parameters,
-                   const Loading    &loading,
-                   MPI_Comm          communicator = MPI_COMM_SELF);
+    ImplicitSolver(const pd::Model &model, const Parameters &parameters, const Loading &loading,
+                   MPI_Comm communicator = MPI_COMM_SELF);
 
     /**
      * Solves K u = f (see QuasiStaticSolver::solve; @p u needs no start
@@ -100,11 +96,8 @@ namespace pdfe::solvers
      * residual above 1e-8, a load that pushes against the pins.
      */
     Result
-    solve(const std::vector<double> &body_force,
-          const FixedDofs           &fixed,
-          bool                       remove_rigid_modes,
-          std::vector<double>       &u,
-          std::ostream              *log) override;
+    solve(const std::vector<double> &body_force, const FixedDofs &fixed, bool remove_rigid_modes,
+          std::vector<double> &u, std::ostream *log) override;
 
     /// Bonds are read at every solve: nothing to do.
     void
@@ -124,8 +117,7 @@ namespace pdfe::solvers
      * grows unstably: the specimen has failed, at the last equilibrium.
      */
     StageResult
-    run_stage(const LoadStage &stage, pd::LoadedBody &body, std::vector<double> &u,
-              StageObserver &observer) override;
+    run_stage(const LoadStage &stage, pd::LoadedBody &body, std::vector<double> &u, StageObserver &observer) override;
 
     std::string
     name() const override
@@ -157,11 +149,8 @@ namespace pdfe::solvers
      * empty, with right-hand side 0.
      */
     StiffnessRows
-    assemble(const std::vector<std::uint8_t> &held,
-             const std::vector<double>       &values,
-             const std::vector<double>       &force,
-             std::size_t                      first = 0,
-             std::size_t                      last  = static_cast<std::size_t>(-1)) const;
+    assemble(const std::vector<std::uint8_t> &held, const std::vector<double> &values, const std::vector<double> &force,
+             std::size_t first = 0, std::size_t last = static_cast<std::size_t>(-1)) const;
 
     /**
      * The rows [@p first, @p last) of K as a Trilinos matrix over the ranks of
@@ -169,10 +158,8 @@ namespace pdfe::solvers
      * default, on one rank), its domain and range the rows' map.
      */
     static std::unique_ptr<Epetra_CrsMatrix>
-    to_epetra(const StiffnessRows &rows,
-              std::size_t          first        = 0,
-              std::size_t          last         = static_cast<std::size_t>(-1),
-              MPI_Comm             communicator = MPI_COMM_SELF);
+    to_epetra(const StiffnessRows &rows, std::size_t first = 0, std::size_t last = static_cast<std::size_t>(-1),
+              MPI_Comm communicator = MPI_COMM_SELF);
 
     /// The elastic force f_int = -K u (force units), matrix-free.
     std::vector<double>
@@ -182,12 +169,8 @@ namespace pdfe::solvers
     /// assemble() with the pair stiffness @p w at hand, the rows of the
     /// particles [@p first, @p last) only (the others empty, their rhs 0)
     StiffnessRows
-    assemble(const std::vector<double>       &w,
-             const std::vector<std::uint8_t> &held,
-             const std::vector<double>       &values,
-             const std::vector<double>       &force,
-             std::size_t                      first,
-             std::size_t                      last) const;
+    assemble(const std::vector<double> &w, const std::vector<std::uint8_t> &held, const std::vector<double> &values,
+             const std::vector<double> &force, std::size_t first, std::size_t last) const;
 
     /// How the pieces of the body are held in a solve.
     struct Holds
@@ -195,7 +178,7 @@ namespace pdfe::solvers
       /// per particle: 1 frozen where it is (an unsupported, unloaded piece),
       /// 2 a weak spring to ground (its intact bonds lie along one line)
       std::vector<std::uint8_t> frozen;
-      std::vector<unsigned int> pins;  ///< degrees of freedom pinned against free rigid motions
+      std::vector<unsigned int> pins; ///< degrees of freedom pinned against free rigid motions
     };
 
     /**
@@ -204,28 +187,25 @@ namespace pdfe::solvers
      * piece driven by its load along a rigid motion that nothing holds.
      */
     Holds
-    hold_pieces(const std::vector<double>       &w,
-                const std::vector<std::uint8_t> &prescribed,
-                const std::vector<double>       &body_force,
-                bool                             free_body) const;
+    hold_pieces(const std::vector<double> &w, const std::vector<std::uint8_t> &prescribed,
+                const std::vector<double> &body_force, bool free_body) const;
 
     /// The true residual f - K u over the degrees of freedom not in @p prescribed.
     double
-    residual_norm(const std::vector<double>       &force,
-                  const std::vector<std::uint8_t> &prescribed,
-                  const std::vector<double>       &u) const;
+    residual_norm(const std::vector<double> &force, const std::vector<std::uint8_t> &prescribed,
+                  const std::vector<double> &u) const;
 
-    const pd::Particles      &particles;
-    const pd::Family         &family;
-    const pd::Bonds          &bonds;
-    const Parameters          parameters;
-    Loading                   loading;  ///< the batch and the re-solve limit of the SLA
-    MPI_Comm                  communicator = MPI_COMM_SELF;  ///< the ranks that share CG
-    Preconditioner            preconditioner;  ///< CG's AMG, kept within a stage
-    std::shared_ptr<DirectFactor> direct;      ///< CHOLMOD's factor, kept within a stage
-    unsigned int                  n_factorisations = 0;
-    std::vector<unsigned int>        own_reverse;  ///< built when the model holds none (no fracture)
-    const std::vector<unsigned int> &reverse;      ///< the family entry (j, i) of entry (i, j)
+    const pd::Particles             &particles;
+    const pd::Family                &family;
+    const pd::Bonds                 &bonds;
+    const Parameters                 parameters;
+    Loading                          loading;                      ///< the batch and the re-solve limit of the SLA
+    MPI_Comm                         communicator = MPI_COMM_SELF; ///< the ranks that share CG
+    Preconditioner                   preconditioner;               ///< CG's AMG, kept within a stage
+    std::shared_ptr<DirectFactor>    direct;                       ///< CHOLMOD's factor, kept within a stage
+    unsigned int                     n_factorisations = 0;
+    std::vector<unsigned int>        own_reverse; ///< built when the model holds none (no fracture)
+    const std::vector<unsigned int> &reverse;     ///< the family entry (j, i) of entry (i, j)
 
     ImplicitSolver(const pd::Particles &particles, const pd::Family &family, const pd::Bonds &bonds,
                    const Parameters &parameters, const std::vector<unsigned int> &model_reverse);

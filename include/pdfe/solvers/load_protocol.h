@@ -15,11 +15,11 @@ namespace pdfe::solvers
    */
   struct LoadStage
   {
-    unsigned int index = 0;  ///< 0 .. count - 1
-    unsigned int count = 1;  ///< stages of the protocol
-    double       factor = 1;  ///< the load factor at the end of the stage
-    double       start  = 0;  ///< a ramp's first load factor
-    double       ramp_rate = 0;  ///< > 0: the load factor grows by this every iteration from start
+    unsigned int index     = 0; ///< 0 .. count - 1
+    unsigned int count     = 1; ///< stages of the protocol
+    double       factor    = 1; ///< the load factor at the end of the stage
+    double       start     = 0; ///< a ramp's first load factor
+    double       ramp_rate = 0; ///< > 0: the load factor grows by this every iteration from start
 
     /// Whether the stage is a ramp.
     bool

@@ -17,39 +17,39 @@ namespace pdfe::solvers
   struct Result
   {
     /// ADR iterations, or the linear iterations of the implicit solver
-    unsigned int iterations = 0;
-    bool         converged  = false;  ///< reached the tolerance
-    double       residual   = 0;  ///< ||F|| / reference at the end
-    double       reference  = 0;  ///< ||F_ext|| or ||reaction|| (implicit: ||f||)
-    double       bond_evaluations = 0;  ///< ADR: force-kernel bond evaluations
-    double       seconds    = 0;  ///< the whole solve() call
+    unsigned int iterations       = 0;
+    bool         converged        = false; ///< reached the tolerance
+    double       residual         = 0;     ///< ||F|| / reference at the end
+    double       reference        = 0;     ///< ||F_ext|| or ||reaction|| (implicit: ||f||)
+    double       bond_evaluations = 0;     ///< ADR: force-kernel bond evaluations
+    double       seconds          = 0;     ///< the whole solve() call
     /// CG iterations (1 for a direct solve; 0 for ADR)
     unsigned int linear_iterations = 0;
     /// implicit: assembly and preconditioner or factorisation (ADR: 0)
-    double       setup_seconds = 0;
+    double setup_seconds = 0;
     /// implicit: CG or the triangular solves (ADR: its relaxation)
-    double       solve_seconds = 0;
+    double solve_seconds = 0;
     /// ADR under a per-iteration protocol: stopped by IterationControl
-    bool         stopped = false;
+    bool stopped = false;
   };
 
   /// What one load stage did (QuasiStaticSolver::run_stage()).
   struct StageResult
   {
-    double       factor     = 0;  ///< the load factor reached
-    unsigned int iterations = 0;  ///< ADR iterations or linear solves of the stage
+    double       factor     = 0; ///< the load factor reached
+    unsigned int iterations = 0; ///< ADR iterations or linear solves of the stage
     /// in equilibrium at `factor` with no bond above the critical stretch
-    bool         equilibrium = false;
-    bool         stopped     = false;  ///< by a stop request (SIGINT, SIGTERM)
-    std::string  failure;  ///< a numerical failure, one line; empty when none
+    bool        equilibrium = false;
+    bool        stopped     = false; ///< by a stop request (SIGINT, SIGTERM)
+    std::string failure;             ///< a numerical failure, one line; empty when none
     /// the stage stopped for the mesh to be refined, then run again (coupling::HybridSolver::refinement())
-    bool         remesh = false;
-    Result       last;     ///< the last solve
+    bool   remesh = false;
+    Result last; ///< the last solve
     // the stage's totals
-    double       setup_seconds     = 0;  ///< solver set-up (implicit: assembly, preconditioner)
-    double       solve_seconds     = 0;  ///< the solves
-    double       bond_evaluations  = 0;  ///< ADR: force-kernel bond evaluations
-    unsigned int linear_iterations = 0;  ///< implicit: linear iterations of the stage
+    double       setup_seconds     = 0; ///< solver set-up (implicit: assembly, preconditioner)
+    double       solve_seconds     = 0; ///< the solves
+    double       bond_evaluations  = 0; ///< ADR: force-kernel bond evaluations
+    unsigned int linear_iterations = 0; ///< implicit: linear iterations of the stage
   };
 
   /// The driver's view of a stage while it runs.
@@ -79,8 +79,8 @@ namespace pdfe::solvers
   /// The degrees of freedom 2 i + c held at given values.
   struct FixedDofs
   {
-    std::vector<unsigned int> dofs;    ///< sorted
-    std::vector<double>       values;  ///< the values they are held at, in the order of dofs
+    std::vector<unsigned int> dofs;   ///< sorted
+    std::vector<double>       values; ///< the values they are held at, in the order of dofs
   };
 
   /**
@@ -105,11 +105,8 @@ namespace pdfe::solvers
      * can be found (non-finite values, a singular system).
      */
     virtual Result
-    solve(const std::vector<double> &body_force,
-          const FixedDofs           &fixed,
-          bool                       remove_rigid_modes,
-          std::vector<double>       &u,
-          std::ostream              *log) = 0;
+    solve(const std::vector<double> &body_force, const FixedDofs &fixed, bool remove_rigid_modes,
+          std::vector<double> &u, std::ostream *log) = 0;
 
     /**
      * Bonds broken since the last solve (family entries, both directions of
@@ -162,7 +159,7 @@ namespace pdfe::solvers
     name() const = 0;
 
   protected:
-    std::vector<double> unit_response;  ///< linear_response(): u at load factor 1
+    std::vector<double> unit_response; ///< linear_response(): u at load factor 1
   };
 
   /**

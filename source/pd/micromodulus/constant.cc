@@ -31,6 +31,5 @@ namespace pdfe::pd
     };
   } // namespace
 
-  PDFE_REGISTER(MicromodulusRegistry, Constant, "constant",
-                "c = 9 E / (pi t delta^3) (Madenci & Oterkus, Ha & Bobaru)")
+  PDFE_REGISTER(MicromodulusRegistry, Constant, "constant", "c = 9 E / (pi t delta^3) (Madenci & Oterkus, Ha & Bobaru)")
 } // namespace pdfe::pd

@@ -20,18 +20,14 @@ namespace pdfe::pd
     {
     public:
       std::vector<double>
-      bond_factors(const Particles &particles,
-                   const Family    &family,
-                   const double     youngs_modulus,
-                   const Bonds     &bonds,
-                   CorrectionReport &,
-                   const Halo       *halo) const override
+      bond_factors(const Particles &particles, const Family &family, const double youngs_modulus, const Bonds &bonds,
+                   CorrectionReport &, const Halo *halo) const override
       {
-        constexpr double   strain      = 1e-3;
-        constexpr double   nu          = 1. / 3.;
-        const double       w_continuum = youngs_modulus * strain * strain / (2 * (1 - nu * nu));
-        const unsigned int n           = family.n_particles();  // rows; then the ghosts, if any
-        const unsigned int n_local     = particles.size();
+        constexpr double                   strain      = 1e-3;
+        constexpr double                   nu          = 1. / 3.;
+        const double                       w_continuum = youngs_modulus * strain * strain / (2 * (1 - nu * nu));
+        const unsigned int                 n           = family.n_particles(); // rows; then the ghosts, if any
+        const unsigned int                 n_local     = particles.size();
         std::array<std::vector<double>, 2> g;
         for (unsigned int a = 0; a < 2; ++a)
           {
@@ -58,7 +54,7 @@ namespace pdfe::pd
                 const double       l     = reference_length(x, static_cast<unsigned int>(i), j);
                 const double       cos_t = (x[2 * j] - x[2 * i]) / l;
                 const double       sin_t = (x[2 * j + 1] - x[2 * i + 1]) / l;
-                factor[b] = 1 / std::sqrt(cos_t * cos_t / (gx * gx) + sin_t * sin_t / (gy * gy));
+                factor[b]                = 1 / std::sqrt(cos_t * cos_t / (gx * gx) + sin_t * sin_t / (gy * gy));
               }
         });
         return factor;
@@ -66,6 +62,5 @@ namespace pdfe::pd
     };
   } // namespace
 
-  PDFE_REGISTER(StiffnessCorrectionRegistry, Energy, "energy",
-                "Madenci & Oterkus, exact under eps_xx and eps_yy")
+  PDFE_REGISTER(StiffnessCorrectionRegistry, Energy, "energy", "Madenci & Oterkus, exact under eps_xx and eps_yy")
 } // namespace pdfe::pd

@@ -9,7 +9,8 @@ namespace pdfe::pd
     {
     public:
       std::vector<double>
-      bond_factors(const Particles &, const Family &, double, const Bonds &, CorrectionReport &, const Halo *) const override
+      bond_factors(const Particles &, const Family &, double, const Bonds &, CorrectionReport &,
+                   const Halo *) const override
       {
         return {};
       }

@@ -29,9 +29,9 @@ namespace pdfe::pd
     pseudo_inverse_solve(const Matrix5 &a, const Vector5 &b)
     {
       const Eigen::SelfAdjointEigenSolver<Matrix5> eigen(a);
-      const Vector5 &lambda  = eigen.eigenvalues();
-      const double   largest = lambda.cwiseAbs().maxCoeff();
-      Vector5        x       = Vector5::Zero();
+      const Vector5                               &lambda  = eigen.eigenvalues();
+      const double                                 largest = lambda.cwiseAbs().maxCoeff();
+      Vector5                                      x       = Vector5::Zero();
       for (int p = 0; p < 5; ++p)
         if (lambda[p] > 1e-10 * largest)
           x += eigen.eigenvectors().col(p) * (eigen.eigenvectors().col(p).dot(b) / lambda[p]);
@@ -63,18 +63,14 @@ namespace pdfe::pd
     {
     public:
       std::vector<double>
-      bond_factors(const Particles  &particles,
-                   const Family     &family,
-                   const double      youngs_modulus,
-                   const Bonds      &bonds,
-                   CorrectionReport &report,
-                   const Halo       *halo) const override
+      bond_factors(const Particles &particles, const Family &family, const double youngs_modulus, const Bonds &bonds,
+                   CorrectionReport &report, const Halo *halo) const override
       {
         // softest and stiffest bond factor, relative to the scalar factor
-        constexpr double   floor = 0.25, cap = 4;
-        const double       target = 6 * youngs_modulus;
-        const unsigned int n      = family.n_particles();  // rows; then the ghosts, if any
-        const auto        &x      = particles.position;
+        constexpr double                   floor = 0.25, cap = 4;
+        const double                       target = 6 * youngs_modulus;
+        const unsigned int                 n      = family.n_particles(); // rows; then the ghosts, if any
+        const auto                        &x      = particles.position;
         std::vector<std::array<double, 5>> coefficients(particles.size());
         std::vector<std::uint8_t>          limited(n, 0);
 
@@ -86,8 +82,8 @@ namespace pdfe::pd
                 {
                   const unsigned int j = family.neighbours[b];
                   const double       l = reference_length(x, static_cast<unsigned int>(i), j);
-                  const auto h = harmonics((x[2 * j] - x[2 * i]) / l, (x[2 * j + 1] - x[2 * i + 1]) / l);
-                  const double w = bonds.stiffness[b] * l * l;
+                  const auto         h = harmonics((x[2 * j] - x[2 * i]) / l, (x[2 * j + 1] - x[2 * i + 1]) / l);
+                  const double       w = bonds.stiffness[b] * l * l;
                   for (unsigned int p = 0; p < 5; ++p)
                     for (unsigned int q = 0; q < 5; ++q)
                       gram(p, q) += w * h[p] * h[q];
@@ -96,7 +92,7 @@ namespace pdfe::pd
               a.fill(0.);
               if (!(gram(0, 0) > 0))
                 {
-                  a[0] = 1;  // no force-carrying bond: nothing to correct
+                  a[0] = 1; // no force-carrying bond: nothing to correct
                   continue;
                 }
               const double scalar = target / gram(0, 0);
@@ -111,8 +107,8 @@ namespace pdfe::pd
                   {
                     const unsigned int j = family.neighbours[b];
                     const double       l = reference_length(x, static_cast<unsigned int>(i), j);
-                    const auto h = harmonics((x[2 * j] - x[2 * i]) / l, (x[2 * j + 1] - x[2 * i + 1]) / l);
-                    double f = 0;
+                    const auto         h = harmonics((x[2 * j] - x[2 * i]) / l, (x[2 * j + 1] - x[2 * i + 1]) / l);
+                    double             f = 0;
                     for (unsigned int p = 0; p < 5; ++p)
                       f += fit[p] * h[p];
                     softest  = std::min(softest, f);

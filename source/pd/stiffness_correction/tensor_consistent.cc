@@ -42,12 +42,8 @@ namespace pdfe::pd
     {
     public:
       std::vector<double>
-      bond_factors(const Particles  &particles,
-                   const Family     &family,
-                   const double      youngs_modulus,
-                   const Bonds      &bonds,
-                   CorrectionReport &report,
-                   const Halo       *halo) const override
+      bond_factors(const Particles &particles, const Family &family, const double youngs_modulus, const Bonds &bonds,
+                   CorrectionReport &report, const Halo *halo) const override
       {
         if (halo != nullptr)
           throw InputError("Peridynamics/Stiffness correction = tensor+consistent: its bond weights solve one "
@@ -57,13 +53,13 @@ namespace pdfe::pd
         if (m < 4 - 1e-9)
           {
             std::ostringstream message;
-            message << "Peridynamics/Stiffness correction = tensor+consistent needs a horizon factor m >= 4 (here "
-                    << m << "): at m = 3 the consistent bond weights are negative; use 'tensor'";
+            message << "Peridynamics/Stiffness correction = tensor+consistent needs a horizon factor m >= 4 (here " << m
+                    << "): at m = 3 the consistent bond weights are negative; use 'tensor'";
             throw InputError(message.str());
           }
         std::vector<double> factor =
           StiffnessCorrectionRegistry::create("tensor")->bond_factors(particles, family, youngs_modulus, bonds, report,
-                                                                    nullptr);
+                                                                      nullptr);
         const unsigned int n = particles.size();
         const auto        &x = particles.position;
         const auto        &v = particles.volume;
@@ -75,7 +71,7 @@ namespace pdfe::pd
               const unsigned int j     = family.neighbours[b];
               const auto         first = family.neighbours.begin() + static_cast<std::ptrdiff_t>(family.offsets[j]);
               const auto         last  = family.neighbours.begin() + static_cast<std::ptrdiff_t>(family.offsets[j + 1]);
-              reverse[b]               = static_cast<std::size_t>(std::lower_bound(first, last, i) - family.neighbours.begin());
+              reverse[b] = static_cast<std::size_t>(std::lower_bound(first, last, i) - family.neighbours.begin());
             }
         // w0: the pair weight the PD rows use, (V_i s_ij + V_j s_ji) / 2, after the tensor factors
         std::vector<double> w0(family.n_entries());
@@ -83,7 +79,7 @@ namespace pdfe::pd
           for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
             {
               const unsigned int j = family.neighbours[b];
-              w0[b] = (v[i] * bonds.stiffness[b] + v[j] * bonds.stiffness[reverse[b]]) / 2 * factor[b];
+              w0[b]                = (v[i] * bonds.stiffness[b] + v[j] * bonds.stiffness[reverse[b]]) / 2 * factor[b];
             }
         // the bulk particles, numbered
         constexpr unsigned int    none = static_cast<unsigned int>(-1);
@@ -150,12 +146,13 @@ namespace pdfe::pd
           for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
             if (w0[b] > 0)
               {
-                const unsigned int j = family.neighbours[b];
-                const auto         M = third_moment(x[2 * j] - x[2 * i], x[2 * j + 1] - x[2 * i + 1]);
+                const unsigned int j      = family.neighbours[b];
+                const auto         M      = third_moment(x[2 * j] - x[2 * i], x[2 * j + 1] - x[2 * i + 1]);
                 double             change = 0;
                 for (unsigned int p = 0; p < 4; ++p)
                   change += ((bulk[i] != none ? moments[4 * bulk[i] + p] : 0.) -
-                             (bulk[j] != none ? moments[4 * bulk[j] + p] : 0.)) * M[p];
+                             (bulk[j] != none ? moments[4 * bulk[j] + p] : 0.)) *
+                            M[p];
                 const double consistent = 1 - change;
                 if (!(consistent >= 0.25))
                   {

@@ -20,10 +20,8 @@ namespace pdfe::coupling
    * particle.
    */
   std::vector<double>
-  fe_to_particles(const dealii::Mapping<2>     &mapping,
-                  const dealii::DoFHandler<2>  &dofs,
-                  const dealii::Vector<double> &field,
-                  const pd::Particles          &particles);
+  fe_to_particles(const dealii::Mapping<2> &mapping, const dealii::DoFHandler<2> &dofs,
+                  const dealii::Vector<double> &field, const pd::Particles &particles);
 
   /**
    * PD -> FE (doc/theory.md §8, paper (25)): a Q1 field on the particles' own mesh
@@ -71,7 +69,5 @@ namespace pdfe::coupling
    * ||a - b|| / ||b|| (b is the reference).
    */
   double
-  relative_l2_difference(const pd::Particles       &particles,
-                         std::vector<double>        a,
-                         std::vector<double>        b);
+  relative_l2_difference(const pd::Particles &particles, std::vector<double> a, std::vector<double> b);
 } // namespace pdfe::coupling

@@ -38,14 +38,9 @@ namespace pdfe::coupling
      * the PD resolution (with Coupling/Refinement levels: refined that many
      * times, doc/theory.md §17.10); empty: every cell has it.
      */
-    HybridSolver(const dealii::Triangulation<2> &tria,
-                 pd::Model                      &model,
-                 const scene::Loads             &loads,
-                 const scene::Material          &material,
-                 const solvers::Parameters      &solver,
-                 const Parameters               &parameters,
-                 std::vector<std::uint8_t>       initial_pd = {},
-                 std::vector<std::uint8_t>       resolved   = {});
+    HybridSolver(const dealii::Triangulation<2> &tria, pd::Model &model, const scene::Loads &loads,
+                 const scene::Material &material, const solvers::Parameters &solver, const Parameters &parameters,
+                 std::vector<std::uint8_t> initial_pd = {}, std::vector<std::uint8_t> resolved = {});
 
     /**
      * The hybrid body with the PD body force @p body_force (2 per particle;
@@ -54,21 +49,16 @@ namespace pdfe::coupling
      * displacements at load factor 1.
      */
     solvers::Result
-    solve(const std::vector<double> &body_force,
-          const solvers::FixedDofs  &fixed,
-          bool                       remove_rigid_modes,
-          std::vector<double>       &u,
-          std::ostream              *log) override;
+    solve(const std::vector<double> &body_force, const solvers::FixedDofs &fixed, bool remove_rigid_modes,
+          std::vector<double> &u, std::ostream *log) override;
 
     /// Removes the broken bonds from the PD rows.
     void
     bonds_broken(const std::vector<std::size_t> &entries) override;
 
     solvers::StageResult
-    run_stage(const solvers::LoadStage &stage,
-              pd::LoadedBody           &body,
-              std::vector<double>      &u,
-              solvers::StageObserver   &observer) override;
+    run_stage(const solvers::LoadStage &stage, pd::LoadedBody &body, std::vector<double> &u,
+              solvers::StageObserver &observer) override;
 
     /// The hybrid at load factor 1 by UMFPACK or GMRES (doc/theory.md §12, §17.7): its rows are linear.
     solvers::Result
@@ -202,18 +192,17 @@ namespace pdfe::coupling
      * again (doc/theory.md §17.10).
      */
     void
-    start_from(const std::vector<double>                                                    &u,
-               const std::function<bool(const dealii::Point<2> &, unsigned int, double &)> &fe_value,
-               bool                                                                         breaking);
+    start_from(const std::vector<double>                                                   &u,
+               const std::function<bool(const dealii::Point<2> &, unsigned int, double &)> &fe_value, bool breaking);
 
   private:
     /// The unknowns held at a load factor, with their values, and the loads.
     struct Held
     {
-      std::vector<double>       f;      ///< the load of every row [N]
-      std::vector<std::uint8_t> held;   ///< prescribed, fixed or pinned
-      std::vector<double>       values; ///< of the held ones
-      std::vector<unsigned int> pins;   ///< the rows pinned against rigid motions
+      std::vector<double>       f;             ///< the load of every row [N]
+      std::vector<std::uint8_t> held;          ///< prescribed, fixed or pinned
+      std::vector<double>       values;        ///< of the held ones
+      std::vector<unsigned int> pins;          ///< the rows pinned against rigid motions
       double                    free_load = 0; ///< ||f|| over the rows that are not held [N]
     };
 
@@ -251,10 +240,8 @@ namespace pdfe::coupling
      * (may be empty) after every update of q.
      */
     solvers::Result
-    relax(pd::LoadedBody                           &body,
-          const std::function<double(unsigned int)> &factor_of,
-          double                                    final_factor,
-          const AfterIteration                     &after);
+    relax(pd::LoadedBody &body, const std::function<double(unsigned int)> &factor_of, double final_factor,
+          const AfterIteration &after);
 
     /// The particle displacement of q, without a free body's rigid motion.
     void
@@ -338,39 +325,39 @@ namespace pdfe::coupling
      * has one, else the nearest particle's.
      */
     void
-    set_unknowns(const std::vector<double>                                                    &u,
+    set_unknowns(const std::vector<double>                                                   &u,
                  const std::function<bool(const dealii::Point<2> &, unsigned int, double &)> &fe_value);
 
-    const dealii::Triangulation<2> &tria;
-    pd::Model                      &model;
-    const scene::Loads             &loads;
-    const solvers::Parameters       solver;
-    const Parameters                parameters;
-    const SpliceSystem::Elasticity  elasticity;
-    std::string                     method; ///< "implicit" or "adr"
-    std::vector<std::uint8_t>       is_pd;
-    std::vector<double>             w; ///< pair stiffness of each family entry
-    unsigned int                    n_pd = 0;
-    std::unique_ptr<SpliceSystem>   splice;
+    const dealii::Triangulation<2>          &tria;
+    pd::Model                               &model;
+    const scene::Loads                      &loads;
+    const solvers::Parameters                solver;
+    const Parameters                         parameters;
+    const SpliceSystem::Elasticity           elasticity;
+    std::string                              method; ///< "implicit" or "adr"
+    std::vector<std::uint8_t>                is_pd;
+    std::vector<double>                      w; ///< pair stiffness of each family entry
+    unsigned int                             n_pd = 0;
+    std::unique_ptr<SpliceSystem>            splice;
     std::shared_ptr<SpliceSystem::CellCache> cell_cache;
-    std::vector<double>             fe_traction; ///< at load factor 1
-    std::vector<double>             q;           ///< the hybrid unknowns
-    std::vector<double>             unit_q;      ///< linear_response(): q at load factor 1
-    bool                            unit_free_body = false;
-    std::vector<double>             lambda;      ///< ADR's fictitious density per row
+    std::vector<double>                      fe_traction; ///< at load factor 1
+    std::vector<double>                      q;           ///< the hybrid unknowns
+    std::vector<double>                      unit_q;      ///< linear_response(): q at load factor 1
+    bool                                     unit_free_body = false;
+    std::vector<double>                      lambda; ///< ADR's fictitious density per row
     /// per particle: the FE cell barycentre nearest, when within 2 delta (else invalid)
-    std::vector<unsigned int>       near_fe;
+    std::vector<unsigned int> near_fe;
     /// per real particle: the distance to the nearest FE cell's particle, and that particle
-    std::vector<double>             depth;
-    std::vector<unsigned int>       nearest_fe;
-    std::vector<std::uint8_t>       own_unbreakable; ///< the model's own (its no-fail zones; may be empty)
-    std::vector<Switch>             events;
-    std::vector<std::uint8_t>       resolved; ///< per active cell: has the PD resolution (empty: all)
-    std::vector<std::uint8_t>       refine;   ///< refinement()
-    bool                            interrupted = false; ///< interrupted_while_breaking()
-    bool                            rows_changed = false; ///< bonds removed from the rows since build()
-    std::vector<double>             switched_at;
-    double                          imbalance       = 0;
-    double                          reference_floor = 0;
+    std::vector<double>       depth;
+    std::vector<unsigned int> nearest_fe;
+    std::vector<std::uint8_t> own_unbreakable; ///< the model's own (its no-fail zones; may be empty)
+    std::vector<Switch>       events;
+    std::vector<std::uint8_t> resolved;             ///< per active cell: has the PD resolution (empty: all)
+    std::vector<std::uint8_t> refine;               ///< refinement()
+    bool                      interrupted  = false; ///< interrupted_while_breaking()
+    bool                      rows_changed = false; ///< bonds removed from the rows since build()
+    std::vector<double>       switched_at;
+    double                    imbalance       = 0;
+    double                    reference_floor = 0;
   };
 } // namespace pdfe::coupling

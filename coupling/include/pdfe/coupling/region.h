@@ -48,9 +48,9 @@ namespace pdfe::coupling
       all,
       shape ///< the cells in `shape`
     };
-    Kind                               kind = Kind::all;  ///< all, none, or the cells in the shape
-    std::shared_ptr<const RegionShape> shape;  ///< with Kind::shape
-    std::string                        text; ///< as the scene wrote it, for messages
+    Kind                               kind = Kind::all; ///< all, none, or the cells in the shape
+    std::shared_ptr<const RegionShape> shape;            ///< with Kind::shape
+    std::string                        text;             ///< as the scene wrote it, for messages
 
     /// Whether @p x lies in the part.
     bool

@@ -73,9 +73,9 @@ namespace pdfe::coupling
     /// Plane-stress linear elasticity of the FE cells.
     struct Elasticity
     {
-      double youngs_modulus = 0; ///< [Pa]
-      double poissons_ratio = 1. / 3;  ///< nu [-]
-      double thickness      = 0; ///< [m]
+      double youngs_modulus = 0;      ///< [Pa]
+      double poissons_ratio = 1. / 3; ///< nu [-]
+      double thickness      = 0;      ///< [m]
     };
 
     /**
@@ -84,15 +84,10 @@ namespace pdfe::coupling
      * @param fe_degree 1 or 2
      * @param cache the cell data of earlier systems on @p tria with the same degree and material (null: none)
      */
-    SpliceSystem(const dealii::Triangulation<2> &tria,
-                 const pd::Particles            &particles,
-                 const pd::Family               &family,
-                 const std::vector<double>      &pair_stiffness,
-                 const std::vector<std::uint8_t> &is_pd,
-                 unsigned int                    fe_degree,
-                 const Elasticity               &elasticity,
-                 Variant                         variant = Variant::splice,
-                 std::shared_ptr<CellCache>      cache   = {});
+    SpliceSystem(const dealii::Triangulation<2> &tria, const pd::Particles &particles, const pd::Family &family,
+                 const std::vector<double> &pair_stiffness, const std::vector<std::uint8_t> &is_pd,
+                 unsigned int fe_degree, const Elasticity &elasticity, Variant variant = Variant::splice,
+                 std::shared_ptr<CellCache> cache = {});
 
     /// All unknowns: the FE ones first, then 2 per real particle.
     unsigned int
@@ -164,17 +159,12 @@ namespace pdfe::coupling
      * diagonal, so that the pivots stay balanced), into @p k and @p rhs.
      */
     void
-    held_system(const std::vector<double>       &f,
-                const std::vector<std::uint8_t> &held,
-                const std::vector<double>       &values,
-                dealii::SparseMatrix<double>    &k,
-                dealii::Vector<double>          &rhs) const;
+    held_system(const std::vector<double> &f, const std::vector<std::uint8_t> &held, const std::vector<double> &values,
+                dealii::SparseMatrix<double> &k, dealii::Vector<double> &rhs) const;
 
     /// Solves held_system() by UMFPACK.
     std::vector<double>
-    solve(const std::vector<double>       &f,
-          const std::vector<std::uint8_t> &held,
-          const std::vector<double>       &values) const;
+    solve(const std::vector<double> &f, const std::vector<std::uint8_t> &held, const std::vector<double> &values) const;
 
     /**
      * The FE rows' load of @p tractions at load factor 1 [N]: the tractions
@@ -191,10 +181,8 @@ namespace pdfe::coupling
      * real particle is nearer (then the PD constraints hold it).
      */
     void
-    hold_prescribed(const std::vector<scene::DisplacementLoad> &loads,
-                    double                                      factor,
-                    std::vector<std::uint8_t>                  &held,
-                    std::vector<double>                        &values) const;
+    hold_prescribed(const std::vector<scene::DisplacementLoad> &loads, double factor, std::vector<std::uint8_t> &held,
+                    std::vector<double> &values) const;
 
     /**
      * Removes the bond of family entry @p b (from real particle @p i to a
@@ -227,9 +215,9 @@ namespace pdfe::coupling
      * points of degree p + 1 and (the last point) the centre of every FE cell.
      */
     void
-    for_each_fe_strain(
-      const std::vector<double>                                                                             &q,
-      const std::function<void(unsigned int cell, unsigned int point, const dealii::SymmetricTensor<2, 2> &)> &visit) const;
+    for_each_fe_strain(const std::vector<double>                                        &q,
+                       const std::function<void(unsigned int cell, unsigned int point,
+                                                const dealii::SymmetricTensor<2, 2> &)> &visit) const;
 
     static constexpr unsigned int invalid = static_cast<unsigned int>(-1);
 
@@ -256,8 +244,8 @@ namespace pdfe::coupling
     /// per particle of an FE cell: the expansion of its 2 components over the unknowns
     std::vector<std::array<Expansion, 2>> interpolation;
     /// per DoF of the FE and layer cells: its expansion over the unknowns
-    std::vector<Expansion>        dof_expansion;
-    dealii::SparsityPattern       pattern;
-    dealii::SparseMatrix<double>  stiffness;
+    std::vector<Expansion>       dof_expansion;
+    dealii::SparsityPattern      pattern;
+    dealii::SparseMatrix<double> stiffness;
   };
 } // namespace pdfe::coupling
