@@ -110,6 +110,8 @@ target_link_libraries(pdfe PRIVATE pdfe_core)
 target_precompile_headers(pdfe REUSE_FROM pdfe_core)
 set_target_properties(pdfe PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
+# install and cpack take what is built (ctest packs and installs the tree it tests; they never rebuild)
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY TRUE)
 # Installation: `cmake --install build --prefix DIR` gives DIR/bin/pdfe, the
 # library, the headers and the CMake package (find_package(pdfe) with the
 # target pdfe::pdfe); `cpack -G DEB` packs the same tree (README.md).

@@ -24,9 +24,9 @@ add_test(NAME library.step-1.mpirun=2
 set_tests_properties(library.step-1.mpirun=2 PROPERTIES FIXTURES_REQUIRED pdfe_installed PROCESSORS 2
   ENVIRONMENT "${PDFE_MPI_ENVIRONMENT}")
 
-# the Debian package: pdfe --version and step-1 from the unpacked package alone
+# the Debian package: pdfe --version, and every example from the unpacked package alone
 add_test(NAME library.deb_package
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deb_package.sh ${CMAKE_BINARY_DIR} ${work}/deb ${examples}/step-1)
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deb_package.sh ${CMAKE_BINARY_DIR} ${work}/deb)
 set_tests_properties(library.deb_package PROPERTIES PROCESSORS 2 ENVIRONMENT "DEAL_II_NUM_THREADS=2")
 
 # make doc: Doxygen fails on any warning (an undocumented public class, function or member)

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# deb_package.sh BUILD WORK EXAMPLE: packs BUILD with `cpack -G DEB`,
-# unpacks the package into the scratch root WORK/root (as dpkg would
-# install it, without touching the system), runs its pdfe --version, and
-# builds and runs EXAMPLE against the unpacked tree alone.
+# deb_package.sh BUILD WORK: packs BUILD with `cpack -G DEB`, unpacks the
+# package into the scratch root WORK/root (as dpkg would install it, without
+# touching the system), runs its pdfe --version, and builds and runs every
+# example from the package's own copy (usr/share/doc/pdfe/examples) against
+# the unpacked tree alone.
 set -euo pipefail
-build=$1 work=$2 example=$3
+build=$1 work=$2
 here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$work"
 mkdir -p "$work"
@@ -20,4 +21,11 @@ echo "deb_package: the unpacked pdfe --version: $version"
 for f in usr/include/pdfe/pd/model.h usr/include/pdfe/coupling/hybrid.h; do
   [ -f "$work/root/$f" ] || { echo "deb_package: $f is not in the package"; exit 1; }
 done
-"$here/build_example.sh" "$work/root/usr" "$example" "$work/$(basename "$example")"
+examples=("$work"/root/usr/share/doc/pdfe/examples/step-*)
+[ ${#examples[@]} -ge 4 ] || { echo "deb_package: the package holds ${#examples[@]} examples"; exit 1; }
+for example in "${examples[@]}"; do
+  name=$(basename "$example")
+  "$here/build_example.sh" "$work/root/usr" "$example" "$work/$name" > "$work/$name.log" 2>&1 ||
+    { cat "$work/$name.log"; echo "deb_package: $name failed against the package"; exit 1; }
+  echo "deb_package: $name built against the package and ran: $(tail -1 "$work/$name.log")"
+done
