@@ -38,12 +38,20 @@ endforeach()
 add_library(pdfe_dependencies INTERFACE)
 target_include_directories(pdfe_dependencies SYSTEM INTERFACE
   ${DEAL_II_INCLUDE_DIRS} ${NANOFLANN_INCLUDE_DIR} ${EIGEN3_INCLUDE_DIR} ${CHOLMOD_INCLUDE_DIR})
+# deal.II's debug library with a Debug build, its release library otherwise.
+# The choice is made here, not by the configuration of a program built
+# against the installed pdfe: a Debug program must not load both libraries.
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set(PDFE_DEAL_II_TARGET ${DEAL_II_TARGET_DEBUG})
+  set(PDFE_DEAL_II_DEFINITIONS ${DEAL_II_USER_DEFINITIONS_DEBUG})
+else()
+  set(PDFE_DEAL_II_TARGET ${DEAL_II_TARGET_RELEASE})
+  set(PDFE_DEAL_II_DEFINITIONS ${DEAL_II_USER_DEFINITIONS_RELEASE})
+endif()
 target_compile_definitions(pdfe_dependencies INTERFACE
-  ${DEAL_II_USER_DEFINITIONS} OMPI_SKIP_MPICXX
-  $<IF:$<CONFIG:Debug>,${DEAL_II_USER_DEFINITIONS_DEBUG},${DEAL_II_USER_DEFINITIONS_RELEASE}>)
+  ${DEAL_II_USER_DEFINITIONS} OMPI_SKIP_MPICXX ${PDFE_DEAL_II_DEFINITIONS})
 target_link_libraries(pdfe_dependencies INTERFACE
-  $<IF:$<CONFIG:Debug>,${DEAL_II_TARGET_DEBUG},${DEAL_II_TARGET_RELEASE}>
-  MPI::MPI_CXX Eigen3::Eigen ${CHOLMOD_LIBRARY})
+  ${PDFE_DEAL_II_TARGET} MPI::MPI_CXX Eigen3::Eigen ${CHOLMOD_LIBRARY})
 target_link_options(pdfe_dependencies INTERFACE -fuse-ld=gold)
 # Through pdfe_dependencies every target of pdfe gets them: pdfe_core, the
 # executables, the tests and benchmarks (one set of flags, so that they share

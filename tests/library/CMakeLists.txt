@@ -9,12 +9,17 @@ add_test(NAME library.install
   COMMAND sh -c "rm -rf '${work}/prefix' && '${CMAKE_COMMAND}' --install '${CMAKE_BINARY_DIR}' --prefix '${work}/prefix' > '${work}/install.log'")
 set_tests_properties(library.install PROPERTIES FIXTURES_SETUP pdfe_installed)
 
-# each example: built against the installed tree and run on its small case
+# each example: built against the installed tree and run on its small case;
+# step-1 as a developer builds it, in Debug (one deal.II library all the same)
 foreach(step step-1 step-2 step-3 step-4)
+  set(type Release)
+  if(step STREQUAL "step-1")
+    set(type Debug)
+  endif()
   add_test(NAME library.${step}
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/build_example.sh ${work}/prefix ${examples}/${step} ${work}/${step})
   set_tests_properties(library.${step} PROPERTIES FIXTURES_REQUIRED pdfe_installed PROCESSORS 2
-    ENVIRONMENT "DEAL_II_NUM_THREADS=2")
+    ENVIRONMENT "DEAL_II_NUM_THREADS=2;BUILD_TYPE=${type}")
 endforeach()
 
 # step-1 on 2 ranks: the same ADR iterations and, to the FE solver's tolerance, the same error as on one
