@@ -17,9 +17,9 @@ namespace pdfe::pd
     tree.buildIndex();
 
     // Rows are searched in parallel, a block of rows at a time, each block
-    // into one list, and then packed in order: no list per row, whose heap
-    // (a header and spare capacity per row) stayed resident after the build
-    // (benchmarks/memory/README.md).
+    // into one list, and then packed in order: one list per block instead of
+    // one per row (a header and spare capacity each) lowers the peak of the
+    // build (benchmarks/memory/README.md, 2026-12-24).
     constexpr std::size_t                  rows_per_block = 4096;
     const std::size_t                      n_blocks       = (std::size_t{n} + rows_per_block - 1) / rows_per_block;
     std::vector<std::vector<unsigned int>> blocks(n_blocks);
@@ -56,8 +56,7 @@ namespace pdfe::pd
     family.neighbours.resize(family.offsets[n]);
     for (std::size_t k = 0; k < n_blocks; ++k)
       {
-        std::copy(blocks[k].begin(), blocks[k].end(),
-                  family.neighbours.begin() + family.offsets[std::min<std::size_t>(n, k * rows_per_block)]);
+        std::copy(blocks[k].begin(), blocks[k].end(), family.neighbours.begin() + family.offsets[k * rows_per_block]);
         std::vector<unsigned int>().swap(blocks[k]);
       }
     return family;
