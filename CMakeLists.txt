@@ -27,6 +27,8 @@ find_program(GNUPLOT_EXECUTABLE gnuplot)
 # the direct solver of the implicit method: CHOLMOD (SuiteSparse, as deal.II's UMFPACK)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+# zlib: the VTK CellData that pdfe writes next to deal.II's arrays (source/simulator/output.cc)
+find_package(ZLIB REQUIRED)
 
 foreach(feature TRILINOS P4EST MPI HDF5 TBB)
   if(NOT DEAL_II_WITH_${feature})
@@ -82,7 +84,7 @@ target_include_directories(pdfe_core PUBLIC
 # the installed package's target is pdfe::pdfe
 set_target_properties(pdfe_core PROPERTIES EXPORT_NAME pdfe VERSION ${PROJECT_VERSION}
   SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
-target_link_libraries(pdfe_core PUBLIC pdfe_dependencies)
+target_link_libraries(pdfe_core PUBLIC pdfe_dependencies PRIVATE ZLIB::ZLIB)
 # -fPIC for every target: the executables reuse the shared library's precompiled header
 # -ffp-contract=off: GCC fuses a * b + c into one FMA where it chooses, and it
 # chooses differently in different inlined copies of the same source (a TBB

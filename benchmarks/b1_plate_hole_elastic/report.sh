@@ -80,13 +80,13 @@ set key bottom center
 set title 'top edge y = 25 mm: u_y'
 set xlabel 'x [mm]'
 set ylabel 'u_y [{/Symbol m}m]'
-plot '${p}_tensor_y_max.csv' using (\$1*1e3):(\$7*1e6) with lines lw 2 title 'FE (Q2)', \
-     for [c in "none energy tensor"] '${p}_'.c.'_y_max.csv' using (\$1*1e3):(\$5*1e6) with linespoints pt 7 ps 0.4 title 'PD, '.c
+plot '${p}_tensor_y_max.csv' using (\$1*1e3):(\$6*1e6) with lines lw 2 title 'FE (Q2)', \
+     for [c in "none energy tensor"] '${p}_'.c.'_y_max.csv' using (\$1*1e3):(\$4*1e6) with linespoints pt 7 ps 0.4 title 'PD, '.c
 set title 'left edge x = -25 mm: u_x'
 set xlabel 'y [mm]'
 set ylabel 'u_x [{/Symbol m}m]'
-plot '${p}_tensor_x_min.csv' using (\$1*1e3):(\$6*1e6) with lines lw 2 title 'FE (Q2)', \
-     for [c in "none energy tensor"] '${p}_'.c.'_x_min.csv' using (\$1*1e3):(\$4*1e6) with linespoints pt 7 ps 0.4 title 'PD, '.c
+plot '${p}_tensor_x_min.csv' using (\$2*1e3):(\$5*1e6) with lines lw 2 title 'FE (Q2)', \
+     for [c in "none energy tensor"] '${p}_'.c.'_x_min.csv' using (\$2*1e3):(\$3*1e6) with linespoints pt 7 ps 0.4 title 'PD, '.c
 unset multiplot
 GP
 mv "$out/fig6_edge_profiles.png.tmp" "$out/fig6_edge_profiles.png"

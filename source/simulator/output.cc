@@ -14,13 +14,17 @@
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/base/multithread_info.h>
 #include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/utilities.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/numerics/data_out.h>
 
 #include <sys/file.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <array>
+#include <charconv>
+#include <cstdint>
 #include <deque>
 #include <cstdio>
 #include <fcntl.h>
@@ -35,31 +39,145 @@ namespace pdfe::simulator
 {
   namespace
   {
-    /// VTU without a time stamp: the same run gives the same bytes.
+    /// The compression of every VTU file (frames are written every step), and zlib's level for it.
+    constexpr auto vtu_compression = dealii::DataOutBase::VtkFlags::best_speed;
+    constexpr int  vtu_zlib_level  = Z_BEST_SPEED;
+
+    /**
+     * VTU without a time stamp (the same run gives the same bytes); with
+     * @p lagrange_cells a patch of degree p is one VTK Lagrange cell of
+     * degree p, not p x p linear cells.
+     */
     void
-    set_vtu_flags(dealii::DataOut<2> &out)
+    set_vtu_flags(dealii::DataOut<2> &out, const bool lagrange_cells = false)
     {
       dealii::DataOutBase::VtkFlags flags;
-      flags.print_date_and_time = false;
-      flags.compression_level   = dealii::DataOutBase::VtkFlags::best_speed; // frames are written every step
+      flags.print_date_and_time      = false;
+      flags.compression_level        = vtu_compression;
+      flags.write_higher_order_cells = lagrange_cells;
       out.set_flags(flags);
+    }
+
+    /**
+     * What a VTU file carries beyond deal.II's DataOut, which writes every
+     * array as point data: per-cell arrays as VTK CellData, the state as
+     * FieldData, and which point array is the active vector (ParaView's Warp
+     * By Vector takes it at once).
+     */
+    struct VtuExtras
+    {
+      /// name, value per active cell (by active cell index); a deque keeps them in place for DataOut (HDF5)
+      std::deque<std::pair<std::string, dealii::Vector<double>>> cell_data;
+      /// name, value: one number each
+      std::vector<std::pair<std::string, double>> field_data;
+      /// the point array that is the active vector, or none
+      std::string vector;
+      /// patches as VTK Lagrange cells (set_vtu_flags)
+      bool lagrange_cells = false;
+    };
+
+    /// A state of the load history as field data: its step, load factor and whether it is an equilibrium (1 or 0).
+    std::vector<std::pair<std::string, double>>
+    state_field_data(const std::vector<double> &row)
+    {
+      return {{"step", row[0]}, {"load_factor", row[1]}, {"equilibrium", row[3]}};
+    }
+
+    /**
+     * @p values [begin, end) as a DataArray of deal.II's binary VTU
+     * (vtkZLibDataCompressor): a UInt32 header {1 block, size, size,
+     * compressed size} and the zlib-compressed Float64 values, each in base64.
+     */
+    std::string
+    binary_data_array(const std::string &name, const dealii::Vector<double> &values, const std::size_t begin,
+                      const std::size_t end)
+    {
+      const uLong                size            = (end - begin) * sizeof(double);
+      uLongf                     compressed_size = compressBound(size);
+      std::vector<unsigned char> compressed(compressed_size);
+      if (compress2(compressed.data(), &compressed_size, reinterpret_cast<const Bytef *>(values.begin() + begin), size,
+                    vtu_zlib_level) != Z_OK)
+        throw std::runtime_error("zlib cannot compress the cell data '" + name + "'");
+      compressed.resize(compressed_size);
+      const std::uint32_t header[4] = {1, static_cast<std::uint32_t>(size), static_cast<std::uint32_t>(size),
+                                       static_cast<std::uint32_t>(compressed_size)};
+      const auto         *bytes     = reinterpret_cast<const unsigned char *>(header);
+      return "    <DataArray type=\"Float64\" Name=\"" + name + "\" format=\"binary\">\n" +
+             dealii::Utilities::encode_base64({bytes, bytes + sizeof(header)}) +
+             dealii::Utilities::encode_base64(compressed) + "\n    </DataArray>\n";
+    }
+
+    /**
+     * deal.II's VTU @p text of the cells [begin, end) of a mesh with @p
+     * extras: the cell data of those cells, the active vector, and (for the
+     * first piece, begin = 0) the field data.
+     */
+    std::string
+    with_extras(std::string text, const VtuExtras &extras, const std::size_t begin, const std::size_t end)
+    {
+      const auto fail = [&](const std::string &what) {
+        return std::logic_error("VTU of cells " + std::to_string(begin) + " to " + std::to_string(end) + ": " + what);
+      };
+      if (text.find("NumberOfCells=\"" + std::to_string(end - begin) + "\"") == std::string::npos)
+        throw fail("deal.II wrote another number of cells");
+      if (!extras.vector.empty())
+        {
+          const std::string tag = "<PointData Scalars=\"scalars\">";
+          const std::size_t at  = text.find(tag);
+          if (at == std::string::npos)
+            throw fail("no " + tag);
+          text.replace(at, tag.size(), "<PointData Vectors=\"" + extras.vector + "\">");
+        }
+      if (!extras.cell_data.empty())
+        {
+          std::string block = "  <CellData>\n";
+          for (const auto &[name, values] : extras.cell_data)
+            block += binary_data_array(name, values, begin, end);
+          const std::size_t at = text.rfind(" </Piece>");
+          if (at == std::string::npos)
+            throw fail("no </Piece>");
+          text.insert(at, block + "  </CellData>\n");
+        }
+      if (begin == 0 && !extras.field_data.empty())
+        {
+          std::string block = "<FieldData>\n";
+          for (const auto &[name, value] : extras.field_data)
+            {
+              char       number[32];
+              const auto end_of = std::to_chars(number, number + sizeof(number), value).ptr; // shortest round trip
+              block += "  <DataArray type=\"Float64\" Name=\"" + name + "\" NumberOfTuples=\"1\" format=\"ascii\">" +
+                       std::string(number, end_of) + "</DataArray>\n";
+            }
+          const std::string open = "<UnstructuredGrid>\n";
+          const std::size_t at   = text.find(open);
+          if (at == std::string::npos)
+            throw fail("no " + open);
+          text.insert(at + open.size(), block + "</FieldData>\n");
+        }
+      return text;
     }
 
     /// Cells per piece of a VTU file (write_vtu_in_pieces); a fixed number, so the bytes do not depend on threads.
     constexpr unsigned int vtu_piece_cells = 1u << 16;
 
     /**
-     * @p data_out as one VTU file, its patches built (@p build: a
-     * DataOut::build_patches) and written for at most vtu_piece_cells cells
-     * of @p tria at a time, as consecutive <Piece>s of one UnstructuredGrid:
-     * the patches and the compressed arrays of one piece are held at a time,
-     * not of the whole mesh (doc/theory.md §15, benchmarks/memory). A mesh of
-     * one piece gives deal.II's write_vtu bytes.
+     * @p data_out with @p extras as one VTU file, its patches built (@p
+     * build: a DataOut::build_patches) and written for at most
+     * vtu_piece_cells cells of @p tria at a time, as consecutive <Piece>s of
+     * one UnstructuredGrid: the patches and the compressed arrays of one piece
+     * are held at a time, not of the whole mesh (doc/theory.md §15,
+     * benchmarks/memory). A mesh of one piece without extras gives deal.II's
+     * write_vtu bytes.
      */
     void
     write_vtu_in_pieces(dealii::DataOut<2> &data_out, const dealii::Triangulation<2> &tria,
-                        const std::function<void()> &build, std::ostream &out)
+                        const std::function<void()> &build, const VtuExtras &extras, std::ostream &out)
     {
+      for (const auto &[name, values] : extras.cell_data)
+        if (values.size() != tria.n_active_cells())
+          throw std::logic_error("write_vtu_in_pieces: " + std::to_string(values.size()) + " values of '" + name +
+                                 "' for " + std::to_string(tria.n_active_cells()) + " cells");
+      set_vtu_flags(data_out, extras.lagrange_cells);
       using cell_iterator = dealii::Triangulation<2>::cell_iterator;
       std::vector<dealii::Triangulation<2>::active_cell_iterator> first;
       for (const auto &cell : tria.active_cell_iterators())
@@ -79,40 +197,46 @@ namespace pdfe::simulator
           build();
           std::ostringstream piece;
           data_out.write_vtu(piece);
-          const std::string text  = piece.str();
+          // the patches are the cells in their order, that of the active cell index
+          const std::string text  = with_extras(piece.str(), extras, p * vtu_piece_cells,
+                                                std::min<std::size_t>((p + 1) * vtu_piece_cells, tria.n_active_cells()));
           const std::size_t begin = text.find(open), finish = text.rfind(close);
           if (begin == std::string::npos || finish == std::string::npos)
             throw std::logic_error("write_vtu_in_pieces: no UnstructuredGrid in deal.II's VTU");
-          // the header and <UnstructuredGrid> from the first piece, the closing tags from the last
-          out << text.substr(p == 0 ? 0 : begin + open.size(),
-                             (p + 1 == first.size() ? text.size() : finish) - (p == 0 ? 0 : begin + open.size()));
+          // the header, <UnstructuredGrid> and the field data from the first piece, the closing tags from the last
+          const std::size_t from = p == 0 ? 0 : begin + open.size();
+          out << text.substr(from, (p + 1 == first.size() ? text.size() : finish) - from);
         }
     }
 
     /**
      * Writes `stem.vtu` (in pieces) + `stem.pvd` (@p series: the frames), or
-     * `stem.h5` + `stem.xdmf` (patches of the whole mesh at once), the
+     * `stem.h5` + `stem.xdmf` (patches of the whole mesh at once; every array
+     * as point data, @p extras' cell data constant over each cell), the
      * patches of @p data_out built by @p build.
      */
     void
-    write_field_files(dealii::DataOut<2> &data_out, const dealii::Triangulation<2> &tria,
+    write_field_files(dealii::DataOut<2> &data_out, VtuExtras &extras, const dealii::Triangulation<2> &tria,
                       const std::function<void()> &build, const std::string &folder, const std::string &stem,
                       const bool hdf5, const std::vector<std::pair<double, std::string>> &series = {})
     {
       const std::string base = folder + "/" + stem;
-      set_vtu_flags(data_out);
       if (!hdf5)
         {
           io::write_atomically(base + ".vtu",
-                               [&](std::ostream &out) { write_vtu_in_pieces(data_out, tria, build, out); });
+                               [&](std::ostream &out) { write_vtu_in_pieces(data_out, tria, build, extras, out); });
           io::write_atomically(base + ".pvd", [&](std::ostream &out) {
             dealii::DataOutBase::write_pvd_record(
               out, series.empty() ? std::vector<std::pair<double, std::string>>{{0., stem + ".vtu"}} : series);
           });
           return;
         }
+      for (const auto &[name, values] : extras.cell_data)
+        data_out.add_data_vector(values, name, dealii::DataOut<2>::type_cell_data);
       build();
-      dealii::DataOutBase::DataOutFilter filter(dealii::DataOutBase::DataOutFilterFlags(true, true));
+      // each cell with its own vertices: merged ones would carry one cell's
+      // value of a field that jumps between cells (a particle's damage, the FE stress)
+      dealii::DataOutBase::DataOutFilter filter(dealii::DataOutBase::DataOutFilterFlags(false, true));
       data_out.write_filtered_data(filter);
       data_out.write_hdf5_parallel(filter, base + ".h5.tmp", MPI_COMM_SELF);
       if (std::rename((base + ".h5.tmp").c_str(), (base + ".h5").c_str()) != 0)
@@ -134,17 +258,88 @@ namespace pdfe::simulator
       return v;
     }
 
-    /// The PD particle fields as cell data: u_x, u_y, damage.
+    /// The PD particle fields as cell data: u_x, u_y, and @p damage (doc/theory.md eq. 16).
     void
-    add_particle_fields(dealii::DataOut<2> &out, const pd::Model &model, const std::vector<double> &u,
-                        std::deque<dealii::Vector<double>> &storage)
+    add_particle_fields(VtuExtras &extras, const pd::Particles &particles, const std::vector<double> &u,
+                        const std::vector<double> &damage)
     {
-      storage.push_back(cell_field(model.particles, u, 2, 0));
-      out.add_data_vector(storage.back(), "pd_u_x", dealii::DataOut<2>::type_cell_data);
-      storage.push_back(cell_field(model.particles, u, 2, 1));
-      out.add_data_vector(storage.back(), "pd_u_y", dealii::DataOut<2>::type_cell_data);
-      storage.push_back(cell_field(model.particles, pd::damage(model.particles, model.family, model.bonds), 1, 0));
-      out.add_data_vector(storage.back(), "pd_damage", dealii::DataOut<2>::type_cell_data);
+      extras.cell_data.emplace_back("pd_u_x", cell_field(particles, u, 2, 0));
+      extras.cell_data.emplace_back("pd_u_y", cell_field(particles, u, 2, 1));
+      extras.cell_data.emplace_back("pd_damage", cell_field(particles, damage, 1, 0));
+    }
+
+    /**
+     * The PD fields averaged to the vertices (doc/theory.md §8): the
+     * displacement @p u (the active vector) on @p vectors' DoFHandler, its
+     * stress @p stress, and the damage @p damage on @p scalars' one. They and
+     * @p stress must outlive @p out's patches.
+     */
+    void
+    add_nodal_fields(dealii::DataOut<2> &out, VtuExtras &extras, const coupling::NodeAveraging &vectors,
+                     const dealii::Vector<double> &u, const fe::StressPostprocessor &stress,
+                     const coupling::NodeAveraging &scalars, const dealii::Vector<double> &damage)
+    {
+      out.add_data_vector(vectors.dof_handler(), u, std::vector<std::string>(2, "pd_nodal_displacement"),
+                          std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
+                            2, dealii::DataComponentInterpretation::component_is_part_of_vector));
+      out.add_data_vector(vectors.dof_handler(), u, stress);
+      out.add_data_vector(scalars.dof_handler(), damage, "pd_nodal_damage");
+      extras.vector = "pd_nodal_displacement";
+    }
+
+    /**
+     * The hybrid's cell data on the PD mesh @p tria of @p model: which model
+     * each cell has, the load factor of its switch (adaptive), the switching
+     * indicator, one stress per cell (the FE field's in FE cells, that of the
+     * node-averaged PD displacement @p nodal_u on @p averaging's DoFHandler
+     * in PD cells; none given: the FE field's everywhere).
+     */
+    void
+    add_hybrid_fields(VtuExtras &extras, const coupling::HybridSolver &hybrid, const scene::Scene &scene,
+                      const pd::Model &model, const dealii::Triangulation<2> &tria,
+                      const coupling::NodeAveraging *averaging, const dealii::Vector<double> &nodal_u)
+    {
+      // 0 FE, 1 ghost (an FE cell whose particle is in a real particle's family), 2 layer, 3 PD
+      const auto &kind = hybrid.system().cell_model();
+      extras.cell_data.emplace_back("model", dealii::Vector<double>(kind.begin(), kind.end()));
+      if (scene.coupling.adaptive)
+        {
+          // the load factor at which each cell became PD (0: from the start, -1: FE)
+          const auto &at = hybrid.switch_factors();
+          extras.cell_data.emplace_back("switch_load_factor", dealii::Vector<double>(at.begin(), at.end()));
+        }
+      // the switching indicator (doc/theory.md §17.8): max(eps_1, 0) / s0 in FE cells
+      if (scene.fracture.enabled && model.critical_stretch > 0)
+        {
+          const auto largest = hybrid.system().fe_principal_strain(hybrid.unknowns());
+          extras.cell_data.emplace_back("fe_strain_over_s0", dealii::Vector<double>(largest.begin(), largest.end()));
+          extras.cell_data.back().second /= model.critical_stretch;
+        }
+      // one stress per cell: the FE field's in FE cells, the PD node averages' in PD cells
+      std::vector<dealii::SymmetricTensor<2, 2>> strain = hybrid.system().fe_strain(hybrid.unknowns());
+      if (averaging != nullptr && nodal_u.size() > 0)
+        {
+          const auto &q1 = averaging->dof_handler();
+          auto values = std::make_unique<dealii::FEValues<2>>(averaging->mapping(), q1.get_fe(), dealii::QMidpoint<2>(),
+                                                              dealii::update_gradients);
+          const dealii::FEValuesExtractors::Vector   u(0);
+          std::vector<dealii::SymmetricTensor<2, 2>> eps(1);
+          for (const auto &cell : q1.active_cell_iterators())
+            if (const auto k = cell->active_cell_index(); kind[k] >= 2)
+              {
+                fe::reinit_afresh(values, cell);
+                (*values)[u].get_function_symmetric_gradients(nodal_u, eps);
+                strain[k] = eps[0];
+              }
+        }
+      const unsigned int component[3][2] = {{0, 0}, {1, 1}, {0, 1}};
+      for (unsigned int c = 0; c < 3; ++c)
+        {
+          dealii::Vector<double> stress(tria.n_active_cells());
+          for (unsigned int k = 0; k < tria.n_active_cells(); ++k)
+            stress[k] = fe::stress(scene.material, strain[k])[component[c][0]][component[c][1]];
+          extras.cell_data.emplace_back(std::array{"stress_xx", "stress_yy", "stress_xy"}[c], std::move(stress));
+        }
     }
 
     std::string
@@ -332,75 +527,24 @@ namespace pdfe::simulator
     // field at the particles and at the vertices
     dealii::DataOut<2> pd_out;
     pd_out.attach_triangulation(tria);
-    std::deque<dealii::Vector<double>> cell_data; // DataOut keeps pointers: a deque keeps them valid
-    const fe::StressPostprocessor      pd_stress(scene.material, "pd_");
-    dealii::Vector<double>             fe_nodal;
+    VtuExtras                     extras;
+    const fe::StressPostprocessor pd_stress(scene.material, "pd_");
+    dealii::Vector<double>        fe_nodal;
     if (model)
       {
-        add_particle_fields(pd_out, *model, displacement, cell_data);
+        if (!history.rows.empty())
+          extras.field_data = state_field_data(history.rows.back());
+        add_particle_fields(extras, model->particles, displacement,
+                            pd::damage(model->particles, model->family, model->bonds));
         if (hybrid != nullptr)
-          {
-            // 0 FE, 1 ghost (an FE cell whose particle is in a real particle's family), 2 layer, 3 PD
-            const auto &kind = hybrid->system().cell_model();
-            cell_data.emplace_back(kind.begin(), kind.end());
-            pd_out.add_data_vector(cell_data.back(), "model", dealii::DataOut<2>::type_cell_data);
-            if (scene.coupling.adaptive)
-              {
-                // the load factor at which each cell became PD (0: from the start, -1: FE)
-                const auto &at = hybrid->switch_factors();
-                cell_data.emplace_back(at.begin(), at.end());
-                pd_out.add_data_vector(cell_data.back(), "switch_load_factor", dealii::DataOut<2>::type_cell_data);
-              }
-            // the switching indicator (doc/theory.md §17.8): max(eps_1, 0) / s0 in FE cells
-            if (scene.fracture.enabled && model->critical_stretch > 0)
-              {
-                const auto largest = hybrid->system().fe_principal_strain(hybrid->unknowns());
-                cell_data.emplace_back(largest.begin(), largest.end());
-                cell_data.back() /= model->critical_stretch;
-                pd_out.add_data_vector(cell_data.back(), "fe_strain_over_s0", dealii::DataOut<2>::type_cell_data);
-              }
-            // one stress per cell: the FE field's in FE cells, the PD node averages' in PD cells
-            std::vector<dealii::SymmetricTensor<2, 2>> strain = hybrid->system().fe_strain(hybrid->unknowns());
-            if (pd_nodal_displacement.size() > 0)
-              {
-                const auto &q1     = vector_averaging->dof_handler();
-                auto        values = std::make_unique<dealii::FEValues<2>>(vector_averaging->mapping(), q1.get_fe(),
-                                                                    dealii::QMidpoint<2>(), dealii::update_gradients);
-                const dealii::FEValuesExtractors::Vector   u(0);
-                std::vector<dealii::SymmetricTensor<2, 2>> eps(1);
-                for (const auto &cell : q1.active_cell_iterators())
-                  if (const auto k = cell->active_cell_index(); kind[k] >= 2)
-                    {
-                      fe::reinit_afresh(values, cell);
-                      (*values)[u].get_function_symmetric_gradients(pd_nodal_displacement, eps);
-                      strain[k] = eps[0];
-                    }
-              }
-            const unsigned int component[3][2] = {{0, 0}, {1, 1}, {0, 1}};
-            for (unsigned int c = 0; c < 3; ++c)
-              {
-                cell_data.emplace_back(tria.n_active_cells());
-                for (unsigned int k = 0; k < tria.n_active_cells(); ++k)
-                  cell_data.back()[k] = fe::stress(scene.material, strain[k])[component[c][0]][component[c][1]];
-                pd_out.add_data_vector(cell_data.back(), std::array{"stress_xx", "stress_yy", "stress_xy"}[c],
-                                       dealii::DataOut<2>::type_cell_data);
-              }
-          }
+          add_hybrid_fields(extras, *hybrid, scene, *model, tria, vector_averaging.get(), pd_nodal_displacement);
         if (pd_nodal_displacement.size() > 0)
-          {
-            pd_out.add_data_vector(vector_averaging->dof_handler(), pd_nodal_displacement,
-                                   std::vector<std::string>(2, "pd_nodal_displacement"),
-                                   std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
-                                     2, dealii::DataComponentInterpretation::component_is_part_of_vector));
-            pd_out.add_data_vector(vector_averaging->dof_handler(), pd_nodal_displacement, pd_stress);
-            pd_out.add_data_vector(scalar_averaging->dof_handler(), pd_nodal_damage, "pd_nodal_damage");
-          }
+          add_nodal_fields(pd_out, extras, *vector_averaging, pd_nodal_displacement, pd_stress, *scalar_averaging,
+                           pd_nodal_damage);
         if (!fe_at_particles.empty())
           {
-            cell_data.push_back(cell_field(model->particles, fe_at_particles, 2, 0));
-            pd_out.add_data_vector(cell_data.back(), "fe_u_x_at_particles", dealii::DataOut<2>::type_cell_data);
-            cell_data.push_back(cell_field(model->particles, fe_at_particles, 2, 1));
-            pd_out.add_data_vector(cell_data.back(), "fe_u_y_at_particles", dealii::DataOut<2>::type_cell_data);
+            extras.cell_data.emplace_back("fe_u_x_at_particles", cell_field(model->particles, fe_at_particles, 2, 0));
+            extras.cell_data.emplace_back("fe_u_y_at_particles", cell_field(model->particles, fe_at_particles, 2, 1));
 
             // the FE field at the vertices of the PD mesh, in the PD gauge
             const auto &q1 = vector_averaging->dof_handler();
@@ -429,8 +573,8 @@ namespace pdfe::simulator
           }
       }
     write_field_files(
-      pd_out, tria, [&] { in_cell_order([&] { pd_out.build_patches(); }); }, folder, "fields", scene.output.hdf5,
-      frames);
+      pd_out, extras, tria, [&] { in_cell_order([&] { pd_out.build_patches(); }); }, folder, "fields",
+      scene.output.hdf5, frames);
 
     if (fe_solver)
       {
@@ -442,8 +586,12 @@ namespace pdfe::simulator
                                std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
                                  2, dealii::DataComponentInterpretation::component_is_part_of_vector));
         fe_out.add_data_vector(fe_solver->solution(), fe_stress);
+        // a cell of degree p as one Lagrange cell of degree p, its inner points on the mapping's curved geometry
+        VtuExtras fe_extras;
+        fe_extras.vector         = "fe_displacement";
+        fe_extras.lagrange_cells = true;
         write_field_files(
-          fe_out, fe_solver->triangulation(),
+          fe_out, fe_extras, fe_solver->triangulation(),
           [&] {
             in_cell_order([&] {
               fe_out.build_patches(fe_solver->mapping(), scene.fe_reference.degree,
@@ -482,12 +630,11 @@ namespace pdfe::simulator
 
         std::vector<dealii::Point<2>> points;
         io::Table                     table;
-        table.columns = {along == 0 ? "x" : "y", "x", "y", "pd_u_x", "pd_u_y"};
+        table.columns = {"x", "y", "pd_u_x", "pd_u_y"};
         for (const auto &[index, value] : vertices)
           {
             points.push_back(value.first);
-            table.rows.push_back(
-              {value.first[along], value.first[0], value.first[1], value.second[0], value.second[1]});
+            table.rows.push_back({value.first[0], value.first[1], value.second[0], value.second[1]});
           }
         if (fe_solver)
           {
@@ -498,14 +645,17 @@ namespace pdfe::simulator
               for (unsigned int c = 0; c < 2; ++c)
                 table.rows[k].push_back(fe_values[k][c] - fe_rigid_motion(points[k][0], points[k][1], c));
           }
-        std::sort(table.rows.begin(), table.rows.end());
+        // along the edge: by the coordinate it spans most (then by the whole row)
+        std::sort(table.rows.begin(), table.rows.end(),
+                  [along](const auto &a, const auto &b) { return a[along] != b[along] ? a[along] < b[along] : a < b; });
         const std::string stem = scene.output.directory + "/profile_" + file_name_of(selector);
         table.write_csv(stem + ".csv");
         if (!scene.output.plots)
           continue;
-        std::vector<io::Curve> curves = {{1, 4, "PD u_x", "linespoints"}, {1, 5, "PD u_y", "linespoints"}};
+        const unsigned int     x      = along + 1; // the column of the abscissa
+        std::vector<io::Curve> curves = {{x, 3, "PD u_x", "linespoints"}, {x, 4, "PD u_y", "linespoints"}};
         if (fe_solver)
-          curves.insert(curves.end(), {{1, 6, "FE u_x", "lines"}, {1, 7, "FE u_y", "lines"}});
+          curves.insert(curves.end(), {{x, 5, "FE u_x", "lines"}, {x, 6, "FE u_y", "lines"}});
         const std::string why =
           io::plot_csv(stem + ".csv", stem + ".png", "displacement along " + selector.description(),
                        std::string(along == 0 ? "x" : "y") + " [m]", "displacement [m]", curves);
@@ -530,32 +680,31 @@ namespace pdfe::simulator
     const bool         due     = last || (scene.output.frame_interval > 0 && step % scene.output.frame_interval == 0);
     if (frame_series && due && step != last_frame_step)
       {
-        // the frames of the time series (over the load factor): PD fields as cell data
+        // the frames of the time series (over the load factor): the PD fields of
+        // fields.vtu, the state (an equilibrium or not) as field data
         io::create_directory(out_dir + "/frames");
         dealii::DataOut<2> out;
         out.attach_triangulation(tria);
-        std::deque<dealii::Vector<double>> storage;
-        add_particle_fields(out, *model, displacement, storage);
+        VtuExtras extras;
+        extras.field_data = state_field_data(row);
+        const auto damage = pd::damage(model->particles, model->family, model->bonds);
+        add_particle_fields(extras, model->particles, displacement, damage);
         if (hybrid != nullptr)
           {
             // 0 FE, 1 ghost, 2 layer, 3 PD, as the PD region grows (Coupling/Adaptive)
             const auto &kind = hybrid->system().cell_model();
-            storage.emplace_back(kind.begin(), kind.end());
-            out.add_data_vector(storage.back(), "model", dealii::DataOut<2>::type_cell_data);
+            extras.cell_data.emplace_back("model", dealii::Vector<double>(kind.begin(), kind.end()));
           }
-        // the displacement as a vector at the vertices, for ParaView's Warp By Vector
         make_node_averaging();
-        const auto nodal = vector_averaging->average(displacement, model->particles);
-        out.add_data_vector(vector_averaging->dof_handler(), nodal,
-                            std::vector<std::string>(2, "pd_nodal_displacement"),
-                            std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
-                              2, dealii::DataComponentInterpretation::component_is_part_of_vector));
-        set_vtu_flags(out);
+        const auto                    nodal_u      = vector_averaging->average(displacement, model->particles);
+        const auto                    nodal_damage = scalar_averaging->average(damage, model->particles);
+        const fe::StressPostprocessor stress(scene.material, "pd_");
+        add_nodal_fields(out, extras, *vector_averaging, nodal_u, stress, *scalar_averaging, nodal_damage);
         char name[32];
         std::snprintf(name, sizeof(name), "frames/fields_%05u.vtu", step);
         io::write_atomically(out_dir + "/" + name, [&](std::ostream &o) {
           write_vtu_in_pieces(
-            out, tria, [&] { in_cell_order([&] { out.build_patches(); }); }, o);
+            out, tria, [&] { in_cell_order([&] { out.build_patches(); }); }, extras, o);
         });
         frames.emplace_back(factor, name);
         last_frame_step = step;

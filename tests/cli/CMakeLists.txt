@@ -150,6 +150,26 @@ add_test(NAME cli.fields_in_pieces
   COMMAND sh -c "$0 \"$@\" > /dev/null && python3 ${CMAKE_CURRENT_SOURCE_DIR}/vtu_pieces.py ${work}/out_pieces 90000 2"
     $<TARGET_FILE:pdfe> ${PROJECT_SOURCE_DIR}/benchmarks/memory/square.prm --set "Mesh/Rectangle/Subdivisions=300, 300"
     --output ${work}/out_pieces)
+# What a ParaView user sees (issue 31 item 11): every file of an elastic run
+# (Q2 FE reference; VTU and HDF5) and of B2 coarse (a failed specimen) read
+# with VTK's reader: Lagrange cells, the array kinds the README states, the
+# active vector, the frames' arrays and state, the failed state marked.
+# It needs a python3 with VTK (Debian's python3-vtk9, scripts/install-dependencies).
+set(PDFE_VTK_PYTHON "")
+foreach(python python3 /usr/bin/python3)
+  execute_process(COMMAND ${python} -c "import vtkmodules.vtkIOXML" RESULT_VARIABLE no_vtk OUTPUT_QUIET ERROR_QUIET)
+  if(NOT no_vtk)
+    set(PDFE_VTK_PYTHON ${python})
+    break()
+  endif()
+endforeach()
+if(PDFE_VTK_PYTHON)
+  add_test(NAME cli.paraview_outputs
+    COMMAND ${PDFE_VTK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/paraview_outputs.py $<TARGET_FILE:pdfe> ${PROJECT_SOURCE_DIR} ${work})
+else()
+  add_test(NAME cli.paraview_outputs
+    COMMAND sh -c "echo 'no python3 with VTK (python3-vtk9): run scripts/install-dependencies'; exit 1")
+endif()
 # B2-H coarse: fracture in the hybrid (ADR), a fixed PD band |y| <= 12 mm, against all-PD
 add_test(NAME cli.hybrid_b2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hybrid_b2.sh $<TARGET_FILE:pdfe> ${work})
 # B2 coarse as the adaptive hybrid from an all-FE start, against all-PD
@@ -671,7 +691,7 @@ add_test(NAME cli.gmsh_physical_names_as_boundaries
 # Abaqus *NSET / *SURFACE names (any case) select the same boundaries as the
 # Gmsh physical groups of the same rectangle: the two runs agree to the last digit
 add_test(NAME cli.abaqus_set_names_as_boundaries
-  COMMAND sh -c "$0 \"$@\" > /dev/null && $0 ${small} --set Mesh/Source=file --set Mesh/File=${PROJECT_SOURCE_DIR}/tests/data/rectangle_3x2_mm_named.msh --set \"Loads/Traction=top edge: normal 1e6\" --set \"Loads/Prescribed displacement=bottom: 0, 0\" --set \"Output/Edge profiles=left\" --set Output/Plots=false --output ${work}/out_gmsh_names > /dev/null && tail -n +2 ${work}/out_abaqus_names/load_steps.csv | grep -q . && for f in load_steps.csv:load_steps.csv profile_Left.csv:profile_left.csv; do a=${work}/out_abaqus_names/\${f%%:*} b=${work}/out_gmsh_names/\${f#*:} && test -s \$a && test -s \$b || exit 1; diff \$a \$b | grep '^[<>]' | grep -v '^[<>] step,\\|^[<>] y,x,y' && exit 1; done; echo same results"
+  COMMAND sh -c "$0 \"$@\" > /dev/null && $0 ${small} --set Mesh/Source=file --set Mesh/File=${PROJECT_SOURCE_DIR}/tests/data/rectangle_3x2_mm_named.msh --set \"Loads/Traction=top edge: normal 1e6\" --set \"Loads/Prescribed displacement=bottom: 0, 0\" --set \"Output/Edge profiles=left\" --set Output/Plots=false --output ${work}/out_gmsh_names > /dev/null && tail -n +2 ${work}/out_abaqus_names/load_steps.csv | grep -q . && for f in load_steps.csv:load_steps.csv profile_Left.csv:profile_left.csv; do a=${work}/out_abaqus_names/\${f%%:*} b=${work}/out_gmsh_names/\${f#*:} && test -s \$a && test -s \$b || exit 1; diff \$a \$b | grep '^[<>]' | grep -v '^[<>] step,\\|^[<>] x,y,pd_u' && exit 1; done; echo same results"
     $<TARGET_FILE:pdfe> ${small} --set Mesh/Source=file --set Mesh/File=${PROJECT_SOURCE_DIR}/tests/data/rectangle_3x2_mm_sets.inp
     --set "Loads/Traction=topedge: normal 1e6" --set "Loads/Prescribed displacement=BOTTOM: 0, 0"
     --set "Output/Edge profiles=Left" --set "Output/Plots=false" --output ${work}/out_abaqus_names)
