@@ -210,7 +210,8 @@ if values(fields, "equilibrium") != [(1.0,)] or values(fields, "load_factor") !=
     fail(f"fields.vtu: equilibrium {values(fields, 'equilibrium')}, load factor {values(fields, 'load_factor')}")
 
 fe = grids["fe_reference.vtu"]
-_, vector = check_kinds("fe_reference.vtu", fe, ["fe_displacement", "fe_sigma_xx", "fe_sigma_yy", "fe_sigma_xy"])
+_, vector = check_kinds("fe_reference.vtu", fe,
+                        ["fe_displacement", "fe_sigma_xx", "fe_sigma_yy", "fe_sigma_xy", "fe_von_mises"])
 if vector != "fe_displacement":
     fail(f"fe_reference.vtu: the active vector is {vector}, not fe_displacement")
 types = {fe.GetCellType(c) for c in range(fe.GetNumberOfCells())}
