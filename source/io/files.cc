@@ -1,5 +1,6 @@
 #include <pdfe/base/exceptions.h>
 #include <pdfe/io/files.h>
+#include <pdfe/io/manifest.h>
 
 #include <unistd.h>
 
@@ -16,6 +17,7 @@ namespace pdfe::io
   void
   write_atomically(const std::string &path, const std::function<void(std::ostream &)> &write)
   {
+    note_written(path); // in the output folder's manifest, before it is made
     const std::string temporary = path + ".tmp";
     {
       std::ofstream out(temporary, std::ios::binary);

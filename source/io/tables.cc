@@ -1,4 +1,5 @@
 #include <pdfe/io/files.h>
+#include <pdfe/io/manifest.h>
 #include <pdfe/io/tables.h>
 
 #include <cstdio>
@@ -44,6 +45,7 @@ namespace pdfe::io
       const fs::path    folder  = fs::path(png).parent_path();
       const std::string script  = png.substr(0, png.size() - 4) + ".gp";
       const std::string partial = png + ".tmp";
+      note_written(png);
       // rerun by hand the script writes the PNG; pdfe has it write a
       // temporary file, renamed when it is whole
       write_atomically(script, [&](std::ostream &out) {

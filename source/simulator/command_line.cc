@@ -33,10 +33,13 @@ namespace pdfe::simulator
       "Exit status: 0 done (a fracture test whose specimen failed included), 1 numerical failure or internal "
       "error, 2 bad input (one line on stderr naming the value and where it came from; nothing written), "
       "3 stopped by SIGINT/SIGTERM (with complete outputs, and a checkpoint when Output/Checkpoint every > 0).\n\n"
+      "The output folder: a new run removes only the files a pdfe run wrote there (listed in its .pdfe-manifest); "
+      "a file of yours where pdfe would write (summary.json, checkpoint.h5, ...) is refused (exit 2).\n\n"
       "Examples:\n"
       "  pdfe                                   run the built-in scene (B2, locally refined, m = 3)\n"
       "  pdfe scene.prm --set \"Peridynamics/Horizon factor=4\" --output /tmp/run4\n"
       "  pdfe --restart /tmp/run4               continue a stopped run from its checkpoint\n"
+      "  pdfe --restart /tmp/run4 --output /tmp/run4b --stop-after 12   continue it into a new folder, to step 12\n"
       "  mpirun -np 2 pdfe scene.prm            on 2 ranks: ADR's results bit for bit, the FE reference and implicit CG\n"
       "                                         to their tolerance (a SIGTERM goes to the ranks)\n"
       "  pdfe scene.prm --print-parameters      the scene's effective values, every entry";
@@ -52,10 +55,24 @@ namespace pdfe::simulator
       app.add_option("-o,--output", a.output_directory, "the output folder (default: named after the scene)")
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
       app.add_option("--threads", a.threads, "worker threads (default: all cores)")->check(CLI::Range(1u, 4096u));
-      app.add_option("--restart", a.restart, "continue the run in FOLDER from its checkpoint.h5")->excludes("scene");
+      std::string may_change;
+      for (const std::string e : entries_a_restart_may_change)
+        may_change += e + (e == "Output/Directory" ? " (with --output: the run goes on in a new folder, with copies "
+                                                     "of what FOLDER has so far; FOLDER stays as it is), " :
+                                                     ", ");
+      app
+        .add_option("--restart", a.restart,
+                    "continue the run in FOLDER from its checkpoint.h5, to the bytes of one uninterrupted run. The "
+                    "scene is FOLDER/parameters.prm; of its entries a restart may change only " +
+                      may_change +
+                      "and the options --threads and --stop-after (and the MPI ranks): any other changed entry "
+                      "(--set, an edited parameters.prm) is refused")
+        ->excludes("scene");
       app
         .add_option("--stop-after", a.stop_after,
-                    "stop after N load steps as SIGTERM would (with a checkpoint when Output/Checkpoint every > 0)")
+                    "stop after load step N of the load protocol as SIGTERM would (with a checkpoint when "
+                    "Output/Checkpoint every > 0); with --restart N counts the same steps and must be past the "
+                    "checkpoint's step")
         ->check(CLI::PositiveNumber);
       app.add_flag("--print-parameters", a.print_parameters,
                    "print every entry with its default and help; with a scene, its effective values");
@@ -116,10 +133,11 @@ namespace pdfe::simulator
         }
 
       // the scene, checked whole before anything is computed; a restart reads
-      // the effective parameters its run left
-      const scene::Scene scene = args.restart.empty() ?
-                                   scene::read_scene(args.scene_file, args.overrides, args.output_directory) :
-                                   scene::read_scene(args.restart + "/parameters.prm", args.overrides, args.restart);
+      // the effective parameters its run left, and goes on in its folder or in --output
+      const scene::Scene scene =
+        args.restart.empty() ? scene::read_scene(args.scene_file, args.overrides, args.output_directory) :
+                               scene::read_scene(args.restart + "/parameters.prm", args.overrides,
+                                                 args.output_directory.empty() ? args.restart : args.output_directory);
 
       // build, solve, compare, write; under mpirun every rank runs the scene
       // step for step (doc/theory.md §18.6), and a stop request anywhere stops all

@@ -6,6 +6,7 @@
 #include <pdfe/fe/elasticity.h>
 #include <pdfe/fe/stress_postprocessor.h>
 #include <pdfe/io/files.h>
+#include <pdfe/io/manifest.h>
 #include <pdfe/io/tables.h>
 #include <pdfe/coupling/hybrid.h>
 #include <pdfe/fe/fe_values.h>
@@ -112,6 +113,8 @@ namespace pdfe::simulator
           return;
         }
       build();
+      io::note_written(base + ".h5");
+      io::note_written(base + ".xdmf");
       dealii::DataOutBase::DataOutFilter filter(dealii::DataOutBase::DataOutFilterFlags(true, true));
       data_out.write_filtered_data(filter);
       data_out.write_hdf5_parallel(filter, base + ".h5.tmp", MPI_COMM_SELF);
@@ -156,10 +159,27 @@ namespace pdfe::simulator
       return name;
     }
 
-    /// The files a run writes, by name or pattern: what a previous run left is removed.
+    /**
+     * Whether @p name (relative to the output folder) is one a run may write
+     * there, or its temporary "NAME.tmp"; "frames/" is the folder of the
+     * frames. A file at such a name that the folder's manifest does not list
+     * is the user's: the folder is refused (io::Manifest).
+     */
     bool
-    written_by_pdfe(const std::string &name)
+    written_by_pdfe(std::string name)
     {
+      if (name == "frames/")
+        return true;
+      if (name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0)
+        name.resize(name.size() - 4);
+      const auto ends_with = [&](const char *end) {
+        const std::size_t n = std::char_traits<char>::length(end);
+        return name.size() > n && name.compare(name.size() - n, n, end) == 0;
+      };
+      if (name.rfind("frames/fields_", 0) == 0)
+        return name.find('/', 7) == std::string::npos && ends_with(".vtu");
+      if (name.find('/') != std::string::npos)
+        return false;
       static const char *const fixed[] = {"summary.json",      "parameters.prm",   "load_steps.csv",
                                           "crack_path.csv",    "fields.vtu",       "fields.pvd",
                                           "fields.h5",         "fields.xdmf",      "fe_reference.vtu",
@@ -168,7 +188,8 @@ namespace pdfe::simulator
                                           "crack_tip.gp",      "checkpoint.h5"};
       if (std::find(std::begin(fixed), std::end(fixed), name) != std::end(fixed))
         return true;
-      return name.rfind("damage_map_", 0) == 0 || name.rfind("profile_", 0) == 0;
+      return (name.rfind("damage_map_", 0) == 0 || name.rfind("profile_", 0) == 0) &&
+             (ends_with(".csv") || ends_with(".png") || ends_with(".gp"));
     }
 
     /**
@@ -215,17 +236,20 @@ namespace pdfe::simulator
   Simulator::prepare_output_folder()
   {
     const std::string &folder = scene.output.directory;
+    // a file of the user's where pdfe would write: refused before anything is written
+    io::Manifest::check_folder(folder, written_by_pdfe);
     io::create_directory(folder);
     folder_lock = lock_folder(folder);
-    // a rerun replaces what the previous run left (frames, damage maps of
-    // other load factors); a restart continues it
-    if (restart_folder.empty())
-      {
-        for (const auto &entry : std::filesystem::directory_iterator(folder))
-          if (entry.is_regular_file() && written_by_pdfe(entry.path().filename().string()))
-            std::filesystem::remove(entry.path());
-        std::filesystem::remove_all(folder + "/frames");
-      }
+    // a new run removes what a previous run wrote there (its manifest), and
+    // nothing else; a restart continues its folder, or continues into a new
+    // one with copies of what it wrote (frames, damage maps)
+    manifest = std::make_unique<io::Manifest>(folder, written_by_pdfe);
+    std::error_code ec;
+    const bool      in_place = !restart_folder.empty() && std::filesystem::equivalent(restart_folder, folder, ec);
+    if (!in_place)
+      manifest->remove_listed();
+    if (!restart_folder.empty() && !in_place)
+      manifest->copy_listed_files_of(restart_folder);
     io::write_atomically(folder + "/parameters.prm", [&](std::ostream &out) { out << scene.effective_parameters; });
     folder_ready = true;
   }

@@ -129,6 +129,8 @@ namespace pdfe::simulator
     // everything that can reject the input comes before the first write
     try
       {
+        if (!restart_folder.empty())
+          read_checkpoint_file();
         make_mesh();
         std::vector<std::uint8_t> restart_pd;
         if (!restart_folder.empty() && scene.peridynamics.enabled)
@@ -137,7 +139,7 @@ namespace pdfe::simulator
         if (scene.peridynamics.enabled)
           setup_peridynamics(restart_pd);
         if (!restart_folder.empty())
-          read_checkpoint();
+          restore_checkpoint();
       }
     catch (const StopRequested &e)
       {
@@ -991,7 +993,8 @@ namespace pdfe::simulator
     s.switch_indicator  = switch_indicator;
     s.n_particles       = model->particles.size();
     s.n_entries         = static_cast<unsigned int>(model->family.n_entries());
-    s.n_refinements     = static_cast<unsigned int>(refinements.size());
+    s.model             = model_digest();
+    s.refinements       = refinements;
     s.kappa             = model->bonds.kappa;
     s.broken_entries.clear();
     const auto &intact = model->bonds.intact;

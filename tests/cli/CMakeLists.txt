@@ -418,6 +418,19 @@ foreach(method adr implicit)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_matches.sh ${work}/restart_${method} 7
       $<TARGET_FILE:pdfe> ${b2}/b2_coarse.prm --set "Solver/Method=${method}" --set "Output/Checkpoint every=2")
 endforeach()
+# a restart continues the run that wrote its checkpoint or is refused in one
+# line: a damaged checkpoint (issue 31.3), one of another scene (31.4), an
+# edited scene, --stop-after and --output (31.5); the output folder keeps the
+# user's files (31.1)
+set(small_fracture ${scenes}/small_fracture.prm)
+foreach(mode damaged other_scene edited options)
+  add_test(NAME cli.restart_integrity_${mode}
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/restart_integrity.sh ${mode} $<TARGET_FILE:pdfe> ${work}/restart_integrity_${mode}
+      ${small_fracture})
+endforeach()
+add_test(NAME cli.output_folder_keeps_user_files
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/output_folder_keeps_user_files.sh $<TARGET_FILE:pdfe> ${work}/user_files ${small}
+    ${small_fracture})
 # the hybrid restarted after bonds broke (B2 coarse, step 11 of 20: 38 bonds):
 # the same rows, the same PD cells and switches (adaptive), bit for bit
 add_test(NAME cli.restart_matches_uninterrupted_hybrid

@@ -9,6 +9,12 @@
 // ".tmp"). An internal error is a finding. A watchdog asks a slow run to stop
 // after a time budget, as SIGTERM would, so that status 3 is an end too.
 //
+// A third suite restarts a stopped run (`pdfe --restart`) from its
+// checkpoint.h5 and parameters.prm, mutated (flipped, inserted, deleted
+// bytes, a cut, zeroed blocks, edited entries, options): each must end in
+// bad input (2, one line on stderr, C's included, and the folder as it was)
+// or in the uninterrupted run's bytes.
+//
 // The inputs depend on the seed only, not on the outcomes (a slow run may end
 // as 3 on a busy machine and as 0 on an idle one). For a finding, the test
 // leaves the input in fuzz_findings/ of its working folder. Environment:
@@ -22,8 +28,10 @@
 
 #include <deal.II/base/mpi.h>
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -52,9 +60,10 @@ using Clock  = std::chrono::steady_clock;
 
 namespace
 {
-  constexpr std::uint32_t default_seed       = 20240917;
-  constexpr unsigned int  default_scene_runs = 2000;
-  constexpr unsigned int  default_mesh_runs  = 1000; // each forks a reader (source/mesh/mesh.cc): ~40 ms
+  constexpr std::uint32_t default_seed         = 20240917;
+  constexpr unsigned int  default_scene_runs   = 2000;
+  constexpr unsigned int  default_mesh_runs    = 1000; // each forks a reader (source/mesh/mesh.cc): ~40 ms
+  constexpr unsigned int  default_restart_runs = 300;
 
   /// A run longer than this is asked to stop (status 3): mutated load steps and iteration limits.
   constexpr auto time_budget = std::chrono::milliseconds(500);
@@ -280,6 +289,44 @@ subsection Output
 end
 )";
 
+  /// The run the restart suite stops after step 1 of 3 and continues: fracture, frames, damage maps, a checkpoint every step.
+  const std::string restart_scene = R"(subsection Mesh
+  set Source = rectangle
+  subsection Rectangle
+    set Lower left corner  = 0, -0.004
+    set Upper right corner = 0.01, 0.004
+    set Subdivisions       = 10, 8
+  end
+end
+subsection Material
+  set Fracture energy = 30
+end
+subsection Peridynamics
+  set Stiffness correction = tensor
+end
+subsection Fracture
+  set Enabled       = true
+  set Pre-cracks    = -0.001, 0; 0.004, 0
+  set No-fail zones = y=max: 0.001; y=min: 0.001
+end
+subsection Loads
+  set Prescribed displacement = y=min: free, -2e-5*t; y=max: free, 2e-5*t
+end
+subsection Loading
+  set Protocol   = steps
+  set Load steps = 3
+end
+subsection FE reference
+  set Enabled = false
+end
+subsection Output
+  set Plots            = false
+  set Frames           = every step
+  set Damage maps      = 0.5, 1
+  set Checkpoint every = 1
+end
+)";
+
   std::string
   replace_all(std::string text, const std::string &what, const std::string &by)
   {
@@ -420,6 +467,15 @@ end
     std::string              description; ///< corpus entry and mutations, for the report
   };
 
+  /// One input of the restart suite: a stopped run's checkpoint.h5 and parameters.prm, and the extra arguments.
+  struct RestartCase
+  {
+    std::string              checkpoint;
+    std::string              parameters;
+    std::vector<std::string> arguments; ///< "@OTHER@": a second folder
+    std::string              description;
+  };
+
   /**
    * Mutations from mt19937 alone (its sequence is fixed by the standard,
    * std::uniform_int_distribution's is not): the same seed gives the same cases
@@ -473,8 +529,81 @@ end
       return c;
     }
 
+    /// The stopped run's @p checkpoint and @p parameters with one or two mutations.
+    RestartCase
+    restart_case(const std::string &checkpoint, const std::string &parameters)
+    {
+      RestartCase r{checkpoint, parameters, {}, "stopped run"};
+      for (std::size_t n = 1 + below(2); n > 0; --n)
+        switch (below(5))
+          {
+            case 0:
+            case 1:
+              mutate_checkpoint(r.checkpoint, r.description);
+              break;
+            case 2:
+            case 3:
+              {
+                // the scene's mutations, options among them
+                Case c{r.parameters, "", "", r.arguments, r.description + ", parameters.prm"};
+                mutate_scene(c);
+                r.parameters  = c.scene;
+                r.arguments   = c.arguments;
+                r.description = c.description;
+                break;
+              }
+            default:
+              {
+                // what a restart may change, and what it may not
+                static const std::vector<std::string> options = {"--output=@OTHER@",
+                                                                 "--stop-after=1",
+                                                                 "--stop-after=2",
+                                                                 "--threads=2",
+                                                                 "--set=Output/Checkpoint every=2",
+                                                                 "--set=Output/Progress interval=0",
+                                                                 "--set=Loading/Load steps=4",
+                                                                 "--set=Material/Fracture energy=31"};
+                const std::string                    &option  = pick(options);
+                r.description += ", option " + option;
+                r.arguments.push_back(option);
+              }
+          }
+      return r;
+    }
+
   private:
     std::mt19937 random;
+
+    /// The bytes of a checkpoint: flipped, inserted, deleted or cut, 2000 of them zeroed, all removed, some added.
+    void
+    mutate_checkpoint(std::string &bytes, std::string &description)
+    {
+      description += ", checkpoint.h5";
+      switch (below(5))
+        {
+          case 0:
+            {
+              const std::size_t at = below(bytes.size() + 1), n = std::min<std::size_t>(2000, bytes.size() - at);
+              std::fill_n(bytes.begin() + static_cast<std::ptrdiff_t>(at), n, '\0');
+              description += ", " + std::to_string(n) + " zero bytes at " + std::to_string(at);
+              break;
+            }
+          case 1:
+            bytes.clear();
+            description += " emptied";
+            break;
+          case 2:
+            {
+              const std::size_t n = 1 + below(600);
+              for (std::size_t k = 0; k < n; ++k)
+                bytes.push_back(static_cast<char>(below(256)));
+              description += ", " + std::to_string(n) + " bytes appended";
+              break;
+            }
+          default:
+            mutate_bytes(bytes, description);
+        }
+    }
 
     /// The line mutations of scenes and meshes: line @p l deleted (@p kind 0),
     /// duplicated (1) or swapped with a random line (2).
@@ -1030,10 +1159,251 @@ end
     return problem;
   }
 
-  /// Runs @p n cases that @p make draws, reports the tally, and expects no finding.
-  template <typename MakeCase>
+  // -------------------------------------------------------------- restarts
+
+  /// What the process writes to its file descriptor 2 while it lives: C's stderr (HDF5's diagnostics), not std::cerr's.
+  class DescriptorCapture
+  {
+  public:
+    explicit DescriptorCapture(const fs::path &file_)
+      : file(file_)
+    {
+      std::fflush(stderr);
+      saved          = ::dup(2);
+      const int into = ::open(file.c_str(), O_CREAT | O_TRUNC | O_WRONLY | O_CLOEXEC, 0644);
+      ::dup2(into, 2);
+      ::close(into);
+    }
+    ~DescriptorCapture()
+    {
+      std::fflush(stderr);
+      ::dup2(saved, 2);
+      ::close(saved);
+    }
+    DescriptorCapture(const DescriptorCapture &) = delete;
+    DescriptorCapture &
+    operator=(const DescriptorCapture &) = delete;
+
+    /// What was written so far.
+    std::string
+    text() const
+    {
+      std::fflush(stderr);
+      return read_file(file);
+    }
+
+  private:
+    const fs::path file;
+    int            saved;
+  };
+
+  /// Every file under @p folder, by its path relative to it, with its bytes (none: an empty map).
+  std::map<std::string, std::string>
+  folder_contents(const fs::path &folder)
+  {
+    std::map<std::string, std::string> files;
+    std::error_code                    ec;
+    for (fs::recursive_directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec))
+      if (it->is_regular_file())
+        files[fs::relative(it->path(), folder).string()] = read_file(it->path());
+    return files;
+  }
+
+  /// @p text without the lines that hold @p what.
+  std::string
+  without_lines(const std::string &text, const std::string &what)
+  {
+    std::string kept;
+    for (const auto &line : split_lines(text))
+      if (line.find(what) == std::string::npos)
+        kept += line + "\n";
+    return kept;
+  }
+
+  /// summary.json without what differs between two runs of the same scene (times, memory, threads).
+  std::string
+  comparable_summary(const std::string &text)
+  {
+    static const std::vector<std::string> varying = {"\"ranks\"",
+                                                     "\"threads\"",
+                                                     "\"peak_memory_mib\"",
+                                                     "\"wall_seconds\"",
+                                                     "\"solver_setup_seconds\"",
+                                                     "\"solver_solve_seconds\"",
+                                                     "\"bond_evaluations_per_second\"",
+                                                     "_seconds\""};
+    std::string                           kept    = text;
+    for (const auto &v : varying)
+      kept = without_lines(kept, v);
+    return kept;
+  }
+
+  /// Where the result files of @p run differ from those of @p full ("": nowhere).
+  std::string
+  differs_from(const std::map<std::string, std::string> &full, const std::map<std::string, std::string> &run)
+  {
+    for (const auto &[name, bytes] : full)
+      {
+        // what a restart writes anew or keeps for itself
+        if (name == "parameters.prm" || name == "checkpoint.h5" || name == ".pdfe-manifest" || name == ".pdfe.lock")
+          continue;
+        const auto it = run.find(name);
+        if (it == run.end())
+          return name + " is missing";
+        const bool same = name == "summary.json" ? comparable_summary(it->second) == comparable_summary(bytes) :
+                          name == "fields.pvd"   ? without_lines(it->second, "generated by the deal.II library") ==
+                                                   without_lines(bytes, "generated by the deal.II library") :
+                                                 it->second == bytes;
+        if (!same)
+          return name + " differs from the uninterrupted run's";
+      }
+    return "";
+  }
+
+  /// The restart suite's corpus: a run stopped after step 1 (its folder, checkpoint.h5, parameters.prm) and the uninterrupted run's files.
+  struct RestartCorpus
+  {
+    fs::path                           stopped;
+    std::string                        checkpoint, parameters;
+    std::map<std::string, std::string> full;
+  };
+
+  RestartCorpus
+  make_restart_corpus(const fs::path &folder)
+  {
+    fs::remove_all(folder);
+    fs::create_directories(folder);
+    write_file(folder / "scene.prm", restart_scene);
+    const auto run = [&](const std::vector<std::string> &extra, const fs::path &output) {
+      std::vector<std::string> arguments{(folder / "scene.prm").string(), "--output", output.string()};
+      arguments.insert(arguments.end(), extra.begin(), extra.end());
+      std::ostringstream out, err;
+      pdfe::clear_stop_request();
+      return pdfe::simulator::run_command_line(arguments, MPI_COMM_WORLD, out, err);
+    };
+    RestartCorpus corpus;
+    corpus.stopped = folder / "stopped";
+    EXPECT_EQ(run({}, folder / "full"), 0);
+    EXPECT_EQ(run({"--stop-after", "1"}, corpus.stopped), 3);
+    pdfe::clear_stop_request();
+    corpus.full       = folder_contents(folder / "full");
+    corpus.checkpoint = read_file(corpus.stopped / "checkpoint.h5");
+    corpus.parameters = read_file(corpus.stopped / "parameters.prm");
+    return corpus;
+  }
+
+  /**
+   * Restarts the stopped run of @p corpus with the files and arguments of
+   * @p c in a copy of its folder in @p work. Returns what is wrong with the
+   * end, or nothing.
+   */
+  std::string
+  run_restart_case(const RestartCase &c, const std::string &label, const fs::path &work, const RestartCorpus &corpus,
+                   Tally &tally)
+  {
+    const fs::path folder = work / "restart", other = work / "restart_other";
+    fs::remove_all(folder);
+    fs::remove_all(other);
+    fs::copy(corpus.stopped, folder, fs::copy_options::recursive);
+    write_file(folder / "checkpoint.h5", c.checkpoint);
+    write_file(folder / "parameters.prm", c.parameters);
+    write_file(work / "fuzz_current.txt", label + ": " + c.description + "\n");
+    const auto               before = folder_contents(folder);
+    std::vector<std::string> arguments{"--restart", folder.string()};
+    bool                     elsewhere = false, stop_after = false;
+    for (const auto &a : c.arguments)
+      {
+        arguments.push_back(replace_all(a, "@OTHER@", other.string()));
+        elsewhere |= a.find("@OTHER@") != std::string::npos;
+        stop_after |= a.rfind("--stop-after", 0) == 0;
+      }
+
+    pdfe::clear_stop_request();
+    std::ostringstream out, err;
+    std::string        captured, escaped;
+    int                status = -1;
+    bool               stopped_by_watchdog;
+    {
+      const DescriptorCapture   descriptor(work / "fuzz_stderr.txt");
+      const pdfe::StreamCapture cerr_capture(std::cerr), cout_capture(std::cout);
+      Watchdog                  watchdog(label);
+      try
+        {
+          status = pdfe::simulator::run_command_line(arguments, MPI_COMM_WORLD, out, err);
+        }
+      catch (const std::exception &e)
+        {
+          escaped = e.what();
+        }
+      stopped_by_watchdog = watchdog.fired();
+      captured            = cerr_capture.text() + cout_capture.text() + descriptor.text();
+    }
+    pdfe::clear_stop_request();
+    ++tally.runs;
+    ++tally.outcomes[status >= 0 ? "status " + std::to_string(status) : "exception"];
+    if (stopped_by_watchdog)
+      ++tally.outcomes["stopped by the watchdog"];
+
+    const std::string error_text    = err.str();
+    const bool        informational = std::any_of(c.arguments.begin(), c.arguments.end(), [](const std::string &a) {
+      return a == "--help" || a == "--version" || a == "--print-parameters";
+    });
+    const fs::path    results       = elsewhere ? other : folder;
+    std::string       problem;
+    if (!escaped.empty())
+      problem = "exception escaped run_command_line: " + escaped;
+    else if (status < 0 || status > 3 || status == 1)
+      problem = "exit status " + std::to_string(status) + ": " + error_text + captured;
+    else if (status == 2)
+      {
+        if (count_lines(error_text) != 1 || error_text.rfind("pdfe: error: ", 0) != 0)
+          problem = "status 2 with error output '" + error_text + "'";
+        else if (!captured.empty())
+          problem = "status 2 with more output on stderr: '" + captured + "'";
+        else if (folder_contents(folder) != before || fs::exists(other))
+          problem = "status 2 but a folder was written: " + error_text;
+      }
+    else if (informational)
+      {
+        if (folder_contents(folder) != before || fs::exists(other))
+          problem = "--help, --version or --print-parameters wrote a folder";
+      }
+    else if (elsewhere && folder_contents(folder) != before)
+      problem = "a restart into another folder (--output) changed the stopped run's";
+    else if (status == 3 && !stopped_by_watchdog && !stop_after)
+      problem = "status 3 without a stop request";
+    else if (status == 3 && !fs::exists(results / "summary.json"))
+      problem = "status 3 without summary.json";
+    else if (status == 0)
+      {
+        const std::string differs = differs_from(corpus.full, folder_contents(results));
+        if (!differs.empty())
+          problem = "status 0, but " + differs;
+      }
+    if (!problem.empty())
+      {
+        // the input, to reproduce the finding with pdfe
+        const fs::path findings =
+          work / "fuzz_findings" / (label.substr(0, label.find(' ')) + "_" + label.substr(label.rfind(' ') + 1));
+        fs::remove_all(findings);
+        fs::create_directories(findings.parent_path());
+        fs::copy(corpus.stopped, findings, fs::copy_options::recursive);
+        write_file(findings / "checkpoint.h5", c.checkpoint);
+        write_file(findings / "parameters.prm", c.parameters);
+        std::string command = "pdfe --restart " + findings.filename().string();
+        for (const auto &a : c.arguments)
+          command += " '" + a + "'";
+        write_file(findings.string() + ".txt", c.description + "\n" + command + "\n" + problem + "\n");
+      }
+    fs::remove_all(folder);
+    fs::remove_all(other);
+    return problem;
+  }
+
+  /// Runs @p n cases that @p make draws (@p run: run_case or run_restart_case), reports the tally, and expects no finding.
+  template <typename MakeCase, typename RunCase>
   void
-  fuzz(const std::string &suite, const unsigned int default_runs, MakeCase make)
+  fuzz(const std::string &suite, const unsigned int default_runs, MakeCase make, RunCase run)
   {
     const auto              seed = static_cast<std::uint32_t>(from_environment("PDFE_FUZZ_SEED", default_seed));
     const auto              n    = from_environment("PDFE_FUZZ_RUNS", default_runs);
@@ -1057,11 +1427,11 @@ end
     AddressSpaceLimit limit;
     for (unsigned long k = 0; k < n; ++k)
       {
-        const Case c = make(mutator);
+        const auto c = make(mutator);
         if ((only != ~0ul && k != only) || skip.count(k) > 0)
           continue;
         const std::string label   = suite + " case " + std::to_string(k);
-        const std::string problem = run_case(c, label, work, tally);
+        const std::string problem = run(c, label, work, tally);
         if (!problem.empty())
           tally.findings.push_back(label + " (" + c.description + "): " + problem);
       }
@@ -1140,10 +1510,36 @@ TEST(InProcess, RunsAgainIntoTheSameFolderAndLeavesNoFileOpen)
 
 TEST(Scenes, EveryRunEndsWell)
 {
-  fuzz("scenes", default_scene_runs, [](Mutator &m) { return m.scene_case(PDFE_TEST_DATA); });
+  fuzz(
+    "scenes", default_scene_runs, [](Mutator &m) { return m.scene_case(PDFE_TEST_DATA); }, run_case);
+}
+
+// The stopped run's checkpoint and parameters, mutated: bad input in one
+// line, or the uninterrupted run's bytes. The unmutated restart first.
+TEST(Restarts, EveryRunEndsWell)
+{
+  const RestartCorpus corpus = make_restart_corpus(fs::absolute("fuzz_restart_corpus"));
+  {
+    const fs::path work = fs::absolute("fuzz_restart_unmutated");
+    fs::remove_all(work);
+    fs::create_directories(work);
+    Tally tally;
+    EXPECT_EQ(run_restart_case({corpus.checkpoint, corpus.parameters, {}, "stopped run"}, "restarts case -1", work,
+                               corpus, tally),
+              "");
+    EXPECT_EQ(tally.outcomes["status 0"], 1u);
+    fs::remove_all(work);
+  }
+  fuzz(
+    "restarts", default_restart_runs, [&](Mutator &m) { return m.restart_case(corpus.checkpoint, corpus.parameters); },
+    [&](const RestartCase &c, const std::string &label, const fs::path &work, Tally &tally) {
+      return run_restart_case(c, label, work, corpus, tally);
+    });
+  fs::remove_all(fs::absolute("fuzz_restart_corpus"));
 }
 
 TEST(Meshes, EveryRunEndsWell)
 {
-  fuzz("meshes", default_mesh_runs, [](Mutator &m) { return m.mesh_case(PDFE_TEST_DATA); });
+  fuzz(
+    "meshes", default_mesh_runs, [](Mutator &m) { return m.mesh_case(PDFE_TEST_DATA); }, run_case);
 }

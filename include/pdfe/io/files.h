@@ -10,7 +10,8 @@ namespace pdfe::io
    * Writes @p path whole or not at all: `write` fills a stream that goes to
    * "path.tmp", which is renamed to @p path only when complete. Throws
    * std::runtime_error naming the file on failure, or passes on what `write`
-   * throws; either way no "path.tmp" is left.
+   * throws; either way no "path.tmp" is left. In an output folder the file
+   * is first listed in its manifest (io::note_written).
    */
   void
   write_atomically(const std::string &path, const std::function<void(std::ostream &)> &write);

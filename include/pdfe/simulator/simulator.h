@@ -3,6 +3,7 @@
 #include <pdfe/coupling/field_transfer.h>
 #include <pdfe/fe/elasticity.h>
 #include <pdfe/io/json.h>
+#include <pdfe/io/manifest.h>
 #include <pdfe/io/tables.h>
 #include <pdfe/pd/loaded_body.h>
 #include <pdfe/pd/model.h>
@@ -16,6 +17,7 @@
 #include <deal.II/grid/cell_id.h>
 #include <deal.II/grid/tria.h>
 
+#include <array>
 #include <chrono>
 #include <functional>
 #include <iosfwd>
@@ -42,6 +44,16 @@ namespace pdfe::simulator
   };
 
   /**
+   * The entries a restart may change (`pdfe --restart`, doc/theory.md §13):
+   * where the run writes, how often it reports progress and how often it
+   * saves its state, none of which the state depends on. A restart with any
+   * other entry changed is refused.
+   */
+  inline constexpr std::array<const char *, 3> entries_a_restart_may_change = {"Output/Directory",
+                                                                               "Output/Progress interval",
+                                                                               "Output/Checkpoint every"};
+
+  /**
    * Runs one scene, in the steps of run(): the mesh; the PD model on its
    * barycentres; the output folder; the FE reference; the load protocol,
    * one stage after another, each recorded by the postprocessors; the fields
@@ -59,8 +71,10 @@ namespace pdfe::simulator
      * @param communicator the processes of the run (one, until the
      *   distributed version: see doc/theory.md §18)
      * @param log progress and results; @p err the line that says how a run that did not end well ended
-     * @param restart a folder with a checkpoint.h5 to continue from (empty: start anew)
-     * @param stop_after stop as a stop request would after this load step (0: never)
+     * @param restart a folder with a checkpoint.h5 to continue from (empty: start anew); the run
+     *   writes into the scene's Output/Directory, this folder or a new one
+     * @param stop_after stop as a stop request would after this load step of the load protocol (0: never;
+     *   on a restart, a step after the checkpoint's)
      */
     Simulator(const scene::Scene &scene, MPI_Comm communicator, std::ostream &log, std::ostream &err,
               const std::string &restart = "", unsigned int stop_after = 0);
@@ -109,9 +123,22 @@ namespace pdfe::simulator
     /// The hybrid's refinement() carried out, and the model and hybrid made anew on the refined mesh with the state.
     void
     remesh();
-    /// A restart: the checkpoint's refinements replayed; its PD cells (with Adaptive) to @p pd.
+    /// A restart: the checkpoint's refinements (snapshot) replayed; its PD cells (with Adaptive) to @p pd.
     void
     replay_refinements(std::vector<std::uint8_t> &pd);
+    /**
+     * A restart: checkpoint.h5 of the restart folder read whole and checked
+     * (its checksum, the scene entries it was made with, --stop-after) into
+     * snapshot, before anything else is built. InputError on one line.
+     */
+    void
+    read_checkpoint_file();
+    /// A restart: the model, the solver and the run's records set to the snapshot read_checkpoint_file() read.
+    void
+    restore_checkpoint();
+    /// The digest of the model's particles (positions, volumes): a changed mesh file changes it.
+    std::string
+    model_digest() const;
     void
     prepare_output_folder();
     void
@@ -181,14 +208,13 @@ namespace pdfe::simulator
     write_checkpoint() const;
     void
     write_checkpoint_file() const;
-    void
-    read_checkpoint();
 
     const scene::Scene                         &scene;
     const MPI_Comm                              communicator;
     dealii::ConditionalOStream                  pcout; ///< progress, on rank 0
     std::ostream                               &err;
     int                                         folder_lock = -1; ///< the locked .pdfe.lock, open while the run lasts
+    std::unique_ptr<io::Manifest>               manifest;         ///< what the run writes in its folder (the writer's)
     std::vector<mesh::BoundarySelector>         edge_profiles;    ///< of Output/Edge profiles, those on this mesh
     const std::string                           restart_folder;
     const unsigned int                          stop_after;
@@ -225,9 +251,11 @@ namespace pdfe::simulator
       std::size_t              broken_bonds      = 0;
       double                   dissipated_energy = 0, fracture_work = 0;
       unsigned int             n_pieces = 1, next_stage = 0, iterations = 0, linear_iterations = 0;
-      unsigned int             n_particles = 0, n_entries = 0, n_refinements = 0; ///< of the model it holds
-      double                   bond_evaluations = 0;
-      io::Table                history;
+      unsigned int             n_particles = 0, n_entries = 0; ///< of the model it holds (0: no state taken yet)
+      std::string              model;                          ///< model_digest() of that model
+      std::vector<std::vector<dealii::CellId>>    refinements; ///< the cells refined, per refinement
+      double                                      bond_evaluations = 0;
+      io::Table                                   history;
       std::vector<std::pair<double, std::string>> frames;
       std::vector<double>                         pending_maps;
       unsigned int                                last_frame_step = 0;
