@@ -72,7 +72,7 @@ namespace pdfe::simulator
         .add_option("--stop-after", a.stop_after,
                     "stop after load step N of the load protocol as SIGTERM would (with a checkpoint when "
                     "Output/Checkpoint every > 0); with --restart N counts the same steps and must be past the "
-                    "checkpoint's step")
+                    "checkpoint's step; N at or past the last step: the run ends as usual")
         ->check(CLI::PositiveNumber);
       app.add_flag("--print-parameters", a.print_parameters,
                    "print every entry with its default and help; with a scene, its effective values");
