@@ -64,7 +64,8 @@ namespace pdfe::pd
   }
 
   std::size_t
-  cut_bonds(const Particles &particles, const Family &family, const std::vector<Polyline> &cracks, Bonds &bonds)
+  cut_bonds(const Particles &particles, const Family &family, const std::vector<Polyline> &cracks, Bonds &bonds,
+            std::vector<std::size_t> *entries)
   {
     const auto &x = particles.position;
     std::size_t n = 0;
@@ -82,6 +83,8 @@ namespace pdfe::pd
             {
               break_bond(bonds, b);
               n += i < j; // each pair is seen from both ends
+              if (entries != nullptr)
+                entries->push_back(b);
             }
         }
     return n;

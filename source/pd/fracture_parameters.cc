@@ -70,6 +70,7 @@ namespace pdfe::pd
     teeth = static_cast<unsigned int>(n_teeth);
 
     pre_cracks.clear();
+    pre_cracks_origin        = entries.where("Pre-cracks");
     const std::string cracks = trim(entries.get("Pre-cracks"));
     if (!cracks.empty())
       for (const auto &line : split(cracks, '|'))

@@ -222,7 +222,8 @@ namespace pdfe::pd
       {
         for (const auto &crack : fracture.pre_cracks)
           {
-            const std::size_t cut = cut_bonds(particles, family, {crack}, bonds);
+            precut.emplace_back();
+            const std::size_t cut = cut_bonds(particles, family, {crack}, bonds, &precut.back());
             if (cut == 0)
               throw InputError("Fracture/Pre-cracks: the pre-crack from " + scene::point_text(crack.front()) + " to " +
                                scene::point_text(crack.back()) +

@@ -280,6 +280,7 @@ namespace pdfe::simulator
                                                                scene.coupling, initial_pd, resolved);
         hybrid      = splice.get();
         solver      = std::move(splice);
+        check_pre_cracks_in_pd();
       }
     else
       solver = make_pd_solver();
@@ -287,6 +288,44 @@ namespace pdfe::simulator
     displacement.assign(2 * model->particles.size(), 0.);
     vector_averaging.reset();
     scalar_averaging.reset();
+  }
+
+  void
+  Simulator::check_pre_cracks_in_pd() const
+  {
+    const auto &pd        = hybrid->pd_flags();
+    const auto &particles = model->particles;
+    for (std::size_t k = 0; k < model->precut.size(); ++k)
+      {
+        // the particle of an FE cell at the first cut bond that has one, and how many such bonds
+        unsigned int fe = particles.size(), n_fe = 0;
+        for (const std::size_t b : model->precut[k])
+          for (const unsigned int i : {model->family.owner(b), model->family.neighbours[b]})
+            if (!pd[particles.cell[i]])
+              {
+                fe = fe == particles.size() ? i : fe;
+                n_fe += model->family.owner(b) < model->family.neighbours[b];
+                break;
+              }
+        if (n_fe == 0)
+          continue;
+        AssertThrow(!scene.coupling.adaptive,
+                    dealii::ExcMessage("hybrid: a pre-crack cut bonds of FE cells although the adaptive hybrid "
+                                       "starts the cells around it PD"));
+        const auto        &crack = scene.fracture.pre_cracks[k];
+        std::ostringstream message, points, region;
+        for (std::size_t p = 0; p < crack.size(); ++p)
+          points << (p == 0 ? "" : "; ") << scene::to_text(crack[p][0]) << ", " << scene::to_text(crack[p][1]);
+        for (std::size_t p = 0; p < scene.coupling.pd_region.size(); ++p)
+          region << (p == 0 ? "" : "; ") << scene.coupling.pd_region[p].text;
+        message << scene.fracture.pre_cracks_origin << " = " << points.str() << ": the pre-crack leaves "
+                << scene.coupling.region_origin << " = " << region.str() << ": it cuts " << n_fe
+                << " bonds of FE cells (the first at the particle "
+                << scene::point_text(dealii::Point<2>(particles.position[2 * fe], particles.position[2 * fe + 1]))
+                << "), which have no bonds in the hybrid; make the PD region cover the pre-crack and a horizon ("
+                << model->family.horizon << " m) around it, or set Coupling/Adaptive = true";
+        throw InputError(message.str());
+      }
   }
 
   std::unique_ptr<solvers::QuasiStaticSolver>

@@ -178,6 +178,20 @@ add_test(NAME cli.hybrid_crack_too_near_fe
 # matrix eigenvalues with |Im| / Re up to 0.46, on which ADR stalled)
 pdfe_bad_input(hybrid_region_sliver "Coupling/PD region: the PD region is thinner than the horizon at \\(.*\\): about 0.0032.* m from the boundary at \\(.*\\) to the FE cell at \\(.*\\), less than delta = 0.00366452 m"
   ${b2}/b2_coarse.prm --set Solver/Method=adr --set Coupling/Method=splice --set "Coupling/PD region=box -0.03, -0.008, 0.03, 0.008")
+# a pre-crack in the FE cells of a fixed PD region cut bonds that the FE cells
+# do not have: before, exit 0, "cut 26 bonds", damage 0.40 drawn in FE cells
+# and the history of the run without it (issue 31 item 7); now refused
+pdfe_bad_input(hybrid_pre_crack_in_fe_cells "command line \\(--set Fracture/Pre-cracks\\): Fracture/Pre-cracks = -0.025, 0.02\; -0.02, 0.02: the pre-crack leaves command line \\(--set Coupling/PD region\\): Coupling/PD region = box -0.03, -0.015, 0.03, 0.015: it cuts 26 bonds of FE cells \\(the first at the particle \\(-0.0203125, 0.0165625\\)\\)"
+  ${b2}/b2_coarse.prm --set Solver/Method=adr --set Coupling/Method=splice --set "Coupling/PD region=box -0.03, -0.015, 0.03, 0.015"
+  --set "Fracture/Pre-cracks=-0.025, 0.02\; -0.02, 0.02")
+# ... and one that leaves the region only in part (before: exit 0 as well)
+pdfe_bad_input(hybrid_pre_crack_leaving_the_region "Fracture/Pre-cracks = -0.022, 0.005\; -0.022, 0.02: the pre-crack leaves .*Coupling/PD region = box -0.03, -0.015, 0.03, 0.015: it cuts [0-9]+ bonds of FE cells"
+  ${b2}/b2_coarse.prm --set Solver/Method=adr --set Coupling/Method=splice --set "Coupling/PD region=box -0.03, -0.015, 0.03, 0.015"
+  --set "Fracture/Pre-cracks=-0.022, 0.005\; -0.022, 0.02")
+# a pre-crack inside the PD cells, of a fixed region and of the adaptive hybrid
+# (refined 0 and 1 times): its cut bonds join PD particles, no damage in FE cells
+add_test(NAME cli.hybrid_pre_crack_damage_in_pd_only
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hybrid_pre_crack.sh $<TARGET_FILE:pdfe> ${work} ${b2}/b2_coarse.prm)
 # a roller leaves the hybrid free to translate along it: pinned, the top edge
 # moves by the Poisson contraction only (|u_x| <= nu eps L = 1.0e-7 m), not by
 # an arbitrary translation (before: -2.6e-5 m, UMFPACK on a singular matrix)

@@ -26,10 +26,13 @@ namespace pdfe::pd
 
   /**
    * Breaks every bond whose reference segment [x_i, x_j] crosses one of the
-   * @p cracks (doc/theory.md §3). Returns the number of bonds (pairs) broken.
+   * @p cracks (doc/theory.md §3). Returns the number of bonds (pairs)
+   * broken; their family entries (both directions) are appended to
+   * @p entries unless it is null.
    */
   std::size_t
-  cut_bonds(const Particles &particles, const Family &family, const std::vector<Polyline> &cracks, Bonds &bonds);
+  cut_bonds(const Particles &particles, const Family &family, const std::vector<Polyline> &cracks, Bonds &bonds,
+            std::vector<std::size_t> *entries = nullptr);
 
   /// The bond stretch s = (|y| - |xi|) / |xi| of entry @p b = (i, j) (6).
   inline double

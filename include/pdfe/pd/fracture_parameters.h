@@ -5,6 +5,7 @@
 #include <pdfe/pd/fracture.h>
 #include <pdfe/scene/entries.h>
 
+#include <string>
 #include <vector>
 
 namespace pdfe::pd
@@ -32,9 +33,10 @@ namespace pdfe::pd
     bool                    bilinear         = false;                  ///< Bond law = bilinear (§3.2)
     double                  softening_ratio  = 0.5;                    ///< alpha
     double                  tensile_strength = 0;                      ///< f_t [Pa]; 0: from alpha
-    unsigned int            teeth = 32;    ///< the implicit solver's saw-tooth (§3.4); the scene sets 0 for ADR
-    std::vector<Polyline>   pre_cracks;    ///< cut at set-up, also when breaking is off
-    std::vector<NoFailZone> no_fail_zones; ///< bands along boundaries where no bond breaks
+    unsigned int            teeth = 32;        ///< the implicit solver's saw-tooth (§3.4); the scene sets 0 for ADR
+    std::vector<Polyline>   pre_cracks;        ///< cut at set-up, also when breaking is off
+    std::string             pre_cracks_origin; ///< where Fracture/Pre-cracks came from, for messages
+    std::vector<NoFailZone> no_fail_zones;     ///< bands along boundaries where no bond breaks
 
     /// Declares the entries of the subsection Fracture.
     static void

@@ -69,6 +69,8 @@ namespace pdfe::pd
     std::vector<unsigned int> reverse;              ///< the family entry (j, i) of each (i, j); with fracture only
     std::vector<std::uint8_t> unbreakable;          ///< per particle: in a no-fail zone (empty: none)
     std::size_t               n_precut = 0;         ///< bonds (pairs) cut by the pre-cracks
+    /// per pre-crack (in the order of Fracture/Pre-cracks), the family entries it cut (both directions)
+    std::vector<std::vector<std::size_t>> precut;
     /// pairs of particles in one piece whatever their bonds (the FE cells of a hybrid sharing a vertex)
     std::vector<std::pair<unsigned int, unsigned int>> links;
 

@@ -89,6 +89,15 @@ namespace pdfe::simulator
      */
     void
     build_model(const std::vector<std::uint8_t> &initial_pd, std::ostream &model_log);
+    /**
+     * The hybrid: every bond a pre-crack cut joins two PD particles (an FE
+     * cell has no bonds to cut, doc/theory.md §17.6). A fixed PD region that
+     * leaves a pre-crack is bad input; with Coupling/Adaptive the cells
+     * around the pre-cracks start PD, and a cut bond of an FE cell is an
+     * internal error.
+     */
+    void
+    check_pre_cracks_in_pd() const;
     /// The PD solver of Solver/Method on the model (not the hybrid's); ADR shared over the ranks (doc/theory.md §18.6).
     std::unique_ptr<solvers::QuasiStaticSolver>
     make_pd_solver() const;
