@@ -125,6 +125,45 @@ namespace pdfe::coupling
     return e;
   }
 
+  std::vector<std::uint8_t>
+  SpliceSystem::fitted_dofs() const
+  {
+    // the vertices of the cells of FE_Nothing, and the faces that an FE_Q
+    // cell shares with one (also through hanging nodes)
+    const auto               &tria = dofs.get_triangulation();
+    std::vector<std::uint8_t> nothing_vertex(tria.n_vertices(), 0), fitted(dofs.n_dofs(), 0);
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (cell->active_fe_index() == 1)
+        for (const auto v : cell->vertex_indices())
+          nothing_vertex[cell->vertex_index(v)] = 1;
+    const auto                                  &fe         = fe_collection[0];
+    const unsigned int                           per_vertex = fe.n_dofs_per_vertex();
+    std::vector<dealii::types::global_dof_index> local(fe.n_dofs_per_cell());
+    for (const auto &cell : dofs.active_cell_iterators())
+      if (cell->active_fe_index() == 0)
+        {
+          cell->get_dof_indices(local);
+          // FESystem numbers the DoFs of the vertices first, vertex by vertex
+          for (unsigned int l = 0; l < cell->n_vertices() * per_vertex; ++l)
+            fitted[local[l]] |= nothing_vertex[cell->vertex_index(l / per_vertex)];
+          for (const auto f : cell->face_indices())
+            {
+              if (cell->face(f)->at_boundary())
+                continue;
+              bool nothing = false;
+              if (cell->neighbor(f)->has_children())
+                for (unsigned int sub = 0; sub < cell->face(f)->n_children(); ++sub)
+                  nothing = nothing || cell->neighbor_child_on_subface(f, sub)->active_fe_index() == 1;
+              else
+                nothing = cell->neighbor(f)->active_fe_index() == 1;
+              if (nothing)
+                for (unsigned int l = 0; l < fe.n_dofs_per_cell(); ++l)
+                  fitted[local[l]] |= fe.has_support_on_face(l, f);
+            }
+        }
+    return fitted;
+  }
+
   SpliceSystem::SpliceSystem(const dealii::Triangulation<2> &tria, const pd::Particles &particles,
                              const pd::Family &family, const std::vector<double> &w,
                              const std::vector<std::uint8_t> &is_pd_, const unsigned int fe_degree,
@@ -186,9 +225,10 @@ namespace pdfe::coupling
 
     // DoF classes, support points, components, boundary
     const auto                    n_dofs = dofs.n_dofs();
-    std::vector<std::uint8_t>     of_fe_cell(n_dofs, 0), boundary_dof(n_dofs, 0);
+    std::vector<std::uint8_t>     is_unknown(n_dofs, 0), boundary_dof(n_dofs, 0);
     std::vector<dealii::Point<2>> support(n_dofs);
     std::vector<unsigned int>     dof_component(n_dofs, 0);
+    const auto                    fitted = fitted_dofs(); // touching a cell of FE_Nothing
     for (const auto &cell : dofs.active_cell_iterators())
       if (cell->active_fe_index() == 0)
         {
@@ -197,8 +237,8 @@ namespace pdfe::coupling
             {
               support[local[l]]       = mapping.transform_unit_to_real_cell(cell, unit_points[l]);
               dof_component[local[l]] = fe.system_to_component_index(l).first;
-              if (!is_pd[cell->active_cell_index()])
-                of_fe_cell[local[l]] = 1;
+              if (!is_pd[cell->active_cell_index()] || !fitted[local[l]])
+                is_unknown[local[l]] = 1;
             }
           for (const auto f : cell->face_indices())
             if (cell->face(f)->at_boundary())
@@ -207,10 +247,11 @@ namespace pdfe::coupling
                   boundary_dof[local[l]] = 1;
         }
 
-    // the unknowns: the unconstrained DoFs of FE cells, then 2 per real particle
+    // the unknowns: the unconstrained DoFs of FE cells and those of the
+    // layer that touch no PD cell outside it, then 2 per real particle
     fe_unknown.assign(n_dofs, invalid);
     for (dealii::types::global_dof_index d = 0; d < n_dofs; ++d)
-      if (of_fe_cell[d] && !hanging.is_constrained(d))
+      if (is_unknown[d] && !hanging.is_constrained(d))
         {
           fe_unknown[d] = n_fe++;
           point.push_back(support[d]);
@@ -239,7 +280,7 @@ namespace pdfe::coupling
     for (dealii::types::global_dof_index d = 0; d < n_dofs; ++d)
       if (fe_unknown[d] != invalid)
         own[d] = {{fe_unknown[d], 1.}};
-      else if (!of_fe_cell[d] && !hanging.is_constrained(d))
+      else if (!is_unknown[d] && !hanging.is_constrained(d))
         for (const auto &[i, r] : reconstruction(support[d], real, *real_tree, particles, fe_degree))
           own[d].emplace_back(n_fe + 2 * real_position[i] + dof_component[d], r);
     const auto full = [&](const dealii::types::global_dof_index d) {
@@ -533,10 +574,10 @@ namespace pdfe::coupling
     for (const auto &load : tractions)
       for (const auto &[cell, face] : load.boundary.select(dofs.get_triangulation()))
         {
-          if (is_pd[cell->active_cell_index()])
-            continue; // a PD cell's face loads its particle (the body force)
           const auto dof_cell =
             dealii::DoFHandler<2>::active_cell_iterator(&dofs.get_triangulation(), cell->level(), cell->index(), &dofs);
+          if (dof_cell->active_fe_index() != 0)
+            continue; // a PD cell's face loads its particle (the body force), a layer cell's both
           face_values.reinit(dof_cell, face);
           dof_cell->get_dof_indices(local);
           for (const unsigned int q : face_values.quadrature_point_indices())
@@ -580,10 +621,10 @@ namespace pdfe::coupling
           }
         for (const auto &[cell, face] : load.boundary.select(dofs.get_triangulation()))
           {
-            if (is_pd[cell->active_cell_index()])
-              continue;
             const auto dof_cell = dealii::DoFHandler<2>::active_cell_iterator(&dofs.get_triangulation(), cell->level(),
                                                                               cell->index(), &dofs);
+            if (dof_cell->active_fe_index() != 0)
+              continue;
             dof_cell->get_dof_indices(local);
             for (unsigned int a = 0; a < fe.n_dofs_per_cell(); ++a)
               if (fe.has_support_on_face(a, face))

@@ -125,6 +125,9 @@ set(check_end ${CMAKE_CURRENT_SOURCE_DIR}/check_end.sh)
 add_test(NAME cli.hybrid_b1 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hybrid_b1.sh $<TARGET_FILE:pdfe> ${work})
 set(hybrid --set Solver/Method=implicit --set "Solver/Linear solver=direct" --set Coupling/Method=splice
   --set "Peridynamics/Stiffness correction=tensor")
+# B1-H on the coarse B1 mesh (868 cells), free, clamped and distorted: the Q2
+# hybrid against Q1, all-PD and the FE reference (issue 31 item 8)
+add_test(NAME cli.hybrid_b1_coarse COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/hybrid_b1_coarse.sh $<TARGET_FILE:pdfe> ${work})
 # UMFPACK, GMRES + AMG and ADR (tolerance 1e-10) give the same B1-H
 # displacements to 1e-6 (measured: 1.5e-9 .. 4.4e-9)
 add_test(NAME cli.hybrid_solvers_agree
@@ -521,15 +524,19 @@ foreach(case sent_displacement l_panel_clamped_disp)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/adaptive_vs_pd.sh $<TARGET_FILE:pdfe> ${work} ${case}_adaptive ${robust}/${case}.prm)
 endforeach()
 # the L-panel on rollers, adaptive from an all-FE start with the switching
-# cells refined once: its cracked leg is a mechanism of the linearised hybrid
-# that ADR drifts along without converging; the linear solve with the bonds
-# as they are finds the system singular, so the specimen has failed (doc/theory.md
-# §17.7). Before that check it ended as a numerical failure (exit 1) after
-# the iteration limit (a lower limit here keeps the test short). Measured:
-# last equilibrium 0.60, 850 broken bonds, fracture work 7.0 mJ (G0 L t 5.5 mJ)
+# cells refined once: its cracked leg is a mechanism of the linearised hybrid,
+# so the specimen has failed (doc/theory.md §17.7). Before the check of the
+# iteration limit by a linear solve it ended as a numerical failure (exit 1)
+# after the iteration limit (a lower limit here keeps the test short); then
+# ADR drifted without converging and the linear solve found the system
+# singular (last equilibrium 0.60, 850-875 broken bonds, fracture work 7.0-8.0
+# mJ; G0 L t 5.5 mJ). Since the layer's DoFs off its inner edge are FE
+# unknowns (issue 31 item 8) ADR diverges in the failing step instead, before
+# the limit: last equilibrium 0.60, 725 broken bonds, 7.0 mJ. Either is the
+# mechanism of §17.7.
 set(out ${work}/out_robust_l_panel_roller_adaptive_refined)
 add_test(NAME cli.robustness.l_panel_roller_adaptive_refined
-  COMMAND sh -c "\"$0\" \"$@\" > ${out}.log 2>&1; s=$?; tail -3 ${out}.log; test $s -eq 0 && grep -q 'the cracked body is a mechanism under the load: hybrid ADR did not converge' ${out}.log && ${check_end} ${out} specimen_failed 1 && cmake -DSUMMARY=${out}/summary.json \"-DCHECKS=fracture_work<0.0165;fracture_work>0.0018;largest_equilibrium_load_factor>0.5;largest_equilibrium_load_factor<0.7\" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.cmake"
+  COMMAND sh -c "\"$0\" \"$@\" > ${out}.log 2>&1; s=$?; tail -3 ${out}.log; test $s -eq 0 && grep -q 'the cracked body is a mechanism under the load' ${out}.log && ${check_end} ${out} specimen_failed 1 && cmake -DSUMMARY=${out}/summary.json \"-DCHECKS=fracture_work<0.0165;fracture_work>0.0018;largest_equilibrium_load_factor>0.5;largest_equilibrium_load_factor<0.7\" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.cmake"
     $<TARGET_FILE:pdfe> ${robust}/l_panel_roller.prm --set Solver/Method=adr --set Coupling/Method=splice
     --set "Coupling/PD region=none" --set Coupling/Adaptive=true --set "Coupling/Refinement levels=1"
     --set "Solver/Maximum iterations=20000" --output ${out})

@@ -29,17 +29,17 @@ namespace pdfe::coupling
   /**
    * The PD/FE hybrid on one triangulation (doc/theory.md §17): every active
    * cell is FE or PD. The unknowns are the FE degrees of freedom of the FE
-   * cells (hanging ones eliminated) and the two displacement components of
-   * every real particle (the particles of PD cells). Each unknown gets the
-   * equation of its own model:
+   * cells and of the layer (PD cells sharing a vertex with an FE cell) that
+   * touch no other PD cell (hanging ones eliminated), and the two
+   * displacement components of every real particle (the particles of PD
+   * cells). Each unknown gets the equation of its own model:
    *
    * - splice (the method): a real particle the PD equation over its whole
    *   family, where a family member in an FE cell (a ghost) takes the FE
    *   displacement at its barycentre, u_g = N U; an FE degree of freedom the
-   *   FE equation over the FE cells and one layer of PD cells (those sharing
-   *   a vertex with an FE cell), whose other degrees of freedom are fitted to
-   *   the nearby real particles by least squares, U_d = R u. The matrix is
-   *   not symmetric.
+   *   FE equation over the FE cells and the layer, whose degrees of freedom
+   *   on its inner edge are fitted to the nearby real particles by least
+   *   squares, U_d = R u. The matrix is not symmetric.
    * - energy (a negative control only): the symmetric coupling of the energy
    *   FE over the FE cells + PD over every bond with a real end, the ghosts'
    *   forces returned to the FE rows by N^T. It has ghost forces: it fails
@@ -168,16 +168,16 @@ namespace pdfe::coupling
 
     /**
      * The FE rows' load of @p tractions at load factor 1 [N]: the tractions
-     * on faces of FE cells (a PD cell's face loads its particle through the
-     * body force, doc/theory.md §4).
+     * on faces of FE and layer cells (a PD cell's face, a layer cell's too,
+     * loads its particle through the body force, doc/theory.md §4).
      */
     std::vector<double>
     traction_force(const std::vector<scene::TractionLoad> &tractions) const;
 
     /**
      * Marks in @p held, with their values at @p factor in @p values, the FE
-     * unknowns that @p loads prescribe: those on the loaded faces of FE
-     * cells; for a point support the FE unknowns nearest the point, unless a
+     * unknowns that @p loads prescribe: those on the loaded faces of FE and
+     * layer cells; for a point support the FE unknowns nearest the point, unless a
      * real particle is nearer (then the PD constraints hold it).
      */
     void
@@ -220,6 +220,14 @@ namespace pdfe::coupling
                                                 const dealii::SymmetricTensor<2, 2> &)> &visit) const;
 
     static constexpr unsigned int invalid = static_cast<unsigned int>(-1);
+
+    /**
+     * Per DoF, 1 for one that touches a cell of FE_Nothing (a vertex of one,
+     * or a face shared with one): a layer DoF there takes the fit to the
+     * real particles (doc/theory.md §17.2).
+     */
+    std::vector<std::uint8_t>
+    fitted_dofs() const;
 
     /// The FE rows a DoF of an FE or layer cell adds to: itself or its hanging-node masters, FE unknowns only.
     Expansion
