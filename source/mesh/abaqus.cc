@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <vector>
 
 namespace pdfe::mesh
 {
@@ -47,11 +48,19 @@ namespace pdfe::mesh
       std::map<long, unsigned int>                             element_line; ///< line number of each element
       unsigned int                                             n_lines = 0, n_element_keywords = 0;
       std::string first_problem; ///< of a data line that is not what its block holds, with its line number
+      /// *PART, *ASSEMBLY, *INSTANCE and *STEP not ended (by *END PART, ...) yet, with their line numbers
+      std::vector<std::pair<std::string, unsigned int>> open;
+      std::string                                       keyword; ///< the last keyword line's keyword
+      unsigned int keyword_line = 0, n_data = 0;                 ///< its line number and the data lines after it
 
       void
       read(std::istream &in);
 
     private:
+      /// Keeps track of the blocks that *END keywords close, and of the last keyword.
+      void
+      note_keyword(const std::string &keyword);
+
       /// The labels of a data line of *NSET / *ELSET: numbers, names of sets
       /// of the same kind, or with GENERATE "first, last[, step]" (of the
       /// labels defined so far).
@@ -91,6 +100,24 @@ namespace pdfe::mesh
     }
 
     void
+    AbaqusSets::note_keyword(const std::string &word)
+    {
+      keyword      = word;
+      keyword_line = n_lines;
+      n_data       = 0;
+      std::string compact; // Abaqus keywords may be written with blanks: *END PART, *ENDPART
+      for (const char c : word)
+        if (c != ' ' && c != '\t')
+          compact += c;
+      for (const char *container : {"PART", "ASSEMBLY", "INSTANCE", "STEP"})
+        if (compact == std::string("*") + container)
+          open.emplace_back(compact, n_lines);
+        else if (compact == std::string("*END") + container && !open.empty() &&
+                 open.back().first.substr(1) == container)
+          open.pop_back();
+    }
+
+    void
     AbaqusSets::read(std::istream &in)
     {
       enum class Block
@@ -119,7 +146,8 @@ namespace pdfe::mesh
           if (line.rfind('*', 0) == 0)
             {
               // a keyword line: *KEYWORD, PARAMETER=VALUE, ...
-              const std::string                  keyword = upper(tokens[0]);
+              const std::string keyword = upper(tokens[0]);
+              note_keyword(keyword);
               std::map<std::string, std::string> parameters;
               for (std::size_t k = 1; k < tokens.size(); ++k)
                 {
@@ -174,6 +202,7 @@ namespace pdfe::mesh
             }
           if (tokens.empty() || (tokens.size() == 1 && tokens[0].empty()))
             continue;
+          ++n_data;
           long label = 0;
           switch (block)
             {
@@ -283,6 +312,21 @@ namespace pdfe::mesh
         named.step           = step;
       }
     return names;
+  }
+
+  std::string
+  abaqus_truncation(const std::string &file)
+  {
+    AbaqusSets    sets;
+    std::ifstream in(file);
+    sets.read(in);
+    if (sets.open.empty())
+      return "";
+    const auto &[keyword, line] = sets.open.back();
+    return keyword + " (line " + std::to_string(line) + ") has no *END " + keyword.substr(1) +
+           ": the file ends in line " + std::to_string(sets.n_lines) + ", " + std::to_string(sets.n_data) +
+           (sets.n_data == 1 ? " line" : " lines") + " into the " + sets.keyword + " block of line " +
+           std::to_string(sets.keyword_line);
   }
 
   std::string

@@ -5,6 +5,7 @@
 #include <pdfe/base/messages.h>
 #include <pdfe/base/stop_signal.h>
 #include <pdfe/mesh/abaqus.h>
+#include <pdfe/mesh/gmsh.h>
 #include <pdfe/mesh/mesh.h>
 
 #include <deal.II/base/exceptions.h>
@@ -43,13 +44,16 @@ namespace pdfe::mesh
       const char *extension;
       const char *label;
       void (*read)(dealii::GridIn<2> &, std::istream &);
+      /// why a file of the format is cut short (pdfe's own reading), empty if it is not; null: not checked
+      std::string (*truncation)(const std::string &);
     };
 
     const std::array<FileFormat, 4> file_format_table = {
-      {{"msh", ".msh", "Gmsh", [](dealii::GridIn<2> &g, std::istream &in) { g.read_msh(in); }},
-       {"abaqus", ".inp", "Abaqus", [](dealii::GridIn<2> &g, std::istream &in) { g.read_abaqus(in); }},
-       {"ucd", ".ucd", "UCD", [](dealii::GridIn<2> &g, std::istream &in) { g.read_ucd(in); }},
-       {"vtk", ".vtk", "VTK", [](dealii::GridIn<2> &g, std::istream &in) { g.read_vtk(in); }}}};
+      {{"msh", ".msh", "Gmsh", [](dealii::GridIn<2> &g, std::istream &in) { g.read_msh(in); }, gmsh_truncation},
+       {"abaqus", ".inp", "Abaqus", [](dealii::GridIn<2> &g, std::istream &in) { g.read_abaqus(in); },
+        abaqus_truncation},
+       {"ucd", ".ucd", "UCD", [](dealii::GridIn<2> &g, std::istream &in) { g.read_ucd(in); }, nullptr},
+       {"vtk", ".vtk", "VTK", [](dealii::GridIn<2> &g, std::istream &in) { g.read_vtk(in); }, nullptr}}};
 
 
     /// " (from scene.prm:7: Mesh/File)", or nothing for an unknown origin.
@@ -203,6 +207,10 @@ namespace pdfe::mesh
     {
       check_mesh_file(p);
       const FileFormat &format = file_format(resolved_file_format(p));
+      // a file cut short may read as a part of the mesh (Abaqus) or fail far from the cut (Gmsh)
+      if (format.truncation != nullptr)
+        if (const auto cut = format.truncation(p.file); !cut.empty())
+          throw InputError("mesh file '" + p.file + "'" + from(p.file_origin) + " is cut short: " + cut);
       const std::string invalid =
         "mesh file '" + p.file + "'" + from(p.file_origin) + " is not a valid " + format.label + " file: ";
       std::string why = trial_read(format, p.file);

@@ -40,12 +40,14 @@ namespace pdfe::pd
     prm.declare_entry("No-fail zones", "", Patterns::Anything(),
                       "'BOUNDARY: DEPTH; ...': the particles within DEPTH [m] of the "
                       "boundary (0 = the cells on it) keep all their bonds, e.g. loaded "
-                      "layers.");
+                      "layers. BOUNDARY as in Loads: 'id N', a name of the mesh file (a Gmsh "
+                      "physical group, an Abaqus *NSET, *ELSET or *SURFACE), x=min, x=max, "
+                      "y=min, y=max, x=VALUE or y=VALUE.");
     prm.leave_subsection();
   }
 
   void
-  FractureParameters::parse_parameters(scene::Entries &entries)
+  FractureParameters::parse_parameters(scene::Entries &entries, const mesh::BoundaryNames &names)
   {
     using scene::parse_double;
     using scene::split;
@@ -98,7 +100,7 @@ namespace pdfe::pd
         NoFailZone zone;
         if (colon == std::string::npos || !parse_double(item.substr(colon + 1), zone.depth) || zone.depth < 0)
           entries.fail("No-fail zones", "'" + item + "' is not 'BOUNDARY: DEPTH' with a depth >= 0 [m]");
-        zone.boundary = mesh::BoundarySelector::parse(trim(item.substr(0, colon)), where);
+        zone.boundary = mesh::BoundarySelector::parse(trim(item.substr(0, colon)), where, names);
         no_fail_zones.push_back(zone);
       }
     entries.leave_subsection();

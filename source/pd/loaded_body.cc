@@ -88,8 +88,12 @@ namespace pdfe::pd
   bool
   LoadedBody::check_pieces(const double factor, bool &load_changed)
   {
-    const Pieces p            = pieces();
-    n_pieces                  = p.size();
+    const Pieces p = pieces();
+    n_pieces       = p.size();
+    // one piece: nothing came loose, and a body its supports leave free to
+    // move under the load is refused at set-up (pd::Model, doc/theory.md §13)
+    if (p.size() == 1)
+      return true;
     const unsigned int debris = std::max<unsigned int>(10, model.particles.size() / 200);
     const auto        &x      = model.particles.position;
     for (unsigned int k = 0; k < p.size(); ++k)

@@ -84,6 +84,81 @@ namespace pdfe::pd
           throw InputError(message.str());
         }
     }
+
+    /**
+     * The particles (of those @p needs_bonds keeps) that the set-up refuses
+     * for the @p family and @p bonds: without a force-carrying bond, and
+     * without shear stiffness (doc/theory.md §14).
+     */
+    struct BondProblems
+    {
+      std::vector<unsigned int> lonely, soft;
+
+      /// Whether the set-up accepts the bonds: every particle has one, at most 1 % lack shear stiffness.
+      bool
+      accepted(const unsigned int n_particles) const
+      {
+        return lonely.empty() && soft.size() <= n_particles / 100;
+      }
+    };
+
+    /// The BondProblems of @p family and @p bonds, among the particles @p needs_bonds keeps.
+    template <typename Filter>
+    BondProblems
+    bond_problems(const Particles &particles, const Family &family, const Bonds &bonds, const Filter &needs_bonds)
+    {
+      return {needs_bonds(particles_without_bonds(family, bonds)),
+              needs_bonds(particles_without_shear_stiffness(particles, family, bonds))};
+    }
+
+    /**
+     * The smallest horizon factor m on a grid of 0.01, from @p from on, at
+     * which the set-up accepts the bonds (bond_problems()), for the hint of a
+     * refused horizon; NaN when none is before check_horizon() refuses the
+     * horizon (larger than the body, or beyond the memory). The grid is
+     * searched by doubling the step, then bisecting, one family per trial; a
+     * trial's horizon is what Peridynamics/Horizon factor = m gives.
+     */
+    template <typename Filter>
+    double
+    accepted_horizon_factor(const Particles &particles, const scene::Material &material, const Parameters &parameters,
+                            const double from, const Filter &needs_bonds)
+    {
+      const double dx_r = particles.reference_spacing();
+      // a trial that check_horizon() refuses (larger than the body, beyond the memory) ends the search
+      const auto affordable = [&](const long k) {
+        try
+          {
+            check_horizon(particles, k / 100. * dx_r, "");
+            return true;
+          }
+        catch (const InputError &)
+          {
+            return false;
+          }
+      };
+      const auto accepted = [&](const long k) {
+        const double       delta  = k / 100. * dx_r;
+        const Family       family = build_family(particles, delta);
+        const Micromodulus micromodulus(parameters.micromodulus, material.youngs_modulus, material.thickness, delta);
+        const Bonds        bonds = make_bonds(particles, family, micromodulus, parameters.partial_volume);
+        return bond_problems(particles, family, bonds, needs_bonds).accepted(particles.size());
+      };
+      long refused = static_cast<long>(std::floor(from * 100)), step = 1;
+      for (;; refused += step, step *= 2)
+        if (!affordable(refused + step))
+          return std::numeric_limits<double>::quiet_NaN();
+        else if (accepted(refused + step))
+          break;
+      // refused + step is accepted, refused is not (or is the start): bisect
+      while (step > 1)
+        {
+          step /= 2;
+          if (!accepted(refused + step))
+            refused += step;
+        }
+      return (refused + 1) / 100.;
+    }
   } // namespace
 
   std::vector<std::pair<unsigned int, unsigned int>>
@@ -148,38 +223,40 @@ namespace pdfe::pd
       }
     bonds = make_bonds(particles, family, micromodulus, parameters.partial_volume);
 
-    const auto lonely = needs_bonds(particles_without_bonds(family, bonds));
-    if (!lonely.empty())
+    const auto problems = bond_problems(particles, family, bonds, needs_bonds);
+    if (!problems.accepted(particles.size()))
       {
+        // the hint names a horizon factor the set-up accepts (both rules below)
+        const bool         lonely = !problems.lonely.empty();
+        const unsigned int i      = lonely ? problems.lonely.front() : problems.soft.front();
+        const double       enough = lonely ? horizon_factor_for_bonds(tria, particles) : delta / dx_r;
+        const double       hint   = std::isfinite(enough) ?
+                                      accepted_horizon_factor(particles, material, parameters, enough, needs_bonds) :
+                                      enough;
         std::ostringstream message;
-        const unsigned int i      = lonely.front();
-        const double       enough = horizon_factor_for_bonds(tria, particles);
-        message << parameters.horizon_origin << ": the horizon " << delta << " m (m = " << delta / dx_r << ") leaves "
-                << lonely.size() << " of " << particles.size() << " particles without a bond (the first: particle " << i
-                << " at (" << particles.position[2 * i] << ", " << particles.position[2 * i + 1] << "))";
-        if (std::isfinite(enough))
-          message << "; m >= " << (std::floor(enough * 100) + 1) / 100 << " would do";
+        message << parameters.horizon_origin << ": ";
+        if (lonely)
+          message << "the horizon " << delta << " m (m = " << delta / dx_r << ") leaves " << problems.lonely.size()
+                  << " of " << particles.size() << " particles without a bond (the first: particle " << i << " at ("
+                  << particles.position[2 * i] << ", " << particles.position[2 * i + 1] << "))";
         else
+          // a region of particles without shear stiffness is a mechanism (a
+          // square lattice at m < 2.51 with the Huang kernel): no solver can relax it
+          message << "with the horizon " << delta << " m (m = " << delta / dx_r << ") the bonds of "
+                  << problems.soft.size() << " of " << particles.size()
+                  << " particles lie along two directions only (the first: particle " << i << " at ("
+                  << particles.position[2 * i] << ", " << particles.position[2 * i + 1]
+                  << ")), so they have no shear stiffness and the model is a mechanism";
+        if (std::isfinite(hint))
+          message << "; m >= " << hint << " would do" << (lonely ? "" : " (or the constant micromodulus)");
+        else if (lonely && !std::isfinite(enough))
           message << "; a cell of the mesh shares no vertex with any other: the mesh is not connected there";
+        else
+          message << "; no horizon factor the body and the memory allow would do";
         throw InputError(message.str());
       }
-    // a region of particles without shear stiffness is a mechanism (a square
-    // lattice at m < 2.51 with the Huang kernel): no solver can relax it
-    const auto soft = needs_bonds(particles_without_shear_stiffness(particles, family, bonds));
-    if (soft.size() > particles.size() / 100)
-      {
-        std::ostringstream message;
-        const unsigned int i = soft.front();
-        message << parameters.horizon_origin << ": with the horizon " << delta << " m (m = " << delta / dx_r
-                << ") the bonds of " << soft.size() << " of " << particles.size()
-                << " particles lie along two directions only (the first: particle " << i << " at ("
-                << particles.position[2 * i] << ", " << particles.position[2 * i + 1]
-                << ")), so they have no shear stiffness and the model is a mechanism; use a "
-                   "larger horizon factor (the paper's default is 3) or the constant micromodulus";
-        throw InputError(message.str());
-      }
-    else if (!soft.empty())
-      log << "  note: " << soft.size() << " particles have no shear stiffness of their own\n";
+    if (!problems.soft.empty())
+      log << "  note: " << problems.soft.size() << " particles have no shear stiffness of their own\n";
 
     correction = apply_stiffness_correction(parameters.correction, particles, family, material.youngs_modulus, bonds);
     if (correction.applied)
@@ -257,8 +334,7 @@ namespace pdfe::pd
       }
 
     body_force = traction_body_force(tria, particles, loads.tractions);
-    if (n_precut > 0)
-      check_precut_pieces(loads.pure_traction());
+    check_pieces(loads);
     std::size_t force_bonds = 0;
     for (const double k : bonds.stiffness)
       force_bonds += k > 0;
@@ -269,7 +345,7 @@ namespace pdfe::pd
   }
 
   void
-  Model::check_precut_pieces(const bool free_body) const
+  Model::check_pieces(const scene::Loads &loads) const
   {
     std::vector<std::uint8_t> held(2 * particles.size(), 0);
     for (const unsigned int d : constraints.dofs())
@@ -287,13 +363,21 @@ namespace pdfe::pd
     for (unsigned int k = 0; k < pieces.size(); ++k)
       {
         const Piece &p = pieces.list[k];
-        if (p.held || (free_body && k == pieces.largest) || !(p.driving_force > 1e-6 * total))
+        if (p.held || (loads.pure_traction() && k == pieces.largest) || !(p.driving_force > 1e-6 * total))
           continue;
         std::ostringstream message;
-        message << "Fracture/Pre-cracks: the pre-cracks cut the body into " << pieces.size()
-                << " pieces, and the piece of " << p.size << " particles (the first at ("
-                << particles.position[2 * p.first] << ", " << particles.position[2 * p.first + 1] << ")) is "
-                << (p.supported ? "held only partly" : "not held") << " but loaded: it has no equilibrium";
+        if (pieces.size() == 1)
+          // doc/theory.md §13: an elastic body on supports that leave a rigid motion free is a mechanism
+          message << loads.displacements.front().where << ": the supports leave the body free to make "
+                  << rigid_motion_text(p.driven_motion, p.centre, p.length)
+                  << ", and the load (Loads/Traction) drives it along that motion, so it has no equilibrium; hold "
+                     "that motion too (e.g. with a second support) or load the body so that it does no work along it";
+        else
+          message << (n_precut > 0 ? "Fracture/Pre-cracks: the pre-cracks cut the body into " :
+                                     "the bonds join the mesh's cells into ")
+                  << pieces.size() << " pieces, and the piece of " << p.size << " particles (the first at ("
+                  << particles.position[2 * p.first] << ", " << particles.position[2 * p.first + 1] << ")) is "
+                  << (p.supported ? "held only partly" : "not held") << " but loaded: it has no equilibrium";
         throw InputError(message.str());
       }
   }

@@ -3,9 +3,27 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace pdfe::pd
 {
+  std::string
+  rigid_motion_text(const dealii::Tensor<1, 3> &motion, const dealii::Point<2> &centre, const double length)
+  {
+    // u = (a - w (y - c_y), b + w (x - c_x)) vanishes at c + (-b, a) / w
+    const double       a = motion[0], b = motion[1], w = motion[2] / length;
+    std::ostringstream text;
+    if (std::abs(motion[2]) > 1e-3 * std::hypot(a, b))
+      text << "the rotation about (" << centre[0] - b / w << ", " << centre[1] + a / w << ")";
+    else if (std::abs(b) <= 1e-6 * std::abs(a))
+      text << "the translation along x";
+    else if (std::abs(a) <= 1e-6 * std::abs(b))
+      text << "the translation along y";
+    else
+      text << "the translation along (" << a / std::hypot(a, b) << ", " << b / std::hypot(a, b) << ")";
+    return text.str();
+  }
+
   Pieces
   describe_pieces(const Particles &particles, std::vector<unsigned int> of, const unsigned int n_pieces,
                   const std::vector<std::uint8_t> &held, const std::vector<double> &force)
@@ -65,10 +83,15 @@ namespace pdfe::pd
         const auto free = free_rigid_motions(q.held, dealii::Point<2>(q.centre[0], q.centre[1]), length);
         Piece     &p    = result.list[k];
         p.held          = free.empty();
+        p.centre        = dealii::Point<2>(q.centre[0], q.centre[1]);
+        p.length        = length;
         // (a, b, w L) . (F_x, F_y, M / L): the work of the load along the free motion
         for (const auto &mode : free)
-          p.driving_force = std::max(p.driving_force, std::abs(mode[0] * load[k][0] + mode[1] * load[k][1] +
-                                                               mode[2] * load[k][2] / length));
+          {
+            const double work = mode[0] * load[k][0] + mode[1] * load[k][1] + mode[2] * load[k][2] / length;
+            p.driving_force   = std::max(p.driving_force, std::abs(work));
+            p.driven_motion += work * mode;
+          }
       }
     result.largest = std::max_element(result.list.begin(), result.list.end(),
                                       [](const Piece &a, const Piece &b) { return a.size < b.size; }) -

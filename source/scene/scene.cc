@@ -1,10 +1,12 @@
 #include <pdfe/base/exceptions.h>
 #include <pdfe/base/messages.h>
 #include <pdfe/io/files.h>
+#include <pdfe/scene/names.h>
 #include <pdfe/scene/scene.h>
 
 #include <deal.II/base/exceptions.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -84,9 +86,9 @@ namespace pdfe::scene
         }
     }
 
-    /// Applies "Section/Sub/Entry=value" to @p prm.
+    /// Applies "Section/Sub/Entry=value" to @p prm, whose names are @p declared.
     void
-    apply_override(dealii::ParameterHandler &prm, const std::string &assignment)
+    apply_override(dealii::ParameterHandler &prm, const std::string &assignment, const DeclaredNames &declared)
     {
       const auto equal = assignment.find('=');
       if (equal == std::string::npos)
@@ -96,6 +98,17 @@ namespace pdfe::scene
       auto              parts = split(path, '/');
       const std::string entry = parts.back();
       parts.pop_back();
+      // a name that is not declared, with the closest declared ones
+      for (std::size_t k = 0; k <= parts.size(); ++k)
+        {
+          const std::vector<std::string> outer(parts.begin(), parts.begin() + std::min(k, parts.size()));
+          std::string                    section;
+          for (const auto &s : outer)
+            section += (section.empty() ? "" : "/") + s;
+          if (const auto why = declared.unknown(section, k < parts.size() ? parts[k] : entry, k < parts.size());
+              !why.empty())
+            throw InputError("command line (--set " + path + "): " + why);
+        }
       unsigned int depth = 0;
       try
         {
@@ -278,11 +291,14 @@ namespace pdfe::scene
       }
     catch (const dealii::ExceptionBase &e)
       {
-        throw InputError(library_message(e));
+        // an unknown name, with the closest declared ones; else deal.II's diagnosis
+        const auto unknown = DeclaredNames().first_unknown(text, label);
+        throw InputError(unknown.empty() ? library_message(e) : unknown);
       }
+    const DeclaredNames declared;
     for (const auto &assignment : overrides)
       {
-        apply_override(prm, assignment);
+        apply_override(prm, assignment, declared);
         origins.mark_command_line(trim(assignment.substr(0, assignment.find('='))));
       }
 
@@ -297,7 +313,7 @@ namespace pdfe::scene
     scene.mesh.parse_parameters(entries, folder);
     scene.material.parse_parameters(entries);
     scene.peridynamics.parse_parameters(entries);
-    scene.fracture.parse_parameters(entries);
+    scene.fracture.parse_parameters(entries, scene.mesh.boundary_names);
     scene.loads.parse_parameters(entries, scene.mesh.boundary_names);
     scene.solver.parse_parameters(entries);
     scene.loading.parse_parameters(entries, scene.solver.method);

@@ -10,6 +10,7 @@
 #include <deal.II/fe/mapping_q.h>
 #include <deal.II/grid/grid_tools.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -24,7 +25,11 @@ namespace pdfe::simulator
       return scene::point_text(face.first->face(face.second)->center());
     }
 
-    /// Two loads of one kind on one face would add up silently: refused.
+    /**
+     * Two loads of one kind on one face would add up silently, and a
+     * traction along a component that a displacement holds on the same face
+     * would go into the support's reaction, not into the body: refused.
+     */
     void
     check_overlaps(const dealii::Triangulation<2> &tria, const scene::Loads &loads)
     {
@@ -49,6 +54,24 @@ namespace pdfe::simulator
                                  "' and '" + loads.displacements[k].description() + "' both prescribe u_" +
                                  (c == 0 ? "x" : "y") + " on the boundary face at " + face_text(face) +
                                  ": give each face one value per component");
+      for (const auto &load : loads.tractions)
+        for (const auto &face : load.boundary.select(tria))
+          for (unsigned int c = 0; c < 2; ++c)
+            if (const auto held = displacement_of.find(std::make_pair(face.first->face_index(face.second), c));
+                held != displacement_of.end())
+              {
+                const auto t = load.traction(pd::face_normal(face).first);
+                if (!(std::abs(t[c]) > 1e-9 * std::hypot(t[0], t[1])))
+                  continue; // a normal traction next to a roller along the face
+                const auto &support = loads.displacements[held->second];
+                const char *u       = c == 0 ? "u_x" : "u_y";
+                throw InputError(load.where + ": the traction on '" + load.boundary.description() + "' acts along " +
+                                 u + " on the boundary face at " + face_text(face) + ", which " + support.where + " '" +
+                                 support.description() +
+                                 "' holds: it would go into the support's reaction, "
+                                 "not into the body; a face takes a traction or a prescribed displacement in each "
+                                 "direction");
+              }
     }
 
     /**
@@ -61,6 +84,16 @@ namespace pdfe::simulator
     {
       if (!loads.pure_traction() || loads.tractions.empty())
         return;
+      // the sums in units of the largest traction's power of two, exactly the
+      // sums in Pa scaled, so that the test is relative at any size (1e-300 Pa
+      // does not underflow)
+      double largest = 0;
+      for (const auto &load : loads.tractions)
+        largest =
+          std::max(largest, load.normal ? std::abs(load.normal_stress) : std::hypot(load.vector[0], load.vector[1]));
+      if (!(largest > 0))
+        return;
+      const double         unit   = std::ldexp(1., std::ilogb(largest));
       const auto           box    = dealii::GridTools::compute_bounding_box(tria);
       const auto           centre = box.center();
       dealii::Tensor<1, 2> force;
@@ -69,7 +102,7 @@ namespace pdfe::simulator
         for (const auto &face : load.boundary.select(tria))
           {
             const auto [normal, length] = pd::face_normal(face);
-            const auto f                = load.traction(normal) * length;
+            const auto f                = load.traction(normal) / unit * length;
             const auto arm              = face.first->face(face.second)->center() - centre;
             force += f;
             moment += arm[0] * f[1] - arm[1] * f[0];
@@ -79,8 +112,8 @@ namespace pdfe::simulator
       if (force.norm() <= 1e-6 * scale && std::abs(moment) <= 1e-6 * scale * size)
         return;
       std::ostringstream message;
-      message << loads.tractions.front().where << ": the tractions do not balance (net force (" << force[0] << ", "
-              << force[1] << ") N/m, net moment " << moment
+      message << loads.tractions.front().where << ": the tractions do not balance (net force (" << force[0] * unit
+              << ", " << force[1] * unit << ") N/m, net moment " << moment * unit
               << " N about the box centre, per unit thickness) and no displacement is prescribed, so nothing "
                  "holds the body; add a support in Loads/Prescribed displacement (e.g. 'x=min: 0, free') or "
                  "balance the tractions";

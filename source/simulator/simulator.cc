@@ -567,18 +567,9 @@ namespace pdfe::simulator
         refined += e.refined;
         remeshes += e.refined > 0;
       }
-    // the hybrid as it ends (a restarted run starts with the checkpoint's PD cells)
-    summary.set("pd_cells", hybrid->n_pd_cells());
-    summary.set("fe_cells", static_cast<unsigned int>(cells - hybrid->n_pd_cells()));
-    summary.set("ghost_particles", hybrid->system().n_ghosts());
-    summary.set("hybrid_unknowns", hybrid->system().n_unknowns());
     summary.set("switch_events", static_cast<unsigned int>(events.size()));
     summary.set("refining_switches", remeshes);
     summary.set("cells_refined", refined);
-    // (with Coupling/Refinement levels the model as it ends)
-    summary.set("n_cells", cells);
-    summary.set("n_particles", model->particles.size());
-    summary.set("n_bonds", static_cast<unsigned long>(model->family.n_entries() / 2));
     summary.set("pd_cells_final", hybrid->n_pd_cells());
     summary.set("pd_fraction_final", double(hybrid->n_pd_cells()) / cells);
     summary.set("pd_fraction_mean", mean);
@@ -1077,8 +1068,20 @@ namespace pdfe::simulator
   {
     summary.set("status", enum_name(status));
     summary.set("exit_reason", exit_reason);
+    // the mesh, the model and the hybrid as they are at the end, however the
+    // run ended: switches and Coupling/Refinement levels change them after the set-up
+    summary.set("n_cells", tria.n_active_cells());
+    if (hybrid != nullptr)
+      {
+        summary.set("pd_cells", hybrid->n_pd_cells());
+        summary.set("fe_cells", static_cast<unsigned int>(tria.n_active_cells() - hybrid->n_pd_cells()));
+        summary.set("ghost_particles", hybrid->system().n_ghosts());
+        summary.set("hybrid_unknowns", hybrid->system().n_unknowns());
+      }
     if (model)
       {
+        summary.set("n_particles", model->particles.size());
+        summary.set("n_bonds", static_cast<unsigned long>(model->family.n_entries() / 2));
         const auto &r = totals;
         summary.set("iterations", r.iterations);
         summary.set("linear_iterations", r.linear_iterations);

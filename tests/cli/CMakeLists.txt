@@ -14,12 +14,21 @@ endfunction()
 pdfe_bad_input(missing_scene "cannot read scene file '/nonexistent/scene.prm': no such file"
   /nonexistent/scene.prm)
 pdfe_bad_input(unreadable_scene "cannot read scene file '${scenes}'" ${scenes})
-pdfe_bad_input(unknown_subsection "Line <4> of file <.*unknown_subsection.prm: There is no such subsection to be entered: Materials"
+# an unknown subsection or entry is named with the closest declared ones (issue
+# 31, 10f; before: deal.II's "Line <4> of file <...: There is no such
+# subsection to be entered: Materials", "Line <3> of file <...>: No entry with
+# name <Youngs modulus> was declared in the current subsection.", and for
+# --set "You can't ask for entry <Horizon factr> you have not yet declared.")
+pdfe_bad_input(unknown_subsection "unknown_subsection.prm:4: subsection Materials: no such subsection at the top level$<SEMICOLON> did you mean 'Material'\\?$"
   ${scenes}/unknown_subsection.prm)
-pdfe_bad_input(unknown_entry "Line <3> of file <.*unknown_entry.prm.*Youngs modulus"
+pdfe_bad_input(unknown_entry "unknown_entry.prm:3: Material/Youngs modulus: no such entry in Material$<SEMICOLON> did you mean 'Young's modulus'\\?$"
   ${scenes}/unknown_entry.prm)
-pdfe_bad_input(unknown_override "command line \\(--set Material/Colour\\)"
+pdfe_bad_input(unknown_override "command line \\(--set Material/Colour\\): Material/Colour: no such entry in Material \\(Material has the entries 'Fracture energy', 'Poisson's ratio', 'Thickness' and 'Young's modulus'\\)$"
   ${small} --set "Material/Colour=red")
+pdfe_bad_input(misspelt_override "command line \\(--set Peridynamics/Horizon factr\\): Peridynamics/Horizon factr: no such entry in Peridynamics$<SEMICOLON> did you mean 'Horizon factor'\\?$"
+  ${small} --set "Peridynamics/Horizon factr=3")
+pdfe_bad_input(misspelt_override_subsection "command line \\(--set Mesh/Rectangl/Subdivisions\\): subsection Mesh/Rectangl: no such subsection in Mesh$<SEMICOLON> did you mean 'Rectangle'\\?$"
+  ${small} --set "Mesh/Rectangl/Subdivisions=4, 4")
 pdfe_bad_input(negative_modulus "negative_modulus.prm:2: Material/Young's modulus = -30e9: must be > 0"
   ${scenes}/negative_modulus.prm)
 pdfe_bad_input(zero_thickness "command line \\(--set Material/Thickness\\): Material/Thickness = 0: must be > 0"
@@ -44,8 +53,16 @@ pdfe_bad_input(missing_boundary_id "Loads/Traction: the mesh has no boundary id 
   ${small} --set "Loads/Traction=id 7: normal 1e6")
 pdfe_bad_input(boundary_line_not_on_mesh "Loads/Traction: no boundary face of the mesh lies on x=0.5"
   ${small} --set "Loads/Traction=x=0.5: normal 1e6")
-pdfe_bad_input(horizon_too_small "Peridynamics/Horizon factor: the horizon .* leaves 64 of 64 particles without a bond .* m >= 1.78 would do"
+pdfe_bad_input(horizon_too_small "Peridynamics/Horizon factor: the horizon .* leaves 64 of 64 particles without a bond .* m >= 2.51 would do$"
   ${small} --set "Peridynamics/Horizon factor=1.5")
+# the hint names the smallest factor the set-up accepts (issue 31, 10c; before:
+# "m >= 1.78 would do" on the 8 x 8 square, "m >= 1.54" on B2 coarse, both then
+# refused for want of shear stiffness; now 2.51 and 2.56)
+add_test(NAME cli.horizon_hint_is_accepted
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/horizon_hint.sh $<TARGET_FILE:pdfe> ${work} ${small} 1.5)
+add_test(NAME cli.horizon_hint_is_accepted_b2_coarse
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/horizon_hint.sh $<TARGET_FILE:pdfe> ${work}
+    ${PROJECT_SOURCE_DIR}/benchmarks/b2_plate_hole_brittle/b2_coarse.prm 1)
 pdfe_bad_input(output_under_a_file "output directory '/etc/hostname/run' cannot be written"
   ${small} --output /etc/hostname/run)
 pdfe_bad_input(unknown_option "command line: unknown option '--colour'" ${small} --colour)
@@ -157,6 +174,10 @@ add_test(NAME cli.adaptive_b2 COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/adaptive_b2.sh
 # the same from the mesh without its band, the switching cells refined once
 # (Coupling/Refinement levels, doc/theory.md §17.10), against all-PD at that resolution
 add_test(NAME cli.adaptive_b2_refined COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/adaptive_b2.sh $<TARGET_FILE:pdfe> ${work} refined)
+# stopped after a refinement, the summary has the model as it is (issue 31,
+# 10e; before: n_cells 640, n_particles 640, n_bonds 5372, pd_cells 0 of the set-up)
+add_test(NAME cli.summary_after_refinement
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/summary_after_refinement.sh $<TARGET_FILE:pdfe> ${work})
 # its switches, crack, load history and frames do not depend on the number
 # of threads. Not fields.vtu: its PD stresses are computed by deal.II's
 # DataOut, whose FEValues reuse a translated cell's gradients with one thread
@@ -579,6 +600,30 @@ pdfe_bad_input(unbalanced_traction_without_support
   ${small} --set "Loads/Traction=y=max: normal 1e6")
 pdfe_bad_input(shear_couple_without_support "Loads/Traction: the tractions do not balance .* net moment -100 N"
   ${small} --set "Loads/Traction=y=max: 1e6, 0\; y=min: -1e6, 0")
+# balanced tractions of 1e-300 Pa balance: the test is relative to the
+# largest traction (issue 31, 10d; before: refused, "net force (0,
+# -1.94275e-318) N/m", against a sum of face forces that underflowed to 0)
+add_test(NAME cli.balanced_tiny_tractions
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/balanced_tiny_tractions.sh $<TARGET_FILE:pdfe> ${work} ${small})
+# supports that leave the body a rigid motion that the load drives: refused,
+# naming the motion (issue 31, 10a; before: exit 0, "specimen_failed: the body
+# broke into 1 pieces", both; a pin under a normal traction on y=max ended
+# "done" after 30,566 ADR iterations, the body swung round the pin)
+pdfe_bad_input(pin_under_traction
+  "command line \\(--set Loads/Prescribed displacement\\): Loads/Prescribed displacement: the supports leave the body free to make the rotation about \\(0.000625, 0.000625\\), and the load \\(Loads/Traction\\) drives it along that motion, so it has no equilibrium"
+  ${small} --set "Loads/Prescribed displacement=point 0, 0: 0, 0" --set "Loads/Traction=x=max: 0, 1e6")
+pdfe_bad_input(roller_pulled_along
+  "Loads/Prescribed displacement: the supports leave the body free to make the translation along x, and the load \\(Loads/Traction\\) drives it"
+  ${small} --set "Loads/Prescribed displacement=y=min: free, 0" --set "Loads/Traction=y=max: 1e6, 0")
+# a traction on a face that a displacement holds in that direction would go
+# into the support's reaction: refused, naming both entries (issue 31, 10b;
+# before: exit 0, the load gone)
+pdfe_bad_input(traction_on_clamped_face
+  "command line \\(--set Loads/Traction\\): Loads/Traction: the traction on 'y=max' acts along u_y on the boundary face at \\(0.000625, 0.01\\), which command line \\(--set Loads/Prescribed displacement\\): Loads/Prescribed displacement 'y=max' holds: it would go into the support's reaction"
+  ${small} --set "Loads/Traction=y=max: normal 1e6" --set "Loads/Prescribed displacement=y=min: 0, 0\; y=max: 0, 0")
+pdfe_bad_input(traction_along_a_roller
+  "Loads/Traction: the traction on 'y=max' acts along u_x on the boundary face at .*, which .* 'y=max' holds"
+  ${small} --set "Loads/Traction=y=max: 1e6, 1e6" --set "Loads/Prescribed displacement=y=min: 0, 0\; y=max: 0, free")
 pdfe_bad_input(precrack_outside_body
   "Fracture/Pre-cracks: the pre-crack from \\(0.5, 0.5\\) to \\(0.6, 0.6\\) cuts no intact bond: it lies outside the body"
   ${small} --set "Fracture/Enabled=true" --set "Fracture/Pre-cracks=0.5, 0.5\; 0.6, 0.6")
@@ -638,6 +683,23 @@ pdfe_bad_file(collapsed_quad collapsed.msh
   "collapsed.msh.*: 1 of 6 cells are inverted or not convex .* the first is cell 0 at \\(2.5, 5\\)$"
   ${small} --set Mesh/Source=file --set Mesh/File=${work}/collapsed.msh
   --set "Loads/Traction=x=min: normal 1e6\\; x=max: normal 1e6")
+# a mesh file cut short is named so (issue 31, 9). Before: the Abaqus
+# rectangle cut inside its *PART loaded as half the mesh (exit 0, 48 of 96
+# cells refined twice); the Gmsh files gave deal.II's "While creating cell 13
+# ..., you are referencing a vertex with index -1" and "The string <$Nodes> is
+# not recognized at the present position"
+pdfe_bad_file(inp_cut_in_part cut_in_part.inp
+  "cut_in_part.inp' .* is cut short: \\*PART \\(line 3\\) has no \\*END PART: the file ends in line 20, 3 lines into the \\*ELEMENT block of line 17$"
+  ${small} --set Mesh/Source=file --set Mesh/File=${work}/cut_in_part.inp --set "Mesh/Global refinements=2"
+  --set "Loads/Traction=x=min: normal 1e6\\; x=max: normal 1e6")
+pdfe_bad_file(msh_cut_in_elements cut_in_elements.msh
+  "cut_in_elements.msh' .* is cut short: \\$Elements declares 16 elements, the file ends after 13 of them \\(in line 41\\)$"
+  ${small} --set Mesh/Source=file --set Mesh/File=${work}/cut_in_elements.msh
+  --set "Loads/Traction=x=min: normal 1e6\\; x=max: normal 1e6")
+pdfe_bad_file(msh41_cut_in_nodes cut_in_nodes.msh
+  "cut_in_nodes.msh' .* is cut short: \\$Nodes declares 15 nodes, the file ends after 6 of them \\(in line 44\\)$"
+  ${small} --set Mesh/Source=file --set Mesh/File=${work}/cut_in_nodes.msh
+  --set "Loads/Traction=x=min: normal 1e6\\; x=max: normal 1e6")
 
 # the macroscopic strain (27) of a bar held at y = min and pulled at y = max by
 # 1e-5 m over L = 0.01 m is 1e-3 exactly (the held and pulled layers follow the
@@ -675,6 +737,11 @@ add_test(NAME cli.abaqus_set_names_as_boundaries
     $<TARGET_FILE:pdfe> ${small} --set Mesh/Source=file --set Mesh/File=${PROJECT_SOURCE_DIR}/tests/data/rectangle_3x2_mm_sets.inp
     --set "Loads/Traction=topedge: normal 1e6" --set "Loads/Prescribed displacement=BOTTOM: 0, 0"
     --set "Output/Edge profiles=Left" --set "Output/Plots=false" --output ${work}/out_abaqus_names)
+# Fracture/No-fail zones by Gmsh physical group and Abaqus set (issue 31,
+# 10g; before: refused, "boundary 'left' is not 'id N', 'x=min', ...")
+add_test(NAME cli.no_fail_zones_by_name
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/no_fail_zones_by_name.sh $<TARGET_FILE:pdfe> ${work} ${small}
+    ${PROJECT_SOURCE_DIR}/tests/data)
 pdfe_bad_input(abaqus_set_without_a_boundary_face
   "Loads/Prescribed displacement: no boundary face of the mesh is an edge of the mesh file's set 'Corner'"
   ${small} --set Mesh/Source=file --set Mesh/File=${PROJECT_SOURCE_DIR}/tests/data/rectangle_3x2_mm_sets.inp

@@ -17,6 +17,15 @@ namespace pdfe::mesh
   abaqus_boundary_names(const std::string &file, double length_unit);
 
   /**
+   * Whether the Abaqus file @p file ends before its end: a *PART, *ASSEMBLY,
+   * *INSTANCE or *STEP without its *END line. Why, with the line numbers
+   * and where the file ends (deal.II's reader takes such a file for whole,
+   * with the elements it has); empty when no block is left open.
+   */
+  std::string
+  abaqus_truncation(const std::string &file);
+
+  /**
    * What is wrong with the Abaqus file @p file, with its line number, as far
    * as pdfe reads it: no *NODE, no *ELEMENT, a node line that is not "label,
    * x, y", an element without 4 nodes or with a node no *NODE line defines.

@@ -39,9 +39,10 @@ namespace pdfe::pd
     /// Declares the entries of the subsection Fracture.
     static void
     declare_parameters(dealii::ParameterHandler &prm);
-    /// Reads and checks the entries of the subsection Fracture.
+    /// Reads and checks the entries of the subsection Fracture; @p names: the boundary names of the mesh file,
+    /// usable in No-fail zones as in the loads
     void
-    parse_parameters(scene::Entries &entries);
+    parse_parameters(scene::Entries &entries, const mesh::BoundaryNames &names = {});
   };
 } // namespace pdfe::pd
 

@@ -73,8 +73,9 @@ namespace pdfe::pd
     std::vector<std::pair<unsigned int, unsigned int>> links;
 
   private:
-    /// InputError when the pre-cracks cut off a loaded piece that nothing holds.
+    /// InputError when the load drives a piece (after the pre-cracks) along a rigid motion its supports leave
+    /// free: the whole body on too few supports, or a piece the pre-cracks cut off (doc/theory.md §13).
     void
-    check_precut_pieces(bool free_body) const;
+    check_pieces(const scene::Loads &loads) const;
   };
 } // namespace pdfe::pd

@@ -3,7 +3,11 @@
 #include <pdfe/pd/family.h>
 #include <pdfe/pd/particles.h>
 
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+
 #include <cstdint>
+#include <string>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -20,7 +24,16 @@ namespace pdfe::pd
     /// the largest generalised force of the load along a rigid motion the piece is free to make [N]
     double driving_force = 0;
     double load          = 0; ///< sum of |f_i| over its particles [N]
+    /// the free rigid motion (a, b, w L) the load drives most: its work's direction among the free ones
+    dealii::Tensor<1, 3> driven_motion;
+    dealii::Point<2>     centre;     ///< its volume centroid [m], the origin of driven_motion
+    double               length = 0; ///< its diagonal [m], the L of driven_motion
   };
+
+  /// A rigid motion (a, b, w L) about @p centre with length @p length in words: "the rotation about (x, y)" or "the
+  /// translation along x" (doc/theory.md §13).
+  std::string
+  rigid_motion_text(const dealii::Tensor<1, 3> &motion, const dealii::Point<2> &centre, double length);
 
   /// The pieces of the body and the piece of every particle.
   struct Pieces
