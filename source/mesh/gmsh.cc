@@ -147,10 +147,10 @@ namespace pdfe::mesh
         else if (word == "$Nodes" || word == "$NOD" || word == "$Elements" || word == "$ELM")
           {
             const bool         nodes    = word == "$Nodes" || word == "$NOD";
-            const std::string  what     = nodes ? "nodes" : "elements";
             unsigned long long declared = 0, read = 0;
             if (!count_items(lines, nodes, v1 ? 1 : version, declared, read))
               return "";
+            const std::string what = std::string(nodes ? "node" : "element") + (declared == 1 ? "" : "s");
             if (lines.in.eof() && read < declared)
               return word + " declares " + std::to_string(declared) + " " + what + ", the file ends after " +
                      std::to_string(read) + " of them (in line " + std::to_string(lines.number) + ")";

@@ -229,10 +229,10 @@ namespace pdfe::pd
         // the hint names a horizon factor the set-up accepts (both rules below)
         const bool         lonely = !problems.lonely.empty();
         const unsigned int i      = lonely ? problems.lonely.front() : problems.soft.front();
-        const double       enough = lonely ? horizon_factor_for_bonds(tria, particles) : delta / dx_r;
-        const double       hint   = std::isfinite(enough) ?
-                                      accepted_horizon_factor(particles, material, parameters, enough, needs_bonds) :
-                                      enough;
+        const double enough = lonely ? std::max(horizon_factor_for_bonds(tria, particles), delta / dx_r) : delta / dx_r;
+        const double hint   = std::isfinite(enough) ?
+                                accepted_horizon_factor(particles, material, parameters, enough, needs_bonds) :
+                                enough;
         std::ostringstream message;
         message << parameters.horizon_origin << ": ";
         if (lonely)
@@ -248,7 +248,7 @@ namespace pdfe::pd
                   << particles.position[2 * i] << ", " << particles.position[2 * i + 1]
                   << ")), so they have no shear stiffness and the model is a mechanism";
         if (std::isfinite(hint))
-          message << "; m >= " << hint << " would do" << (lonely ? "" : " (or the constant micromodulus)");
+          message << "; m >= " << hint << " would do" << (lonely ? "" : ", or the constant micromodulus");
         else if (lonely && !std::isfinite(enough))
           message << "; a cell of the mesh shares no vertex with any other: the mesh is not connected there";
         else

@@ -578,14 +578,15 @@ pdfe_bad_input(bonds_beyond_memory
   ${small} --set "Mesh/Rectangle/Subdivisions=800, 800" --set "Peridynamics/Horizon factor=300")
 pdfe_bad_input(traction_1e300 "Loads/Traction: the traction on 'y=max' \\(1e\\+300 Pa\\) is more than 1000 times Young's modulus"
   ${small} --set "Loads/Traction=y=max: normal 1e300\; y=min: normal 1e300")
+# (these four without small.prm's tractions, which would load the held faces: traction_on_clamped_face)
 pdfe_bad_input(displacement_sqrt_of_minus_one
   "Loads/Prescribed displacement: 'sqrt\\(-1\\)\\*t' is -?nan at \\(0, 0.01\\), t = 0$"
-  ${small} --set "Loads/Prescribed displacement=y=max: 0, sqrt(-1)*t")
+  ${small} --set "Loads/Prescribed displacement=y=max: 0, sqrt(-1)*t" --set "Loads/Traction=")
 pdfe_bad_input(displacement_division_by_zero "Loads/Prescribed displacement: '1/\\(x-x\\)' is inf at"
-  ${small} --set "Loads/Prescribed displacement=y=max: 0, 1/(x-x)")
+  ${small} --set "Loads/Prescribed displacement=y=max: 0, 1/(x-x)" --set "Loads/Traction=")
 pdfe_bad_input(displacement_far_too_large
   "Loads/Prescribed displacement: '1/\\(t-0.55\\)' is 20 m at \\(0, 0\\), t = 0.6, more than 1000 times the body's size"
-  ${small} --set "Loads/Prescribed displacement=y=min: 0, 1/(t-0.55)")
+  ${small} --set "Loads/Prescribed displacement=y=min: 0, 1/(t-0.55)" --set "Loads/Traction=")
 pdfe_bad_input(edge_profile_off_the_mesh "Output/Edge profiles: no boundary face of the mesh lies on x=0.5"
   ${small} --set "Output/Edge profiles=x=0.5")
 pdfe_bad_input(duplicate_traction "Loads/Traction: 'y=max' and 'y=max' both load the boundary face at"
@@ -632,7 +633,7 @@ pdfe_bad_input(stress_point_outside_body
   ${small} --set "Postprocessing/Stress concentration points=0.5, 0.5" --set "Postprocessing/Nominal stress=1e6")
 pdfe_bad_input(every_dof_prescribed
   "Loads/Prescribed displacement: the prescribed displacements hold every particle \\(64 of 64\\), so nothing is left to solve"
-  ${small} --set "Loads/Prescribed displacement=y=min: 0, 0" --set "Loads/Layer depth=1")
+  ${small} --set "Loads/Prescribed displacement=y=min: 0, 0" --set "Loads/Layer depth=1" --set "Loads/Traction=")
 pdfe_bad_input(name_with_a_path "Name = ../../x: a scene name is a plain folder name, without '/'"
   ${small} --set "Name=../../x")
 pdfe_bad_input(circular_boundary_on_a_generated_mesh
