@@ -7,8 +7,8 @@
 #include <deal.II/base/tensor.h>
 
 #include <cstdint>
-#include <string>
 #include <limits>
+#include <string>
 #include <utility>
 #include <vector>
 
