@@ -751,14 +751,27 @@ namespace pdfe::coupling
   HybridSolver::held_at(const double factor, const std::vector<double> &body_force,
                         const solvers::FixedDofs &fixed) const
   {
-    const SpliceSystem &s = *splice;
-    const unsigned int  n = s.n_unknowns();
-    Held h{std::vector<double>(n, 0.), std::vector<std::uint8_t>(n, 0), std::vector<double>(n, 0.), {}, 0};
+    const SpliceSystem &s       = *splice;
+    const unsigned int  n       = s.n_unknowns();
+    const auto          n_loads = static_cast<unsigned int>(loads.displacements.size());
+    Held                h{std::vector<double>(n, 0.),
+           std::vector<std::uint8_t>(n, 0),
+           std::vector<double>(n, 0.),
+           {},
+           std::vector<unsigned int>(n, n_loads),
+           0};
     std::vector<double> unused(n);
-    s.hold_prescribed(loads.displacements, factor, h.held, unused);
+    s.hold_prescribed(loads.displacements, factor, h.held, unused, &h.load_of);
+    // a held particle's row: the load of its degree of freedom in the model's constraints
+    const auto &dofs = model.constraints.dofs();
     for (const unsigned int d : fixed.dofs)
       if (const unsigned int r = s.particle_unknown(d / 2, d % 2); r < n)
-        h.held[r] = 1;
+        {
+          h.held[r]        = 1;
+          const auto found = std::lower_bound(dofs.begin(), dofs.end(), d);
+          if (found != dofs.end() && *found == d)
+            h.load_of[r] = model.constraints.load_of_dof()[found - dofs.begin()];
+        }
 
     // pins against the rigid motions the held unknowns leave free (all
     // three for a free body, one for a roller), among the FE unknowns when
@@ -826,25 +839,45 @@ namespace pdfe::coupling
   }
 
   solvers::Result
-  HybridSolver::check(const Held &h)
+  HybridSolver::check(const Held &h) const
   {
     const unsigned int     n = splice->n_unknowns();
     dealii::Vector<double> kq(n);
     splice->matrix().vmult(kq, dealii::Vector<double>(q.begin(), q.end()));
-    double residual = 0, load = 0, reaction = 0;
+    double residual = 0, load = 0;
     for (unsigned int r = 0; r < n; ++r)
       {
         load += h.f[r] * h.f[r];
-        if (std::find(h.pins.begin(), h.pins.end(), r) != h.pins.end())
-          reaction += (kq[r] - h.f[r]) * (kq[r] - h.f[r]);
-        else if (!h.held[r])
+        if (!h.held[r])
           residual += (kq[r] - h.f[r]) * (kq[r] - h.f[r]);
       }
-    imbalance = h.pins.empty() || load == 0 ? 0 : std::sqrt(reaction / load);
     solvers::Result result;
     result.reference = std::sqrt(load);
     result.residual  = load > 0 ? std::sqrt(residual / load) : std::sqrt(residual);
     return result;
+  }
+
+  Reaction
+  HybridSolver::reaction(const pd::LoadedBody &body, const std::vector<double> &, const double factor) const
+  {
+    const Held             h = held_at(factor, body.load, {model.constraints.dofs(), body.held_values(factor)});
+    dealii::Vector<double> kq(splice->n_unknowns());
+    splice->matrix().vmult(kq, dealii::Vector<double>(q.begin(), q.end()));
+    Reaction r;
+    r.supports.assign(loads.displacements.size(), {{0, 0}});
+    for (unsigned int row = 0; row < splice->n_unknowns(); ++row)
+      {
+        const unsigned int c = splice->unknown_component(row);
+        r.add_load(c, h.f[row]);
+        const double force = kq[row] - h.f[row];
+        if (!h.held[row])
+          r.residual[c] -= force;
+        else if (h.load_of[row] < r.supports.size())
+          r.supports[h.load_of[row]][c] += force;
+        else
+          r.pins[c] += force; // pinned against a rigid motion
+      }
+    return r;
   }
 
   solvers::Result
@@ -1003,8 +1036,7 @@ namespace pdfe::coupling
           }
       }
     reference_floor = std::max(reference_floor, result.reference);
-    check(h);
-    result.seconds = result.solve_seconds =
+    result.seconds  = result.solve_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return result;
   }

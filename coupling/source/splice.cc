@@ -557,12 +557,20 @@ namespace pdfe::coupling
 
   void
   SpliceSystem::hold_prescribed(const std::vector<scene::DisplacementLoad> &loads, const double factor,
-                                std::vector<std::uint8_t> &held, std::vector<double> &values) const
+                                std::vector<std::uint8_t> &held, std::vector<double> &values,
+                                std::vector<unsigned int> *load_of) const
   {
     const auto                                  &fe = fe_collection[0];
     std::vector<dealii::types::global_dof_index> local(fe.n_dofs_per_cell());
-    for (const auto &load : loads)
+    for (unsigned int k = 0; k < loads.size(); ++k)
       {
+        const auto &load = loads[k];
+        const auto  hold = [&](const unsigned int r) {
+          held[r]   = 1;
+          values[r] = load.value(point[r], component[r], factor);
+          if (load_of != nullptr)
+            (*load_of)[r] = k;
+        };
         if (load.at_point)
           {
             // the FE unknowns at the support point nearest the point, unless a real particle is nearer
@@ -575,7 +583,7 @@ namespace pdfe::coupling
               continue; // a real particle: the PD constraints hold it
             for (unsigned int r = 0; r < n_fe; ++r)
               if (point[r].distance(point[nearest]) == 0 && load.constrains(component[r]))
-                held[r] = 1, values[r] = load.value(point[r], component[r], factor);
+                hold(r);
             continue;
           }
         for (const auto &[cell, face] : load.boundary.select(dofs.get_triangulation()))
@@ -589,7 +597,7 @@ namespace pdfe::coupling
               if (fe.has_support_on_face(a, face))
                 for (const auto &[r, alpha] : rows_of(local[a]))
                   if (load.constrains(component[r]) && !held[r])
-                    held[r] = 1, values[r] = load.value(point[r], component[r], factor);
+                    hold(r);
           }
       }
   }

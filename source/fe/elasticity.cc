@@ -220,6 +220,34 @@ namespace pdfe::fe
       Vector<double>                       rhs; ///< zero: the loads are tractions and prescribed values
       std::vector<types::global_dof_index> dof_indices;
     };
+
+    /// The plane-stress stiffness of @p cell times the thickness (doc/theory.md §7) into @p local, with its DoFs.
+    void
+    cell_matrix(const DoFHandler<2>::active_cell_iterator &cell, const scene::Material &material,
+                AssemblyScratch &scratch, CellMatrix &local)
+    {
+      const FEValuesExtractors::Vector u(0);
+      reinit_afresh(scratch.fe_values, cell);
+      const FEValues<2> &fe_values = *scratch.fe_values;
+      const unsigned int n         = fe_values.dofs_per_cell;
+      local.matrix                 = 0;
+      for (const unsigned int q : fe_values.quadrature_point_indices())
+        {
+          for (unsigned int i = 0; i < n; ++i)
+            {
+              scratch.strain[i] = fe_values[u].symmetric_gradient(i, q);
+              scratch.sigma[i]  = stress(material, scratch.strain[i]);
+            }
+          const double dV = material.thickness * fe_values.JxW(q);
+          for (unsigned int i = 0; i < n; ++i)
+            for (unsigned int j = 0; j <= i; ++j)
+              local.matrix(i, j) += scratch.strain[i] * scratch.sigma[j] * dV;
+        }
+      for (unsigned int i = 0; i < n; ++i)
+        for (unsigned int j = i + 1; j < n; ++j)
+          local.matrix(i, j) = local.matrix(j, i);
+      cell->get_dof_indices(local.dof_indices);
+    }
   } // namespace
 
   // ------------------------------------------------------------ Parameters
@@ -329,6 +357,7 @@ namespace pdfe::fe
     setup_system();
     assemble_system();
     solve();
+    compute_reaction();
   }
 
   void
@@ -353,8 +382,9 @@ namespace pdfe::fe
     constraints.clear();
     DoFTools::make_hanging_node_constraints(dofs, constraints);
     std::vector<PrescribedDoF> prescribed;
-    for (const auto &load : loads.displacements)
-      constrain_prescribed_displacement(load, prescribed);
+    holder.assign(dofs.n_dofs(), numbers::invalid_unsigned_int);
+    for (unsigned int k = 0; k < loads.displacements.size(); ++k)
+      constrain_prescribed_displacement(k, prescribed);
     pin_free_rigid_motions(prescribed);
     constraints.close();
 
@@ -408,9 +438,9 @@ namespace pdfe::fe
   }
 
   void
-  ElasticitySolver::constrain_prescribed_displacement(const scene::DisplacementLoad &load,
-                                                      std::vector<PrescribedDoF>    &prescribed)
+  ElasticitySolver::constrain_prescribed_displacement(const unsigned int k, std::vector<PrescribedDoF> &prescribed)
   {
+    const scene::DisplacementLoad &load = loads.displacements[k];
     // The DoFs of the selected faces themselves, rather than
     // interpolate_boundary_values by id, so that a geometric selector such
     // as y=max works on any mesh. MappingQ(p) puts the support points of a
@@ -436,6 +466,7 @@ namespace pdfe::fe
               constraints.add_line(vertex_dofs[c]);
               constraints.set_inhomogeneity(vertex_dofs[c], load.value(vertex, c, 1.));
               prescribed.emplace_back(vertex, c);
+              holder[vertex_dofs[c]] = k;
             }
         return;
       }
@@ -458,6 +489,7 @@ namespace pdfe::fe
             constraints.add_line(dof_indices[i]);
             constraints.set_inhomogeneity(dof_indices[i], load.value(x, component, 1.));
             prescribed.emplace_back(x, component);
+            holder[dof_indices[i]] = k;
           }
       }
   }
@@ -485,7 +517,10 @@ namespace pdfe::fe
 
     const RigidPins pins = rigid_motion_pins(tria.get_vertices(), can_pin, prescribed);
     for (const auto &pin : pins.pins)
-      constraints.add_line(vertex_dofs[pin.point][pin.component]);
+      {
+        constraints.add_line(vertex_dofs[pin.point][pin.component]);
+        holder[vertex_dofs[pin.point][pin.component]] = static_cast<unsigned int>(loads.displacements.size());
+      }
     stats.n_pinned_dofs = pins.pins.size();
     AssertThrow(pins.complete, ExcMessage("FE reference: could not remove the rigid motions"));
   }
@@ -495,36 +530,12 @@ namespace pdfe::fe
   {
     const auto start = Clock::now();
     // Stiffness per unit area times the thickness, as the tractions below.
-    const double                     thickness = material.thickness;
-    const FEValuesExtractors::Vector u(0);
-
     // Cells in parallel, each into its own CellMatrix; WorkStream's copier
     // adds them to the global matrix one at a time in cell order, so the
     // sums, and the solution, are bitwise the same for any number of
     // threads (doc/theory.md §7, §15).
-    const auto local_matrix = [&](const DoFHandler<2>::active_cell_iterator &cell, AssemblyScratch &scratch,
-                                  CellMatrix &local) {
-      reinit_afresh(scratch.fe_values, cell);
-      const FEValues<2> &fe_values = *scratch.fe_values;
-      const unsigned int n         = fe_values.dofs_per_cell;
-      local.matrix                 = 0;
-      for (const unsigned int q : fe_values.quadrature_point_indices())
-        {
-          for (unsigned int i = 0; i < n; ++i)
-            {
-              scratch.strain[i] = fe_values[u].symmetric_gradient(i, q);
-              scratch.sigma[i]  = stress(material, scratch.strain[i]);
-            }
-          const double dV = thickness * fe_values.JxW(q);
-          for (unsigned int i = 0; i < n; ++i)
-            for (unsigned int j = 0; j <= i; ++j)
-              local.matrix(i, j) += scratch.strain[i] * scratch.sigma[j] * dV;
-        }
-      for (unsigned int i = 0; i < n; ++i)
-        for (unsigned int j = i + 1; j < n; ++j)
-          local.matrix(i, j) = local.matrix(j, i);
-      cell->get_dof_indices(local.dof_indices);
-    };
+    const auto local_matrix  = [&](const DoFHandler<2>::active_cell_iterator &cell, AssemblyScratch &scratch,
+                                  CellMatrix &local) { cell_matrix(cell, material, scratch, local); };
     const auto add_to_global = [&](const CellMatrix &local) {
       // with the matrix, so that prescribed values enter the right-hand side
       constraints.distribute_local_to_global(local.matrix, local.rhs, local.dof_indices, system->matrix, system->rhs);
@@ -543,6 +554,17 @@ namespace pdfe::fe
   void
   ElasticitySolver::assemble_tractions()
   {
+    for_each_traction_face(false, [&](const std::vector<types::global_dof_index> &dof_indices,
+                                      const Vector<double>                       &face_rhs) {
+      constraints.distribute_local_to_global(face_rhs, dof_indices, system->rhs);
+    });
+  }
+
+  void
+  ElasticitySolver::for_each_traction_face(
+    const bool                                                                                       all_cells,
+    const std::function<void(const std::vector<types::global_dof_index> &, const Vector<double> &)> &add) const
+  {
     const QGauss<1> quadrature(fe.degree + 1);
     FEFaceValues<2> face_values(*mapping_q, fe, quadrature, update_values | update_normal_vectors | update_JxW_values);
     const unsigned int                   n = fe.n_dofs_per_cell();
@@ -552,7 +574,7 @@ namespace pdfe::fe
     for (const auto &load : loads.tractions)
       for (const auto &[cell, face] : load.boundary.select(tria))
         {
-          if (cell->subdomain_id() != Utilities::MPI::this_mpi_process(communicator))
+          if (!all_cells && cell->subdomain_id() != Utilities::MPI::this_mpi_process(communicator))
             continue;
           const auto cell_dofs = dof_cell(dofs, cell);
           face_values.reinit(cell_dofs, face);
@@ -565,8 +587,72 @@ namespace pdfe::fe
                 face_rhs(i) += force_per_area * face_values[u].value(i, q) * face_values.JxW(q);
             }
           cell_dofs->get_dof_indices(dof_indices);
-          constraints.distribute_local_to_global(face_rhs, dof_indices, system->rhs);
+          add(dof_indices, face_rhs);
         }
+  }
+
+  void
+  ElasticitySolver::compute_reaction()
+  {
+    // K u - f on the held rows (doc/theory.md §9), from the cells with a held
+    // DoF, itself or a master of a hanging one; in cell order on every rank,
+    // each of which holds the whole solution
+    const auto                n_dofs  = dofs.n_dofs();
+    const auto                n_loads = static_cast<unsigned int>(loads.displacements.size());
+    AffineConstraints<double> hanging;
+    DoFTools::make_hanging_node_constraints(dofs, hanging);
+    hanging.close();
+    std::vector<std::uint8_t> needed(n_dofs, 0);
+    for (types::global_dof_index d = 0; d < n_dofs; ++d)
+      needed[d] = holder[d] != numbers::invalid_unsigned_int;
+    for (const auto &line : hanging.get_lines())
+      for (const auto &[master, weight] : line.entries)
+        needed[line.index] = needed[line.index] || holder[master] != numbers::invalid_unsigned_int;
+
+    const unsigned int        dpc = fe.n_dofs_per_cell();
+    AssemblyScratch           scratch(*mapping_q, fe, QGauss<2>(fe.degree + 1));
+    CellMatrix                local(dpc);
+    Vector<double>            cell_u(dpc), cell_force(dpc);
+    std::vector<double>       force(n_dofs, 0.);
+    std::vector<unsigned int> component(n_dofs, 0);
+    for (const auto &cell : dofs.active_cell_iterators())
+      {
+        cell->get_dof_indices(local.dof_indices);
+        bool any = false;
+        for (unsigned int i = 0; i < dpc; ++i)
+          {
+            component[local.dof_indices[i]] = fe.system_to_component_index(i).first;
+            any                             = any || needed[local.dof_indices[i]];
+          }
+        if (!any)
+          continue;
+        cell_matrix(cell, material, scratch, local);
+        for (unsigned int i = 0; i < dpc; ++i)
+          cell_u[i] = displacement[local.dof_indices[i]];
+        local.matrix.vmult(cell_force, cell_u);
+        for (unsigned int i = 0; i < dpc; ++i)
+          force[local.dof_indices[i]] += cell_force[i];
+      }
+    Reaction &r = support_reaction;
+    r           = Reaction();
+    r.supports.assign(n_loads, {{0, 0}});
+    for_each_traction_face(true, [&](const std::vector<types::global_dof_index> &dof_indices,
+                                     const Vector<double>                       &face_rhs) {
+      for (unsigned int i = 0; i < dof_indices.size(); ++i)
+        {
+          r.add_load(fe.system_to_component_index(i).first, face_rhs[i]);
+          force[dof_indices[i]] -= face_rhs[i];
+        }
+    });
+    // a hanging DoF's row is its masters'
+    for (const auto &line : hanging.get_lines())
+      for (const auto &[master, weight] : line.entries)
+        force[master] += weight * force[line.index];
+    for (types::global_dof_index d = 0; d < n_dofs; ++d)
+      if (holder[d] < n_loads)
+        r.supports[holder[d]][component[d]] += force[d];
+      else if (holder[d] == n_loads)
+        r.pins[component[d]] += force[d];
   }
 
   std::vector<double>

@@ -159,7 +159,10 @@ namespace pdfe::simulator
           run_load_protocol();
         if (hybrid != nullptr)
           {
-            summary.set("momentum_imbalance", hybrid->momentum_imbalance());
+            // the reactions, pins and load of the last state summed (doc/theory.md §9, §17.6)
+            if (!history.rows.empty())
+              summary.set("momentum_imbalance",
+                          hybrid->reaction(*body, displacement, history.rows.back()[1]).imbalance());
             report_switch_indicator();
             report_switches();
           }
@@ -403,6 +406,20 @@ namespace pdfe::simulator
     summary.set("fe_solve_seconds", s.solve_seconds);
     summary.set("fe_amg_setup_seconds", s.amg_setup_seconds);
     summary.set("fe_seconds", s.setup_seconds + s.assemble_seconds + s.solve_seconds);
+    // the reactions K u - f of its supports, named as the PD ones (doc/theory.md §9)
+    const auto &displacements = scene.loads.displacements;
+    if (displacements.empty())
+      return;
+    const Reaction &reaction = fe_solver->reaction();
+    pcout << "  FE reference: reactions";
+    for (std::size_t k = 0; k < displacements.size(); ++k)
+      {
+        const auto &r = reaction.supports[k];
+        summary.set("fe_reaction(" + displacements[k].description() + ")", std::vector<double>{r[0], r[1]});
+        pcout << (k == 0 ? " " : ", ") << displacements[k].description() << ": (" << r[0] << ", " << r[1] << ") N";
+      }
+    summary.set("fe_reaction_imbalance", reaction.imbalance());
+    pcout << "; with the load they sum to " << reaction.imbalance() << " of the force through the body\n";
   }
 
   void
@@ -935,7 +952,7 @@ namespace pdfe::simulator
     if (equilibrium)
       track_switch_indicator(factor);
     std::vector<double>      row{double(history.rows.size() + 1), factor, double(iterations), double(equilibrium)};
-    const postprocess::State state{*body, displacement, factor};
+    const postprocess::State state{*body, displacement, factor, solver.get()};
     for (const auto &p : postprocessors)
       for (const double v : p->execute(state))
         row.push_back(v);

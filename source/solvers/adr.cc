@@ -15,6 +15,7 @@
 #include <iomanip>
 #include <ostream>
 #include <sstream>
+#include <utility>
 
 namespace pdfe::solvers
 {
@@ -224,6 +225,34 @@ namespace pdfe::solvers
     reference_floor         = state.front();
     const std::size_t first = share ? share->first : 0;
     std::copy(state.begin() + 1 + first, state.begin() + 1 + first + lambda.size(), lambda.begin());
+  }
+
+  Reaction
+  AdrSolver::reaction(const pd::LoadedBody &body, const std::vector<double> &u, const double factor) const
+  {
+    const pd::Model    &m = body.model;
+    const std::size_t   n = m.particles.size();
+    std::vector<double> internal(2 * n), load(2 * n);
+    parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i)
+        {
+          const double v = m.particles.volume[i];
+          const auto   f = pd::internal_force_density(m.particles.position, m.family, m.bonds, u, i);
+          for (unsigned int c = 0; c < 2; ++c)
+            {
+              internal[2 * i + c] = f[c] * v;
+              load[2 * i + c]     = factor * body.load[2 * i + c] * v;
+            }
+        }
+    });
+    Reaction r = pd_reaction(m, internal, load);
+    if (body.free_body)
+      {
+        // the gauge takes the rigid part of F out (doc/theory.md §4): the free rows' resultant
+        for (unsigned int c = 0; c < 2; ++c)
+          r.pins[c] = -std::exchange(r.residual[c], 0.);
+      }
+    return r;
   }
 
   void

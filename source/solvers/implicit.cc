@@ -558,8 +558,13 @@ namespace pdfe::solvers
   std::vector<double>
   ImplicitSolver::internal_force(const std::vector<double> &u) const
   {
-    const std::vector<double> w = pair_stiffness();
-    std::vector<double>       f(u.size());
+    return internal_force(pair_stiffness(), u);
+  }
+
+  std::vector<double>
+  ImplicitSolver::internal_force(const std::vector<double> &w, const std::vector<double> &u) const
+  {
+    std::vector<double> f(u.size());
     parallel::for_each_range(particles.size(), [&](const std::size_t begin, const std::size_t end) {
       for (std::size_t i = begin; i < end; ++i)
         {
@@ -890,7 +895,7 @@ namespace pdfe::solvers
       }
     if (remove_rigid_modes)
       pd::remove_rigid_motion(particles, u);
-
+    last_holds = holds;
 
     result.converged         = true;
     result.iterations        = linear.iterations;
@@ -903,6 +908,58 @@ namespace pdfe::solvers
            << linear.solve_seconds << " s, " << linear.iterations << " linear iterations, relative residual "
            << result.residual << std::endl;
     return result;
+  }
+
+  Reaction
+  ImplicitSolver::reaction(const pd::LoadedBody &body, const std::vector<double> &u, const double factor) const
+  {
+    const std::size_t         n = particles.size();
+    const std::vector<double> w = pair_stiffness();
+    // the holds of the last solve (none before one), and its load: for a free body less its rigid part
+    const std::vector<std::uint8_t> frozen =
+      last_holds.frozen.size() == n ? last_holds.frozen : std::vector<std::uint8_t>(n);
+    std::vector<double> b(2 * n), applied(2 * n);
+    for (std::size_t d = 0; d < 2 * n; ++d)
+      {
+        b[d]       = factor * body.load[d];
+        applied[d] = b[d] * particles.volume[d / 2];
+      }
+    const std::vector<double> f = load(particles, b, body.free_body, frozen);
+    std::vector<std::uint8_t> pinned(2 * n, 0);
+    for (const unsigned int d : last_holds.pins)
+      pinned[d] = 1;
+    for (std::size_t i = 0; i < n; ++i)
+      if (frozen[i] == 1)
+        pinned[2 * i] = pinned[2 * i + 1] = 1;
+    Reaction r = pd_reaction(body.model, internal_force(w, u), f, pinned);
+    for (std::size_t i = 0; i < n; ++i)
+      if (frozen[i] == 2 && !pinned[2 * i] && !pinned[2 * i + 1] && !body.held[2 * i] && !body.held[2 * i + 1])
+        {
+          // the spring to ground of a particle with collinear bonds (solve()), which holds it
+          double trace = 0;
+          for (std::size_t entry = family.offsets[i]; entry < family.offsets[i + 1]; ++entry)
+            if (w[entry] > 0)
+              {
+                const auto e = direction(particles, family, i, entry);
+                trace += w[entry] * (e[0] * e[0] + e[1] * e[1]);
+              }
+          for (unsigned int c = 0; c < 2; ++c)
+            {
+              r.pins[c] -= 1e-6 * trace * u[2 * i + c];
+              r.residual[c] -= 1e-6 * trace * u[2 * i + c];
+            }
+        }
+    if (body.free_body)
+      {
+        // the gauge takes the rigid part of the load out (doc/theory.md §4)
+        r.load = r.load_magnitude = {{0, 0}};
+        for (std::size_t d = 0; d < 2 * n; ++d)
+          {
+            r.add_load(d % 2, applied[d]);
+            r.pins[d % 2] -= applied[d] - f[d];
+          }
+      }
+    return r;
   }
 } // namespace pdfe::solvers
 

@@ -656,6 +656,75 @@ add_test(NAME cli.reactions_balance
   COMMAND sh -c "$0 \"$@\" > /dev/null && ${CMAKE_CURRENT_SOURCE_DIR}/check_csv.sh 'NR == 2 { xl = $col[\"reaction_x(y=min)\"]; yl = $col[\"reaction_y(y=min)\"]; yh = $col[\"reaction_y(y=max)\"]; s = (yl + yh) / yh; if (s < 0) s = -s; if (xl < 0) xl = -xl; print \"R_y(y=min)\", yl, \"R_y(y=max)\", yh, \"relative sum\", s; exit !(yl < -100 && yh > 100 && s < 1e-4 && xl < 1e-6) }' ${work}/out_reactions/load_steps.csv && grep -q '\"reaction(y=min)\": \\[' ${work}/out_reactions/summary.json"
     $<TARGET_FILE:pdfe> ${small} --set "Loads/Traction="
     --set "Loads/Prescribed displacement=y=min: 0, 0$<SEMICOLON> y=max: free, 1e-5*t" --output ${work}/out_reactions)
+# issue 31: a support's reaction is K q - f on its held rows of the very
+# system the solver solved (doc/theory.md §4, §9), and reaction_imbalance
+# says by how much the reactions and the load fail to sum to zero
+# (reactions_balance.sh: the bound, and that the run's own figures are the
+# sum the test computes from the reactions and the applied load). With the
+# momentum-conserving partial volume they balance to 1e-6 for every solver.
+# Before, the reactions were the PD kernel (13) at the held particles and
+# reaction_imbalance did not exist: the implicit beam 39.914 N of 40 (R_x
+# -0.091 N), the hybrid plate on rollers (uniform stress) 44.8 N of 30, the
+# adaptive hybrid that switches to all PD -448 N of 300 before the switch;
+# the hybrid's momentum_imbalance said 0. ADR's reactions were the same as
+# now: its figure is the free rows' residual, up to sqrt(n) x Solver/Tolerance
+# (1.3e-5 at 1e-6 on the beam), hence 1e-8 here.
+set(reactions ${CMAKE_CURRENT_SOURCE_DIR}/reactions_balance.sh)
+set(uniform_stress "Loads/Prescribed displacement=y=min: free, 0$<SEMICOLON> point 0, 0: 0, 0")
+set(strip "Coupling/PD region=box 0, 0.006, 0.03, 0.014")
+add_test(NAME cli.reactions.beam_adr
+  COMMAND ${reactions} ${work}/out_reactions_beam_adr 0 -40 1e-6 $<TARGET_FILE:pdfe> ${scenes}/beam.prm
+    --set Solver/Tolerance=1e-8)
+foreach(linear cg-amg direct)
+  add_test(NAME cli.reactions.beam_implicit_${linear}
+    COMMAND ${reactions} ${work}/out_reactions_beam_${linear} 0 -40 1e-6 $<TARGET_FILE:pdfe> ${scenes}/beam.prm
+      --set Solver/Method=implicit --set "Solver/Linear solver=${linear}")
+endforeach()
+# the hybrid under uniform stress (a roller under the plate: the splice
+# passes the patch test there, doc/theory.md §17.3), implicit and ADR
+add_test(NAME cli.reactions.hybrid_uniform_stress_implicit
+  COMMAND ${reactions} ${work}/out_reactions_hybrid_implicit 0 30 1e-6 $<TARGET_FILE:pdfe> ${scenes}/clamped_plate.prm
+    --set Solver/Method=implicit --set "Solver/Linear solver=direct" --set Coupling/Method=splice --set ${strip}
+    --set ${uniform_stress})
+add_test(NAME cli.reactions.hybrid_uniform_stress_adr
+  COMMAND ${reactions} ${work}/out_reactions_hybrid_adr 0 30 1e-6 $<TARGET_FILE:pdfe> ${scenes}/clamped_plate.prm
+    --set Solver/Tolerance=1e-9 --set Coupling/Method=splice --set ${strip} --set ${uniform_stress})
+# the adaptive hybrid from an all-FE start under 10 MPa steps: at 40 MPa the
+# FE strain passes 0.5 s0 everywhere and every cell switches to PD
+add_test(NAME cli.reactions.hybrid_adaptive_uniform_stress
+  COMMAND ${reactions} ${work}/out_reactions_hybrid_adaptive 0 300 1e-6 $<TARGET_FILE:pdfe> ${scenes}/clamped_plate.prm
+    --set ${uniform_stress} --set "Loads/Traction=y=max: normal 1e7" --set Fracture/Enabled=true
+    --set Loading/Protocol=steps --set "Loading/Load steps=4" --set "Loading/Final load factor=4"
+    --set Coupling/Method=splice --set "Coupling/PD region=none" --set Coupling/Adaptive=true --set Solver/Tolerance=1e-8)
+# where the field is not affine the splice does not conserve momentum: the
+# issue's clamped plate (-45.04 N before) carries -30.22 N, and its
+# reaction_imbalance and momentum_imbalance say 0.0074 (0 before); the
+# adaptive three-point bend of the notched beam, which switches cells (4
+# switches) and breaks 28 bonds, misses by 0.31-0.78 in its 4 states (the
+# kernel at the held particles before: 0.31-0.59, momentum_imbalance 0),
+# and the log names the splice as the cause
+add_test(NAME cli.reactions.hybrid_clamped_plate
+  COMMAND sh -c "\"$0\" \"$@\" && grep -q 'they do not balance it: the model does not conserve momentum, by up to .* (the splice coupling' ${work}/out_reactions_hybrid_clamped.log"
+    ${reactions} ${work}/out_reactions_hybrid_clamped 0 30 0.01 $<TARGET_FILE:pdfe> ${scenes}/clamped_plate.prm
+    --set Solver/Method=implicit --set "Solver/Linear solver=direct" --set Coupling/Method=splice --set ${strip})
+add_test(NAME cli.reactions.hybrid_adaptive_bend
+  COMMAND sh -c "\"$0\" \"$@\" && grep -q 'switched to PD' ${work}/out_reactions_bend.log && grep -q 'the model does not conserve momentum, by up to .* (the splice coupling' ${work}/out_reactions_bend.log"
+    ${reactions} ${work}/out_reactions_bend 0 0 1 $<TARGET_FILE:pdfe> ${scenes}/notched_beam.prm)
+# the FE reference alone (Peridynamics/Enabled = false): fe_reaction(y=min)
+# and fe_reaction_imbalance in summary.json (before: none)
+add_test(NAME cli.reactions.fe_only
+  COMMAND ${reactions} ${work}/out_reactions_fe 0 30 fe_1e-6 $<TARGET_FILE:pdfe> ${scenes}/clamped_plate.prm
+    --set Peridynamics/Enabled=false --set "FE reference/Enabled=true" --set "FE reference/Refinements=0")
+# Partial volume = paper on a distorted mesh: ADR's bonds do not conserve
+# momentum, and the log says so with the figure, 0.0014 (before: -30.042 N
+# and nothing said); `symmetric` balances to 3e-8
+add_test(NAME cli.reactions.paper_partial_volume
+  COMMAND sh -c "\"$0\" \"$@\" && grep -q 'reactions: with the load they sum to 0.001.* they do not balance it: the model does not conserve momentum, by up to .* (Peridynamics/Partial volume = paper' ${work}/out_reactions_paper.log && cmake -DSUMMARY=${work}/out_reactions_paper/summary.json \"-DCHECKS=reaction_imbalance>1e-4\" -P ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.cmake"
+    ${reactions} ${work}/out_reactions_paper 0 30 1 $<TARGET_FILE:pdfe> ${scenes}/clamped_plate.prm
+    --set "Mesh/Random distortion=0.2" --set "Peridynamics/Partial volume=paper" --set Solver/Tolerance=1e-8)
+add_test(NAME cli.reactions.symmetric_partial_volume
+  COMMAND ${reactions} ${work}/out_reactions_symmetric 0 30 1e-6 $<TARGET_FILE:pdfe> ${scenes}/clamped_plate.prm
+    --set "Mesh/Random distortion=0.2" --set Solver/Tolerance=1e-8)
 # every frame carries the displacement as a vector at the vertices (ParaView's
 # Warp By Vector) and the damage of each particle
 add_test(NAME cli.frames_have_a_displacement_vector

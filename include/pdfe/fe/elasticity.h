@@ -1,6 +1,7 @@
 #pragma once
 
 #include <pdfe/base/enum_names.h>
+#include <pdfe/base/reaction.h>
 #include <pdfe/scene/entries.h>
 #include <pdfe/scene/loads.h>
 #include <pdfe/scene/material.h>
@@ -16,6 +17,7 @@
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/vector.h>
 
+#include <functional>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -148,6 +150,16 @@ namespace pdfe::fe
     {
       return stats;
     }
+    /**
+     * K u - f on the prescribed and pinned rows after run() (doc/theory.md
+     * §7, §9), per prescribed-displacement load as the PD reactions; its
+     * residual is not summed (0: CG's tolerance holds the free rows).
+     */
+    const Reaction &
+    reaction() const
+    {
+      return support_reaction;
+    }
 
   private:
     void
@@ -164,10 +176,10 @@ namespace pdfe::fe
     /// A DoF with a prescribed value: its support point and component.
     using PrescribedDoF = std::pair<dealii::Point<2>, unsigned int>;
 
-    /// Dirichlet constraints at the support points on the faces @p load
-    /// selects; appends the constrained DoFs to @p prescribed.
+    /// Dirichlet constraints at the support points on the faces load
+    /// @p k selects; appends the constrained DoFs to @p prescribed.
     void
-    constrain_prescribed_displacement(const scene::DisplacementLoad &load, std::vector<PrescribedDoF> &prescribed);
+    constrain_prescribed_displacement(unsigned int k, std::vector<PrescribedDoF> &prescribed);
     /// Pins DoFs at two far-apart vertices against the rigid motions that
     /// the @p prescribed DoFs leave free (all three for pure traction).
     void
@@ -175,6 +187,17 @@ namespace pdfe::fe
     /// Neumann data: the right-hand side of all traction loads.
     void
     assemble_tractions();
+    /**
+     * @p add(cell DoFs, face right-hand side) for every face of this rank's
+     * cells (every cell with @p all_cells) that a traction loads.
+     */
+    void
+    for_each_traction_face(bool                                                       all_cells,
+                           const std::function<void(const std::vector<dealii::types::global_dof_index> &,
+                                                    const dealii::Vector<double> &)> &add) const;
+    /// support_reaction from the solution.
+    void
+    compute_reaction();
 
     const Parameters                     parameters;
     const scene::Material                material;
@@ -188,6 +211,9 @@ namespace pdfe::fe
     dealii::AffineConstraints<double>    constraints;
     dealii::Vector<double>               displacement;
     Statistics                           stats;
+    /// per DoF: the prescribed-displacement load that holds it, the number of loads for a pin, else none
+    std::vector<unsigned int> holder;
+    Reaction                  support_reaction; ///< reaction()
     struct LinearSystem;
     std::shared_ptr<LinearSystem> system;
   };

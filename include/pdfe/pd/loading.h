@@ -71,6 +71,13 @@ namespace pdfe::pd
       return constrained.empty();
     }
 
+    /// The number of prescribed-displacement loads (the values of load_of_dof() are below it).
+    std::size_t
+    n_loads() const
+    {
+      return loads.size();
+    }
+
   private:
     const Particles                            &particles;
     const std::vector<scene::DisplacementLoad> &loads;

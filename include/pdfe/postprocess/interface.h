@@ -13,6 +13,11 @@
 #include <string>
 #include <vector>
 
+namespace pdfe::solvers
+{
+  class QuasiStaticSolver;
+} // namespace pdfe::solvers
+
 namespace pdfe::postprocess
 {
   /// What a postprocessor is made from: the scene and the PD model of the run.
@@ -29,6 +34,8 @@ namespace pdfe::postprocess
     const pd::LoadedBody      &body;         ///< the loaded body (broken bonds, pieces)
     const std::vector<double> &displacement; ///< 2 per particle [m]
     double                     load_factor;  ///< of the step
+    /// the solver whose state it is (its reaction(), doc/theory.md §9); null once the solver is gone
+    const solvers::QuasiStaticSolver *solver = nullptr;
   };
 
   /**

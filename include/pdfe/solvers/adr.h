@@ -191,6 +191,14 @@ namespace pdfe::solvers
     void
     restore_state(const std::vector<double> &state) override;
 
+    /**
+     * The force (13) of the model's bonds at the held particles, which
+     * every rank holds whole; for a free body the gauge's share is the
+     * rigid part of F that ADR takes out (doc/theory.md §4).
+     */
+    Reaction
+    reaction(const pd::LoadedBody &body, const std::vector<double> &u, double factor) const override;
+
     std::string
     name() const override
     {

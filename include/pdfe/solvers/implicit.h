@@ -105,6 +105,14 @@ namespace pdfe::solvers
     {}
 
     /**
+     * K u - f (doc/theory.md §6) on the prescribed rows, and on the pins,
+     * frozen pieces and springs to ground of the last solve; for a free body
+     * the gauge's share is the rigid part of the load taken out.
+     */
+    Reaction
+    reaction(const pd::LoadedBody &body, const std::vector<double> &u, double factor) const override;
+
+    /**
      * Sequentially linear analysis (doc/theory.md §12.2): solve, break the
      * Loading/Bonds per solve most over-stretched bonds (bilinear bonds: drop
      * one tooth of their saw-tooth each, §3.4), re-solve, until no bond is
@@ -190,10 +198,16 @@ namespace pdfe::solvers
     hold_pieces(const std::vector<double> &w, const std::vector<std::uint8_t> &prescribed,
                 const std::vector<double> &body_force, bool free_body) const;
 
+    /// internal_force() with the pair stiffness @p w at hand.
+    std::vector<double>
+    internal_force(const std::vector<double> &w, const std::vector<double> &u) const;
+
     /// The true residual f - K u over the degrees of freedom not in @p prescribed.
     double
     residual_norm(const std::vector<double> &force, const std::vector<std::uint8_t> &prescribed,
                   const std::vector<double> &u) const;
+
+    Holds last_holds; ///< the holds of the last solve, for reaction()
 
     const pd::Particles             &particles;
     const pd::Family                &family;

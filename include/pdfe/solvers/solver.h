@@ -1,11 +1,13 @@
 #pragma once
 
+#include <pdfe/base/reaction.h>
 #include <pdfe/base/registry.h>
 #include <pdfe/pd/loaded_body.h>
 #include <pdfe/pd/model.h>
 #include <pdfe/solvers/load_protocol.h>
 #include <pdfe/solvers/parameters.h>
 
+#include <cstdint>
 #include <iosfwd>
 #include <memory>
 #include <string>
@@ -154,6 +156,18 @@ namespace pdfe::solvers
     restore_state(const std::vector<double> &)
     {}
 
+    /**
+     * The reaction of the held rows of the system this solver solves
+     * (doc/theory.md §9), in the state @p u (2 per particle) of @p body at
+     * load factor @p factor: R = K q - f on them, what a System's residual()
+     * gives for its held rows. The state is that of the last solve,
+     * elastic_state() or scale_state(), and the pins are those of the last
+     * solve (the hybrid reads its own unknowns, of which @p u is the
+     * particles' view).
+     */
+    virtual Reaction
+    reaction(const pd::LoadedBody &body, const std::vector<double> &u, double factor) const = 0;
+
     /// The method's name, as in `Solver/Method`.
     virtual std::string
     name() const = 0;
@@ -161,6 +175,17 @@ namespace pdfe::solvers
   protected:
     std::vector<double> unit_response; ///< linear_response(): u at load factor 1
   };
+
+  /**
+   * The reaction (doc/theory.md §9) of a PD system in the state where its
+   * internal force is @p internal_force and its load @p load [N, 2 per
+   * particle]: -(f_int + f) summed per load over the prescribed degrees of
+   * freedom of @p model, and into the pins over the degrees of freedom that
+   * @p pinned marks (empty: none); the rest into the residual.
+   */
+  Reaction
+  pd_reaction(const pd::Model &model, const std::vector<double> &internal_force, const std::vector<double> &load,
+              const std::vector<std::uint8_t> &pinned = {});
 
   /**
    * The quasi-static solvers, each registered in its own file, made from the

@@ -22,8 +22,10 @@ namespace pdfe::coupling
    * model). The rigid motions the supports leave free (all three for a free
    * body, one for a roller) are pinned at FE unknowns (or particles when
    * there is no FE cell) by rigid_motion_pins(); a free body's rigid motion
-   * is removed from the result. The pins' reaction over the load is the
-   * momentum imbalance. With Coupling/Adaptive the PD region grows during
+   * is removed from the result. The reactions of the held rows, R = K q - f
+   * (reaction()), and the load do not sum to zero exactly: the splice does
+   * not conserve momentum where the field is not affine (doc/theory.md
+   * §17.6). With Coupling/Adaptive the PD region grows during
    * the run (doc/theory.md §17.9): the model stays, the splice system is
    * rebuilt on the new partition.
    */
@@ -92,12 +94,9 @@ namespace pdfe::coupling
     {
       return n_pd;
     }
-    /// |reaction of the pins| / |load| of the last solve of a free body (0 otherwise)
-    double
-    momentum_imbalance() const
-    {
-      return imbalance;
-    }
+    /// K q - f on the held rows of the splice system (doc/theory.md §9, §17.6), q the unknowns as they are.
+    Reaction
+    reaction(const pd::LoadedBody &body, const std::vector<double> &u, double factor) const override;
     /// The hybrid unknowns of the last solve (FE ones first).
     const std::vector<double> &
     unknowns() const
@@ -199,10 +198,12 @@ namespace pdfe::coupling
     /// The unknowns held at a load factor, with their values, and the loads.
     struct Held
     {
-      std::vector<double>       f;             ///< the load of every row [N]
-      std::vector<std::uint8_t> held;          ///< prescribed, fixed or pinned
-      std::vector<double>       values;        ///< of the held ones
-      std::vector<unsigned int> pins;          ///< the rows pinned against rigid motions
+      std::vector<double>       f;      ///< the load of every row [N]
+      std::vector<std::uint8_t> held;   ///< prescribed, fixed or pinned
+      std::vector<double>       values; ///< of the held ones
+      std::vector<unsigned int> pins;   ///< the rows pinned against rigid motions
+      /// per row: the prescribed-displacement load that holds it, or the number of loads
+      std::vector<unsigned int> load_of;
       double                    free_load = 0; ///< ||f|| over the rows that are not held [N]
     };
 
@@ -217,9 +218,9 @@ namespace pdfe::coupling
     void
     load_at(double factor, const std::vector<double> &body_force, const solvers::FixedDofs &fixed, Held &h) const;
 
-    /// The momentum imbalance and the relative residual of the free rows under @p h.
+    /// The relative residual of the free rows under @p h.
     solvers::Result
-    check(const Held &h);
+    check(const Held &h) const;
 
     /// One linear solve (direct or GMRES + AMG) under @p h; sets q.
     solvers::Result
@@ -357,7 +358,6 @@ namespace pdfe::coupling
     bool                      interrupted  = false; ///< interrupted_while_breaking()
     bool                      rows_changed = false; ///< bonds removed from the rows since build()
     std::vector<double>       switched_at;
-    double                    imbalance       = 0;
     double                    reference_floor = 0;
   };
 } // namespace pdfe::coupling

@@ -178,11 +178,13 @@ namespace pdfe::coupling
      * Marks in @p held, with their values at @p factor in @p values, the FE
      * unknowns that @p loads prescribe: those on the loaded faces of FE
      * cells; for a point support the FE unknowns nearest the point, unless a
-     * real particle is nearer (then the PD constraints hold it).
+     * real particle is nearer (then the PD constraints hold it). A face
+     * load leaves the rows marked already as they are. With @p load_of, the
+     * index in @p loads of the load that marks each row is set in it too.
      */
     void
     hold_prescribed(const std::vector<scene::DisplacementLoad> &loads, double factor, std::vector<std::uint8_t> &held,
-                    std::vector<double> &values) const;
+                    std::vector<double> &values, std::vector<unsigned int> *load_of = nullptr) const;
 
     /**
      * Removes the bond of family entry @p b (from real particle @p i to a
