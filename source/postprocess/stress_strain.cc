@@ -5,6 +5,7 @@
 #include <pdfe/pd/force.h>
 #include <pdfe/pd/loading.h>
 #include <pdfe/postprocess/interface.h>
+#include <pdfe/solvers/solver.h>
 
 #include <algorithm>
 #include <cmath>
@@ -47,8 +48,17 @@ namespace pdfe::postprocess
         for (const unsigned int i : layer)
           {
             delta += (u[2 * i] * normal[0] + u[2 * i + 1] * normal[1]) / layer.size();
-            const auto f = pd::internal_force_density(x, m.family, m.bonds, u, i);
-            reaction -= (f[0] * normal[0] + f[1] * normal[1]) * m.particles.volume[i];
+            if (support < 0 || state.solver == nullptr)
+              {
+                const auto f = pd::internal_force_density(x, m.family, m.bonds, u, i);
+                reaction -= (f[0] * normal[0] + f[1] * normal[1]) * m.particles.volume[i];
+              }
+          }
+        if (support >= 0 && state.solver != nullptr)
+          {
+            // the gauge boundary's support: its reaction in the system solved (doc/theory.md §9)
+            const auto r = state.solver->reaction(state.body, u, state.load_factor).supports[support];
+            reaction     = r[0] * normal[0] + r[1] * normal[1];
           }
         // (27): the elongation between the gauge layer and the opposite one over L
         double opposite_delta = 0;
@@ -92,7 +102,8 @@ namespace pdfe::postprocess
       double                    width    = 0; ///< W: the length of the boundary [m]
       double                    length   = 0; ///< L: the body's extent along the normal [m]
       bool                      traction = false;
-      double                    applied  = 0; ///< the traction's normal stress at load factor 1 [Pa]
+      int                       support  = -1; ///< the prescribed-displacement load on the gauge boundary, or -1
+      double                    applied  = 0;  ///< the traction's normal stress at load factor 1 [Pa]
 
       const mesh::BoundarySelector *
       selector() const
@@ -153,6 +164,10 @@ namespace pdfe::postprocess
               traction = true;
               applied  = t.normal ? t.normal_stress : t.vector * normal;
             }
+        const auto &displacements = context.scene.loads.displacements;
+        for (std::size_t k = 0; k < displacements.size() && support < 0; ++k)
+          if (!displacements[k].at_point && displacements[k].boundary.description() == s->description())
+            support = static_cast<int>(k);
       }
     };
   } // namespace

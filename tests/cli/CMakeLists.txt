@@ -710,6 +710,16 @@ add_test(NAME cli.reactions.hybrid_clamped_plate
 add_test(NAME cli.reactions.hybrid_adaptive_bend
   COMMAND sh -c "\"$0\" \"$@\" && grep -q 'switched to PD' ${work}/out_reactions_bend.log && grep -q 'the model does not conserve momentum, by up to .* (the splice coupling' ${work}/out_reactions_bend.log"
     ${reactions} ${work}/out_reactions_bend 0 0 1 $<TARGET_FILE:pdfe> ${scenes}/notched_beam.prm)
+# the macroscopic stress (28) of a pulled edge is its support's reaction over
+# W t (doc/theory.md §9): the hybrid plate pulled by 0.01 mm gives 15.32 MPa,
+# within 1 % of the FE reference's reaction, 460.4 N / 3e-5 m^2 = 15.35 MPa
+# (before: the kernel at the FE cells' particles, 22.90 MPa)
+add_test(NAME cli.reactions.hybrid_stress_is_the_reaction
+  COMMAND sh -c "\"$0\" \"$@\" > /dev/null && python3 -c \"import json, sys; s = json.load(open(sys.argv[1])); fe = s['fe_reaction(y=max)'][1] / 3e-5; print('stress', s['peak_stress'], 'FE reaction / (W t)', fe); sys.exit(abs(s['peak_stress'] - fe) > 0.01 * fe)\" ${work}/out_reactions_stress/summary.json"
+    $<TARGET_FILE:pdfe> ${scenes}/clamped_plate.prm --set "Loads/Traction=" --set "Postprocessing/Stress-strain boundary=y=max"
+    --set "Loads/Prescribed displacement=y=min: 0, 0$<SEMICOLON> y=max: free, 1e-5*t" --set Solver/Method=implicit
+    --set "Solver/Linear solver=direct" --set Coupling/Method=splice --set ${strip} --set "FE reference/Enabled=true"
+    --set "FE reference/Refinements=0" --output ${work}/out_reactions_stress)
 # the FE reference alone (Peridynamics/Enabled = false): fe_reaction(y=min)
 # and fe_reaction_imbalance in summary.json (before: none)
 add_test(NAME cli.reactions.fe_only
