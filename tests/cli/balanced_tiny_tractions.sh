@@ -16,10 +16,12 @@ for sigma in 1e-300 1e-6; do
   echo "$sigma Pa: exit $status, $(grep -o '"status": "[a-z_]*"' "$out/summary.json" 2>/dev/null)"
   [ "$status" -eq 0 ] || { tail -1 "$out.log"; exit 1; }
 done
-# columns x, x, y, pd_u_x, pd_u_y: u / sigma of both runs, the largest
+# the columns pd_u_x, pd_u_y (by name): u / sigma of both runs, the largest
 # difference against the largest |u| / sigma of the component
 paste -d, "$work/out_tiny_tractions_1e-300/profile_y_max.csv" "$work/out_tiny_tractions_1e-6/profile_y_max.csv" |
   awk -F, 'function abs(v) { return v < 0 ? -v : v }
-    NR > 1 { for (c = 4; c <= 5; ++c) { a = $c / 1e-300; b = $(c + 5) / 1e-6; if (abs(a - b) > d[c]) d[c] = abs(a - b); if (abs(b) > u[c]) u[c] = abs(b) } n++ }
-    END { ex = d[4] / u[4]; ey = d[5] / u[5]; printf "%d points, largest difference of u / sigma: %.3g of u_x, %.3g of u_y\n", n, ex, ey
-          exit !(n > 0 && u[5] > 0 && ex < 1e-6 && ey < 1e-6) }'
+    NR == 1 { half = NF / 2; for (c = 1; c <= half; ++c) { if ($c == "pd_u_x") cx = c; if ($c == "pd_u_y") cy = c } }
+    NR > 1 { for (k = 0; k < 2; ++k) { c = k == 0 ? cx : cy; a = $c / 1e-300; b = $(c + half) / 1e-6;
+               if (abs(a - b) > d[k]) d[k] = abs(a - b); if (abs(b) > u[k]) u[k] = abs(b) } n++ }
+    END { ex = d[0] / u[0]; ey = d[1] / u[1]; printf "%d points, largest difference of u / sigma: %.3g of u_x, %.3g of u_y\n", n, ex, ey
+          exit !(n > 0 && cx > 0 && cy > 0 && u[1] > 0 && ex < 1e-6 && ey < 1e-6) }'

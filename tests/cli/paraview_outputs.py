@@ -185,6 +185,14 @@ def read_folder(folder):
             elif name.endswith(".h5"):
                 if open(path, "rb").read(8) != b"\x89HDF\r\n\x1a\n":
                     fail(f"{path}: not an HDF5 file")
+            elif name == ".pdfe-manifest":
+                # the list of what the run wrote: every file of the folder, no other
+                listed = {line for line in open(path).read().splitlines() if line and not line.startswith("#")}
+                written = {os.path.relpath(os.path.join(r, n), folder) for r, _, ns in os.walk(folder) for n in ns}
+                written -= {".pdfe-manifest", ".pdfe.lock"}
+                if listed != written:
+                    fail(f"{path}: lists {sorted(listed - written)} not in the folder, "
+                         f"misses {sorted(written - listed)}")
             elif name != "parameters.prm" and name != ".pdfe.lock":
                 fail(f"{path}: a file this test does not read")
     return grids
