@@ -104,11 +104,11 @@ main(int argc, char **argv)
 
       std::mt19937                           random(7);
       std::uniform_real_distribution<double> jitter(-1e-4, 1e-4);
-      std::vector<double>                    current(2 * n), body_force(2 * n);
+      std::vector<double>                    displacement(2 * n), body_force(2 * n);
       for (unsigned int d = 0; d < 2 * n; ++d)
         {
-          current[d]    = particles.position[d] + jitter(random) / side;
-          body_force[d] = 1e6 * jitter(random);
+          displacement[d] = jitter(random) / side;
+          body_force[d]   = 1e6 * jitter(random);
         }
 
       for (const double m : horizons)
@@ -144,16 +144,18 @@ main(int argc, char **argv)
               Row row{static_cast<double>(n), m, family_seconds, entries / n, bytes_per_bond, 0, threads, 0, 0, 0};
               arena.execute([&] {
                 const double force_seconds =
-                  time_per_sweep([&] { kernel.compute(current, no_load, force); }, min_seconds);
+                  time_per_sweep([&] { kernel.compute(particles.position, displacement, no_load, force); },
+                                 min_seconds);
                 // the machine's ceiling for this access pattern: the same
-                // arrays streamed once, p_j gathered, a trivial sum
+                // arrays streamed once, x_j and u_j gathered, a trivial sum
                 const double ceiling_seconds = time_per_sweep(
                   [&] {
-                    const auto sums =
+                    const auto &x = particles.position;
+                    const auto  sums =
                       parallel::sum<2>(stored_neighbour.size(), [&](const std::size_t k, std::array<double, 2> &s) {
                         const unsigned int j = stored_neighbour[k];
-                        s[0] += stored_stiffness[k] * current[2 * j];
-                        s[1] += stored_length[k] * current[2 * j + 1];
+                        s[0] += stored_stiffness[k] * (x[2 * j] + displacement[2 * j]);
+                        s[1] += stored_length[k] * (x[2 * j + 1] + displacement[2 * j + 1]);
                       });
                     force[0] = sums[0] + sums[1];
                   },

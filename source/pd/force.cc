@@ -82,8 +82,8 @@ namespace pdfe::pd
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
   void
-  ForceKernel::compute(const double *current, const double *body_force, double *force, const std::size_t slice_begin,
-                       const std::size_t slice_end) const
+  ForceKernel::compute(const double *reference, const double *displacement, const double *body_force, double *force,
+                       const std::size_t slice_begin, const std::size_t slice_end) const
   {
     for (std::size_t s = slice_begin; s < slice_end; ++s)
       {
@@ -93,32 +93,42 @@ namespace pdfe::pd
         const double       *l       = length.data() + slice_offsets[s];
         const float        *k       = stiffness.data() + slice_offsets[s];
 #if defined(__AVX512F__)
-        // the 8 particles of the slice: x and y de-interleaved
+        // the 8 particles of the slice: x and u de-interleaved
         const __mmask16 mask = static_cast<__mmask16>((1u << (2 * n_lanes)) - 1);
-        const __m512d   lo   = _mm512_maskz_loadu_pd(static_cast<__mmask8>(mask), current + 2 * first);
-        const __m512d   hi   = _mm512_maskz_loadu_pd(static_cast<__mmask8>(mask >> 8), current + 2 * first + 8);
         const __m512i   even = _mm512_set_epi64(14, 12, 10, 8, 6, 4, 2, 0);
         const __m512i   odd  = _mm512_set_epi64(15, 13, 11, 9, 7, 5, 3, 1);
-        const __m512d   x0   = _mm512_permutex2var_pd(lo, even, hi);
-        const __m512d   x1   = _mm512_permutex2var_pd(lo, odd, hi);
-        const __m512d   half = _mm512_set1_pd(0.5), three_halves = _mm512_set1_pd(1.5), one = _mm512_set1_pd(1.),
+        const auto      load = [&](const double *v, const __m512i index) {
+          const __m512d lo = _mm512_maskz_loadu_pd(static_cast<__mmask8>(mask), v + 2 * first);
+          const __m512d hi = _mm512_maskz_loadu_pd(static_cast<__mmask8>(mask >> 8), v + 2 * first + 8);
+          return _mm512_permutex2var_pd(lo, index, hi);
+        };
+        const __m512d x0 = load(reference, even), x1 = load(reference, odd);
+        const __m512d u0 = load(displacement, even), u1 = load(displacement, odd);
+        const __m512d half = _mm512_set1_pd(0.5), three_halves = _mm512_set1_pd(1.5), two = _mm512_set1_pd(2.),
                       tiny = _mm512_set1_pd(1e-300);
         __m512d f0 = _mm512_setzero_pd(), f1 = _mm512_setzero_pd();
         for (unsigned int c = 0; c < width[s]; ++c, nb += lanes, l += lanes, k += lanes)
           {
-            const __m256i j2 = _mm256_slli_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i *>(nb)), 1);
-            const __m512d y0 = _mm512_sub_pd(_mm512_i32gather_pd(j2, current, 8), x0);
-            const __m512d y1 = _mm512_sub_pd(_mm512_i32gather_pd(j2, current + 1, 8), x1);
-            // padding has y = 0: keep 1/|y| finite, its length and stiffness are 0
+            const __m256i j2  = _mm256_slli_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i *>(nb)), 1);
+            const __m512d xi0 = _mm512_sub_pd(_mm512_i32gather_pd(j2, reference, 8), x0);
+            const __m512d xi1 = _mm512_sub_pd(_mm512_i32gather_pd(j2, reference + 1, 8), x1);
+            const __m512d e0  = _mm512_sub_pd(_mm512_i32gather_pd(j2, displacement, 8), u0);
+            const __m512d e1  = _mm512_sub_pd(_mm512_i32gather_pd(j2, displacement + 1, 8), u1);
+            const __m512d y0 = _mm512_add_pd(xi0, e0), y1 = _mm512_add_pd(xi1, e1);
+            // padding has y = 0: keep 1/|y| finite, its elongation and stiffness are 0
             const __m512d l2 = _mm512_max_pd(_mm512_fmadd_pd(y0, y0, _mm512_mul_pd(y1, y1)), tiny);
             __m512d       r  = _mm512_rsqrt14_pd(l2);
             const __m512d h  = _mm512_mul_pd(half, l2);
             r                = _mm512_mul_pd(r, _mm512_fnmadd_pd(h, _mm512_mul_pd(r, r), three_halves));
             r                = _mm512_mul_pd(r, _mm512_fnmadd_pd(h, _mm512_mul_pd(r, r), three_halves));
-            const __m512d kk =
-              _mm512_mul_pd(_mm512_cvtps_pd(_mm256_loadu_ps(k)), _mm512_fnmadd_pd(_mm512_loadu_pd(l), r, one));
-            f0 = _mm512_fmadd_pd(kk, y0, f0);
-            f1 = _mm512_fmadd_pd(kk, y1, f1);
+            // |y|^2 - |xi|^2 = e . (2 xi + e), then (|y| - |xi|) / |y| = that / (|y| (|y| + |xi|))
+            const __m512d d =
+              _mm512_fmadd_pd(e0, _mm512_fmadd_pd(two, xi0, e0), _mm512_mul_pd(e1, _mm512_fmadd_pd(two, xi1, e1)));
+            const __m512d ly = _mm512_mul_pd(l2, r);
+            const __m512d kk = _mm512_div_pd(_mm512_mul_pd(_mm512_cvtps_pd(_mm256_loadu_ps(k)), _mm512_mul_pd(d, r)),
+                                             _mm512_add_pd(ly, _mm512_loadu_pd(l)));
+            f0               = _mm512_fmadd_pd(kk, y0, f0);
+            f1               = _mm512_fmadd_pd(kk, y1, f1);
           }
         // interleave back and add the body force
         const __m512i lo_index = _mm512_set_epi64(11, 3, 10, 2, 9, 1, 8, 0);
@@ -130,23 +140,27 @@ namespace pdfe::pd
         _mm512_mask_storeu_pd(force + 2 * first + 8, static_cast<__mmask8>(mask >> 8),
                               _mm512_add_pd(b_hi, _mm512_permutex2var_pd(f0, hi_index, f1)));
 #else
-        double x0[lanes], x1[lanes], f0[lanes] = {}, f1[lanes] = {};
+        double x0[lanes], x1[lanes], u0[lanes], u1[lanes], f0[lanes] = {}, f1[lanes] = {};
         for (unsigned int lane = 0; lane < lanes; ++lane)
           {
             const std::size_t i = std::min<std::size_t>(first + lane, n_particles - 1);
-            x0[lane]            = current[2 * i];
-            x1[lane]            = current[2 * i + 1];
+            x0[lane]            = reference[2 * i];
+            x1[lane]            = reference[2 * i + 1];
+            u0[lane]            = displacement[2 * i];
+            u1[lane]            = displacement[2 * i + 1];
           }
         for (unsigned int c = 0; c < width[s]; ++c, nb += lanes, l += lanes, k += lanes)
 #  pragma omp simd
           for (unsigned int lane = 0; lane < lanes; ++lane)
             {
-              const double y0 = current[2 * nb[lane]] - x0[lane];
-              const double y1 = current[2 * nb[lane] + 1] - x1[lane];
-              const double l2 = std::max(y0 * y0 + y1 * y1, 1e-300);
-              const double kk = k[lane] * (1 - l[lane] / std::sqrt(l2));
-              f0[lane] += kk * y0;
-              f1[lane] += kk * y1;
+              const double xi0 = reference[2 * nb[lane]] - x0[lane];
+              const double xi1 = reference[2 * nb[lane] + 1] - x1[lane];
+              const double e0  = displacement[2 * nb[lane]] - u0[lane];
+              const double e1  = displacement[2 * nb[lane] + 1] - u1[lane];
+              // padding has xi = e = 0, its stiffness 0
+              const double kk = k[lane] * relative_elongation(xi0, xi1, e0, e1, l[lane]);
+              f0[lane] += kk * (xi0 + e0);
+              f1[lane] += kk * (xi1 + e1);
             }
         for (unsigned int lane = 0; lane < n_lanes; ++lane)
           {
@@ -159,13 +173,13 @@ namespace pdfe::pd
 #pragma GCC diagnostic pop
 
   void
-  ForceKernel::compute(const std::vector<double> &current, const std::vector<double> &body_force,
-                       std::vector<double> &force) const
+  ForceKernel::compute(const std::vector<double> &reference, const std::vector<double> &displacement,
+                       const std::vector<double> &body_force, std::vector<double> &force) const
   {
     parallel::for_each_range(
       n_slices(),
       [&](const std::size_t begin, const std::size_t end) {
-        compute(current.data(), body_force.data(), force.data(), begin, end);
+        compute(reference.data(), displacement.data(), body_force.data(), force.data(), begin, end);
       },
       64);
   }
@@ -177,13 +191,12 @@ namespace pdfe::pd
     std::array<double, 2> f{0., 0.};
     for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
       {
-        const unsigned int j  = family.neighbours[b];
-        const double       y0 = x[2 * j] + u[2 * j] - x[2 * i] - u[2 * i];
-        const double       y1 = x[2 * j + 1] + u[2 * j + 1] - x[2 * i + 1] - u[2 * i + 1];
-        const double       y  = std::hypot(y0, y1);
-        const double       k  = bonds.stiffness[b] * (y - reference_length(x, i, j)) / y;
-        f[0] += k * y0;
-        f[1] += k * y1;
+        const unsigned int j   = family.neighbours[b];
+        const double       xi0 = x[2 * j] - x[2 * i], xi1 = x[2 * j + 1] - x[2 * i + 1];
+        const double       e0 = u[2 * j] - u[2 * i], e1 = u[2 * j + 1] - u[2 * i + 1];
+        const double       k = bonds.stiffness[b] * relative_elongation(xi0, xi1, e0, e1, reference_length(x, i, j));
+        f[0] += k * (xi0 + e0);
+        f[1] += k * (xi1 + e1);
       }
     return f;
   }

@@ -412,16 +412,11 @@ namespace pdfe::solvers
         is_free[fixed.dofs[k]] = 0;
         u[fixed.dofs[k]]       = fixed.values[k];
       }
-    std::vector<double> p(u.size()), v(n_dofs, 0.), f(n_dofs), f_old(n_dofs);
-    for (std::size_t d = 0; d < n_dofs; ++d)
-      p[d] = x[d] + u[d];
-    // the ghosts' positions: x + their owners' u, the same operation, so the owners' bits
+    std::vector<double> v(n_dofs, 0.), f(n_dofs), f_old(n_dofs);
+    // the ghosts' displacements: their owners' bits
     const auto update_ghosts = [&] {
-      if (halo == nullptr)
-        return;
-      halo->update_ghosts(u, 2);
-      for (std::size_t d = n_dofs; d < u.size(); ++d)
-        p[d] = x[d] + u[d];
+      if (halo != nullptr)
+        halo->update_ghosts(u, 2);
     };
     const pd::RigidModes modes(particles, n, comm);
     std::vector<double>  inverse_lambda(n);
@@ -473,15 +468,12 @@ namespace pdfe::solvers
                 body_force_norm                = factor * body_force_norm_1;
                 const std::vector<double> held = control->fixed_values(factor);
                 for (std::size_t k = 0; k < fixed.dofs.size(); ++k)
-                  {
-                    u[fixed.dofs[k]] = held[k];
-                    p[fixed.dofs[k]] = x[fixed.dofs[k]] + held[k];
-                  }
+                  u[fixed.dofs[k]] = held[k];
               }
           }
         // F = internal + body force density
         update_ghosts();
-        kernel.compute(p, body_force, f);
+        kernel.compute(x, u, body_force, f);
         result.bond_evaluations += static_cast<double>(family.n_entries());
         // Without supports, the part of F along the rigid modes is the
         // reaction of the gauge (u and v without rigid motion): the discrete
@@ -612,20 +604,18 @@ namespace pdfe::solvers
               }
           },
           comm);
-        const pd::RigidMotion drift_u = modes.motion(m.data()), drift_v = modes.motion(m.data() + 3);
-        parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
-          for (std::size_t i = begin; i < end; ++i)
-            for (unsigned int c2 = 0; c2 < 2; ++c2)
-              {
-                const std::size_t d = 2 * i + c2;
-                if (remove_rigid_modes)
+        if (remove_rigid_modes)
+          {
+            const pd::RigidMotion drift_u = modes.motion(m.data()), drift_v = modes.motion(m.data() + 3);
+            parallel::for_each_range(n, [&](const std::size_t begin, const std::size_t end) {
+              for (std::size_t i = begin; i < end; ++i)
+                for (unsigned int c2 = 0; c2 < 2; ++c2)
                   {
-                    u[d] -= drift_u(x[2 * i], x[2 * i + 1], c2);
-                    v[d] -= drift_v(x[2 * i], x[2 * i + 1], c2);
+                    u[2 * i + c2] -= drift_u(x[2 * i], x[2 * i + 1], c2);
+                    v[2 * i + c2] -= drift_v(x[2 * i], x[2 * i + 1], c2);
                   }
-                p[d] = x[d] + u[d];
-              }
-        });
+            });
+          }
         if (control && control->after_iteration)
           {
             broken.clear();

@@ -81,6 +81,15 @@ add_test(NAME cli.no_convergence_exits_1
     "converged==false;iterations==5" "summary.json"
     $<TARGET_FILE:pdfe> ${small} --set "Solver/Maximum iterations=5" --output ${work}/out_no_convergence)
 
+# ADR at small strain (issue 31, item 6; doc/theory.md §2 "Small strains"):
+# 1 Pa on the small scene (strain 2.4e-11) converges in the 53 iterations of
+# 1 kPa, 55 at 1 MPa. Before, the force of x + u carried a round-off of 1e-16
+# of the coordinates: 200,000 iterations without converging, exit 1.
+add_test(NAME cli.adr_small_strain
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_adr_small_strain "converged==true;iterations<60"
+    "summary.json" $<TARGET_FILE:pdfe> ${small} --set "Loads/Traction=y=max: normal 1; y=min: normal 1"
+    --output ${work}/out_adr_small_strain)
+
 # The FE reference's preconditioner changes the CG path, not the answer: on
 # the coarse B1, amg-rigid (the rigid-body modes) and amg-translations (the
 # FE reference before issue 15) give error_u_rel_l2 and the stress

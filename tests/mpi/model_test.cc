@@ -102,11 +102,11 @@ TEST(DistributedModel, ForceAtARandomDisplacementIsTheSerialForce)
     std::uint64_t state = 2 * g + c;
     return 1e-3 * b.all.reference_spacing() * (static_cast<double>(pdfe::test::splitmix(state) >> 11) * 0x1p-53 - 0.5);
   };
-  std::vector<double> current(b.all.position), zero(current.size(), 0.), force(current.size());
+  std::vector<double> u_all(b.all.position.size()), zero(u_all.size(), 0.), force(u_all.size());
   for (std::size_t g = 0; g < b.all.size(); ++g)
     for (unsigned int c = 0; c < 2; ++c)
-      current[2 * g + c] += u_of(g, c);
-  pdfe::pd::ForceKernel(b.all, b.family, b.bonds).compute(current, zero, force);
+      u_all[2 * g + c] = u_of(g, c);
+  pdfe::pd::ForceKernel(b.all, b.family, b.bonds).compute(b.all.position, u_all, zero, force);
 
   // the owned displacements, the ghosts' through the halo
   const unsigned int  n_local = b.local.n_owned + b.local.n_ghosts();
@@ -115,10 +115,8 @@ TEST(DistributedModel, ForceAtARandomDisplacementIsTheSerialForce)
     for (unsigned int c = 0; c < 2; ++c)
       u[2 * i + c] = u_of(b.local.gid(i), c);
   pdfe::pd::Halo(b.local, world).update_ghosts(u, 2);
-  std::vector<double> local_current(2 * n_local), local_zero(2 * n_local, 0.), local_force(2 * n_local);
-  for (std::size_t d = 0; d < 2 * n_local; ++d)
-    local_current[d] = b.local.particles.position[d] + u[d];
+  std::vector<double> local_zero(2 * n_local, 0.), local_force(2 * n_local);
   pdfe::pd::ForceKernel(b.local.particles, b.local.family, b.local_bonds)
-    .compute(local_current, local_zero, local_force);
+    .compute(b.local.particles.position, u, local_zero, local_force);
   EXPECT_TRUE(pdfe::test::same_bits(local_force.data(), force.data() + 2 * b.local.first_owned, 2 * b.local.n_owned));
 }

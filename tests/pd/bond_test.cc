@@ -43,10 +43,9 @@ TEST(Bond, TwoParticleForceMatchesHandFormula)
   EXPECT_NEAR(bonds.stiffness[0], c_xi * p.volume[1] / xi, 1e-7 * c_xi * p.volume[1] / xi);
   EXPECT_NEAR(bonds.stiffness[1], c_xi * p.volume[0] / xi, 1e-7 * c_xi * p.volume[0] / xi);
   // (7): f = c s V_j along y / |y|, with the stored stiffness
-  const double              expected_on_0 = bonds.stiffness[0] * xi * s;
-  const std::vector<double> current       = {u[0], u[1], 0.003 + u[2], 0.004 + u[3]};
-  std::vector<double>       f(4);
-  pd::ForceKernel(p, family, bonds).compute(current, std::vector<double>(4, 0.), f);
+  const double        expected_on_0 = bonds.stiffness[0] * xi * s;
+  std::vector<double> f(4);
+  pd::ForceKernel(p, family, bonds).compute(p.position, {u[0], u[1], u[2], u[3]}, std::vector<double>(4, 0.), f);
   EXPECT_NEAR(f[0], expected_on_0 * y[0] / l, 1e-10 * std::abs(expected_on_0));
   EXPECT_NEAR(f[1], expected_on_0 * y[1] / l, 1e-10 * std::abs(expected_on_0));
   // the reaction on particle 1 carries V_0 instead of V_1
@@ -65,13 +64,11 @@ TEST(Bond, ReferenceStateIsForceFree)
   const pd::Family       family = pd::build_family(p, delta);
   const pd::Micromodulus c("huang", 30e9, 1e-3, delta);
   const pd::Bonds        bonds = pd::make_bonds(p, family, c, pd::PartialVolume::paper);
-  std::vector<double>    f(2 * p.size());
-  pd::ForceKernel(p, family, bonds).compute(p.position, std::vector<double>(2 * p.size(), 0.), f);
-  // one bond's force density at a stretch of 1e-3 is c0 V 1e-3 (7); at rest
-  // only round-off remains
-  const double scale = c.peak() * p.volume[0] * 1e-3;
+  std::vector<double>    f(2 * p.size()), zero(2 * p.size(), 0.);
+  // the stretch comes from u_j - u_i, not from x + u: at rest it is exactly 0
+  pd::ForceKernel(p, family, bonds).compute(p.position, zero, zero, f);
   for (const double fi : f)
-    EXPECT_LT(std::abs(fi), 1e-9 * scale);
+    EXPECT_EQ(fi, 0.);
 }
 
 TEST(Bond, PartialVolumeLimits)

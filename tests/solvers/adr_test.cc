@@ -121,3 +121,86 @@ TEST(Adr, ResultsDoNotDependOnThreadCount)
   ASSERT_EQ(u1.size(), u2.size());
   EXPECT_EQ(std::memcmp(u1.data(), u2.data(), u1.size() * sizeof(double)), 0);
 }
+
+TEST(Adr, IterationsDoNotDependOnTheLoadScale)
+{
+  // The problem is linear at small strain, and ADR's damping and test are
+  // relative: a load k times larger gives k u in the same iterations. That
+  // needs the force to keep its relative precision at small strain
+  // (doc/theory.md §2, "Small strains"). Before, the force was formed from
+  // x + u, whose round-off is 1e-16 of the coordinates: the bar at 1 Pa
+  // (strain 1e-9) stopped at the 5,000 iterations below with a residual of
+  // 4.5e-5, at 1e-6 Pa with 59 (u lay below the rounding of x), held at
+  // 1e-12 m with 5.2e-3, against 260 iterations at 1 MPa and 285 at 1e-6 m.
+  const Bar   bar(false);
+  const auto &p     = bar.particles;
+  const auto  solve = [&](const std::vector<double> &body_force, const solvers::FixedDofs &fixed,
+                         std::vector<double> &u) {
+    solvers::Parameters prm;
+    prm.tolerance      = 1e-6;
+    prm.max_iterations = 5000;
+    solvers::AdrSolver adr(p, bar.family, bar.bonds, prm, bar.c0);
+    u.assign(2 * p.size(), 0.);
+    return adr.solve(body_force, fixed, fixed.dofs.empty(), u, nullptr);
+  };
+  // the relative L2 difference of u / scale from reference / reference_scale
+  const auto difference = [](const std::vector<double> &u, const double scale, const std::vector<double> &reference,
+                             const double reference_scale) {
+    double num = 0, den = 0;
+    for (std::size_t d = 0; d < u.size(); ++d)
+      {
+        num += std::pow(u[d] / scale - reference[d] / reference_scale, 2);
+        den += std::pow(reference[d] / reference_scale, 2);
+      }
+    return std::sqrt(num / den);
+  };
+
+  // pure traction: 1 MPa (strain 1e-3), 1 Pa and 1e-6 Pa
+  const auto traction = [&](const double scale, std::vector<double> &u) {
+    std::vector<double> body_force = bar.body_force;
+    for (double &b : body_force)
+      b *= scale;
+    const solvers::Result r = solve(body_force, {}, u);
+    std::cout << "traction " << Bar::sigma * scale << " Pa: " << r.iterations << " iterations, residual " << r.residual
+              << std::endl;
+    return r;
+  };
+  std::vector<double>   u_mpa, u_pa, u_upa;
+  const solvers::Result mpa = traction(1, u_mpa), pa = traction(1e-6, u_pa), upa = traction(1e-12, u_upa);
+  ASSERT_TRUE(mpa.converged);
+  EXPECT_TRUE(pa.converged) << "residual " << pa.residual;
+  EXPECT_TRUE(upa.converged) << "residual " << upa.residual;
+  // the geometric nonlinearity of the 1 MPa state (measured: 255 against 267
+  // iterations, u / sigma 6.4e-5 apart); between 1 Pa and 1e-6 Pa only that
+  // of strain 1e-9 (measured 1.6e-9)
+  EXPECT_NEAR(pa.iterations, mpa.iterations, 0.1 * mpa.iterations);
+  EXPECT_LT(difference(u_pa, 1e-6, u_mpa, 1), 1e-3);
+  EXPECT_EQ(upa.iterations, pa.iterations);
+  EXPECT_LT(difference(u_upa, 1e-12, u_pa, 1e-6), 1e-8);
+
+  // held displacements: u_x = 0 at x = 0 and d at x = L, u_y = 0: 1e-6 m and 1e-12 m
+  const auto held = [&](const double d) {
+    solvers::FixedDofs fixed;
+    for (unsigned int i = 0; i < p.size(); ++i)
+      {
+        const double x = p.position[2 * i];
+        if (x < Bar::h || x > Bar::L - Bar::h)
+          {
+            fixed.dofs.push_back(2 * i);
+            fixed.values.push_back(x < Bar::h ? 0. : d);
+          }
+        fixed.dofs.push_back(2 * i + 1);
+        fixed.values.push_back(0.);
+      }
+    return fixed;
+  };
+  const std::vector<double> no_load(2 * p.size(), 0.);
+  const solvers::Result     large = solve(no_load, held(1e-6), u_mpa);
+  const solvers::Result     small = solve(no_load, held(1e-12), u_pa);
+  std::cout << "held 1e-12 m: " << small.iterations << " iterations (1e-6 m: " << large.iterations << "), residual "
+            << small.residual << ", u / d differs by " << difference(u_pa, 1e-12, u_mpa, 1e-6) << std::endl;
+  ASSERT_TRUE(large.converged);
+  EXPECT_TRUE(small.converged) << "residual " << small.residual;
+  EXPECT_NEAR(small.iterations, large.iterations, 0.02 * large.iterations);
+  EXPECT_LT(difference(u_pa, 1e-12, u_mpa, 1e-6), 1e-7); // measured 2.6e-9
+}

@@ -4,16 +4,36 @@
 #include <pdfe/pd/family.h>
 #include <pdfe/pd/particles.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
 namespace pdfe::pd
 {
   /**
+   * (|y| - |xi|) / |y| of a bond with the reference vector xi = x_j - x_i
+   * (@p xi0, @p xi1; its length @p length) and the elongation vector
+   * e = u_j - u_i (@p e0, @p e1), y = xi + e, without forming x + u:
+   * |y|^2 - |xi|^2 = e . (2 xi + e), so that the result keeps the relative
+   * precision of e however small the strain (doc/theory.md §2). 0 at e = 0,
+   * also for the padding xi = e = 0 of the force kernel.
+   */
+  inline double
+  relative_elongation(const double xi0, const double xi1, const double e0, const double e1, const double length)
+  {
+    const double y0 = xi0 + e0, y1 = xi1 + e1;
+    const double ly = std::sqrt(std::max(y0 * y0 + y1 * y1, 1e-300));
+    return (e0 * (2 * xi0 + e0) + e1 * (2 * xi1 + e1)) / (ly * (ly + length));
+  }
+
+  /**
    * The internal force density (13) in a layout made for it:
-   *   force_i = b_i + sum_j stiffness_ij (1 - |xi_ij| / |y|) y,  y = p_j - p_i,
-   * with p = x + u the current positions.
+   *   force_i = b_i + sum_j stiffness_ij (|y| - |xi_ij|) / |y| y,  y = xi_ij + u_j - u_i,
+   * from the reference positions x and the displacements u, never from
+   * x + u: the stretch keeps the relative precision of u at any strain
+   * (relative_elongation(); doc/theory.md §2).
    *
    * The bonds are stored in slices of 8 consecutive particles ("SELL-8"):
    * within a slice, bond k of all 8 particles lies side by side, so that one
@@ -22,8 +42,8 @@ namespace pdfe::pd
    * the entries with stiffness are stored (about 72 % of a family with the
    * Huang micromodulus, which is 0 at the horizon's edge). Per
    * stored bond the kernel reads 16 bytes: the neighbour (4), |xi| in double
-   * precision (8; the reference state stays force-free) and the stiffness in
-   * single precision (4). With AVX-512, 1/|y| is the hardware estimate
+   * precision (8) and the stiffness in single precision (4), and it gathers
+   * the neighbour's x and u. With AVX-512, 1/|y| is the hardware estimate
    * refined by two Newton steps; elsewhere a plain loop the compiler
    * vectorises. Either way every particle's sum has a fixed order, so the
    * result does not depend on how slices are split among threads.
@@ -59,16 +79,18 @@ namespace pdfe::pd
 
     /**
      * force[2i..2i+1] = body_force[2i..2i+1] + internal force density, for the
-     * particles of slices [slice_begin, slice_end). @p current: p = x + u.
+     * particles of slices [slice_begin, slice_end), at the reference
+     * positions @p reference and the displacements @p displacement (2 per
+     * particle, ghosts included).
      */
     void
-    compute(const double *current, const double *body_force, double *force, std::size_t slice_begin,
-            std::size_t slice_end) const;
+    compute(const double *reference, const double *displacement, const double *body_force, double *force,
+            std::size_t slice_begin, std::size_t slice_end) const;
 
     /// The whole force, in parallel over slices.
     void
-    compute(const std::vector<double> &current, const std::vector<double> &body_force,
-            std::vector<double> &force) const;
+    compute(const std::vector<double> &reference, const std::vector<double> &displacement,
+            const std::vector<double> &body_force, std::vector<double> &force) const;
 
     /**
      * Copies the stiffness of family entry @p b of @p family from @p bonds.
