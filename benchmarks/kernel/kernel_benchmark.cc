@@ -120,7 +120,7 @@ main(int argc, char **argv)
           const pd::Micromodulus c("huang", 30e9, 1e-3, delta);
           const pd::Bonds        bonds   = pd::make_bonds(particles, family, c, pd::PartialVolume::paper);
           const double           entries = static_cast<double>(family.n_entries());
-          // what the force kernel reads per family entry: neighbour, length, stiffness
+          // what the force kernel reads per family entry: neighbour, length, stiffness, xi
           const pd::ForceKernel kernel(particles, family, bonds);
           const double          bytes_per_bond =
             static_cast<double>(pd::ForceKernel::bytes_per_bond) * kernel.n_stored() / entries;
@@ -128,7 +128,7 @@ main(int argc, char **argv)
           // the ceiling's arrays: what the kernel stores, the entries with stiffness
           std::vector<unsigned int> stored_neighbour;
           std::vector<double>       stored_length;
-          std::vector<float>        stored_stiffness;
+          std::vector<float>        stored_stiffness, stored_xi;
           for (unsigned int i = 0; i < n; ++i)
             for (std::size_t b = family.offsets[i]; b < family.offsets[i + 1]; ++b)
               if (bonds.stiffness[b] != 0.f)
@@ -136,6 +136,8 @@ main(int argc, char **argv)
                   stored_neighbour.push_back(family.neighbours[b]);
                   stored_length.push_back(pd::reference_length(particles.position, i, family.neighbours[b]));
                   stored_stiffness.push_back(bonds.stiffness[b]);
+                  const auto xi = pd::reference_vector(particles.position, i, family.neighbours[b]);
+                  stored_xi.insert(stored_xi.end(), xi.begin(), xi.end());
                 }
 
           for (const unsigned int threads : {1u, 2u})
@@ -144,18 +146,16 @@ main(int argc, char **argv)
               Row row{static_cast<double>(n), m, family_seconds, entries / n, bytes_per_bond, 0, threads, 0, 0, 0};
               arena.execute([&] {
                 const double force_seconds =
-                  time_per_sweep([&] { kernel.compute(particles.position, displacement, no_load, force); },
-                                 min_seconds);
+                  time_per_sweep([&] { kernel.compute(displacement, no_load, force); }, min_seconds);
                 // the machine's ceiling for this access pattern: the same
-                // arrays streamed once, x_j and u_j gathered, a trivial sum
+                // arrays streamed once, u_j gathered, a trivial sum
                 const double ceiling_seconds = time_per_sweep(
                   [&] {
-                    const auto &x = particles.position;
-                    const auto  sums =
+                    const auto sums =
                       parallel::sum<2>(stored_neighbour.size(), [&](const std::size_t k, std::array<double, 2> &s) {
                         const unsigned int j = stored_neighbour[k];
-                        s[0] += stored_stiffness[k] * (x[2 * j] + displacement[2 * j]);
-                        s[1] += stored_length[k] * (x[2 * j + 1] + displacement[2 * j + 1]);
+                        s[0] += stored_stiffness[k] * stored_xi[2 * k] * displacement[2 * j];
+                        s[1] += stored_length[k] * stored_xi[2 * k + 1] * displacement[2 * j + 1];
                       });
                     force[0] = sums[0] + sums[1];
                   },

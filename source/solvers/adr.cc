@@ -473,7 +473,7 @@ namespace pdfe::solvers
           }
         // F = internal + body force density
         update_ghosts();
-        kernel.compute(x, u, body_force, f);
+        kernel.compute(u, body_force, f);
         result.bond_evaluations += static_cast<double>(family.n_entries());
         // Without supports, the part of F along the rigid modes is the
         // reaction of the gauge (u and v without rigid motion): the discrete

@@ -106,7 +106,7 @@ TEST(DistributedModel, ForceAtARandomDisplacementIsTheSerialForce)
   for (std::size_t g = 0; g < b.all.size(); ++g)
     for (unsigned int c = 0; c < 2; ++c)
       u_all[2 * g + c] = u_of(g, c);
-  pdfe::pd::ForceKernel(b.all, b.family, b.bonds).compute(b.all.position, u_all, zero, force);
+  pdfe::pd::ForceKernel(b.all, b.family, b.bonds).compute(u_all, zero, force);
 
   // the owned displacements, the ghosts' through the halo
   const unsigned int  n_local = b.local.n_owned + b.local.n_ghosts();
@@ -116,7 +116,6 @@ TEST(DistributedModel, ForceAtARandomDisplacementIsTheSerialForce)
       u[2 * i + c] = u_of(b.local.gid(i), c);
   pdfe::pd::Halo(b.local, world).update_ghosts(u, 2);
   std::vector<double> local_zero(2 * n_local, 0.), local_force(2 * n_local);
-  pdfe::pd::ForceKernel(b.local.particles, b.local.family, b.local_bonds)
-    .compute(b.local.particles.position, u, local_zero, local_force);
+  pdfe::pd::ForceKernel(b.local.particles, b.local.family, b.local_bonds).compute(u, local_zero, local_force);
   EXPECT_TRUE(pdfe::test::same_bits(local_force.data(), force.data() + 2 * b.local.first_owned, 2 * b.local.n_owned));
 }

@@ -42,16 +42,18 @@ TEST(Bond, TwoParticleForceMatchesHandFormula)
   // the stored stiffness c V_j / |xi| is kept in single precision
   EXPECT_NEAR(bonds.stiffness[0], c_xi * p.volume[1] / xi, 1e-7 * c_xi * p.volume[1] / xi);
   EXPECT_NEAR(bonds.stiffness[1], c_xi * p.volume[0] / xi, 1e-7 * c_xi * p.volume[0] / xi);
-  // (7): f = c s V_j along y / |y|, with the stored stiffness
+  // (7): f = c s V_j along y / |y|, with the stored stiffness; the kernel
+  // keeps xi in single precision (a relative change of the bond's direction
+  // and length below 6e-8, so of this force below 2e-7)
   const double        expected_on_0 = bonds.stiffness[0] * xi * s;
   std::vector<double> f(4);
-  pd::ForceKernel(p, family, bonds).compute(p.position, {u[0], u[1], u[2], u[3]}, std::vector<double>(4, 0.), f);
-  EXPECT_NEAR(f[0], expected_on_0 * y[0] / l, 1e-10 * std::abs(expected_on_0));
-  EXPECT_NEAR(f[1], expected_on_0 * y[1] / l, 1e-10 * std::abs(expected_on_0));
+  pd::ForceKernel(p, family, bonds).compute({u[0], u[1], u[2], u[3]}, std::vector<double>(4, 0.), f);
+  EXPECT_NEAR(f[0], expected_on_0 * y[0] / l, 2e-7 * std::abs(expected_on_0));
+  EXPECT_NEAR(f[1], expected_on_0 * y[1] / l, 2e-7 * std::abs(expected_on_0));
   // the reaction on particle 1 carries V_0 instead of V_1
   const double expected_on_1 = -bonds.stiffness[1] * xi * s;
-  EXPECT_NEAR(f[2], expected_on_1 * y[0] / l, 1e-10 * std::abs(expected_on_1));
-  EXPECT_NEAR(f[3], expected_on_1 * y[1] / l, 1e-10 * std::abs(expected_on_1));
+  EXPECT_NEAR(f[2], expected_on_1 * y[0] / l, 2e-7 * std::abs(expected_on_1));
+  EXPECT_NEAR(f[3], expected_on_1 * y[1] / l, 2e-7 * std::abs(expected_on_1));
 }
 
 TEST(Bond, ReferenceStateIsForceFree)
@@ -66,9 +68,43 @@ TEST(Bond, ReferenceStateIsForceFree)
   const pd::Bonds        bonds = pd::make_bonds(p, family, c, pd::PartialVolume::paper);
   std::vector<double>    f(2 * p.size()), zero(2 * p.size(), 0.);
   // the stretch comes from u_j - u_i, not from x + u: at rest it is exactly 0
-  pd::ForceKernel(p, family, bonds).compute(p.position, zero, zero, f);
+  pd::ForceKernel(p, family, bonds).compute(zero, zero, f);
   for (const double fi : f)
     EXPECT_EQ(fi, 0.);
+}
+
+TEST(Bond, KernelIsThePostprocessingForceAtAnyStrain)
+{
+  // the force kernel and internal_force_density (reactions, stresses) are one
+  // formula on the single-precision xi (doc/theory.md §2, §15), at a strain of
+  // 1e-3 as at 1e-12; before the xi went through memory, GCC 12's -O3 kept
+  // the double xi in one of them (1e-10 apart)
+  dealii::Triangulation<2> tria;
+  test::uniform_grid(tria, 12, 10, 1e-3);
+  dealii::GridTools::distort_random(0.3, tria, true, 5);
+  const pd::Particles    p      = pd::make_particles(tria, 1e-3);
+  const pd::Family       family = pd::build_family(p, 3 * p.reference_spacing());
+  const pd::Micromodulus c("huang", 30e9, 1e-3, family.horizon);
+  const pd::Bonds        bonds = pd::make_bonds(p, family, c, pd::PartialVolume::paper);
+  const pd::ForceKernel  kernel(p, family, bonds);
+  for (const double strain : {1e-3, 1e-12})
+    {
+      std::vector<double> u(2 * p.size()), zero(2 * p.size(), 0.), f(2 * p.size());
+      for (std::size_t d = 0; d < u.size(); ++d)
+        u[d] = strain * 1e-3 * std::sin(1.7 * d);
+      kernel.compute(u, zero, f);
+      double largest = 0;
+      for (const double v : f)
+        largest = std::max(largest, std::abs(v));
+      ASSERT_GT(largest, 0.);
+      for (unsigned int i = 0; i < p.size(); ++i)
+        {
+          const auto expected = pd::internal_force_density(p.position, family, bonds, u, i);
+          // bitwise in the plain loop; the AVX-512 kernel's square root differs in the last bits
+          EXPECT_NEAR(f[2 * i], expected[0], 1e-14 * largest) << "particle " << i << " at strain " << strain;
+          EXPECT_NEAR(f[2 * i + 1], expected[1], 1e-14 * largest) << "particle " << i << " at strain " << strain;
+        }
+    }
 }
 
 TEST(Bond, PartialVolumeLimits)

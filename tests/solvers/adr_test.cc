@@ -170,7 +170,7 @@ TEST(Adr, IterationsDoNotDependOnTheLoadScale)
   ASSERT_TRUE(mpa.converged);
   EXPECT_TRUE(pa.converged) << "residual " << pa.residual;
   EXPECT_TRUE(upa.converged) << "residual " << upa.residual;
-  // the geometric nonlinearity of the 1 MPa state (measured: 255 against 267
+  // the geometric nonlinearity of the 1 MPa state (measured: 263 against 267
   // iterations, u / sigma 6.4e-5 apart); between 1 Pa and 1e-6 Pa only that
   // of strain 1e-9 (measured 1.6e-9)
   EXPECT_NEAR(pa.iterations, mpa.iterations, 0.1 * mpa.iterations);

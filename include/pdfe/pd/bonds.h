@@ -43,7 +43,7 @@ namespace pdfe::pd
    * precision (a relative change of the modulus below 6e-8). The length |xi|
    * is not stored: reference_length() gives it, in double precision and with
    * the same bits wherever it is computed (doc/theory.md §15); the force
-   * kernel keeps its own copy for the bonds with stiffness.
+   * kernel keeps the bond vector in single precision instead (force.h).
    */
   struct Bonds
   {
