@@ -413,6 +413,13 @@ namespace pdfe::solvers
         u[fixed.dofs[k]]       = fixed.values[k];
       }
     std::vector<double> v(n_dofs, 0.), f(n_dofs), f_old(n_dofs);
+    // after bonds broke at an equilibrium the damping (18) is the Rayleigh
+    // quotient of the motion from it, not of u: u is then mostly a part of
+    // the body that does not move, whose estimates (20) are ratios of
+    // round-off (doc/theory.md §5.2)
+    const bool                from_start = control && control->from_equilibrium;
+    const std::vector<double> u_start =
+      from_start ? std::vector<double>(u.begin(), u.begin() + n_dofs) : std::vector<double>();
     // the ghosts' displacements: their owners' bits
     const auto update_ghosts = [&] {
       if (halo != nullptr)
@@ -506,10 +513,12 @@ namespace pdfe::solvers
                     continue;
                   }
                 acc[0] += total * total;
-                // (20): K_ii = -(F^n - F^(n-1)) / (lambda v^(n-1/2)), skipped where v = 0
+                // (20): K_ii = -(F^n - F^(n-1)) / (lambda v^(n-1/2)), skipped where v = 0,
+                // weighted by this relaxation's motion
+                const double moved = from_start ? u[d] - u_start[d] : u[d];
                 if (it > 0 && v[d] != 0)
-                  acc[2] += u[d] * u[d] * (f_old[d] - total) * inverse_lambda[i] / v[d];
-                acc[3] += u[d] * u[d];
+                  acc[2] += moved * moved * (f_old[d] - total) * inverse_lambda[i] / v[d];
+                acc[3] += moved * moved;
               }
           },
           comm);
@@ -746,7 +755,9 @@ namespace pdfe::solvers
                 return r;
               }
           }
-        const Result last = solve(body.load, fixed, body.free_body, u, nullptr, control);
+        // the relaxation from the equilibrium at which bonds broke
+        control.from_equilibrium = !stage.ramp() && body.breaking;
+        const Result last        = solve(body.load, fixed, body.free_body, u, nullptr, control);
         accumulate(r, last);
         r.last = last;
       }

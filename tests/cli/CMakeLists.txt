@@ -146,6 +146,13 @@ add_test(NAME cli.elastic_shortcut
 add_test(NAME cli.elastic_shortcut_implicit
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/elastic_shortcut.sh $<TARGET_FILE:pdfe> ${work} implicit
     ${b2}/b2_coarse.prm ${CMAKE_SOURCE_DIR}/benchmarks/b5_griffith/b5_coarse.prm)
+# the shortcut keeps the failure load where the crack's first bond decides
+# it (issue 31, item 12): the SENT plate on 30 x 60 cells in 2 steps to 1.5625
+# (doc/theory.md §5.2, §12). Before ADR's damping weighed the relaxation's
+# motion, the shortcut ended "done" at 1.5625 and the run without it
+# "specimen_failed" there, its last equilibrium 0.78125.
+add_test(NAME cli.elastic_shortcut_sent
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/elastic_shortcut.sh $<TARGET_FILE:pdfe> ${work} adr ${scenes}/sent_small.prm)
 # a ramp raises the load every iteration: the shortcut says it is not used, and the run goes on
 add_test(NAME cli.elastic_shortcut_not_for_ramps
   COMMAND sh -c "$0 \"$@\" > ${work}/out_shortcut_ramp.log 2>&1; s=$?; tail -1 ${work}/out_shortcut_ramp.log; test $s -eq 0 && grep -q 'elastic shortcut: not used (a ramp raises the load every iteration)' ${work}/out_shortcut_ramp.log"
@@ -282,21 +289,29 @@ endforeach()
 # The energy dissipated by a straight crack: the 30 mm ligament of a notched
 # strip breaks under displacement control. Quasi-statically each bond breaks
 # at s0, and the bonds across a line of length L then hold G0 L t = 30 J/m^2 x
-# 0.03 m x 1e-3 m = 9.0e-4 J (the derivation of s0): fracture_work (their
-# energy at s0) within 10 %. dissipated_energy, their energy at the moment
-# they broke, is larger where the crack runs unstably (measured 1.13e-3 J,
-# +26 %): the released elastic energy overshoots the bonds ahead. The strip
-# (a square grid) separates with max damage 0.72-0.85, yet its crack path (the
-# broken short bonds, doc/theory.md §13) runs from the notch tip at x = 10 mm
-# to the edge at 40 mm on y = 0, and so does its tip. Separated means: at the
-# end the strip carries less than 0.1 % of its peak stress. Not "two pieces":
-# a ligament of a few bonds may stay, hinged so that the opening turns
-# rather than stretches them (with the arithmetic of doc/theory.md §18.2 it
-# does: 0.03 % of the peak stress, one piece; before, its last bond broke).
+# 0.03 m x 1e-3 m = 9.0e-4 J (the derivation of s0). The crack's unstable run
+# breaks bonds beside the line too: fracture_work (the broken bonds' energy
+# at s0) is measured 1.05e-3 J (+17 %; 1.06-1.08e-3 with the elastic shortcut
+# and at ADR tolerances 1e-7 and 1e-8), and the quasi-static SLA
+# (Solver/Method = implicit, bond by bond) gives 1.08e-3 J with the same 7
+# bonds at load factor 0.1; so fracture_work within -10 % .. +25 %. (Before
+# issue 31, ADR's relaxation after bonds broke was damped or not by the
+# round-off of the relaxation before (doc/theory.md §5.2); it broke 29 bonds
+# at 0.1 and ran from 9.7 MPa at 0.125: 9.1e-4 J. Now 34 bonds hold at 0.125
+# and the crack runs from 12.2 MPa at 0.15.) dissipated_energy, their energy
+# at the moment they broke, is larger where the crack runs unstably (measured
+# 1.41e-3 J): the released elastic energy overshoots the bonds ahead. The
+# strip (a square grid) separates with max damage 0.72-0.87, yet its crack
+# path (the broken short bonds, doc/theory.md §13) runs from the notch tip at
+# x = 10 mm to the edge at 40 mm on y = 0, and so does its tip. Separated
+# means: at the end the strip carries less than 0.2 % of its peak stress. Not
+# "two pieces": a ligament of a few bonds may stay, hinged so that the
+# opening turns rather than stretches them (0.08-0.11 % of the peak stress
+# in the four runs above, one piece; 0.03 % before issue 31).
 add_test(NAME cli.dissipated_energy_of_a_straight_crack
-  COMMAND sh -c "$0 \"$@\" > /dev/null && ${CMAKE_CURRENT_SOURCE_DIR}/check_csv.sh '{ s = $col[\"stress\"]; if (s > peak) peak = s; last = s } END { print \"final stress\", last, \"Pa, peak\", peak, \"Pa\"; exit !(peak > 0 && last < 1e-3 * peak) }' ${work}/out_straight_crack/load_steps.csv"
+  COMMAND sh -c "$0 \"$@\" > /dev/null && ${CMAKE_CURRENT_SOURCE_DIR}/check_csv.sh '{ s = $col[\"stress\"]; if (s > peak) peak = s; last = s } END { print \"final stress\", last, \"Pa, peak\", peak, \"Pa\"; exit !(peak > 0 && last < 2e-3 * peak) }' ${work}/out_straight_crack/load_steps.csv"
     ${CMAKE_CURRENT_SOURCE_DIR}/run_and_check.sh 0 ${work}/out_straight_crack
-    "converged==true;fracture_work>8.1e-4;fracture_work<9.9e-4;crack_x_min<0.011;crack_x_max>0.039;crack_tip_x>0.039;crack_tip_y<0.001;crack_tip_y>-0.001"
+    "converged==true;fracture_work>8.1e-4;fracture_work<1.125e-3;crack_x_min<0.011;crack_x_max>0.039;crack_tip_x>0.039;crack_tip_y<0.001;crack_tip_y>-0.001"
     "load_steps.csv summary.json"
     $<TARGET_FILE:pdfe> ${scenes}/straight_crack.prm --output ${work}/out_straight_crack)
 

@@ -35,9 +35,10 @@ namespace pdfe::solvers
   };
 
   /**
-   * ADR's damping (18), c = 2 sqrt(u^T K u / u^T u) with the local stiffness
-   * estimate (20) in u^T K u: 0 in the first iteration and where either sum
-   * is not positive, kept below critical (1.999).
+   * ADR's damping (18), c = 2 sqrt(w^T K w / w^T w) with the local stiffness
+   * estimate (20) in w^T K w, w the motion of the relaxation (doc/theory.md
+   * §5.2): 0 in the first iteration and where either sum is not positive,
+   * kept below critical (1.999).
    */
   inline Damping
   adr_damping(const bool first, const double uku, const double uu)
@@ -50,9 +51,10 @@ namespace pdfe::solvers
 
   /**
    * Adaptive dynamic relaxation (Kilic & Madenci 2010; doc/theory.md §5) with Δt = 1:
-   * per-particle fictitious density, local-stiffness damping (18)-(20) from
-   * global reductions in a fixed order (bitwise the same for any number of
-   * threads), velocity-Verlet updates (21)-(23). Converged when
+   * per-particle fictitious density, local-stiffness damping (18)-(20) over
+   * the motion since the solve's start, from global reductions in a fixed
+   * order (bitwise the same for any number of threads), velocity-Verlet
+   * updates (21)-(23). Converged when
    * ||F||_2 <= tolerance ||F_ext||_2 over the free degrees of freedom, with
    * F_ext the body force, or the reaction force under displacement control.
    */
@@ -149,6 +151,11 @@ namespace pdfe::solvers
        * then (otherwise after_iteration sees u as it was). Empty: always.
        */
       std::function<bool(unsigned int n)> reads_state;
+      /**
+       * The solve starts from an equilibrium at which bonds broke: the
+       * damping (18) weighs the motion from it, not u (doc/theory.md §5.2).
+       */
+      bool from_equilibrium = false;
     };
 
     /**
